@@ -1,0 +1,29 @@
+# Thin wrapper: every target installs what is missing (deploy/install-deps.sh), then uses the CMake presets.
+PRESET ?= release
+JOBS   ?= $(shell nproc)
+BUILD  := build/$(PRESET)
+
+.PHONY: all deps configure build test demo bench clean
+
+all: build
+
+deps:
+	@bash deploy/install-deps.sh
+
+configure: deps
+	@cmake --preset $(PRESET) >/dev/null
+
+build: configure
+	@cmake --build --preset $(PRESET) -j $(JOBS)
+
+test: build
+	@ctest --preset $(PRESET) -j 1
+
+demo: build
+	@bash deploy/scripts/demo.sh $(BUILD)
+
+bench: build
+	@bash tests/bench/run.sh $(BUILD)
+
+clean:
+	rm -rf build out

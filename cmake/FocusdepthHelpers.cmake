@@ -1,0 +1,34 @@
+# Small helpers so that each module's CMakeLists.txt stays a few lines long.
+
+# fd_add_subdirectories(ROOT): add ROOT/CMakeLists.txt if present, else every ROOT/*/CMakeLists.txt.
+function(fd_add_subdirectories root)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${root}/CMakeLists.txt)
+    add_subdirectory(${root})
+    return()
+  endif()
+  file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${root}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
+# fd_library(NAME SOURCES ... DEPS ...): static library focusdepth_NAME, include root common/.
+function(fd_library name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(focusdepth_${name} STATIC ${A_SOURCES})
+  target_include_directories(focusdepth_${name} PUBLIC ${PROJECT_SOURCE_DIR}/common)
+  target_compile_options(focusdepth_${name} PRIVATE ${FOCUSDEPTH_WARNINGS})
+  target_link_libraries(focusdepth_${name} PUBLIC ${A_DEPS})
+  set_target_properties(focusdepth_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# fd_executable(NAME SOURCES ... DEPS ...): an executable with the project's warnings.
+function(fd_executable name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_compile_options(${name} PRIVATE ${FOCUSDEPTH_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${A_DEPS})
+endfunction()

@@ -1,0 +1,1 @@
+fd_library(config SOURCES yaml_section.cpp DEPS yaml-cpp)

@@ -1,0 +1,26 @@
+# tests/unit/<module>/*.cpp → one GoogleTest binary test_<module>, linked to focusdepth_<module>.
+# A module folder with its own CMakeLists.txt defines its tests itself instead.
+include(GoogleTest)
+file(GLOB modules LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT modules)
+foreach(dir ${modules})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(m ${dir} NAME)
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+    continue()
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT srcs OR NOT TARGET focusdepth_${m})
+    continue()
+  endif()
+  add_executable(test_${m} ${srcs})
+  target_compile_options(test_${m} PRIVATE ${FOCUSDEPTH_WARNINGS})
+  target_compile_definitions(test_${m} PRIVATE
+    FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FOCUSDEPTH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  target_link_libraries(test_${m} PRIVATE focusdepth_${m} GTest::gtest GTest::gmock GTest::gtest_main)
+  gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "config/yaml_section.hpp"
+
+using namespace focusdepth;
+
+namespace {
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(YamlSection, ReadsTypedValuesAndDefaults) {
+  auto s = YamlSection::from_string("a: 1.5\nb: 3\nc: yes\nd: text\nsub: {x: 2}\n", "cfg.yaml");
+  EXPECT_DOUBLE_EQ(s.require<double>("a"), 1.5);
+  EXPECT_EQ(s.require<int>("b"), 3);
+  EXPECT_TRUE(s.require<bool>("c"));
+  EXPECT_EQ(s.get<std::string>("d", ""), "text");
+  EXPECT_EQ(s.get<int>("missing", 7), 7);
+  auto sub = s.section("sub");
+  EXPECT_EQ(sub.require<int>("x"), 2);
+  sub.finish();
+  s.finish();
+}
+
+TEST(YamlSection, UnknownKeyNamesFileLineAndKey) {
+  auto s = YamlSection::from_string("a: 1\nsub:\n  x: 2\n  typo: 3\n", "deploy.yaml");
+  s.require<int>("a");
+  auto sub = s.section("sub");
+  sub.require<int>("x");
+  const std::string m = message_of([&] { sub.finish(); });
+  EXPECT_NE(m.find("deploy.yaml:4"), std::string::npos) << m;
+  EXPECT_NE(m.find("sub.typo: unknown key"), std::string::npos) << m;
+}
+
+TEST(YamlSection, WrongTypeAndRange) {
+  auto s = YamlSection::from_string("n: abc\nr: 50\ni: 1.5\n", "f.yaml");
+  EXPECT_NE(message_of([&] { s.require<double>("n"); }).find("n: expected a number, got 'abc'"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.require<double>("r", {0.0, 10.0}); }).find("out of range"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.require<int>("i"); }).find("expected an integer"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.require<int>("absent"); }).find("absent: required key is missing"), std::string::npos);
+}
+
+TEST(YamlSection, ChoiceListsAndSyntaxErrors) {
+  auto s = YamlSection::from_string("m: vwc\nbad: foo\nl: [1, 2, 3]\n", "f.yaml");
+  EXPECT_EQ(s.choice("m", {"vwc", "lapm"}, "lapm"), "vwc");
+  EXPECT_NE(message_of([&] { s.choice("bad", {"vwc", "lapm"}, "vwc"); }).find("'foo' is not one of: vwc, lapm"),
+            std::string::npos);
+  EXPECT_EQ(s.list<int>("l"), (std::vector<int>{1, 2, 3}));
+  EXPECT_NE(message_of([] { YamlSection::from_string("a: [1, 2\n", "broken.yaml"); }).find("broken.yaml"),
+            std::string::npos);
+  EXPECT_NE(message_of([] { YamlSection::load_file("/nonexistent/x.yaml"); }).find("cannot open"), std::string::npos);
+}
+
+TEST(YamlSection, SectionsOfFrames) {
+  auto s = YamlSection::from_string("frames:\n  - {file: a.png, index: 1}\n  - {file: b.png}\n", "sweep.yaml");
+  auto frames = s.sections("frames", true);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].require<std::string>("file"), "a.png");
+  const std::string m = message_of([&] { frames[1].require<int>("index"); });
+  EXPECT_NE(m.find("frames[1].index: required key is missing"), std::string::npos) << m;
+}
