@@ -1,0 +1,13 @@
+#pragma once
+// How far the vehicle needs to stop, and how long until it reaches an obstacle.
+#include "brake/brake_params.hpp"
+
+namespace focusdepth {
+
+// v·t_reaction + v²/(2·a) + margin; speeds <= 0 need only the margin.
+double stopping_distance_m(double speed_mps, const StoppingParams& p);
+
+// distance / closing speed; +infinity when not closing (speed <= 0).
+double time_to_collision_s(double distance_m, double closing_speed_mps);
+
+}  // namespace focusdepth
