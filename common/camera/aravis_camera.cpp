@@ -1,0 +1,257 @@
+#include "camera/aravis_camera.hpp"
+
+#include <arv.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "camera/frame_decoder.hpp"
+#include "camera/frame_sequence_monitor.hpp"
+
+namespace focusdepth {
+namespace {
+
+// GError → CameraError naming the device and what was being done.
+void check(GError* error, const std::string& device, const std::string& what) {
+  if (error == nullptr) return;
+  std::string message = "camera " + device + ": " + what + ": " + error->message;
+  g_error_free(error);
+  throw CameraError(message);
+}
+
+std::string or_empty(const char* s) { return s ? s : ""; }
+
+}  // namespace
+
+cv::Mat GrabbedFrame::image() const { return decode_frame(encoding, width, height, pixels.data(), pixels.size()); }
+
+struct AravisCamera::Impl {
+  CameraSettings settings;
+  ArvCamera* camera = nullptr;
+  ArvStream* stream = nullptr;
+  bool acquiring = false;
+  std::size_t payload = 0;
+  ArvPixelFormat arv_format = 0;
+  // GigE Vision 1.x block ids are 16 bit (wrap 65535 → 1); other transports report 64-bit ids.
+  FrameSequenceMonitor sequence{0};
+  StreamCounters counted;
+
+  const std::string& dev() const { return settings.device; }
+
+  void configure() {
+    GError* e = nullptr;
+    const char* format = genicam_pixel_format(settings.pixel_format).data();
+    arv_camera_set_pixel_format_from_string(camera, format, &e);
+    check(e, dev(), std::string("set PixelFormat ") + format);
+    arv_camera_set_region(camera, 0, 0, settings.width, settings.height, &e);
+    check(e, dev(), "set region " + std::to_string(settings.width) + "x" + std::to_string(settings.height));
+    int x = 0, y = 0, w = 0, h = 0;
+    arv_camera_get_region(camera, &x, &y, &w, &h, &e);
+    check(e, dev(), "read region back");
+    if (w != settings.width || h != settings.height) {
+      throw CameraError("camera " + dev() + ": asked for " + std::to_string(settings.width) + "x" +
+                        std::to_string(settings.height) + ", camera set " + std::to_string(w) + "x" + std::to_string(h));
+    }
+    if (arv_camera_is_exposure_time_available(camera, nullptr)) {
+      arv_camera_set_exposure_time(camera, settings.exposure_us, &e);
+      check(e, dev(), "set ExposureTime " + std::to_string(settings.exposure_us) + " us");
+    }
+    if (arv_camera_is_gain_available(camera, nullptr)) {
+      arv_camera_set_gain(camera, settings.gain_db, &e);
+      check(e, dev(), "set Gain " + std::to_string(settings.gain_db));
+    } else if (settings.gain_db != 0.0) {
+      throw CameraError("camera " + dev() + ": gain_db " + std::to_string(settings.gain_db) + " asked, camera has no Gain");
+    }
+    arv_camera_set_acquisition_mode(camera, ARV_ACQUISITION_MODE_CONTINUOUS, &e);
+    check(e, dev(), "set AcquisitionMode Continuous");
+    if (settings.trigger == TriggerMode::software) {
+      if (!arv_camera_is_software_trigger_supported(camera, nullptr)) {
+        throw CameraError("camera " + dev() + ": trigger software asked, camera has no software trigger");
+      }
+      arv_camera_set_trigger(camera, "Software", &e);
+      check(e, dev(), "set TriggerSource Software");
+    } else {
+      arv_camera_clear_triggers(camera, &e);
+      check(e, dev(), "clear triggers (free run)");
+    }
+    if (settings.frame_rate_hz) {
+      if (!arv_camera_is_frame_rate_available(camera, nullptr)) {
+        throw CameraError("camera " + dev() + ": frame_rate_hz asked, camera has no AcquisitionFrameRate");
+      }
+      arv_camera_set_frame_rate(camera, *settings.frame_rate_hz, &e);
+      check(e, dev(), "set AcquisitionFrameRate " + std::to_string(*settings.frame_rate_hz));
+    }
+    arv_format = arv_camera_get_pixel_format(camera, &e);
+    check(e, dev(), "read PixelFormat back");
+    payload = arv_camera_get_payload(camera, &e);
+    check(e, dev(), "read PayloadSize");
+    const std::size_t needed = frame_size_bytes(settings.pixel_format, static_cast<std::uint32_t>(settings.width),
+                                                static_cast<std::uint32_t>(settings.height));
+    if (payload < needed) {
+      throw CameraError("camera " + dev() + ": payload " + std::to_string(payload) + " bytes is smaller than a " +
+                        std::to_string(needed) + "-byte frame");
+    }
+    if (arv_camera_is_gv_device(camera)) sequence = FrameSequenceMonitor(65536);
+  }
+
+  // One popped buffer → a frame, or nullopt (counted) when the buffer is not a whole image of the configured format.
+  std::optional<GrabbedFrame> take(ArvBuffer* buffer) {
+    std::optional<GrabbedFrame> frame;
+    if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS ||
+        arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE ||
+        arv_buffer_get_image_pixel_format(buffer) != arv_format) {
+      ++counted.incomplete;
+      arv_stream_push_buffer(stream, buffer);
+      return frame;
+    }
+    GrabbedFrame f;
+    f.encoding = settings.pixel_format;
+    f.width = static_cast<std::uint32_t>(std::max(0, arv_buffer_get_image_width(buffer)));
+    f.height = static_cast<std::uint32_t>(std::max(0, arv_buffer_get_image_height(buffer)));
+    f.frame_id = arv_buffer_get_frame_id(buffer);
+    f.camera_timestamp_ns = arv_buffer_get_timestamp(buffer);
+    f.system_timestamp_ns = arv_buffer_get_system_timestamp(buffer);
+    std::size_t size = 0;
+    const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_data(buffer, &size));
+    const std::size_t expected = frame_size_bytes(f.encoding, f.width, f.height);
+    // Aravis' in-process fake reports a data size of 0: the image is there, sized by width × height.
+    if (size == 0 && expected <= payload) size = expected;
+    if (data == nullptr || size < expected) {
+      ++counted.incomplete;
+      arv_stream_push_buffer(stream, buffer);
+      return frame;
+    }
+    f.pixels.assign(data, data + expected);
+    arv_stream_push_buffer(stream, buffer);
+    f.dropped_before = sequence.observe(f.frame_id).dropped;
+    ++counted.grabbed;
+    frame = std::move(f);
+    return frame;
+  }
+};
+
+AravisCamera::AravisCamera(const CameraSettings& settings) : impl_(std::make_unique<Impl>()) {
+  impl_->settings = settings;
+  GError* e = nullptr;
+  impl_->camera = arv_camera_new(settings.device.c_str(), &e);
+  if (e != nullptr || impl_->camera == nullptr) {
+    if (impl_->camera) g_object_unref(impl_->camera);
+    impl_->camera = nullptr;
+    if (e == nullptr) throw CameraError("camera " + settings.device + ": not found");
+    check(e, settings.device, "open");
+  }
+  try {
+    impl_->configure();
+  } catch (...) {
+    g_object_unref(impl_->camera);
+    throw;
+  }
+}
+
+AravisCamera::~AravisCamera() {
+  stop();
+  if (impl_->camera) g_object_unref(impl_->camera);
+}
+
+const CameraSettings& AravisCamera::settings() const { return impl_->settings; }
+
+CameraInfo AravisCamera::info() const {
+  CameraInfo i;
+  ArvCamera* c = impl_->camera;
+  i.vendor = or_empty(arv_camera_get_vendor_name(c, nullptr));
+  i.model = or_empty(arv_camera_get_model_name(c, nullptr));
+  i.serial = or_empty(arv_camera_get_device_serial_number(c, nullptr));
+  i.device_id = or_empty(arv_camera_get_device_id(c, nullptr));
+  arv_camera_get_sensor_size(c, &i.sensor_width, &i.sensor_height, nullptr);
+  i.pixel_format = or_empty(arv_camera_get_pixel_format_as_string(c, nullptr));
+  int x = 0, y = 0;
+  arv_camera_get_region(c, &x, &y, &i.width, &i.height, nullptr);
+  if (arv_camera_is_exposure_time_available(c, nullptr)) i.exposure_us = arv_camera_get_exposure_time(c, nullptr);
+  if (arv_camera_is_frame_rate_available(c, nullptr)) i.frame_rate_hz = arv_camera_get_frame_rate(c, nullptr);
+  i.trigger = std::string(trigger_mode_name(impl_->settings.trigger));
+  return i;
+}
+
+void AravisCamera::start() {
+  if (impl_->acquiring) return;
+  GError* e = nullptr;
+  if (impl_->stream == nullptr) {
+    impl_->stream = arv_camera_create_stream(impl_->camera, nullptr, nullptr, &e);
+    check(e, impl_->dev(), "create stream");
+    if (impl_->stream == nullptr) throw CameraError("camera " + impl_->dev() + ": create stream failed");
+    for (int i = 0; i < impl_->settings.buffer_count; ++i) {
+      arv_stream_push_buffer(impl_->stream, arv_buffer_new(impl_->payload, nullptr));
+    }
+  }
+  arv_camera_start_acquisition(impl_->camera, &e);
+  check(e, impl_->dev(), "start acquisition");
+  impl_->acquiring = true;
+}
+
+void AravisCamera::stop() {
+  if (impl_->acquiring) {
+    GError* e = nullptr;
+    arv_camera_stop_acquisition(impl_->camera, &e);
+    if (e) g_error_free(e);  // a camera gone away cannot be stopped; nothing left to do about it
+    impl_->acquiring = false;
+  }
+  if (impl_->stream) {
+    g_object_unref(impl_->stream);  // frees the queued buffers
+    impl_->stream = nullptr;
+  }
+}
+
+bool AravisCamera::running() const { return impl_->acquiring; }
+
+void AravisCamera::software_trigger() {
+  GError* e = nullptr;
+  arv_camera_software_trigger(impl_->camera, &e);
+  check(e, impl_->dev(), "software trigger");
+}
+
+int AravisCamera::flush() {
+  int dropped = 0;
+  if (impl_->stream == nullptr) return dropped;
+  while (ArvBuffer* b = arv_stream_try_pop_buffer(impl_->stream)) {
+    arv_stream_push_buffer(impl_->stream, b);
+    ++dropped;
+  }
+  return dropped;
+}
+
+std::optional<GrabbedFrame> AravisCamera::grab(std::chrono::milliseconds timeout) {
+  if (!impl_->acquiring) throw CameraError("camera " + impl_->dev() + ": grab before start");
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    ArvBuffer* b = arv_stream_timeout_pop_buffer(impl_->stream, static_cast<guint64>(left.count()));
+    if (b == nullptr) break;
+    if (auto frame = impl_->take(b)) return frame;
+  }
+  ++impl_->counted.timeouts;
+  return std::nullopt;
+}
+
+StreamCounters AravisCamera::counters() const {
+  StreamCounters c = impl_->counted;
+  c.dropped = impl_->sequence.dropped();
+  c.out_of_order = impl_->sequence.out_of_order();
+  if (ArvStream* s = impl_->stream) {
+    guint64 completed = 0, failures = 0, underruns = 0;
+    arv_stream_get_statistics(s, &completed, &failures, &underruns);
+    c.completed = completed;
+    c.failures = failures;
+    c.underruns = underruns;
+    const guint n = arv_stream_get_n_infos(s);
+    for (guint i = 0; i < n; ++i) {
+      if (arv_stream_get_info_type(s, i) != G_TYPE_UINT64) continue;
+      c.stream_info[or_empty(arv_stream_get_info_name(s, i))] = arv_stream_get_info_uint64(s, i);
+    }
+    if (auto it = c.stream_info.find("n_resent_packets"); it != c.stream_info.end()) c.resent_packets = it->second;
+    if (auto it = c.stream_info.find("n_missing_packets"); it != c.stream_info.end()) c.missing_packets = it->second;
+  }
+  return c;
+}
+
+}  // namespace focusdepth

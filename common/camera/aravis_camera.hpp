@@ -1,0 +1,96 @@
+#pragma once
+// A GenICam camera (GigE Vision or USB3 Vision) driven through Aravis 0.8: open, configure, stream into a ring of
+// buffers, software trigger, grab with a timeout, and count what went wrong (frame-id gaps, timeouts, incomplete
+// buffers, and the stream's own statistics). Single-threaded: one thread calls everything.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/camera_settings.hpp"
+#include "camera/pixel_encoding.hpp"
+#include "config/config_error.hpp"
+
+namespace focusdepth {
+
+// The camera could not be opened or configured, or stopped answering: the message names the device and the feature.
+class CameraError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+struct GrabbedFrame {
+  std::vector<std::uint8_t> pixels;  // the bytes exactly as the camera sent them (validated by decode_frame)
+  PixelEncoding encoding = PixelEncoding::mono8;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::uint64_t frame_id = 0;             // the camera's id: arbitrary start, GigE Vision 1.x wraps at 65535
+  std::uint64_t camera_timestamp_ns = 0;  // the camera's clock
+  std::uint64_t system_timestamp_ns = 0;  // host system clock when the buffer completed
+  std::uint64_t dropped_before = 0;       // frames missing (by frame id) between the previous grab and this one
+
+  cv::Mat image() const;  // decode_frame of the pixels: a view for MONO*, luminance for BAYER_*
+};
+
+struct StreamCounters {
+  // arv_stream_get_statistics
+  std::uint64_t completed = 0;
+  std::uint64_t failures = 0;
+  std::uint64_t underruns = 0;
+  // GigE Vision stream information (0 when the stream does not report it)
+  std::uint64_t resent_packets = 0;
+  std::uint64_t missing_packets = 0;
+  // Counted here
+  std::uint64_t grabbed = 0;     // frames returned by grab()
+  std::uint64_t timeouts = 0;    // grab() calls that ended without a frame: late or lost frames
+  std::uint64_t incomplete = 0;  // buffers popped with a status other than success (skipped)
+  std::uint64_t dropped = 0;     // frame-id gaps
+  std::uint64_t out_of_order = 0;
+  std::map<std::string, std::uint64_t> stream_info;  // every integer statistic the stream exposes, by Aravis' name
+};
+
+struct CameraInfo {
+  std::string vendor, model, serial, device_id;
+  int sensor_width = 0, sensor_height = 0;
+  std::string pixel_format;  // as the camera reports it (GenICam name)
+  int width = 0, height = 0;
+  double exposure_us = 0, frame_rate_hz = 0;
+  std::string trigger;
+};
+
+class AravisCamera {
+ public:
+  // Opens settings.device and applies pixel format, region, exposure, gain, frame rate and trigger mode.
+  // Throws CameraError naming the device and the feature that failed.
+  explicit AravisCamera(const CameraSettings& settings);
+  ~AravisCamera();
+  AravisCamera(const AravisCamera&) = delete;
+  AravisCamera& operator=(const AravisCamera&) = delete;
+
+  const CameraSettings& settings() const;
+  CameraInfo info() const;
+
+  void start();  // stream with settings.buffer_count buffers, acquisition started
+  void stop();   // idempotent; the destructor calls it
+  bool running() const;
+
+  void software_trigger();
+  // Drops frames already waiting (e.g. a frame of the previous plane), so the next grab is the next exposure.
+  int flush();
+  // The next complete frame, or nullopt when none arrived within the timeout (counted in timeouts).
+  std::optional<GrabbedFrame> grab(std::chrono::milliseconds timeout);
+  std::optional<GrabbedFrame> grab() { return grab(std::chrono::milliseconds(settings().timeout_ms)); }
+
+  StreamCounters counters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace focusdepth

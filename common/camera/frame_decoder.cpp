@@ -1,0 +1,88 @@
+#include "camera/frame_decoder.hpp"
+
+#include <bit>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "config/config_error.hpp"
+
+namespace focusdepth {
+namespace {
+
+// OpenCV names a Bayer pattern by the 2×2 cell starting at the second row and column; GenICam by the first cell.
+int opencv_bayer_to_gray(PixelEncoding e) {
+  switch (e) {
+    case PixelEncoding::bayer_rg8: return cv::COLOR_BayerBG2GRAY;
+    case PixelEncoding::bayer_gr8: return cv::COLOR_BayerGB2GRAY;
+    case PixelEncoding::bayer_gb8: return cv::COLOR_BayerGR2GRAY;
+    case PixelEncoding::bayer_bg8: return cv::COLOR_BayerRG2GRAY;
+    default: break;
+  }
+  throw InputError("frame: encoding " + std::string(encoding_name(e)) + " is not a Bayer pattern");
+}
+
+void check_bit_depth(const cv::Mat& image, PixelEncoding e) {
+  const int bits = significant_bits(e);
+  if (bits >= 16) return;
+  double max_value = 0;
+  cv::Point where;
+  cv::minMaxLoc(image, nullptr, &max_value, nullptr, &where);
+  if (max_value >= static_cast<double>(1u << bits)) {
+    throw InputError("frame: " + std::string(encoding_name(e)) + " sample " + std::to_string(static_cast<int>(max_value)) +
+                     " at (x=" + std::to_string(where.x) + ", y=" + std::to_string(where.y) + ") exceeds " +
+                     std::to_string(bits) + " bits");
+  }
+}
+
+}  // namespace
+
+std::size_t frame_size_bytes(PixelEncoding encoding, std::uint32_t width, std::uint32_t height) {
+  const std::size_t bpp = bytes_per_pixel(encoding);  // throws on a value outside the enum
+  if (width == 0 || height == 0) {
+    throw InputError("frame: zero dimension " + std::to_string(width) + "x" + std::to_string(height));
+  }
+  if (width > kMaxFrameSide || height > kMaxFrameSide) {
+    throw InputError("frame: dimension " + std::to_string(width) + "x" + std::to_string(height) + " exceeds " +
+                     std::to_string(kMaxFrameSide) + " pixels a side");
+  }
+  return static_cast<std::size_t>(width) * height * bpp;
+}
+
+cv::Mat decode_frame(PixelEncoding encoding, std::uint32_t width, std::uint32_t height, const std::uint8_t* data,
+                     std::size_t size) {
+  const std::size_t expected = frame_size_bytes(encoding, width, height);
+  if (size == 0 || data == nullptr) {
+    throw InputError("frame: no pixel data (" + std::to_string(size) + " bytes) for a " + std::to_string(width) + "x" +
+                     std::to_string(height) + " " + std::string(encoding_name(encoding)) + " frame");
+  }
+  if (size != expected) {
+    throw InputError("frame: " + std::to_string(size) + " bytes of pixels, but " + std::to_string(width) + "x" +
+                     std::to_string(height) + " " + std::string(encoding_name(encoding)) + " needs " +
+                     std::to_string(expected));
+  }
+  const int rows = static_cast<int>(height);
+  const int cols = static_cast<int>(width);
+  auto* pixels = const_cast<std::uint8_t*>(data);  // the views are only read; cv::Mat has no const view type
+  if (is_bayer(encoding)) {
+    if (width % 2 != 0 || height % 2 != 0) {
+      throw InputError("frame: " + std::string(encoding_name(encoding)) + " needs even dimensions, got " +
+                       std::to_string(width) + "x" + std::to_string(height));
+    }
+    cv::Mat gray;
+    cv::cvtColor(cv::Mat(rows, cols, CV_8UC1, pixels), gray, opencv_bayer_to_gray(encoding));
+    return gray;
+  }
+  if (bytes_per_pixel(encoding) == 1) return cv::Mat(rows, cols, CV_8UC1, pixels);
+  // 16-bit containers are little-endian on the wire (GenICam PFNC) and in this host's memory.
+  static_assert(std::endian::native == std::endian::little, "frame decoding assumes a little-endian host");
+  cv::Mat image(rows, cols, CV_16UC1, pixels);
+  if (reinterpret_cast<std::uintptr_t>(data) % alignof(std::uint16_t) != 0) {
+    image = cv::Mat(rows, cols, CV_16UC1);  // an odd address: copy rather than read misaligned 16-bit samples
+    std::memcpy(image.data, data, size);
+  }
+  check_bit_depth(image, encoding);
+  return image;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,26 @@
+#pragma once
+// Validation and decoding of raw frame bytes (a FocalFrame's pixels, a camera buffer) into a single-channel image.
+// Every consumer of frame bytes goes through decode_frame, so a malformed frame is rejected the same way everywhere.
+#include <cstddef>
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+#include "camera/pixel_encoding.hpp"
+
+namespace focusdepth {
+
+// Larger sides are not a camera we know of: they are a corrupted header, rejected before any size arithmetic.
+inline constexpr std::uint32_t kMaxFrameSide = 16384;
+
+// width × height × bytes_per_pixel; throws InputError on a zero or oversized dimension.
+std::size_t frame_size_bytes(PixelEncoding encoding, std::uint32_t width, std::uint32_t height);
+
+// MONO8 → CV_8U and MONO10/12/16 → CV_16U are VIEWS of `data` (no copy: keep the bytes alive while the Mat is used;
+// clone() to keep it). MONO10/12 samples above their bit depth are rejected. BAYER_xx8 → a CV_8U luminance image
+// (a new buffer) from OpenCV's bilinear demosaic; Bayer frames need even width and height (whole 2×2 cells).
+// Throws InputError naming what is wrong: size ≠ width×height×bytes-per-pixel, zero size, null data, zero or huge
+// dimensions, an encoding value outside the enum.
+cv::Mat decode_frame(PixelEncoding encoding, std::uint32_t width, std::uint32_t height, const std::uint8_t* data,
+                     std::size_t size);
+
+}  // namespace focusdepth

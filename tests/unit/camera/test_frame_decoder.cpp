@@ -1,0 +1,154 @@
+#include "camera/frame_decoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "config/config_error.hpp"
+
+namespace focusdepth {
+namespace {
+
+std::vector<std::uint8_t> ramp(std::size_t n) {
+  std::vector<std::uint8_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(i * 7);
+  return v;
+}
+
+TEST(PixelEncoding, NamesRoundTripAndSizes) {
+  for (PixelEncoding e : all_pixel_encodings()) {
+    EXPECT_EQ(parse_pixel_encoding(encoding_name(e)), e);
+    EXPECT_EQ(parse_pixel_encoding(genicam_pixel_format(e)), e);
+  }
+  EXPECT_EQ(bytes_per_pixel(PixelEncoding::mono8), 1u);
+  EXPECT_EQ(bytes_per_pixel(PixelEncoding::mono12), 2u);
+  EXPECT_EQ(significant_bits(PixelEncoding::mono10), 10);
+  EXPECT_TRUE(is_bayer(PixelEncoding::bayer_gb8));
+  EXPECT_FALSE(is_bayer(PixelEncoding::mono16));
+  EXPECT_THROW(parse_pixel_encoding("RGB8"), InputError);
+}
+
+TEST(FrameDecoder, Mono8IsAViewOfTheBytes) {
+  auto bytes = ramp(4 * 3);
+  cv::Mat m = decode_frame(PixelEncoding::mono8, 4, 3, bytes.data(), bytes.size());
+  ASSERT_EQ(m.type(), CV_8UC1);
+  EXPECT_EQ(m.cols, 4);
+  EXPECT_EQ(m.rows, 3);
+  EXPECT_EQ(m.data, bytes.data());
+  EXPECT_EQ(m.at<std::uint8_t>(2, 1), bytes[2 * 4 + 1]);
+}
+
+TEST(FrameDecoder, Mono16IsLittleEndian) {
+  std::vector<std::uint8_t> bytes = {0x34, 0x12, 0xff, 0xff};
+  cv::Mat m = decode_frame(PixelEncoding::mono16, 2, 1, bytes.data(), bytes.size());
+  ASSERT_EQ(m.type(), CV_16UC1);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 0), 0x1234);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 1), 0xffff);
+}
+
+TEST(FrameDecoder, Mono16AtAnOddAddressIsCopied) {
+  std::vector<std::uint8_t> storage = {0, 0x01, 0x02, 0x03, 0x04};
+  cv::Mat m = decode_frame(PixelEncoding::mono16, 2, 1, storage.data() + 1, 4);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 0), 0x0201);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 1), 0x0403);
+}
+
+TEST(FrameDecoder, Mono10And12RejectSamplesAboveTheirBitDepth) {
+  std::vector<std::uint8_t> ok10 = {0xff, 0x03, 0x00, 0x00};  // 1023
+  EXPECT_EQ(decode_frame(PixelEncoding::mono10, 2, 1, ok10.data(), 4).at<std::uint16_t>(0, 0), 1023);
+  std::vector<std::uint8_t> bad10 = {0x00, 0x00, 0x00, 0x04};  // 1024 at x=1
+  try {
+    decode_frame(PixelEncoding::mono10, 2, 1, bad10.data(), 4);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("MONO10 sample 1024 at (x=1, y=0) exceeds 10 bits"), std::string::npos)
+        << e.what();
+  }
+  std::vector<std::uint8_t> ok12 = {0xff, 0x0f};
+  EXPECT_EQ(decode_frame(PixelEncoding::mono12, 1, 1, ok12.data(), 2).at<std::uint16_t>(0, 0), 4095);
+  std::vector<std::uint8_t> bad12 = {0x00, 0x10};
+  EXPECT_THROW(decode_frame(PixelEncoding::mono12, 1, 1, bad12.data(), 2), InputError);
+}
+
+std::string error_of(PixelEncoding e, std::uint32_t w, std::uint32_t h, const std::uint8_t* d, std::size_t n) {
+  try {
+    decode_frame(e, w, h, d, n);
+  } catch (const InputError& err) {
+    return err.what();
+  }
+  return "";
+}
+
+TEST(FrameDecoder, SizeMismatchNamesBothSizes) {
+  auto bytes = ramp(100);
+  EXPECT_EQ(error_of(PixelEncoding::mono8, 10, 9, bytes.data(), bytes.size()),
+            "frame: 100 bytes of pixels, but 10x9 MONO8 needs 90");
+  EXPECT_EQ(error_of(PixelEncoding::mono16, 10, 10, bytes.data(), bytes.size()),
+            "frame: 100 bytes of pixels, but 10x10 MONO16 needs 200");
+}
+
+TEST(FrameDecoder, ZeroSizeAndNullDataAreRejected) {
+  auto bytes = ramp(4);
+  EXPECT_NE(error_of(PixelEncoding::mono8, 2, 2, bytes.data(), 0).find("no pixel data (0 bytes)"), std::string::npos);
+  EXPECT_NE(error_of(PixelEncoding::mono8, 2, 2, nullptr, 4).find("no pixel data"), std::string::npos);
+}
+
+TEST(FrameDecoder, ZeroAndHugeDimensionsAreRejected) {
+  auto bytes = ramp(4);
+  EXPECT_EQ(error_of(PixelEncoding::mono8, 0, 4, bytes.data(), 4), "frame: zero dimension 0x4");
+  EXPECT_EQ(error_of(PixelEncoding::mono8, 4, 0, bytes.data(), 4), "frame: zero dimension 4x0");
+  // 2^32-1 squared would overflow 32-bit arithmetic into a plausible size; it must be caught first.
+  EXPECT_NE(error_of(PixelEncoding::mono8, 0xffffffffu, 0xffffffffu, bytes.data(), 4).find("exceeds 16384"),
+            std::string::npos);
+  EXPECT_NE(error_of(PixelEncoding::mono8, 16385, 1, bytes.data(), 4).find("exceeds 16384"), std::string::npos);
+}
+
+TEST(FrameDecoder, UnknownEncodingValueIsRejected) {
+  auto bytes = ramp(4);
+  EXPECT_NE(error_of(static_cast<PixelEncoding>(99), 2, 2, bytes.data(), 4).find("unknown enumerator value 99"),
+            std::string::npos);
+}
+
+TEST(FrameDecoder, BayerNeedsWholeCells) {
+  auto bytes = ramp(3 * 2);
+  EXPECT_NE(error_of(PixelEncoding::bayer_rg8, 3, 2, bytes.data(), 6).find("needs even dimensions"), std::string::npos);
+}
+
+// A uniform colour mosaicked in each GenICam layout must decode to that colour's luminance: a swapped R/B mapping
+// would give a clearly different grey.
+TEST(FrameDecoder, BayerLayoutsDecodeToTheColoursLuminance) {
+  const int r = 200, g = 100, b = 40;
+  const double luma = 0.299 * r + 0.587 * g + 0.114 * b;          // 124.4
+  const double swapped = 0.299 * b + 0.587 * g + 0.114 * r;       // 93.5
+  struct Case {
+    PixelEncoding e;
+    int first_row[2];
+    int second_row[2];
+  };
+  const Case cases[] = {{PixelEncoding::bayer_rg8, {r, g}, {g, b}},
+                        {PixelEncoding::bayer_gr8, {g, r}, {b, g}},
+                        {PixelEncoding::bayer_gb8, {g, b}, {r, g}},
+                        {PixelEncoding::bayer_bg8, {b, g}, {g, r}}};
+  for (const Case& c : cases) {
+    const int w = 16, h = 12;
+    std::vector<std::uint8_t> mosaic(w * h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        mosaic[y * w + x] = static_cast<std::uint8_t>(y % 2 == 0 ? c.first_row[x % 2] : c.second_row[x % 2]);
+    cv::Mat gray = decode_frame(c.e, w, h, mosaic.data(), mosaic.size());
+    ASSERT_EQ(gray.type(), CV_8UC1);
+    ASSERT_EQ(gray.size(), cv::Size(w, h));
+    const double centre = cv::mean(gray(cv::Rect(4, 4, 8, 4)))[0];
+    EXPECT_NEAR(centre, luma, 2.0) << encoding_name(c.e) << " (swapped R/B would give " << swapped << ")";
+  }
+}
+
+TEST(FrameDecoder, FrameSizeBytes) {
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono8, 640, 480), 307200u);
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono12, 640, 480), 614400u);
+  EXPECT_THROW(frame_size_bytes(PixelEncoding::mono8, 0, 480), InputError);
+}
+
+}  // namespace
+}  // namespace focusdepth
