@@ -1,0 +1,325 @@
+#include "depth/heisenberg_accumulator.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "config/config_error.hpp"
+#include "depth/gaussian_peak.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr float kUnset = -1.0f;  // focus values are >= 0, so −1 marks "not received"
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
+
+std::string type_text(int type) { return cv::typeToString(type); }
+
+[[noreturn]] void fail_plane(int plane, const std::string& why) {
+  throw InputError("HeisenbergAccumulator: plane " + std::to_string(plane) + ": " + why);
+}
+
+// A full-resolution side `frame` fits a focus grid side `cells` at stride s when it lies within s−1 of cells·s
+// (the focus measure may round the grid up or down).
+bool fits(int frame, int cells, int s) { return std::abs(frame - cells * s) <= s - 1; }
+
+}  // namespace
+
+HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m)
+    : fm_size_(fm_size), num_planes_(num_planes), distance_m_(std::move(focus_distance_m)) {
+  if (fm_size_.width <= 0 || fm_size_.height <= 0) {
+    throw InputError("HeisenbergAccumulator: focus-measure size " + size_text(fm_size_) + " is empty");
+  }
+  if (num_planes_ < 1 || num_planes_ > 65535) {
+    throw InputError("HeisenbergAccumulator: number of planes " + std::to_string(num_planes_) +
+                     " is outside 1..65535");
+  }
+  if (!distance_m_.empty()) {
+    if (distance_m_.size() != static_cast<std::size_t>(num_planes_)) {
+      throw InputError("HeisenbergAccumulator: " + std::to_string(distance_m_.size()) + " focus distances for " +
+                       std::to_string(num_planes_) + " planes");
+    }
+    for (std::size_t i = 0; i < distance_m_.size(); ++i) {
+      if (!(distance_m_[i] > 0) || !std::isfinite(distance_m_[i])) {
+        throw InputError("HeisenbergAccumulator: plane " + std::to_string(i + 1) + ": focus distance " +
+                         std::to_string(distance_m_[i]) + " m is not positive and finite");
+      }
+      diopters_.push_back(1.0 / distance_m_[i]);
+    }
+    // The plane index must order the focal planes, or neighbours in index are not neighbours in focus.
+    const bool rising = distance_m_.size() < 2 || distance_m_[1] > distance_m_[0];
+    for (std::size_t i = 1; i < distance_m_.size(); ++i) {
+      if (rising ? !(distance_m_[i] > distance_m_[i - 1]) : !(distance_m_[i] < distance_m_[i - 1])) {
+        throw InputError("HeisenbergAccumulator: plane " + std::to_string(i + 1) + ": focus distances are not " +
+                         "strictly monotonic in plane order");
+      }
+    }
+  }
+  centre_ = 0.5 * (num_planes_ + 1);
+  reset();
+}
+
+void HeisenbergAccumulator::reset() {
+  init_state(state_);
+  next_plane_ = 1;
+  held_.clear();
+  received_.assign(static_cast<std::size_t>(num_planes_) + 1, false);
+  received_count_ = 0;
+  frames_given_ = false;
+  frame_size_ = cv::Size();
+  frame_type_ = -1;
+  stride_ = 0;
+}
+
+void HeisenbergAccumulator::init_state(State& s) const {
+  s.max_fm.create(fm_size_, CV_32F);
+  s.max_fm.setTo(kUnset);
+  s.arg = cv::Mat::zeros(fm_size_, CV_16U);
+  s.below.create(fm_size_, CV_32F);
+  s.below.setTo(kUnset);
+  s.above.create(fm_size_, CV_32F);
+  s.above.setTo(kUnset);
+  s.s0 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.s1 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.s2 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.last_fm.create(fm_size_, CV_32F);
+  s.aif.release();
+  s.last_plane = 0;
+  s.n = s.q1 = s.q2 = 0;
+}
+
+std::vector<int> HeisenbergAccumulator::missing_planes() const {
+  std::vector<int> missing;
+  for (int p = 1; p <= num_planes_; ++p) {
+    if (!received_[static_cast<std::size_t>(p)]) missing.push_back(p);
+  }
+  return missing;
+}
+
+void HeisenbergAccumulator::validate(int plane, const cv::Mat& fm, const cv::Mat& frame) const {
+  if (plane < 1 || plane > num_planes_) {
+    fail_plane(plane, "outside 1.." + std::to_string(num_planes_));
+  }
+  if (received_[static_cast<std::size_t>(plane)]) fail_plane(plane, "added twice");
+  if (fm.type() != CV_32FC1 || fm.size() != fm_size_) {
+    fail_plane(plane, "focus-measure map is " + size_text(fm.size()) + " " + type_text(fm.type()) + ", expected " +
+                          size_text(fm_size_) + " CV_32FC1");
+  }
+  cv::Point bad;
+  if (!cv::checkRange(fm, true, &bad, 0.0, DBL_MAX)) {
+    fail_plane(plane, "focus-measure value " + std::to_string(fm.at<float>(bad)) + " at (" + std::to_string(bad.x) +
+                          "," + std::to_string(bad.y) + ") is negative or not finite");
+  }
+  if (received_count_ > 0 && frame.empty() == frames_given_) {
+    fail_plane(plane, frames_given_ ? "no frame, but earlier planes came with one"
+                                    : "a frame, but earlier planes came without one");
+  }
+  if (frame.empty()) return;
+  const int depth = frame.depth();
+  if (frame.channels() != 1 || (depth != CV_8U && depth != CV_16U && depth != CV_32F)) {
+    fail_plane(plane, "frame type " + type_text(frame.type()) + " is not single-channel CV_8U, CV_16U or CV_32F");
+  }
+  if (frames_given_ && received_count_ > 0) {
+    if (frame.size() != frame_size_ || frame.type() != frame_type_) {
+      fail_plane(plane, "frame is " + size_text(frame.size()) + " " + type_text(frame.type()) + ", earlier frames " +
+                            size_text(frame_size_) + " " + type_text(frame_type_));
+    }
+    return;
+  }
+  const int s = std::max(1, (frame.cols + fm_size_.width / 2) / fm_size_.width);
+  if (!fits(frame.cols, fm_size_.width, s) || !fits(frame.rows, fm_size_.height, s)) {
+    fail_plane(plane, "frame " + size_text(frame.size()) + " is not the focus-measure grid " + size_text(fm_size_) +
+                          " at any whole stride");
+  }
+}
+
+void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
+  validate(plane, fm, frame);  // throws before anything changes
+  if (received_count_ == 0 && !frame.empty()) {
+    frames_given_ = true;
+    frame_size_ = frame.size();
+    frame_type_ = frame.type();
+    stride_ = std::max(1, (frame.cols + fm_size_.width / 2) / fm_size_.width);
+  }
+  received_[static_cast<std::size_t>(plane)] = true;
+  ++received_count_;
+  if (plane != next_plane_) {  // early: keep a copy until its predecessors are folded
+    held_.emplace(plane, HeldPlane{fm.clone(), frame.empty() ? cv::Mat() : frame.clone()});
+    return;
+  }
+  fold(state_, plane, fm, frame);
+  ++next_plane_;
+  for (auto it = held_.begin(); it != held_.end() && it->first == next_plane_; it = held_.erase(it)) {
+    fold(state_, it->first, it->second.fm, it->second.frame);
+    ++next_plane_;
+  }
+}
+
+// One plane into the running state. Planes come in ascending order; a gap (only inside finish()) just means the
+// previous map is not this plane's neighbour.
+void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const {
+  const float c = static_cast<float>(plane - centre_);
+  const float c2 = c * c;
+  const bool prev_is_neighbour = s.last_plane == plane - 1 && plane > 1;
+  const auto self = static_cast<std::uint16_t>(plane);
+  const auto before = static_cast<std::uint16_t>(plane - 1);
+  for (int y = 0; y < fm_size_.height; ++y) {
+    const float* f = fm.ptr<float>(y);
+    float* mx = s.max_fm.ptr<float>(y);
+    std::uint16_t* arg = s.arg.ptr<std::uint16_t>(y);
+    float* below = s.below.ptr<float>(y);
+    float* above = s.above.ptr<float>(y);
+    float* s0 = s.s0.ptr<float>(y);
+    float* s1 = s.s1.ptr<float>(y);
+    float* s2 = s.s2.ptr<float>(y);
+    float* last = s.last_fm.ptr<float>(y);
+    // Branch-free so that the compiler vectorises it.
+    for (int x = 0; x < fm_size_.width; ++x) {
+      const float v = f[x];
+      const float v2 = v * v;
+      s0[x] += v2;
+      s1[x] += c * v2;
+      s2[x] += c2 * v2;
+      const bool up = v > mx[x];  // strict: ties keep the lower plane
+      const float lo = prev_is_neighbour ? last[x] : kUnset;
+      const bool was_before = arg[x] == before;
+      above[x] = up ? kUnset : (was_before ? v : above[x]);
+      below[x] = up ? lo : below[x];
+      mx[x] = up ? v : mx[x];
+      arg[x] = up ? self : arg[x];
+      last[x] = v;
+    }
+  }
+  s.last_plane = plane;
+  s.n += 1;
+  s.q1 += c;
+  s.q2 += static_cast<double>(c) * c;
+  if (frame.empty()) return;
+
+  // All-in-focus: where this plane became the sharpest, its pixels replace the cell's block.
+  if (s.aif.empty()) s.aif = cv::Mat::zeros(frame_size_, frame_type_);
+  const int st = stride_;
+  const std::size_t elem = frame.elemSize();
+  for (int cy = 0; cy < fm_size_.height; ++cy) {
+    const std::uint16_t* arg = s.arg.ptr<std::uint16_t>(cy);
+    const int y0 = cy * st;
+    const int y1 = cy == fm_size_.height - 1 ? frame.rows : std::min(frame.rows, y0 + st);
+    for (int cx = 0; cx < fm_size_.width; ++cx) {
+      if (arg[cx] != self) continue;
+      const int x0 = cx * st;
+      const int x1 = cx == fm_size_.width - 1 ? frame.cols : std::min(frame.cols, x0 + st);
+      if (x0 >= x1) continue;
+      for (int y = y0; y < y1; ++y) {
+        std::copy_n(frame.ptr<std::uint8_t>(y) + x0 * elem, (x1 - x0) * elem, s.aif.ptr<std::uint8_t>(y) + x0 * elem);
+      }
+    }
+  }
+}
+
+const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& scratch) const {
+  if (held_.empty()) return state_;
+  scratch.max_fm = state_.max_fm.clone();
+  scratch.arg = state_.arg.clone();
+  scratch.below = state_.below.clone();
+  scratch.above = state_.above.clone();
+  scratch.s0 = state_.s0.clone();
+  scratch.s1 = state_.s1.clone();
+  scratch.s2 = state_.s2.clone();
+  scratch.last_fm = state_.last_fm.clone();
+  scratch.aif = state_.aif.clone();
+  scratch.last_plane = state_.last_plane;
+  scratch.n = state_.n;
+  scratch.q1 = state_.q1;
+  scratch.q2 = state_.q2;
+  for (const auto& [plane, held] : held_) fold(scratch, plane, held.fm, held.frame);
+  return scratch;
+}
+
+DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine) const {
+  if (received_count_ == 0) throw InputError("HeisenbergAccumulator: finish() before any plane was added");
+  State scratch;
+  const State& s = folded_view(scratch);
+
+  // Σ (i − i0)² over the planes received, for every candidate peak i0 (in centred units c = i − centre).
+  std::vector<double> spread(static_cast<std::size_t>(num_planes_) + 1, 0.0);
+  for (int k = 1; k <= num_planes_; ++k) {
+    const double c0 = k - centre_;
+    spread[static_cast<std::size_t>(k)] = s.q2 - 2 * c0 * s.q1 + s.n * c0 * c0;
+  }
+
+  DepthMap out;
+  out.metric = metric();
+  out.depth.create(fm_size_, CV_32F);
+  out.confidence.create(fm_size_, CV_32F);
+  out.sigma2.create(fm_size_, CV_32F);
+  out.peak_index.create(fm_size_, CV_32F);
+  std::size_t known = 0;
+  for (int y = 0; y < fm_size_.height; ++y) {
+    const float* mx = s.max_fm.ptr<float>(y);
+    const std::uint16_t* arg = s.arg.ptr<std::uint16_t>(y);
+    const float* below = s.below.ptr<float>(y);
+    const float* above = s.above.ptr<float>(y);
+    const float* s0 = s.s0.ptr<float>(y);
+    const float* s1 = s.s1.ptr<float>(y);
+    const float* s2 = s.s2.ptr<float>(y);
+    float* depth = out.depth.ptr<float>(y);
+    float* conf = out.confidence.ptr<float>(y);
+    float* sig = out.sigma2.ptr<float>(y);
+    float* peak = out.peak_index.ptr<float>(y);
+    for (int x = 0; x < fm_size_.width; ++x) {
+      if (!(mx[x] > 0)) {  // all-zero curve: nothing to localise
+        depth[x] = sig[x] = peak[x] = kNaN;
+        conf[x] = 0;
+        continue;
+      }
+      const int k = arg[x];
+      // Eq. 3.13 times n, from the running sums.
+      const double c0 = k - centre_;
+      const double num = s2[x] - 2 * c0 * s1[x] + c0 * c0 * s0[x];
+      const double den = static_cast<double>(s0[x]) * spread[static_cast<std::size_t>(k)];
+      const double sigma2 = den > 0 ? std::max(0.0, s.n * num / den) : 1.0;  // one plane: nothing is localised
+
+      double d = out.metric ? distance_m_[static_cast<std::size_t>(k - 1)] : k;
+      double p = k;
+      if (refine && k > 1 && k < num_planes_ && below[x] > 0 && above[x] > 0) {
+        if (out.metric) {
+          const double xk = diopters_[static_cast<std::size_t>(k - 1)];
+          const double xl = diopters_[static_cast<std::size_t>(k - 2)];
+          const double xh = diopters_[static_cast<std::size_t>(k)];
+          if (const auto v = gaussian_peak(xl, below[x], xk, mx[x], xh, above[x])) {
+            d = 1.0 / *v;
+            // Back to a fractional plane index, linearly in diopters between the peak and the neighbour it moved to.
+            const bool toward_high = (*v - xk) * (xh - xk) > 0;
+            p = toward_high ? k + (*v - xk) / (xh - xk) : k - (*v - xk) / (xl - xk);
+          }
+        } else if (const auto v = gaussian_peak(k - 1, below[x], k, mx[x], k + 1, above[x])) {
+          d = p = *v;
+        }
+      }
+      sig[x] = static_cast<float>(sigma2);
+      peak[x] = static_cast<float>(p);
+      if (threshold.accepts(sigma2, d)) {
+        depth[x] = static_cast<float>(d);
+        conf[x] = static_cast<float>(std::clamp(1.0 - std::sqrt(sigma2), 0.0, 1.0));
+        ++known;
+      } else {
+        depth[x] = kNaN;
+        conf[x] = 0;
+      }
+    }
+  }
+  out.coverage = static_cast<double>(known) / static_cast<double>(fm_size_.area());
+  return out;
+}
+
+cv::Mat HeisenbergAccumulator::all_in_focus() const {
+  if (!frames_given_) return cv::Mat();
+  State scratch;
+  return folded_view(scratch).aif.clone();
+}
+
+}  // namespace focusdepth
