@@ -1,0 +1,199 @@
+#include "depth_fit_core.hpp"
+
+#include <algorithm>
+
+#include "config/config_error.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr int kMaxPlanes = 256;        // SweepInfo's bound
+constexpr std::size_t kFinishedMemory = 64;
+
+std::string sweep_name(std::uint32_t id) { return "sweep " + std::to_string(id); }
+
+}  // namespace
+
+DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s) {
+  DepthFitConfig c;
+  s.choice("method", {"heisenberg"}, "heisenberg");
+  c.method = DepthMethod::heisenberg;
+  const std::string threshold = s.get<std::string>("threshold", "none");
+  try {
+    c.threshold = DepthThreshold::parse(threshold);
+  } catch (const InputError& e) {
+    s.fail("threshold", e.what());
+  }
+  c.refine = s.get<bool>("refine", c.refine);
+  c.sweep_timeout_s = s.get<double>("sweep_timeout_s", c.sweep_timeout_s, {0.01, 600.0});
+  c.max_sweeps_in_flight = s.get<int>("max_sweeps_in_flight", c.max_sweeps_in_flight, {1, 64});
+  c.max_pending_measures = s.get<int>("max_pending_measures", c.max_pending_measures, {0, 100000});
+  c.png_dir = s.get<std::string>("png_dir", c.png_dir);
+  c.health_period_s = s.get<double>("health_period_s", c.health_period_s, {0.05, 60.0});
+  s.finish();
+  return c;
+}
+
+DepthFitCore::DepthFitCore(DepthFitConfig config) : config_(std::move(config)) {}
+
+void DepthFitCore::reject(const std::string& message) {
+  ++counters_.errors;
+  throw InputError(message);
+}
+
+bool DepthFitCore::recently_finished(std::uint32_t id) const {
+  return std::find(finished_.begin(), finished_.end(), id) != finished_.end();
+}
+
+void DepthFitCore::evict_if_full(std::vector<SweepResult>& out) {
+  while (static_cast<int>(sweeps_.size()) >= config_.max_sweeps_in_flight) {
+    auto oldest = std::min_element(sweeps_.begin(), sweeps_.end(),
+                                   [](const auto& a, const auto& b) { return a.second.deadline < b.second.deadline; });
+    out.push_back(finish_sweep(oldest->first, "evicted"));
+  }
+}
+
+std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, Clock::time_point now) {
+  const std::string where = sweep_name(info.sweep_id) + " SweepInfo";
+  if (info.plane_count < 1 || info.plane_count > kMaxPlanes) {
+    reject(where + ": plane_count " + std::to_string(info.plane_count) + " outside 1.." + std::to_string(kMaxPlanes));
+  }
+  if (!info.distance_m.empty() && static_cast<int>(info.distance_m.size()) != info.plane_count) {
+    reject(where + ": " + std::to_string(info.distance_m.size()) + " distances for " +
+           std::to_string(info.plane_count) + " planes");
+  }
+  if (recently_finished(info.sweep_id)) reject(where + ": arrived after the sweep was finished");
+  try {
+    HeisenbergAccumulator probe(cv::Size(1, 1), info.plane_count, info.distance_m);  // the accumulator's own checks
+  } catch (const InputError& e) {
+    reject(where + ": " + e.what());
+  }
+  std::vector<SweepResult> out;
+  auto it = sweeps_.find(info.sweep_id);
+  if (it != sweeps_.end() && it->second.plan) reject(where + ": repeated for a sweep in flight");
+  if (it == sweeps_.end()) {
+    evict_if_full(out);
+    it = sweeps_.emplace(info.sweep_id, Sweep{}).first;
+    it->second.deadline = now + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(config_.sweep_timeout_s));
+  }
+  Sweep& s = it->second;
+  s.plan = info;
+  s.received.assign(static_cast<std::size_t>(info.plane_count), false);
+  std::vector<PlaneMeasure> pending = std::move(s.pending);
+  s.pending.clear();
+  pending_total_ -= pending.size();
+  for (const PlaneMeasure& m : pending) {
+    try {
+      accept(s, m);
+    } catch (const InputError&) {
+      // counted by accept(); the other pending measures still count
+    }
+  }
+  if (s.frames == info.plane_count) out.push_back(finish_sweep(info.sweep_id, "complete"));
+  return out;
+}
+
+void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
+  const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
+  if (m.plane_index < 1 || m.plane_index > s.plan->plane_count) {
+    reject(where + ": outside the plan's 1.." + std::to_string(s.plan->plane_count));
+  }
+  if (s.received[static_cast<std::size_t>(m.plane_index - 1)]) reject(where + ": received twice");
+  if (!s.acc) {
+    s.fm_size = m.fm.size();
+    s.acc = std::make_unique<HeisenbergAccumulator>(s.fm_size, s.plan->plane_count, s.plan->distance_m);
+  } else if (m.fm.size() != s.fm_size) {
+    reject(where + ": focus measure " + std::to_string(m.fm.cols) + "x" + std::to_string(m.fm.rows) +
+           " differs from the sweep's " + std::to_string(s.fm_size.width) + "x" + std::to_string(s.fm_size.height));
+  }
+  try {
+    s.acc->add(m.plane_index, m.fm);
+  } catch (const InputError& e) {
+    reject(where + ": " + e.what());
+  }
+  s.received[static_cast<std::size_t>(m.plane_index - 1)] = true;
+  ++s.frames;
+  ++counters_.measures;
+  s.first_stamp = s.first_stamp == 0 ? m.frame_stamp_ns : std::min(s.first_stamp, m.frame_stamp_ns);
+  s.last_stamp = std::max(s.last_stamp, m.frame_stamp_ns);
+}
+
+std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::time_point now) {
+  const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
+  if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(where + ": focus measure must be a non-empty CV_32F map");
+  if (recently_finished(m.sweep_id)) reject(where + ": arrived after the sweep was finished");
+  std::vector<SweepResult> out;
+  auto it = sweeps_.find(m.sweep_id);
+  if (it == sweeps_.end()) {
+    evict_if_full(out);
+    it = sweeps_.emplace(m.sweep_id, Sweep{}).first;
+    it->second.deadline = now + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(config_.sweep_timeout_s));
+  }
+  Sweep& s = it->second;
+  if (!s.plan) {
+    if (static_cast<int>(pending_total_) >= config_.max_pending_measures) {
+      reject(where + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
+    }
+    s.pending.push_back(m);
+    ++pending_total_;
+    return out;
+  }
+  accept(s, m);
+  if (s.frames == s.plan->plane_count) out.push_back(finish_sweep(m.sweep_id, "complete"));
+  return out;
+}
+
+std::vector<SweepResult> DepthFitCore::on_timer(Clock::time_point now) {
+  std::vector<std::uint32_t> due;
+  for (const auto& [id, s] : sweeps_) {
+    if (now >= s.deadline) due.push_back(id);
+  }
+  std::vector<SweepResult> out;
+  for (std::uint32_t id : due) out.push_back(finish_sweep(id, "timeout"));
+  return out;
+}
+
+std::vector<SweepResult> DepthFitCore::flush() {
+  std::vector<std::uint32_t> ids;
+  for (const auto& kv : sweeps_) ids.push_back(kv.first);
+  std::vector<SweepResult> out;
+  for (std::uint32_t id : ids) out.push_back(finish_sweep(id, "shutdown"));
+  return out;
+}
+
+SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reason) {
+  auto it = sweeps_.find(id);
+  Sweep& s = it->second;
+  SweepResult r;
+  r.sweep_id = id;
+  r.reason = reason;
+  r.frames_used = s.frames;
+  r.first_frame_stamp_ns = s.first_stamp;
+  r.last_frame_stamp_ns = s.last_stamp;
+  if (s.plan) {
+    r.frames_expected = s.plan->plane_count;
+    for (int i = 0; i < s.plan->plane_count; ++i) {
+      if (!s.received[static_cast<std::size_t>(i)]) r.missing_planes.push_back(i + 1);
+    }
+  } else {
+    // Without a plan nothing is known to be complete: the held measures are dropped and the sweep reported empty.
+    r.frames_used = 0;
+    r.reason += " (no SweepInfo)";
+    pending_total_ -= s.pending.size();
+  }
+  r.complete = s.plan && r.missing_planes.empty();
+  if (s.acc && s.plan) r.map = s.acc->finish(config_.threshold, config_.refine);
+  if (r.complete) {
+    ++counters_.sweeps_complete;
+  } else {
+    ++counters_.sweeps_incomplete;
+  }
+  sweeps_.erase(it);
+  finished_.push_back(id);
+  if (finished_.size() > kFinishedMemory) finished_.erase(finished_.begin());
+  return r;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,123 @@
+#pragma once
+// depth_fit's pure core: sweep bookkeeping around the streaming HeisenbergAccumulator. Sweeps are kept apart by id
+// (several can be in flight), measures may arrive in any order and even before their SweepInfo, and a sweep that
+// does not complete within its timeout is finished as incomplete with its missing planes — never passed off as
+// complete. The clock is injected, so timeouts are tested without sleeping.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "config/yaml_section.hpp"
+#include "depth/depth_map.hpp"
+#include "depth/depth_threshold.hpp"
+#include "depth/heisenberg_accumulator.hpp"
+
+namespace focusdepth {
+
+// How a sweep becomes depth. Only the streaming argmax + Heisenberg method exists; model fitting (thesis ch. 3.2.2)
+// needs the whole per-pixel curve and would finish in `finish_sweep` instead of streaming.
+enum class DepthMethod { heisenberg };
+
+struct DepthFitConfig {
+  DepthMethod method = DepthMethod::heisenberg;
+  DepthThreshold threshold;                 // Heisenberg rejection
+  bool refine = true;                       // sub-plane peak refinement
+  double sweep_timeout_s = 2.0;             // from the sweep's first sign of life to giving up on missing planes
+  int max_sweeps_in_flight = 4;             // more → the oldest is finished incomplete
+  int max_pending_measures = 256;           // measures held while their SweepInfo has not arrived
+  std::string png_dir;                      // colour depth maps written here when not empty
+  double health_period_s = 1.0;
+  // The `depth_fit:` section; calls finish().
+  static DepthFitConfig from_yaml(YamlSection& section);
+};
+
+// What depth_fit needs of a SweepInfo.
+struct SweepPlanInfo {
+  std::uint32_t sweep_id = 0;
+  int plane_count = 0;
+  std::vector<double> distance_m;  // plane order, empty or plane_count long
+};
+
+// What depth_fit needs of a FocusMeasure sample.
+struct PlaneMeasure {
+  std::uint32_t sweep_id = 0;
+  int plane_index = 0;             // 1-based
+  cv::Mat fm;                      // CV_32F
+  std::uint64_t frame_stamp_ns = 0;
+};
+
+struct SweepResult {
+  std::uint32_t sweep_id = 0;
+  DepthMap map;
+  bool complete = false;
+  std::vector<int> missing_planes;
+  int frames_used = 0;
+  int frames_expected = 0;
+  std::uint64_t first_frame_stamp_ns = 0;  // earliest frame stamp seen (system clock), for latency
+  std::uint64_t last_frame_stamp_ns = 0;   // latest frame stamp seen
+  std::string reason;                      // why it ended: "complete", "timeout", "evicted"
+};
+
+struct DepthFitCounters {
+  std::uint64_t measures = 0;     // accepted into a sweep
+  std::uint64_t sweeps_complete = 0;
+  std::uint64_t sweeps_incomplete = 0;
+  std::uint64_t errors = 0;       // rejected samples (each also throws InputError from its call)
+};
+
+class DepthFitCore {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit DepthFitCore(DepthFitConfig config);
+
+  // Starts (or completes the plan of) a sweep. May finish it at once if all its measures were pending. Throws
+  // InputError for a bad plan (zero or too many planes, distance count mismatch, repeated id of a live sweep).
+  std::vector<SweepResult> on_sweep_info(const SweepPlanInfo& info, Clock::time_point now);
+
+  // Adds one plane's measure; returns the sweep's result when this measure completes it. Throws InputError (and
+  // counts it) for a plane outside the plan, a repeated plane, a size differing from the sweep's first measure, an
+  // empty or non-CV_32F map, or a measure of a sweep already finished.
+  std::vector<SweepResult> on_measure(const PlaneMeasure& m, Clock::time_point now);
+
+  // Finishes every sweep whose timeout has passed, as incomplete.
+  std::vector<SweepResult> on_timer(Clock::time_point now);
+
+  // Finishes everything in flight (shutdown), as incomplete.
+  std::vector<SweepResult> flush();
+
+  std::size_t sweeps_in_flight() const { return sweeps_.size(); }
+  const DepthFitCounters& counters() const { return counters_; }
+  const DepthFitConfig& config() const { return config_; }
+
+ private:
+  struct Sweep {
+    std::optional<SweepPlanInfo> plan;
+    std::vector<PlaneMeasure> pending;               // held until the plan (and so the accumulator) exists
+    std::unique_ptr<HeisenbergAccumulator> acc;
+    cv::Size fm_size;
+    std::vector<bool> received;
+    Clock::time_point deadline;
+    std::uint64_t first_stamp = 0, last_stamp = 0;
+    int frames = 0;
+  };
+
+  [[noreturn]] void reject(const std::string& message);
+  void accept(Sweep& s, const PlaneMeasure& m);
+  SweepResult finish_sweep(std::uint32_t id, const std::string& reason);
+  void evict_if_full(std::vector<SweepResult>& out);
+  bool recently_finished(std::uint32_t id) const;
+
+  DepthFitConfig config_;
+  std::map<std::uint32_t, Sweep> sweeps_;
+  std::vector<std::uint32_t> finished_;               // ring of recent ids, to reject late measures
+  std::size_t pending_total_ = 0;
+  DepthFitCounters counters_;
+};
+
+}  // namespace focusdepth
