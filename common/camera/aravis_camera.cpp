@@ -39,6 +39,8 @@ struct AravisCamera::Impl {
   const std::string& dev() const { return settings.device; }
 
   void configure() {
+    // Out-of-range values are refused by Aravis against the feature's bounds instead of silently clamped or accepted.
+    arv_camera_set_range_check_policy(camera, ARV_RANGE_CHECK_POLICY_ENABLE);
     GError* e = nullptr;
     const char* format = genicam_pixel_format(settings.pixel_format).data();
     arv_camera_set_pixel_format_from_string(camera, format, &e);

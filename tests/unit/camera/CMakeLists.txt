@@ -1,0 +1,9 @@
+# test_camera: the pure parts always; the Aravis driver (against Aravis' in-process fake camera) with the device stack.
+set(sources test_frame_decoder.cpp test_frame_sequence_monitor.cpp test_camera_settings.cpp)
+if(FOCUSDEPTH_BUILD_DDS)
+  list(APPEND sources test_aravis_camera.cpp)
+endif()
+add_executable(test_camera ${sources})
+target_compile_options(test_camera PRIVATE ${FOCUSDEPTH_WARNINGS})
+target_link_libraries(test_camera PRIVATE focusdepth_camera GTest::gtest GTest::gmock GTest::gtest_main)
+gtest_discover_tests(test_camera DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

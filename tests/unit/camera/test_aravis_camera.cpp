@@ -1,0 +1,98 @@
+// AravisCamera against Aravis' in-process fake camera ("Fake_1"): no network, no device. Only the Fake interface is
+// enabled, so opening never runs GigE Vision discovery (which would broadcast on every interface).
+#include "camera/aravis_camera.hpp"
+
+#include <arv.h>
+#include <gtest/gtest.h>
+
+namespace focusdepth {
+namespace {
+
+class AravisCameraFake : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    for (unsigned i = 0; i < arv_get_n_interfaces(); ++i) arv_disable_interface(arv_get_interface_id(i));
+    arv_enable_interface("Fake");
+  }
+  static CameraSettings fake_settings() {
+    CameraSettings s;
+    s.device = "Fake_1";
+    s.width = 320;
+    s.height = 240;
+    s.trigger = TriggerMode::free_run;  // the in-process fake ignores software triggers (platform notes)
+    s.frame_rate_hz = 100.0;
+    s.buffer_count = 4;
+    s.exposure_us = 20000;  // the fake scales its pattern by 1 + gain + log10(exposure / 10 ms): 1 ms would be black
+    return s;
+  }
+};
+
+TEST_F(AravisCameraFake, StreamsFramesOfTheConfiguredSizeWithConsecutiveIds) {
+  AravisCamera camera(fake_settings());
+  const CameraInfo info = camera.info();
+  EXPECT_EQ(info.width, 320);
+  EXPECT_EQ(info.height, 240);
+  EXPECT_EQ(info.pixel_format, "Mono8");
+  camera.start();
+  std::vector<GrabbedFrame> frames;
+  for (int i = 0; i < 5; ++i) {
+    auto f = camera.grab(std::chrono::milliseconds(2000));
+    ASSERT_TRUE(f) << "frame " << i << " did not arrive";
+    frames.push_back(std::move(*f));
+  }
+  for (const GrabbedFrame& f : frames) {
+    EXPECT_EQ(f.width, 320u);
+    EXPECT_EQ(f.height, 240u);
+    // The fake reports a data size of 0; the driver must still deliver width × height bytes.
+    ASSERT_EQ(f.pixels.size(), 320u * 240u);
+    cv::Mat img = f.image();
+    EXPECT_EQ(img.size(), cv::Size(320, 240));
+  }
+  // The fake's pattern is not constant: a blank frame would mean the bytes were never copied.
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(frames[0].image(), &lo, &hi);
+  EXPECT_LT(lo, hi);
+  const StreamCounters c = camera.counters();
+  EXPECT_EQ(c.grabbed, 5u);
+  EXPECT_GE(c.completed, 5u);
+  EXPECT_EQ(c.timeouts, 0u);
+  EXPECT_EQ(c.incomplete, 0u);
+  EXPECT_EQ(c.dropped, frames.back().frame_id - frames.front().frame_id - 4);  // the id span beyond 5 frames
+  camera.stop();
+  EXPECT_FALSE(camera.running());
+}
+
+TEST_F(AravisCameraFake, GrabWithoutFramesTimesOutAndIsCounted) {
+  CameraSettings s = fake_settings();
+  s.frame_rate_hz = 1.0;  // one frame a second: a 20 ms grab right after the first frame finds none
+  AravisCamera camera(s);
+  camera.start();
+  ASSERT_TRUE(camera.grab(std::chrono::milliseconds(3000)));
+  EXPECT_FALSE(camera.grab(std::chrono::milliseconds(20)));
+  EXPECT_EQ(camera.counters().timeouts, 1u);
+}
+
+TEST_F(AravisCameraFake, GrabBeforeStartIsAnError) {
+  AravisCamera camera(fake_settings());
+  EXPECT_THROW(camera.grab(std::chrono::milliseconds(10)), CameraError);
+}
+
+TEST_F(AravisCameraFake, UnknownDeviceNamesTheDevice) {
+  CameraSettings s = fake_settings();
+  s.device = "NoSuchCamera";
+  try {
+    AravisCamera camera(s);
+    FAIL() << "opened a camera that does not exist";
+  } catch (const CameraError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera NoSuchCamera"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(AravisCameraFake, UnsupportedRegionIsRejected) {
+  CameraSettings s = fake_settings();
+  s.width = 16384;  // beyond the fake's 2048-pixel sensor
+  EXPECT_THROW(AravisCamera camera(s), CameraError);
+}
+
+}  // namespace
+}  // namespace focusdepth
