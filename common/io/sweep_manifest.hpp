@@ -1,0 +1,47 @@
+#pragma once
+// SWEEP.yaml: the one description of a recorded or rendered focal sweep that every tool reads and writes.
+//
+//   frames:                                  # ≥ 3 frames; sweep order is ascending `index`
+//     - {file: frame_001.png, index: 1, focus_distance_m: 0.50}
+//     - {file: frame_002.png, index: 2, focus_distance_m: 0.55}
+//     ...
+//   optics: {focal_length_mm: 25.2, ...}     # optional, OpticsParams keys
+//
+// `file` is relative to the yaml's folder (or absolute); `index` is a unique positive integer; `focus_distance_m` is
+// given for every frame or for none, positive, without duplicates and strictly monotonic along the sweep (near→far or
+// far→near). Without distances depth comes out in frame-index units. Unknown keys are rejected.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optics/optics_params.hpp"
+
+namespace focusdepth {
+
+struct SweepFrame {
+  std::string file;
+  int index = 0;
+  std::optional<double> focus_distance_m;
+};
+
+struct SweepManifest {
+  std::string path;  // the yaml file; frame files are relative to its folder
+  std::vector<SweepFrame> frames;  // sweep order (ascending index); frames[i] is plane i + 1
+  std::optional<OpticsParams> optics;
+
+  // Reads and validates; throws InputError/ConfigError naming the file and the frame (position, file name) or key.
+  // Also checks that every frame file exists.
+  static SweepManifest load(const std::string& path);
+  // Writes atomically (temporary file + rename). Frame file names are written as they are.
+  void save(const std::string& path) const;
+  // validate() as load() does it, for a manifest built in memory (not the file-existence check).
+  void validate() const;
+
+  std::string frame_path(std::size_t i) const;  // folder of `path` joined with frames[i].file
+  std::string frame_label(std::size_t i) const;  // "frame 3 (frame_003.png)" for messages
+  bool has_distances() const;
+  std::vector<double> distances_m() const;  // in sweep order; empty when has_distances() is false
+};
+
+}  // namespace focusdepth
