@@ -42,6 +42,10 @@ struct AravisCamera::Impl {
     // Out-of-range values are refused by Aravis against the feature's bounds instead of silently clamped or accepted.
     arv_camera_set_range_check_policy(camera, ARV_RANGE_CHECK_POLICY_ENABLE);
     GError* e = nullptr;
+    if (!is_camera_format(settings.pixel_format)) {
+      throw CameraError("camera " + dev() + ": " + std::string(encoding_name(settings.pixel_format)) +
+                        " is not a camera pixel format");
+    }
     const char* format = genicam_pixel_format(settings.pixel_format).data();
     arv_camera_set_pixel_format_from_string(camera, format, &e);
     check(e, dev(), std::string("set PixelFormat ") + format);

@@ -14,6 +14,7 @@ CameraSettings CameraSettings::from_yaml(YamlSection& section) {
   } catch (const InputError& e) {
     section.fail("pixel_format", e.what());
   }
+  if (!is_camera_format(s.pixel_format)) section.fail("pixel_format", format + " is not a camera pixel format");
   s.width = section.get<int>("width", s.width, {1, 16384});
   s.height = section.get<int>("height", s.height, {1, 16384});
   s.exposure_us = section.get<double>("exposure_us", s.exposure_us, {1.0, 10.0e6});

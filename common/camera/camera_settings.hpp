@@ -27,7 +27,7 @@ struct CameraSettings {
   int buffer_count = 8;                 // stream buffers queued ahead
   int timeout_ms = 1000;                // grab timeout: no frame in this time = a late frame
 
-  // Keys: device, pixel_format (MONO8 | MONO10 | ... | BAYER_BG8), width, height, exposure_us, gain_db,
+  // Keys: device, pixel_format (MONO8 | MONO10 | MONO12 | MONO16 | BAYER_RG8 | ... | BAYER_BG8), width, height, exposure_us, gain_db,
   // frame_rate_hz, trigger (software | free_run), buffer_count, timeout_ms. Range-checked; calls section.finish().
   static CameraSettings from_yaml(YamlSection& section);
 };

@@ -1,6 +1,7 @@
 #include "camera/frame_decoder.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -35,7 +36,30 @@ void check_bit_depth(const cv::Mat& image, PixelEncoding e) {
   }
 }
 
+void check_finite(const cv::Mat& image) {
+  for (int y = 0; y < image.rows; ++y) {
+    const float* row = image.ptr<float>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      if (!std::isfinite(row[x])) {
+        throw InputError("frame: MONO32F sample at (x=" + std::to_string(x) + ", y=" + std::to_string(y) +
+                         ") is not finite");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+PixelEncoding encoding_of_image(const cv::Mat& image) {
+  switch (image.type()) {
+    case CV_8UC1: return PixelEncoding::mono8;
+    case CV_16UC1: return PixelEncoding::mono16;
+    case CV_32FC1: return PixelEncoding::mono32f;
+    default: break;
+  }
+  throw InputError("frame: no pixel encoding carries an image of OpenCV type " + std::to_string(image.type()) +
+                   " (single-channel 8-bit, 16-bit or float only)");
+}
 
 std::size_t frame_size_bytes(PixelEncoding encoding, std::uint32_t width, std::uint32_t height) {
   const std::size_t bpp = bytes_per_pixel(encoding);  // throws on a value outside the enum
@@ -73,15 +97,21 @@ cv::Mat decode_frame(PixelEncoding encoding, std::uint32_t width, std::uint32_t 
     cv::cvtColor(cv::Mat(rows, cols, CV_8UC1, pixels), gray, opencv_bayer_to_gray(encoding));
     return gray;
   }
-  if (bytes_per_pixel(encoding) == 1) return cv::Mat(rows, cols, CV_8UC1, pixels);
-  // 16-bit containers are little-endian on the wire (GenICam PFNC) and in this host's memory.
+  const std::size_t bpp = bytes_per_pixel(encoding);
+  if (bpp == 1) return cv::Mat(rows, cols, CV_8UC1, pixels);
+  // Wider samples are little-endian on the wire (GenICam PFNC, CDR octets) and in this host's memory.
   static_assert(std::endian::native == std::endian::little, "frame decoding assumes a little-endian host");
-  cv::Mat image(rows, cols, CV_16UC1, pixels);
-  if (reinterpret_cast<std::uintptr_t>(data) % alignof(std::uint16_t) != 0) {
-    image = cv::Mat(rows, cols, CV_16UC1);  // an odd address: copy rather than read misaligned 16-bit samples
+  const int type = bpp == 2 ? CV_16UC1 : CV_32FC1;
+  cv::Mat image(rows, cols, type, pixels);
+  if (reinterpret_cast<std::uintptr_t>(data) % bpp != 0) {
+    image = cv::Mat(rows, cols, type);  // a misaligned address: copy rather than read misaligned samples
     std::memcpy(image.data, data, size);
   }
-  check_bit_depth(image, encoding);
+  if (type == CV_32FC1) {
+    check_finite(image);
+  } else {
+    check_bit_depth(image, encoding);
+  }
   return image;
 }
 

@@ -17,7 +17,7 @@ struct EncodingInfo {
 };
 
 // The one table every conversion reads.
-constexpr std::array<EncodingInfo, 8> kEncodings{{
+constexpr std::array<EncodingInfo, 9> kEncodings{{
     {PixelEncoding::mono8, "MONO8", "Mono8", 1, 8, false},
     {PixelEncoding::mono10, "MONO10", "Mono10", 2, 10, false},
     {PixelEncoding::mono12, "MONO12", "Mono12", 2, 12, false},
@@ -26,6 +26,7 @@ constexpr std::array<EncodingInfo, 8> kEncodings{{
     {PixelEncoding::bayer_gr8, "BAYER_GR8", "BayerGR8", 1, 8, true},
     {PixelEncoding::bayer_gb8, "BAYER_GB8", "BayerGB8", 1, 8, true},
     {PixelEncoding::bayer_bg8, "BAYER_BG8", "BayerBG8", 1, 8, true},
+    {PixelEncoding::mono32f, "MONO32F", "", 4, 32, false},
 }};
 
 constexpr std::array<PixelEncoding, kEncodings.size()> kAll = [] {
@@ -50,10 +51,11 @@ std::string_view genicam_pixel_format(PixelEncoding e) { return info(e).genicam;
 std::size_t bytes_per_pixel(PixelEncoding e) { return info(e).bytes; }
 int significant_bits(PixelEncoding e) { return info(e).bits; }
 bool is_bayer(PixelEncoding e) { return info(e).bayer; }
+bool is_camera_format(PixelEncoding e) { return !info(e).genicam.empty(); }
 
 PixelEncoding parse_pixel_encoding(std::string_view name) {
   for (const auto& i : kEncodings) {
-    if (name == i.name || name == i.genicam) return i.encoding;
+    if (name == i.name || (!i.genicam.empty() && name == i.genicam)) return i.encoding;
   }
   std::string known;
   for (const auto& i : kEncodings) known += (known.empty() ? "" : ", ") + std::string(i.name);

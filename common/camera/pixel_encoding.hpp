@@ -17,6 +17,7 @@ enum class PixelEncoding {
   bayer_gr8,
   bayer_gb8,
   bayer_bg8,
+  mono32f,    // little-endian IEEE float (processed or replayed frames; no camera format)
 };
 
 std::span<const PixelEncoding> all_pixel_encodings();
@@ -26,11 +27,12 @@ std::string_view encoding_name(PixelEncoding e);
 // Accepts encoding_name() or the GenICam name ("Mono8", "BayerRG8"); throws InputError naming the unknown value.
 PixelEncoding parse_pixel_encoding(std::string_view name);
 
-// "Mono8", "Mono10", ..., "BayerRG8": what a GenICam camera's PixelFormat feature calls it.
+// "Mono8", "Mono10", ..., "BayerRG8": what a GenICam camera's PixelFormat feature calls it; "" for mono32f.
 std::string_view genicam_pixel_format(PixelEncoding e);
+bool is_camera_format(PixelEncoding e);  // has a GenICam name: a camera can be set to it
 
 std::size_t bytes_per_pixel(PixelEncoding e);
-int significant_bits(PixelEncoding e);  // 8, 10, 12 or 16
+int significant_bits(PixelEncoding e);  // 8, 10, 12, 16 or 32
 bool is_bayer(PixelEncoding e);
 
 }  // namespace focusdepth

@@ -43,6 +43,7 @@ TEST(CameraSettings, DefaultsAndFullBlock) {
 TEST(CameraSettings, ErrorsNameTheKey) {
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("pixel_format"), std::string::npos);
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("RGB8"), std::string::npos);
+  EXPECT_NE(error_of("pixel_format: MONO32F\n").find("not a camera pixel format"), std::string::npos);
   EXPECT_NE(error_of("width: 0\n").find("width"), std::string::npos);
   EXPECT_NE(error_of("trigger: hardware\n").find("trigger"), std::string::npos);
   EXPECT_NE(error_of("trigger: free_run\n").find("free_run needs frame_rate_hz"), std::string::npos);

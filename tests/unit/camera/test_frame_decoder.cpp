@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -19,8 +20,12 @@ std::vector<std::uint8_t> ramp(std::size_t n) {
 TEST(PixelEncoding, NamesRoundTripAndSizes) {
   for (PixelEncoding e : all_pixel_encodings()) {
     EXPECT_EQ(parse_pixel_encoding(encoding_name(e)), e);
-    EXPECT_EQ(parse_pixel_encoding(genicam_pixel_format(e)), e);
+    if (is_camera_format(e)) {
+      EXPECT_EQ(parse_pixel_encoding(genicam_pixel_format(e)), e);
+    }
   }
+  EXPECT_FALSE(is_camera_format(PixelEncoding::mono32f));
+  EXPECT_THROW(parse_pixel_encoding(""), InputError);
   EXPECT_EQ(bytes_per_pixel(PixelEncoding::mono8), 1u);
   EXPECT_EQ(bytes_per_pixel(PixelEncoding::mono12), 2u);
   EXPECT_EQ(significant_bits(PixelEncoding::mono10), 10);
@@ -69,6 +74,31 @@ TEST(FrameDecoder, Mono10And12RejectSamplesAboveTheirBitDepth) {
   EXPECT_EQ(decode_frame(PixelEncoding::mono12, 1, 1, ok12.data(), 2).at<std::uint16_t>(0, 0), 4095);
   std::vector<std::uint8_t> bad12 = {0x00, 0x10};
   EXPECT_THROW(decode_frame(PixelEncoding::mono12, 1, 1, bad12.data(), 2), InputError);
+}
+
+TEST(FrameDecoder, Mono32fIsAFloatViewAndRejectsNonFinite) {
+  std::vector<float> values = {0.5f, 2.0f, -1.0f, 1e6f};
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(values.data());
+  cv::Mat m = decode_frame(PixelEncoding::mono32f, 2, 2, bytes, 16);
+  ASSERT_EQ(m.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(m.at<float>(1, 1), 1e6f);
+  values[2] = std::numeric_limits<float>::quiet_NaN();
+  try {
+    decode_frame(PixelEncoding::mono32f, 2, 2, bytes, 16);
+    FAIL() << "NaN accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "frame: MONO32F sample at (x=0, y=1) is not finite");
+  }
+}
+
+TEST(FrameDecoder, EncodingOfImageCarriesDecodedFramesOn) {
+  EXPECT_EQ(encoding_of_image(cv::Mat(2, 2, CV_8UC1)), PixelEncoding::mono8);
+  EXPECT_EQ(encoding_of_image(cv::Mat(2, 2, CV_16UC1)), PixelEncoding::mono16);
+  EXPECT_EQ(encoding_of_image(cv::Mat(2, 2, CV_32FC1)), PixelEncoding::mono32f);
+  EXPECT_THROW(encoding_of_image(cv::Mat(2, 2, CV_8UC3)), InputError);
+  // A MONO12 frame travels on as its 16-bit container.
+  std::vector<std::uint8_t> bytes = {0xff, 0x0f, 0x01, 0x00};
+  EXPECT_EQ(encoding_of_image(decode_frame(PixelEncoding::mono12, 2, 1, bytes.data(), 4)), PixelEncoding::mono16);
 }
 
 std::string error_of(PixelEncoding e, std::uint32_t w, std::uint32_t h, const std::uint8_t* d, std::size_t n) {
