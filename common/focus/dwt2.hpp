@@ -24,7 +24,9 @@ struct Dwt2Bands {
 };
 
 int dwt_length(int n, Wavelet w);  // pywt.dwt_coeff_len(n, F, 'symmetric')
-int aligned_offset(Wavelet w);     // first pywt sample centred on pixels (0, 1): N/2 for dbN (N odd: exact; even: 1/2 px late)
+// First pywt sample centred on pixels (0, 1): N/2 for dbN (N odd: exactly centred; N even: one full-resolution pixel
+// late, as an even filter length has no centred sample).
+int aligned_offset(Wavelet w);
 int aligned_length(int n);         // ceil(n / 2): one sample per pixel pair
 
 // A reusable transform: keeps its scratch rows, so computing frame after frame of one size allocates nothing.
@@ -43,10 +45,10 @@ class Dwt2 {
  private:
   Wavelet wavelet_;
   std::vector<float> lo_, hi_;        // dec_lo, dec_hi as float
-  std::vector<float> row_ext_;        // one input row, mirrored out to the filter's reach
-  std::vector<float> even_, odd_;     // its polyphase parts
-  cv::Mat row_lo_, row_hi_;           // the row pass: each input row filtered and decimated (row-reach rows only)
-  std::vector<int> row_map_;          // mirrored row index for each row the column pass reads
+  std::vector<float> even_, odd_;     // one input row, mirrored out to the filter's reach, as its polyphase parts
+  std::vector<int> col_map_;          // mirrored input column of each extended-row sample
+  cv::Mat row_lo_, row_hi_;           // the row pass: the input rows the column pass reads, filtered and decimated
+  std::vector<int> row_map_;          // for each extended row, its row in row_lo_/row_hi_
 };
 
 // Convenience: a fresh transform of a CV_32F (or 8U/16U) image, all of pywt's output.

@@ -1,0 +1,63 @@
+#include "focus/clipped_box_sum.hpp"
+
+#include <algorithm>
+
+namespace focusdepth {
+namespace {
+
+std::vector<float> inverse_counts(int n, int before, int after) {
+  std::vector<float> inv(n);
+  for (int i = 0; i < n; ++i) {
+    const int count = std::min(n - 1, i + after) - std::max(0, i - before) + 1;
+    inv[i] = 1.0f / static_cast<float>(count);
+  }
+  return inv;
+}
+
+}  // namespace
+
+void ClippedBoxSum::configure(cv::Size size, int k) {
+  if (size == size_ && k == k_) return;
+  size_ = size;
+  k_ = k;
+  before_ = (k - 1) / 2;
+  after_ = k / 2;
+  inv_rows_ = inverse_counts(size.height, before_, after_);
+  inv_cols_ = inverse_counts(size.width, before_, after_);
+  padded_.assign(static_cast<std::size_t>(size.width + k), 0.0f);
+}
+
+void ClippedBoxSum::sum(const cv::Mat& src, cv::Mat& dst) {
+  CV_Assert(src.type() == CV_32F && src.size() == size_);
+  const int rows = size_.height, cols = size_.width;
+  dst.create(size_, CV_32F);
+  float* column_sum = padded_.data() + before_;
+  for (int a = 0; a < rows; ++a) {
+    if (a % k_ == 0) {
+      std::fill(column_sum, column_sum + cols, 0.0f);
+      const int r_end = std::min(rows, a + after_ + 1);
+      for (int r = std::max(0, a - before_); r < r_end; ++r) {
+        const float* s = src.ptr<float>(r);
+        for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
+      }
+    } else {
+      if (a + after_ < rows) {
+        const float* s = src.ptr<float>(a + after_);
+        for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
+      }
+      if (a - before_ - 1 >= 0) {
+        const float* s = src.ptr<float>(a - before_ - 1);
+        for (int c = 0; c < cols; ++c) column_sum[c] -= s[c];
+      }
+    }
+    float* d = dst.ptr<float>(a);
+    const float* p = padded_.data();
+    std::copy(p, p + cols, d);
+    for (int i = 1; i < k_; ++i) {
+      const float* q = p + i;
+      for (int c = 0; c < cols; ++c) d[c] += q[c];
+    }
+  }
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,90 @@
+#include "focus/variance_of_wavelet_coefficients.hpp"
+
+#include <algorithm>
+
+#include "focus/frame_checks.hpp"
+
+namespace focusdepth {
+
+VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
+    : params_(p), dwt_(p.wavelet) {
+  params_.validate();
+}
+
+cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
+  return strided_size(frame, params_.stride);
+}
+
+void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst) {
+  const cv::Size size = bands.horizontal.size();
+  const int cols = size.width;
+  // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2).
+  squares_.create(size, CV_32F);
+  for (int r = 0; r < size.height; ++r) {
+    const float* h = bands.horizontal.ptr<float>(r);
+    const float* v = bands.vertical.ptr<float>(r);
+    const float* d = bands.diagonal.ptr<float>(r);
+    float* q = squares_.ptr<float>(r);
+    for (int c = 0; c < cols; ++c) q[c] = h[c] * h[c] + v[c] * v[c] + d[c] * d[c];
+  }
+  const std::vector<float>& inv_r = box.inverse_row_counts();
+  const std::vector<float>& inv_c = box.inverse_col_counts();
+  // Variance = E[x^2] - E[x]^2 per band (eq. 2.11–2.13 expanded), summed: start from the E[x^2] term ...
+  box.sum(squares_, sums_);
+  dst.create(size, CV_32F);
+  for (int r = 0; r < size.height; ++r) {
+    const float* s = sums_.ptr<float>(r);
+    float* o = dst.ptr<float>(r);
+    const float ir = inv_r[r];
+    for (int c = 0; c < cols; ++c) o[c] = s[c] * (ir * inv_c[c]);
+  }
+  // ... then take off each band's squared window mean.
+  for (const cv::Mat* band : {&bands.horizontal, &bands.vertical, &bands.diagonal}) {
+    box.sum(*band, sums_);
+    for (int r = 0; r < size.height; ++r) {
+      const float* s = sums_.ptr<float>(r);
+      float* o = dst.ptr<float>(r);
+      const float ir = inv_r[r];
+      for (int c = 0; c < cols; ++c) {
+        const float mean = s[c] * (ir * inv_c[c]);
+        o[c] -= mean * mean;
+      }
+    }
+  }
+  // Rounding can leave a flat window a hair below zero.
+  for (int r = 0; r < size.height; ++r) {
+    float* o = dst.ptr<float>(r);
+    for (int c = 0; c < cols; ++c) o[c] = std::max(o[c], 0.0f);
+  }
+}
+
+void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {
+  detail::check_focus_frame(frame, params_.window);
+  dwt_.compute_aligned(frame, level1_);
+  box1_.configure(level1_.horizontal.size(), params_.window / 2);
+  detail_variance(level1_, box1_, fm);
+  if (params_.levels >= 2) {
+    dwt_.compute_aligned(level1_.approx, level2_);
+    box2_.configure(level2_.horizontal.size(), params_.window / 4);
+    detail_variance(level2_, box2_, variance2_);
+    // Level-2 sample c covers level-1 samples 2c and 2c+1: centred at 2c + 0.5 in level-1 units, a stride-1 output.
+    level2_up_.configure(variance2_.size(), NativeGrid{2.0, 0.5}, fm.size(), 1);
+    level2_up_.resample(variance2_, variance2_up_);
+    cv::scaleAdd(variance2_up_, params_.level2_weight, fm, fm);
+  }
+  detail::check_finite_measure(frame, fm);
+}
+
+void VarianceOfWaveletCoefficients::compute(const cv::Mat& frame, cv::Mat& fm) {
+  detail::check_focus_frame(frame, params_.window);
+  const cv::Size native(aligned_length(frame.cols), aligned_length(frame.rows));
+  output_.configure(native, NativeGrid{2.0, 0.5}, output_size(frame.size()), params_.stride);
+  if (output_.identity()) {
+    compute_band_grid(frame, fm);
+    return;
+  }
+  compute_band_grid(frame, native_);
+  output_.resample(native_, fm);
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,42 @@
+#pragma once
+// Variance of Wavelet Coefficients (thesis eqs. 2.11–2.13): for each level-1 band sample, the variance of the LH, HL
+// and HH coefficients in a window around it, summed over the three bands,
+//   FM = 1/(w*l) * sum_{b in LH,HL,HH} sum_{(i,j) in E_b} (W_b(i,j) - mu_b)^2,
+// with the window E of `window` full-resolution pixels taken as window/2 band samples (clipped at the borders, where
+// the count of real samples replaces w*l). Level 2 (§2.2.4, §3.2.2) is the same on dwt2 of level 1's approximation
+// with the window halved again; its variance, interpolated bilinearly onto level 1's grid, is added with weight
+// level2_weight. The level-2 coefficients of an orthonormal transform carry four level-1 pixels' worth of energy
+// each; weight 1 adds them as the thesis does (energy per coefficient), 0.25 would add energy per pixel.
+//
+// The native grid is the level-1 band grid (one sample per 2x2 pixels, see aligned_offset in dwt2.hpp): the window
+// variance has no finer detail, so stride 2 is exact and stride 1 is bilinear interpolation of it.
+#include <opencv2/core.hpp>
+
+#include "focus/clipped_box_sum.hpp"
+#include "focus/dwt2.hpp"
+#include "focus/focus_measure.hpp"
+#include "focus/output_grid.hpp"
+
+namespace focusdepth {
+
+class VarianceOfWaveletCoefficients final : public FocusMeasure {
+ public:
+  explicit VarianceOfWaveletCoefficients(const FocusMeasureParams& p);
+  cv::Size output_size(cv::Size frame) const override;
+  void compute(const cv::Mat& frame, cv::Mat& fm) override;
+  // The measure on its native grid, aligned_length(H) x aligned_length(W), before resampling to the stride.
+  void compute_band_grid(const cv::Mat& frame, cv::Mat& fm);
+
+ private:
+  // dst = sum over the three detail bands of their window variances (eqs. 2.11–2.13 on one level).
+  void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst);
+
+  FocusMeasureParams params_;
+  Dwt2 dwt_;
+  Dwt2Bands level1_, level2_;
+  ClippedBoxSum box1_, box2_;
+  GridResampler level2_up_, output_;
+  cv::Mat squares_, sums_, variance2_, variance2_up_, native_;
+};
+
+}  // namespace focusdepth
