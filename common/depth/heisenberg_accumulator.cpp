@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include "config/config_error.hpp"
 #include "depth/gaussian_peak.hpp"
 
@@ -14,6 +16,66 @@ namespace {
 
 constexpr float kUnset = -1.0f;  // focus values are >= 0, so −1 marks "not received"
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// One row of the running state. The plane number is held as a float (exact up to 2^24) so that every lane of the
+// loop below has the same width and the compiler vectorises it.
+// One row of the running state, folded with one plane's row of focus values. GCC 12 does not if-convert these
+// selects, so the body uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM ECUs) and a scalar tail does
+// the last width % 4 cells with the same operations; a cell always takes the same path, whatever the plane order.
+// The plane number is held as a float (exact up to 2^24) so that every lane has the same width.
+struct FoldRow {
+  const float* fm;
+  float* max_fm;
+  float* arg;
+  float* below;
+  float* above;
+  float* s0;
+  float* s1;
+  float* s2;
+  float* last;
+};
+
+template <bool kPrevIsNeighbour>
+void fold_row(const FoldRow& r, int width, float plane, float c) {
+  const float c2 = c * c;
+  const float before = plane - 1;
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 vc = cv::v_setall_f32(c), vc2 = cv::v_setall_f32(c2), vplane = cv::v_setall_f32(plane),
+                        vbefore = cv::v_setall_f32(before), vunset = cv::v_setall_f32(kUnset);
+  for (; x + 4 <= width; x += 4) {
+    const cv::v_float32x4 v = cv::v_load(r.fm + x), m = cv::v_load(r.max_fm + x), a = cv::v_load(r.arg + x);
+    const cv::v_float32x4 v2 = v * v;
+    cv::v_store(r.s0 + x, cv::v_load(r.s0 + x) + v2);
+    cv::v_store(r.s1 + x, cv::v_load(r.s1 + x) + vc * v2);
+    cv::v_store(r.s2 + x, cv::v_load(r.s2 + x) + vc2 * v2);
+    const cv::v_float32x4 up = v > m;
+    const cv::v_float32x4 next_above = cv::v_select(a == vbefore, v, cv::v_load(r.above + x));
+    cv::v_store(r.above + x, cv::v_select(up, vunset, next_above));
+    const cv::v_float32x4 lo = kPrevIsNeighbour ? cv::v_load(r.last + x) : vunset;
+    cv::v_store(r.below + x, cv::v_select(up, lo, cv::v_load(r.below + x)));
+    cv::v_store(r.max_fm + x, cv::v_select(up, v, m));
+    cv::v_store(r.arg + x, cv::v_select(up, vplane, a));
+    cv::v_store(r.last + x, v);
+  }
+#endif
+  for (; x < width; ++x) {
+    const float v = r.fm[x];
+    const float v2 = v * v;
+    r.s0[x] += v2;
+    r.s1[x] += c * v2;
+    r.s2[x] += c2 * v2;
+    const bool up = v > r.max_fm[x];  // strict: ties keep the lower plane
+    const float next_above = r.arg[x] == before ? v : r.above[x];
+    r.above[x] = up ? kUnset : next_above;
+    if (up) {
+      r.below[x] = kPrevIsNeighbour ? r.last[x] : kUnset;
+      r.max_fm[x] = v;
+      r.arg[x] = plane;
+    }
+    r.last[x] = v;
+  }
+}
 
 std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
@@ -78,7 +140,7 @@ void HeisenbergAccumulator::reset() {
 void HeisenbergAccumulator::init_state(State& s) const {
   s.max_fm.create(fm_size_, CV_32F);
   s.max_fm.setTo(kUnset);
-  s.arg = cv::Mat::zeros(fm_size_, CV_16U);
+  s.arg = cv::Mat::zeros(fm_size_, CV_32F);
   s.below.create(fm_size_, CV_32F);
   s.below.setTo(kUnset);
   s.above.create(fm_size_, CV_32F);
@@ -163,35 +225,15 @@ void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fra
 // previous map is not this plane's neighbour.
 void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const {
   const float c = static_cast<float>(plane - centre_);
-  const float c2 = c * c;
   const bool prev_is_neighbour = s.last_plane == plane - 1 && plane > 1;
-  const auto self = static_cast<std::uint16_t>(plane);
-  const auto before = static_cast<std::uint16_t>(plane - 1);
   for (int y = 0; y < fm_size_.height; ++y) {
-    const float* f = fm.ptr<float>(y);
-    float* mx = s.max_fm.ptr<float>(y);
-    std::uint16_t* arg = s.arg.ptr<std::uint16_t>(y);
-    float* below = s.below.ptr<float>(y);
-    float* above = s.above.ptr<float>(y);
-    float* s0 = s.s0.ptr<float>(y);
-    float* s1 = s.s1.ptr<float>(y);
-    float* s2 = s.s2.ptr<float>(y);
-    float* last = s.last_fm.ptr<float>(y);
-    // Branch-free so that the compiler vectorises it.
-    for (int x = 0; x < fm_size_.width; ++x) {
-      const float v = f[x];
-      const float v2 = v * v;
-      s0[x] += v2;
-      s1[x] += c * v2;
-      s2[x] += c2 * v2;
-      const bool up = v > mx[x];  // strict: ties keep the lower plane
-      const float lo = prev_is_neighbour ? last[x] : kUnset;
-      const bool was_before = arg[x] == before;
-      above[x] = up ? kUnset : (was_before ? v : above[x]);
-      below[x] = up ? lo : below[x];
-      mx[x] = up ? v : mx[x];
-      arg[x] = up ? self : arg[x];
-      last[x] = v;
+    const FoldRow row{fm.ptr<float>(y),      s.max_fm.ptr<float>(y), s.arg.ptr<float>(y),
+                      s.below.ptr<float>(y), s.above.ptr<float>(y),  s.s0.ptr<float>(y),
+                      s.s1.ptr<float>(y),    s.s2.ptr<float>(y),     s.last_fm.ptr<float>(y)};
+    if (prev_is_neighbour) {
+      fold_row<true>(row, fm_size_.width, static_cast<float>(plane), c);
+    } else {
+      fold_row<false>(row, fm_size_.width, static_cast<float>(plane), c);
     }
   }
   s.last_plane = plane;
@@ -205,11 +247,11 @@ void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const c
   const int st = stride_;
   const std::size_t elem = frame.elemSize();
   for (int cy = 0; cy < fm_size_.height; ++cy) {
-    const std::uint16_t* arg = s.arg.ptr<std::uint16_t>(cy);
+    const float* arg = s.arg.ptr<float>(cy);
     const int y0 = cy * st;
     const int y1 = cy == fm_size_.height - 1 ? frame.rows : std::min(frame.rows, y0 + st);
     for (int cx = 0; cx < fm_size_.width; ++cx) {
-      if (arg[cx] != self) continue;
+      if (arg[cx] != static_cast<float>(plane)) continue;
       const int x0 = cx * st;
       const int x1 = cx == fm_size_.width - 1 ? frame.cols : std::min(frame.cols, x0 + st);
       if (x0 >= x1) continue;
@@ -260,7 +302,7 @@ DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool ref
   std::size_t known = 0;
   for (int y = 0; y < fm_size_.height; ++y) {
     const float* mx = s.max_fm.ptr<float>(y);
-    const std::uint16_t* arg = s.arg.ptr<std::uint16_t>(y);
+    const float* arg = s.arg.ptr<float>(y);
     const float* below = s.below.ptr<float>(y);
     const float* above = s.above.ptr<float>(y);
     const float* s0 = s.s0.ptr<float>(y);
@@ -276,7 +318,7 @@ DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool ref
         conf[x] = 0;
         continue;
       }
-      const int k = arg[x];
+      const int k = static_cast<int>(arg[x]);
       // Eq. 3.13 times n, from the running sums.
       const double c0 = k - centre_;
       const double num = s2[x] - 2 * c0 * s1[x] + c0 * c0 * s0[x];

@@ -77,7 +77,7 @@ class HeisenbergAccumulator {
   // Everything folded so far, in plane order 1..next−1 (skipping holes only inside finish()).
   struct State {
     cv::Mat max_fm;   // CV_32F, running maximum; −1 before any plane
-    cv::Mat arg;      // CV_16U, plane of the maximum (0 before any plane)
+    cv::Mat arg;      // CV_32F, plane of the maximum (0 before any plane); float keeps the fold loop one lane width
     cv::Mat below;    // CV_32F, FM(arg−1), −1 when that plane was not received
     cv::Mat above;    // CV_32F, FM(arg+1), −1 until that plane is folded
     cv::Mat s0, s1, s2;  // CV_32F, Σ FM², Σ c·FM², Σ c²·FM² with c = i − centre (smaller terms, less cancellation)

@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "config/config_error.hpp"
+#include "depth/depth_threshold.hpp"
+
+using namespace focusdepth;
+
+TEST(DepthThreshold, ParsesTheThreeKinds) {
+  EXPECT_EQ(DepthThreshold::parse("none").kind, DepthThreshold::Kind::none);
+  const auto f = DepthThreshold::parse("fixed:0.25");
+  EXPECT_EQ(f.kind, DepthThreshold::Kind::fixed);
+  EXPECT_DOUBLE_EQ(f.value, 0.25);
+  const auto v = DepthThreshold::parse("variable:0.02,-0.5e-1");
+  EXPECT_EQ(v.kind, DepthThreshold::Kind::variable);
+  EXPECT_DOUBLE_EQ(v.slope, 0.02);
+  EXPECT_DOUBLE_EQ(v.shift, -0.05);
+}
+
+TEST(DepthThreshold, AcceptsByKind) {
+  const auto none = DepthThreshold::parse("none");
+  EXPECT_TRUE(none.accepts(1.0, 3.0));
+  EXPECT_FALSE(none.accepts(NAN, 3.0));
+  EXPECT_FALSE(none.accepts(0.1, NAN));
+
+  const auto fixed = DepthThreshold::parse("fixed:0.1");
+  EXPECT_TRUE(fixed.accepts(0.1, 3.0));
+  EXPECT_FALSE(fixed.accepts(0.1000001, 3.0));
+
+  // §3.2.3: a farther surface is allowed a larger σ².
+  const auto variable = DepthThreshold::parse("variable:0.01,0.02");
+  EXPECT_TRUE(variable.accepts(0.05, 5.0));   // bound 0.07
+  EXPECT_FALSE(variable.accepts(0.05, 2.0));  // bound 0.04
+  EXPECT_TRUE(variable.accepts(0.04, 2.0));
+}
+
+TEST(DepthThreshold, RoundTripsThroughToString) {
+  for (const char* spec : {"none", "fixed:0.125", "variable:0.013,-0.25"}) {
+    const auto t = DepthThreshold::parse(spec);
+    const auto again = DepthThreshold::parse(t.to_string());
+    EXPECT_EQ(again.kind, t.kind) << spec;
+    EXPECT_EQ(again.value, t.value) << spec;
+    EXPECT_EQ(again.slope, t.slope) << spec;
+    EXPECT_EQ(again.shift, t.shift) << spec;
+  }
+}
+
+TEST(DepthThreshold, RejectsMalformedSpecsQuotingThem) {
+  for (const char* spec : {"", "None", "fixed", "fixed:", "fixed:abc", "fixed:-1", "fixed:1x", "fixed:nan",
+                           "fixed:inf", "variable:1", "variable:a,b", "variable:1,", "variable:1,2,3", "mystery:1",
+                           " fixed:1"}) {
+    try {
+      DepthThreshold::parse(spec);
+      ADD_FAILURE() << "accepted '" << spec << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + std::string(spec) + "'"), std::string::npos) << e.what();
+    }
+  }
+}
