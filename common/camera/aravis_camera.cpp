@@ -97,7 +97,9 @@ struct AravisCamera::Impl {
       throw CameraError("camera " + dev() + ": payload " + std::to_string(payload) + " bytes is smaller than a " +
                         std::to_string(needed) + "-byte frame");
     }
-    if (arv_camera_is_gv_device(camera)) sequence = FrameSequenceMonitor(65536);
+    // USB3 Vision block ids are 64 bit; GigE Vision 1.x ids (and Aravis' fakes, which start at 65000 to catch
+    // wrap bugs) are 16 bit.
+    if (!arv_camera_is_uv_device(camera)) sequence = FrameSequenceMonitor(65536);
   }
 
   // One popped buffer → a frame, or nullopt (counted) when the buffer is not a whole image of the configured format.
