@@ -99,7 +99,7 @@ cv::Mat render_depth_colormap(const cv::Mat& depth, const DepthColormapStyle& st
   cv::resize(ramp_bgr, ramp_bgr, cv::Size(ramp.cols, strip_h), 0, 0, cv::INTER_NEAREST);
   ramp_bgr.copyTo(out(cv::Rect(x0, y0, ramp.cols, strip_h)));
 
-  const std::vector<double> ticks = nice_ticks(lo, hi, std::max(2, w / 90));
+  const std::vector<double> ticks = nice_ticks(lo, hi, std::max(4, w / 64));
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   const cv::Scalar ink(0, 0, 0);
   for (double t : ticks) {

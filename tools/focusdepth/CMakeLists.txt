@@ -1,0 +1,18 @@
+# focusdepth_cli: the tool's pieces other than its commands (option parsing, the streaming depth run, outputs,
+# evaluation metrics, the thesis's tables), a library so that tests/unit/cli can test them.
+# The executable: main.cpp + every cmd_*.cpp; with the DDS layer also every dds_cmd_*.cpp (added by other modules).
+fd_library(cli
+  SOURCES command.cpp command_line.cpp sweep_depth.cpp depth_outputs.cpp depth_cli_options.cpp sweep_plan_options.cpp
+          eval_metrics.cpp thesis_results.cpp
+  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
+target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli Threads::Threads)
+if(TARGET focusdepth_dds)
+  file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)
+  if(dds_cmd_sources)
+    target_sources(focusdepth PRIVATE ${dds_cmd_sources})
+    target_link_libraries(focusdepth PRIVATE focusdepth_dds)
+  endif()
+endif()

@@ -1,0 +1,60 @@
+// focusdepth depth SWEEP.yaml -o DIR: depth from a recorded or rendered sweep, frame by frame.
+#include <iostream>
+
+#include "command.hpp"
+#include "command_line.hpp"
+#include "depth_cli_options.hpp"
+#include "depth_outputs.hpp"
+#include "io/frame_io.hpp"
+#include "io/sweep_manifest.hpp"
+
+namespace focusdepth {
+namespace {
+
+const char* const kUsage =
+    "usage: focusdepth depth SWEEP.yaml -o DIR [options]\n"
+    "Estimates depth from the focal sweep SWEEP.yaml, loading one frame at a time (focus measure, then the\n"
+    "Heisenberg accumulator). Writes DIR/depth.tiff (float32, metres, NaN = unknown; frame-index units when the\n"
+    "sweep has no focus distances), confidence.tiff, depth.png (colour with a scale bar), all_in_focus.png and\n"
+    "depth.yaml. DIR appears whole or not at all.\n\n"
+    "options:\n"
+    "  -o DIR                         output folder (required)\n";
+
+int run(const std::vector<std::string>& args) {
+  std::vector<OptionSpec> specs = depth_option_specs();
+  specs.push_back({"-o", true});
+  const CommandLine cl(args, specs);
+  cl.expect_positional(1, "SWEEP.yaml");
+  const std::string out_dir = cl.required("-o");
+  SweepDepthOptions defaults;
+  defaults.threshold = DepthThreshold::parse(kDefaultThreshold);
+  const SweepDepthOptions options = depth_options_from(cl, defaults);
+
+  const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
+  AtomicOutputDir out(out_dir);
+  FrameSizeCheck sizes;
+  FrameSource source;
+  source.name = [&](int plane) { return sweep.frame_path(static_cast<std::size_t>(plane - 1)); };
+  source.load = [&](int plane) {
+    const std::string path = source.name(plane);
+    cv::Mat frame = load_frame_gray(path);
+    sizes.check(frame, path);
+    return frame;
+  };
+  const SweepDepth result =
+      estimate_sweep_depth(static_cast<int>(sweep.frames.size()), source, sweep.distances_m(), options);
+  stage_depth_outputs(out, result, options, sweep.path);
+  out.commit();
+
+  std::cout << "focusdepth depth: " << sweep.frames.size() << " frames " << size_text(result.frame_size) << " from "
+            << sweep.path << "; " << describe(options) << "\n";
+  print_depth_summary(std::cout, result);
+  std::cout << "wrote " << out.dir() << "/{depth.tiff, confidence.tiff, depth.png, "
+            << (result.all_in_focus.empty() ? "" : "all_in_focus.png, ") << "depth.yaml}\n";
+  return 0;
+}
+
+const RegisterCommand kRegister{{"depth", "depth map from a focal sweep (SWEEP.yaml) into a folder", kUsage + std::string(kDepthOptionsUsage), run}};
+
+}  // namespace
+}  // namespace focusdepth

@@ -1,0 +1,135 @@
+#include "command_line.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "command.hpp"
+
+namespace focusdepth {
+
+CommandLine::CommandLine(const std::vector<std::string>& args, std::vector<OptionSpec> specs)
+    : specs_(std::move(specs)) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9')) {  // "-3" would be a number, not an option
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a, inline_value;
+    bool has_inline = false;
+    if (const auto eq = a.find('='); eq != std::string::npos && a.rfind("--", 0) == 0) {
+      name = a.substr(0, eq);
+      inline_value = a.substr(eq + 1);
+      has_inline = true;
+    }
+    const OptionSpec* s = spec(name);
+    if (!s) throw UsageError("unknown option '" + name + "'");
+    if (!s->takes_value) {
+      if (has_inline) throw UsageError("option '" + name + "' takes no value");
+      values_.emplace_back(name, "");
+      continue;
+    }
+    if (!has_inline) {
+      if (i + 1 >= args.size()) throw UsageError("option '" + name + "' needs a value");
+      inline_value = args[++i];
+    }
+    values_.emplace_back(name, inline_value);
+  }
+}
+
+const OptionSpec* CommandLine::spec(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+void CommandLine::expect_positional(std::size_t count, const std::string& names) const {
+  if (positional_.size() < count) throw UsageError("missing argument: " + names);
+  if (positional_.size() > count) throw UsageError("unexpected argument '" + positional_[count] + "'");
+}
+
+bool CommandLine::flag(const std::string& name) const {
+  for (const auto& [n, v] : values_)
+    if (n == name) return true;
+  return false;
+}
+
+std::optional<std::string> CommandLine::value(const std::string& name) const {
+  std::optional<std::string> out;
+  for (const auto& [n, v] : values_)
+    if (n == name) out = v;
+  return out;
+}
+
+std::string CommandLine::value_or(const std::string& name, const std::string& fallback) const {
+  return value(name).value_or(fallback);
+}
+
+std::string CommandLine::required(const std::string& name) const {
+  auto v = value(name);
+  if (!v) throw UsageError("option '" + name + "' is required");
+  return *v;
+}
+
+int CommandLine::int_value(const std::string& name, int fallback, int min, int max) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  std::size_t pos = 0;
+  long long x = 0;
+  try {
+    x = std::stoll(*v, &pos, 10);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != v->size()) throw UsageError(name + ": expected an integer, got '" + *v + "'");
+  if (x < min || x > max)
+    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return static_cast<int>(x);
+}
+
+std::uint64_t CommandLine::uint64_value(const std::string& name, std::uint64_t fallback) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  std::size_t pos = 0;
+  unsigned long long x = 0;
+  try {
+    x = std::stoull(*v, &pos, 10);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != v->size() || (*v)[0] == '-')
+    throw UsageError(name + ": expected a non-negative integer, got '" + *v + "'");
+  return x;
+}
+
+double CommandLine::double_value(const std::string& name, double fallback, double min, double max) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  std::size_t pos = 0;
+  double x = 0;
+  try {
+    x = std::stod(*v, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != v->size() || !std::isfinite(x)) throw UsageError(name + ": expected a number, got '" + *v + "'");
+  if (x < min || x > max) {
+    std::ostringstream m;
+    m << name << ": " << *v << " is out of range [" << min << ", " << max << "]";
+    throw UsageError(m.str());
+  }
+  return x;
+}
+
+std::string CommandLine::choice(const std::string& name, const std::vector<std::string>& choices,
+                                const std::string& fallback) const {
+  const std::string v = value_or(name, fallback);
+  std::string all;
+  for (const auto& c : choices) {
+    if (c == v) return v;
+    all += (all.empty() ? "" : "|") + c;
+  }
+  throw UsageError(name + ": '" + v + "' is not one of " + all);
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,41 @@
+#pragma once
+// The options of one subcommand: declared up front, so an unknown option or a missing value is a UsageError naming
+// it, and numbers are range-checked where they are read.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace focusdepth {
+
+struct OptionSpec {
+  std::string name;          // "-o", "--plan"
+  bool takes_value = false;  // "--plan X" or "--plan=X"; otherwise a flag
+};
+
+class CommandLine {
+ public:
+  CommandLine(const std::vector<std::string>& args, std::vector<OptionSpec> specs);
+
+  // Exactly `count` positional arguments, named in the message when missing or extra.
+  void expect_positional(std::size_t count, const std::string& names) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  bool flag(const std::string& name) const;
+  std::optional<std::string> value(const std::string& name) const;
+  std::string value_or(const std::string& name, const std::string& fallback) const;
+  std::string required(const std::string& name) const;
+  int int_value(const std::string& name, int fallback, int min, int max) const;
+  std::uint64_t uint64_value(const std::string& name, std::uint64_t fallback) const;
+  double double_value(const std::string& name, double fallback, double min, double max) const;
+  std::string choice(const std::string& name, const std::vector<std::string>& choices,
+                     const std::string& fallback) const;
+
+ private:
+  const OptionSpec* spec(const std::string& name) const;
+  std::vector<OptionSpec> specs_;
+  std::vector<std::string> positional_;
+  std::vector<std::pair<std::string, std::string>> values_;  // last one wins
+};
+
+}  // namespace focusdepth

@@ -1,0 +1,54 @@
+#include "depth_cli_options.hpp"
+
+#include "command.hpp"
+
+namespace focusdepth {
+
+std::vector<OptionSpec> depth_option_specs() {
+  return {{"--measure", true}, {"--levels", true},    {"--window", true},
+          {"--stride", true},  {"--wavelet", true},   {"--threshold", true},
+          {"--no-refine", false}};
+}
+
+const char* const kDepthOptionsUsage =
+    "  --measure vwc|lapm|teng|glva   focus measure (default vwc: variance of wavelet coefficients, eqs. 2.11-2.13)\n"
+    "  --levels 1|2                   VWC wavelet levels (default 2: levels 1 and 2, section 3.2.2)\n"
+    "  --window N                     focus window side in pixels\n"
+    "  --stride N                     output grid step in pixels (1 = full resolution)\n"
+    "  --wavelet db1..db6             VWC wavelet\n"
+    "  --threshold SPEC               Heisenberg rejection on normalised sigma^2 (flat curve = 1):\n"
+    "                                 none | fixed:V | variable:A,B (accept sigma^2 <= A*depth + B)\n"
+    "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n";
+
+SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o) {
+  if (auto m = cl.value("--measure")) {
+    cl.choice("--measure", {"vwc", "lapm", "teng", "glva"}, "vwc");
+    o.focus.kind = parse_focus_measure_kind(*m);
+  }
+  o.focus.levels = cl.int_value("--levels", o.focus.levels, 1, 2);
+  o.focus.window = cl.int_value("--window", o.focus.window, 1, 4096);
+  o.focus.stride = cl.int_value("--stride", o.focus.stride, 1, 64);
+  if (auto w = cl.value("--wavelet")) {
+    try {
+      o.focus.wavelet = parse_wavelet(*w);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--wavelet: ") + e.what());
+    }
+  }
+  if (auto t = cl.value("--threshold")) {
+    try {
+      o.threshold = DepthThreshold::parse(*t);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--threshold: ") + e.what());
+    }
+  }
+  if (cl.flag("--no-refine")) o.refine = false;
+  try {
+    o.focus.validate();
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("focus measure options: ") + e.what());
+  }
+  return o;
+}
+
+}  // namespace focusdepth

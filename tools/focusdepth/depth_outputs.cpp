@@ -1,0 +1,88 @@
+#include "depth_outputs.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "io/depth_colormap.hpp"
+
+namespace focusdepth {
+
+ValueRange finite_value_range(const cv::Mat& m) {
+  std::vector<float> v;
+  v.reserve(m.total());
+  for (int r = 0; r < m.rows; ++r) {
+    const float* p = m.ptr<float>(r);
+    for (int c = 0; c < m.cols; ++c)
+      if (std::isfinite(p[c])) v.push_back(p[c]);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (v.empty()) return {nan, nan, nan};
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  const double median = *mid;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return {*lo, median, *hi};
+}
+
+std::string describe(const SweepDepthOptions& o) {
+  std::ostringstream s;
+  s << focus_measure_kind_name(o.focus.kind);
+  if (o.focus.kind == FocusMeasureKind::vwc) s << " levels " << o.focus.levels << " " << wavelet_name(o.focus.wavelet);
+  s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << o.threshold.to_string()
+    << (o.refine ? "" : ", no refinement");
+  return s.str();
+}
+
+void stage_depth_outputs(AtomicOutputDir& out, const SweepDepth& r, const SweepDepthOptions& options,
+                         const std::string& source) {
+  out.write_image("depth.tiff", r.depth);
+  out.write_image("confidence.tiff", r.confidence);
+  DepthColormapStyle style;
+  style.metric = r.grid.metric;
+  out.write_image("depth.png", render_depth_colormap(r.depth, style));
+  if (!r.all_in_focus.empty()) out.write_image("all_in_focus.png", r.all_in_focus);
+
+  const ValueRange range = finite_value_range(r.depth);
+  YAML::Emitter y;
+  y.SetDoublePrecision(6);
+  y << YAML::Comment("focusdepth depth: what depth.tiff holds");
+  y << YAML::BeginMap;
+  y << YAML::Key << "source" << YAML::Value << source;
+  y << YAML::Key << "units" << YAML::Value << (r.grid.metric ? "m" : "frame_index");
+  y << YAML::Key << "width" << YAML::Value << r.frame_size.width;
+  y << YAML::Key << "height" << YAML::Value << r.frame_size.height;
+  y << YAML::Key << "coverage" << YAML::Value << r.grid.coverage;
+  if (std::isfinite(range.median)) {
+    y << YAML::Key << "depth_min" << YAML::Value << range.min;
+    y << YAML::Key << "depth_median" << YAML::Value << range.median;
+    y << YAML::Key << "depth_max" << YAML::Value << range.max;
+  }
+  y << YAML::Key << "method" << YAML::Value << describe(options);
+  y << YAML::EndMap;
+  out.write_text("depth.yaml", std::string(y.c_str()) + "\n");
+}
+
+void print_depth_summary(std::ostream& os, const SweepDepth& r) {
+  const ValueRange range = finite_value_range(r.depth);
+  const auto flags = os.flags();
+  os << std::fixed << std::setprecision(1) << "coverage " << 100.0 * r.grid.coverage << " %";
+  if (std::isfinite(range.median)) {
+    const char* unit = r.grid.metric ? " m" : "";
+    os << std::setprecision(r.grid.metric ? 2 : 1) << ", depth " << range.min << "–" << range.max << unit
+       << " (median " << range.median << unit << ")";
+  }
+  if (!r.grid.metric) os << " — in frame-index units: the sweep has no focus distances";
+  os << "\n";
+  const auto& t = r.timings;
+  os << std::setprecision(2) << "timing: load " << t.load_per_frame << " ms/frame, focus measure "
+     << t.focus_per_frame << " ms/frame, accumulate " << t.accumulate_per_frame << " ms/frame, finish " << t.finish
+     << " ms, total " << std::setprecision(0) << t.total << " ms\n";
+  os.flags(flags);
+}
+
+}  // namespace focusdepth

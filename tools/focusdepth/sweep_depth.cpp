@@ -1,0 +1,74 @@
+#include "sweep_depth.hpp"
+
+#include <chrono>
+
+#include "config/config_error.hpp"
+#include "depth/heisenberg_accumulator.hpp"
+
+namespace focusdepth {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+cv::Mat upsample_nearest(const cv::Mat& grid, cv::Size size, int stride) {
+  CV_Assert(grid.type() == CV_32FC1 && stride >= 1 && !grid.empty());
+  cv::Mat out(size, CV_32F);
+  std::vector<int> col(size.width);
+  for (int x = 0; x < size.width; ++x) col[x] = std::min(x / stride, grid.cols - 1);
+  for (int y = 0; y < size.height; ++y) {
+    const float* src = grid.ptr<float>(std::min(y / stride, grid.rows - 1));
+    float* dst = out.ptr<float>(y);
+    for (int x = 0; x < size.width; ++x) dst[x] = src[col[x]];
+  }
+  return out;
+}
+
+SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const std::vector<double>& distances_m,
+                                const SweepDepthOptions& options) {
+  const auto t_start = Clock::now();
+  if (num_planes < 1) throw std::invalid_argument("estimate_sweep_depth: a sweep needs at least one plane");
+  options.focus.validate();
+  auto measure = make_focus_measure(options.focus);
+  std::optional<HeisenbergAccumulator> acc;
+  SweepDepth out;
+  out.stride = options.focus.stride;
+  cv::Mat fm;
+  double load_ms = 0, focus_ms = 0, acc_ms = 0;
+  for (int plane = 1; plane <= num_planes; ++plane) {
+    auto t0 = Clock::now();
+    const cv::Mat frame = frames.load(plane);
+    load_ms += ms_since(t0);
+    try {
+      t0 = Clock::now();
+      measure->compute(frame, fm);
+      focus_ms += ms_since(t0);
+      t0 = Clock::now();
+      if (!acc) {
+        out.frame_size = frame.size();
+        acc.emplace(fm.size(), num_planes, distances_m);
+      }
+      acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
+      acc_ms += ms_since(t0);
+    } catch (const InputError& e) {
+      throw InputError(frames.name(plane) + ": " + e.what());
+    }
+  }
+  auto t0 = Clock::now();
+  out.grid = acc->finish(options.threshold, options.refine);
+  out.timings.finish = ms_since(t0);
+  out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
+  out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);
+  if (options.all_in_focus) out.all_in_focus = acc->all_in_focus();
+  out.timings.load_per_frame = load_ms / num_planes;
+  out.timings.focus_per_frame = focus_ms / num_planes;
+  out.timings.accumulate_per_frame = acc_ms / num_planes;
+  out.timings.total = ms_since(t_start);
+  return out;
+}
+
+}  // namespace focusdepth

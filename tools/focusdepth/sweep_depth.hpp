@@ -1,0 +1,53 @@
+#pragma once
+// Depth from one focal sweep, streaming: each frame is fetched, scored by the focus measure and folded into the
+// Heisenberg accumulator before the next is fetched, so only one frame (and the accumulator's state) is ever held.
+// Shared by `focusdepth depth` (frames from files) and `focusdepth eval` (frames from the simulator).
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "depth/depth_map.hpp"
+#include "depth/depth_threshold.hpp"
+#include "focus/focus_measure.hpp"
+
+namespace focusdepth {
+
+struct SweepDepthOptions {
+  FocusMeasureParams focus;
+  DepthThreshold threshold;
+  bool refine = true;
+  bool all_in_focus = true;  // keep the sharpest pixels too (costs a frame-sized buffer)
+};
+
+struct SweepDepthTimings {  // milliseconds
+  double load_per_frame = 0, focus_per_frame = 0, accumulate_per_frame = 0, finish = 0, total = 0;
+};
+
+struct SweepDepth {
+  DepthMap grid;           // on the focus-measure grid
+  cv::Mat depth;           // frame resolution (nearest-neighbour from the grid), NaN unknown
+  cv::Mat confidence;      // frame resolution
+  cv::Mat all_in_focus;    // frame type; empty unless asked for
+  cv::Size frame_size;
+  int stride = 1;
+  SweepDepthTimings timings;
+};
+
+// The frames of a sweep, fetched one at a time. load(plane) returns plane 1..N (single channel, CV_8U/CV_16U/CV_32F)
+// or throws InputError naming it; name(plane) is how messages about that plane's frame name it.
+struct FrameSource {
+  std::function<cv::Mat(int plane)> load;
+  std::function<std::string(int plane)> name;
+};
+
+// distances_m: one per plane in plane order, or empty for frame-index units.
+SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const std::vector<double>& distances_m,
+                                const SweepDepthOptions& options);
+
+// Nearest-neighbour from a stride-s grid to `size`: pixel (y, x) takes cell (y / s, x / s), clamped to the grid
+// (FocusMeasureParams: cell (r, c) covers pixels [r·s, (r+1)·s)). NaN stays NaN.
+cv::Mat upsample_nearest(const cv::Mat& grid, cv::Size size, int stride);
+
+}  // namespace focusdepth
