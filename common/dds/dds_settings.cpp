@@ -1,0 +1,63 @@
+#include "dds/dds_settings.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace focusdepth {
+namespace {
+
+const char* env(const char* name) {
+  const char* v = std::getenv(name);
+  return (v != nullptr && *v != '\0') ? v : nullptr;
+}
+
+// FOCUSDEPTH_DDS_PROFILE / FOCUSDEPTH_DDS_DOMAIN win over the file, so a test can force a loopback profile.
+void apply_environment(DdsSettings& s) {
+  if (const char* p = env("FOCUSDEPTH_DDS_PROFILE")) {
+    s.profile_file = p;
+    s.participant_profile.clear();
+  }
+  if (const char* n = env("FOCUSDEPTH_DDS_PARTICIPANT_PROFILE")) s.participant_profile = n;
+  if (const char* d = env("FOCUSDEPTH_DDS_DOMAIN")) {
+    char* end = nullptr;
+    const long v = std::strtol(d, &end, 10);
+    if (*end != '\0' || v < 0 || v > 232) {
+      throw ConfigError(std::string("environment FOCUSDEPTH_DDS_DOMAIN: '") + d + "' is not a domain id 0..232");
+    }
+    s.domain_id = static_cast<int>(v);
+  }
+  if (!std::filesystem::is_regular_file(s.profile_file)) {
+    throw ConfigError("DDS profile file " + s.profile_file + ": not found");
+  }
+}
+
+}  // namespace
+
+std::string DdsSettings::profile_name() const {
+  if (!participant_profile.empty()) return participant_profile;
+  return "focusdepth_" + std::filesystem::path(profile_file).stem().string();
+}
+
+DdsSettings DdsSettings::from_yaml(YamlSection& section) {
+  DdsSettings s;
+  const std::string file = section.require<std::string>("profile_file");
+  const std::filesystem::path base = std::filesystem::path(section.file()).parent_path();
+  s.profile_file = std::filesystem::path(file).is_absolute() ? file : (base / file).lexically_normal().string();
+  s.participant_profile = section.get<std::string>("participant_profile", "");
+  s.domain_id = section.get<int>("domain_id", s.domain_id, Range<int>{0, 232});
+  section.finish();
+  if (!std::filesystem::is_regular_file(s.profile_file) && env("FOCUSDEPTH_DDS_PROFILE") == nullptr) {
+    section.fail("profile_file", "file " + s.profile_file + " not found");
+  }
+  apply_environment(s);
+  return s;
+}
+
+DdsSettings DdsSettings::from_environment(const std::string& default_profile_file) {
+  DdsSettings s;
+  s.profile_file = default_profile_file;
+  apply_environment(s);
+  return s;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,27 @@
+#pragma once
+// The `dds:` section of a deployment file: which Fast DDS XML profile file, which participant profile in it,
+// which domain. Pure config (no Fast DDS here), so tools can validate a deployment without DDS.
+#include <string>
+
+#include "config/yaml_section.hpp"
+
+namespace focusdepth {
+
+struct DdsSettings {
+  std::string profile_file;         // absolute, or relative to the process's working directory
+  std::string participant_profile;  // empty: "focusdepth_" + the file's stem (local.xml -> focusdepth_local)
+  int domain_id = 0;                // DDS domain, 0..232
+
+  // The participant profile to use: participant_profile, or the name derived from the file.
+  std::string profile_name() const;
+
+  // Reads `profile_file` (resolved relative to the YAML file's folder), `participant_profile`, `domain_id`.
+  // The environment may override: FOCUSDEPTH_DDS_PROFILE (a file; the profile name then follows that file unless
+  // FOCUSDEPTH_DDS_PARTICIPANT_PROFILE is set) and FOCUSDEPTH_DDS_DOMAIN, so a test or an ECU can change
+  // transport or domain without editing the deployment. Calls section.finish(); checks the file exists.
+  static DdsSettings from_yaml(YamlSection& section);
+  // Defaults for tools run without a deployment: profile deploy/dds/local.xml of the source tree, or the env.
+  static DdsSettings from_environment(const std::string& default_profile_file);
+};
+
+}  // namespace focusdepth

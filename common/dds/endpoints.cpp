@@ -1,0 +1,124 @@
+// WriterBase and ReaderBase: the type-independent half of Writer<Msg> and Reader<Msg>.
+#include <fastdds/dds/core/status/StatusMask.hpp>
+
+#include "dds/participant.hpp"
+
+namespace focusdepth {
+namespace {
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms.count() / 1000),
+                                        static_cast<std::uint32_t>(ms.count() % 1000) * 1000000u);
+}
+}  // namespace
+
+// --- WriterBase ---------------------------------------------------------------------------------------------------
+
+WriterBase::WriterBase(DdsParticipant& participant, const TopicSpec& spec, dds::TypeSupport type)
+    : participant_(participant), spec_(spec) {
+  writer_ = participant_.create_writer(spec_, type, &listener_);
+}
+
+WriterBase::~WriterBase() { participant_.delete_writer(writer_); }
+
+bool WriterBase::write_raw(void* sample) { return writer_->write(sample); }
+
+int WriterBase::matched() const {
+  std::lock_guard lock(mutex_);
+  return matched_;
+}
+
+bool WriterBase::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  return matched_cv_.wait_for(lock, timeout, [&] { return matched_ >= count; });
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  return writer_->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+}
+
+void WriterBase::Listener::on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) {
+  {
+    std::lock_guard lock(owner_.mutex_);
+    owner_.matched_ = status.current_count;
+  }
+  owner_.matched_cv_.notify_all();
+}
+
+// --- ReaderBase ---------------------------------------------------------------------------------------------------
+
+ReaderBase::ReaderBase(DdsParticipant& participant, const TopicSpec& spec, ReaderOptions options)
+    : participant_(participant), spec_(spec), options_(std::move(options)) {}
+
+ReaderBase::~ReaderBase() { close(); }
+
+void ReaderBase::open(dds::TypeSupport type, bool deliver_to_callback) {
+  dds::StatusMask mask = dds::StatusMask::subscription_matched() << dds::StatusMask::requested_deadline_missed()
+                         << dds::StatusMask::liveliness_changed();
+  if (deliver_to_callback) mask << dds::StatusMask::data_available();
+  // Held while reader_ is set, so a callback that fires during creation waits until take_raw can work.
+  std::lock_guard lock(deliver_mutex_);
+  reader_ = participant_.create_reader(spec_, type, options_.worker_id, &listener_, mask);
+  // Samples that came before the listener could run (a transient-local history) are delivered now.
+  if (deliver_to_callback) deliver();
+}
+
+void ReaderBase::close() {
+  if (reader_ == nullptr) return;
+  {
+    // After this no delivery starts, and the one running (if any) has finished.
+    std::lock_guard lock(deliver_mutex_);
+    closing_ = true;
+  }
+  reader_->set_listener(nullptr);
+  participant_.delete_reader(reader_);
+  reader_ = nullptr;
+}
+
+bool ReaderBase::take_raw(void* sample) {
+  dds::SampleInfo info;
+  while (reader_->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) return true;
+  }
+  return false;
+}
+
+int ReaderBase::matched() const {
+  std::lock_guard lock(mutex_);
+  return matched_;
+}
+
+bool ReaderBase::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  return matched_cv_.wait_for(lock, timeout, [&] { return matched_ >= count; });
+}
+
+bool ReaderBase::wait_for_data(std::chrono::milliseconds timeout) {
+  return reader_->wait_for_unread_message(to_duration(timeout));
+}
+
+void ReaderBase::Listener::on_data_available(dds::DataReader*) {
+  std::lock_guard lock(owner_.deliver_mutex_);
+  if (!owner_.closing_) owner_.deliver();
+}
+
+void ReaderBase::Listener::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) {
+  {
+    std::lock_guard lock(owner_.mutex_);
+    owner_.matched_ = status.current_count;
+  }
+  owner_.matched_cv_.notify_all();
+}
+
+void ReaderBase::Listener::on_requested_deadline_missed(dds::DataReader*,
+                                                        const dds::RequestedDeadlineMissedStatus&) {
+  if (owner_.options_.on_deadline_missed) owner_.options_.on_deadline_missed();
+}
+
+void ReaderBase::Listener::on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) {
+  if (owner_.options_.on_liveliness_changed) owner_.options_.on_liveliness_changed(status.alive_count);
+}
+
+}  // namespace focusdepth

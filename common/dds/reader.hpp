@@ -1,0 +1,105 @@
+#pragma once
+// A typed DataReader on the topic TopicTraits<Msg> names, with that topic's QoS, delivering samples to a callback
+// (on a Fast DDS listener thread) or to polling. Made by DdsParticipant::make_reader<Msg>(...); include
+// "dds/participant.hpp".
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "dds/topic_traits.hpp"
+
+namespace focusdepth {
+
+class DdsParticipant;
+
+struct ReaderOptions {
+  // FocalFrame only: receive only the frames addressed to this worker (filtered writer-side, see worker_filter.hpp).
+  std::optional<std::uint32_t> worker_id{};
+  // The topic's deadline passed without a new sample (per instance on keyed topics). Listener thread.
+  std::function<void()> on_deadline_missed{};
+  // A matched writer became alive or lost liveliness; the argument is the number of writers alive now.
+  std::function<void(int alive_writers)> on_liveliness_changed{};
+};
+
+class ReaderBase {
+ public:
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  int matched() const;  // writers currently matched
+  bool wait_for_matched(int count, std::chrono::milliseconds timeout) const;
+  // Polling readers: blocks until an unread sample is there or the timeout passed.
+  bool wait_for_data(std::chrono::milliseconds timeout);
+  const TopicSpec& spec() const { return spec_; }
+
+ protected:
+  ReaderBase(DdsParticipant& participant, const TopicSpec& spec, ReaderOptions options);
+  ~ReaderBase();
+  // Called by the derived constructor once it can take samples (so no callback reaches a half-made object).
+  void open(eprosima::fastdds::dds::TypeSupport type, bool deliver_to_callback);
+  // Called by the derived destructor first, for the same reason.
+  void close();
+  // Takes one valid sample into `sample`; false when none is left (invalid samples, e.g. disposals, are skipped).
+  bool take_raw(void* sample);
+  virtual void deliver() = 0;  // drain the reader into the callback
+
+ private:
+  class Listener : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    explicit Listener(ReaderBase& owner) : owner_(owner) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader*) override;
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override;
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+
+   private:
+    ReaderBase& owner_;
+  };
+
+  DdsParticipant& participant_;
+  const TopicSpec& spec_;
+  ReaderOptions options_;
+  Listener listener_{*this};
+  mutable std::mutex mutex_;
+  mutable std::condition_variable matched_cv_;
+  int matched_ = 0;
+  std::mutex deliver_mutex_;
+  bool closing_ = false;  // guarded by deliver_mutex_
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+template <class Msg>
+class Reader : public ReaderBase {
+ public:
+  using Callback = std::function<void(const Msg&)>;
+
+  Reader(DdsParticipant& participant, Callback on_sample, ReaderOptions options = {})
+      : ReaderBase(participant, TopicTraits<Msg>::spec, std::move(options)), on_sample_(std::move(on_sample)) {
+    open(eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Msg>::PubSubType()),
+         static_cast<bool>(on_sample_));
+  }
+  ~Reader() { close(); }
+
+  // Polling: the next valid sample, if any.
+  bool take(Msg& out) { return take_raw(&out); }
+
+ private:
+  void deliver() override {
+    while (take_raw(&scratch_)) on_sample_(scratch_);
+  }
+
+  Callback on_sample_;
+  Msg scratch_;  // reused: frames are large
+};
+
+}  // namespace focusdepth

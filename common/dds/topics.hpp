@@ -1,0 +1,62 @@
+#pragma once
+// The one place that names every topic, with its IDL type and its QoS. Every node and tool takes topic names and
+// QoS from here (through TopicTraits and DdsParticipant), never from string literals of its own; idl/README.md
+// gives the same table with the reasons. Pure data: no Fast DDS header, so any module may read it.
+#include <array>
+#include <cstdint>
+
+namespace focusdepth {
+
+enum class Reliability : std::uint8_t { reliable, best_effort };
+// transient_local: a late-joining reader gets the writer's last `history_depth` samples (per instance).
+enum class Durability : std::uint8_t { volatile_local, transient_local };
+
+struct TopicSpec {
+  const char* name;          // DDS topic name
+  const char* type;          // registered type name = the IDL's scoped name, as fastddsgen spells it
+  Reliability reliability;
+  Durability durability;
+  int history_depth;         // KEEP_LAST depth, on writer and reader (per instance on keyed topics)
+  int extra_samples;         // reader resource_limits().extra_samples: room for reliable bursts (platform notes)
+  int deadline_ms;           // 0 = none; else offered (writer) = requested (reader) period
+  int liveliness_lease_ms;   // 0 = infinite; else AUTOMATIC liveliness with this lease
+  bool keyed;                // the IDL type has @key members
+};
+
+namespace topic {
+// A lens command is acted on once and answered by a LensState; a few in flight at most.
+inline constexpr TopicSpec kLensCommand{"focusdepth/LensCommand", "focusdepth::msg::LensCommand",
+                                        Reliability::reliable, Durability::volatile_local, 8, 0, 0, 0, false};
+inline constexpr TopicSpec kLensState{"focusdepth/LensState", "focusdepth::msg::LensState",
+                                      Reliability::reliable, Durability::volatile_local, 8, 0, 0, 2000, false};
+// A reader that starts late must still learn the plan of the sweep in progress.
+inline constexpr TopicSpec kSweepInfo{"focusdepth/SweepInfo", "focusdepth::msg::SweepInfo",
+                                      Reliability::reliable, Durability::transient_local, 4, 0, 0, 0, false};
+// Frames come in bursts of one sweep; depth 8 per worker plus extra samples rides out a slow worker's hiccup.
+inline constexpr TopicSpec kFocalFrame{"focusdepth/FocalFrame", "focusdepth::msg::FocalFrame",
+                                       Reliability::reliable, Durability::volatile_local, 8, 8, 0, 0, false};
+// depth_fit takes the measures of a whole sweep (up to ~64 planes) as they come, from every worker.
+inline constexpr TopicSpec kFocusMeasure{"focusdepth/FocusMeasure", "focusdepth::msg::FocusMeasure",
+                                         Reliability::reliable, Durability::volatile_local, 64, 16, 0, 0, false};
+// One instance per worker (@key worker_id); the lease lets acquisition drop a worker that died.
+inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth::msg::WorkerStatus",
+                                         Reliability::reliable, Durability::volatile_local, 1, 0, 1000, 1500, true};
+// Only the newest map matters; the deadline and the lease tell brake_monitor that depth went stale.
+inline constexpr TopicSpec kDepthMap{"focusdepth/DepthMap", "focusdepth::msg::DepthMap",
+                                     Reliability::reliable, Durability::volatile_local, 2, 2, 500, 1000, false};
+// Sampled state at a high rate: the newest value beats a retransmitted old one.
+inline constexpr TopicSpec kVehicleState{"focusdepth/VehicleState", "focusdepth::msg::VehicleState",
+                                         Reliability::best_effort, Durability::volatile_local, 1, 0, 200, 0, false};
+// Safety output: reliable, a late joiner sees the current decision, and silence is detectable.
+inline constexpr TopicSpec kBrakeDecision{"focusdepth/BrakeDecision", "focusdepth::msg::BrakeDecision",
+                                          Reliability::reliable, Durability::transient_local, 4, 0, 500, 1000, false};
+// One instance per (service, instance); heartbeat about once a second.
+inline constexpr TopicSpec kServiceHealth{"focusdepth/ServiceHealth", "focusdepth::msg::ServiceHealth",
+                                          Reliability::reliable, Durability::transient_local, 1, 0, 3000, 3000, true};
+
+inline constexpr std::array<const TopicSpec*, 10> kAll{
+    &kLensCommand, &kLensState,     &kSweepInfo, &kFocalFrame,    &kFocusMeasure,
+    &kWorkerStatus, &kDepthMap,     &kVehicleState, &kBrakeDecision, &kServiceHealth};
+}  // namespace topic
+
+}  // namespace focusdepth

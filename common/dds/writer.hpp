@@ -1,0 +1,66 @@
+#pragma once
+// A typed DataWriter on the topic TopicTraits<Msg> names, with that topic's QoS. Made by
+// DdsParticipant::make_writer<Msg>(); include "dds/participant.hpp".
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+
+#include "dds/topic_traits.hpp"
+
+namespace focusdepth {
+
+class DdsParticipant;
+
+// The type-independent part: entity lifetime and match counting.
+class WriterBase {
+ public:
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
+
+  int matched() const;  // readers currently matched
+  // Blocks until at least `count` readers matched or the timeout passed; true if matched.
+  bool wait_for_matched(int count, std::chrono::milliseconds timeout) const;
+  // Reliable topics: blocks until every matched reader acknowledged what was written; true if so in time.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
+  const TopicSpec& spec() const { return spec_; }
+
+ protected:
+  WriterBase(DdsParticipant& participant, const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type);
+  ~WriterBase();
+  bool write_raw(void* sample);
+
+ private:
+  class Listener : public eprosima::fastdds::dds::DataWriterListener {
+   public:
+    explicit Listener(WriterBase& owner) : owner_(owner) {}
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override;
+
+   private:
+    WriterBase& owner_;
+  };
+
+  DdsParticipant& participant_;
+  const TopicSpec& spec_;
+  Listener listener_{*this};
+  mutable std::mutex mutex_;
+  mutable std::condition_variable matched_cv_;
+  int matched_ = 0;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+template <class Msg>
+class Writer : public WriterBase {
+ public:
+  explicit Writer(DdsParticipant& participant)
+      : WriterBase(participant, TopicTraits<Msg>::spec,
+                   eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Msg>::PubSubType())) {}
+  // False when DDS refused the sample (e.g. a reliable writer blocked past its max_blocking_time).
+  bool publish(const Msg& sample) { return write_raw(const_cast<Msg*>(&sample)); }
+};
+
+}  // namespace focusdepth

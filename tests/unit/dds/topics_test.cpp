@@ -1,0 +1,63 @@
+// Every topic is named once, with the type fastddsgen generates for it and QoS that can work.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "dds/topic_traits.hpp"
+#include "dds/topics.hpp"
+
+namespace focusdepth {
+namespace {
+
+TEST(Topics, NamesAndTypesAreUnique) {
+  std::set<std::string> names, types;
+  for (const TopicSpec* t : topic::kAll) {
+    EXPECT_TRUE(names.insert(t->name).second) << t->name;
+    EXPECT_TRUE(types.insert(t->type).second) << t->type;
+  }
+  EXPECT_EQ(names.size(), 10u);
+}
+
+TEST(Topics, QosIsUsable) {
+  for (const TopicSpec* t : topic::kAll) {
+    EXPECT_GE(t->history_depth, 1) << t->name;
+    EXPECT_GE(t->extra_samples, 0) << t->name;
+    EXPECT_GE(t->deadline_ms, 0) << t->name;
+    EXPECT_GE(t->liveliness_lease_ms, 0) << t->name;
+    // A transient-local late joiner needs a reliable writer to repair what it missed.
+    if (t->durability == Durability::transient_local) {
+      EXPECT_EQ(t->reliability, Reliability::reliable) << t->name;
+    }
+  }
+}
+
+// Each message type maps to a spec whose type name is the generated one and whose keyed flag matches the IDL.
+template <class Msg>
+void expect_traits_consistent() {
+  typename TopicTraits<Msg>::PubSubType type;
+  const TopicSpec& spec = TopicTraits<Msg>::spec;
+  EXPECT_STREQ(type.getName(), spec.type) << spec.name;
+  EXPECT_EQ(type.m_isGetKeyDefined, spec.keyed) << spec.name;
+  bool listed = false;
+  for (const TopicSpec* t : topic::kAll) listed = listed || t == &spec;
+  EXPECT_TRUE(listed) << spec.name << " is missing from topic::kAll";
+}
+
+TEST(Topics, EveryMessageTypeHasItsSpec) {
+  std::apply([](auto... m) { (expect_traits_consistent<decltype(m)>(), ...); },
+             std::tuple<msg::LensCommand, msg::LensState, msg::SweepInfo, msg::FocalFrame, msg::FocusMeasure,
+                        msg::WorkerStatus, msg::DepthMap, msg::VehicleState, msg::BrakeDecision,
+                        msg::ServiceHealth>{});
+}
+
+// The heavy topics must be bounded, or data sharing between processes cannot carry them.
+TEST(Topics, ImageTopicsAreBounded) {
+  EXPECT_TRUE(msg::FocalFramePubSubType().is_bounded());
+  EXPECT_TRUE(msg::FocusMeasurePubSubType().is_bounded());
+  EXPECT_TRUE(msg::DepthMapPubSubType().is_bounded());
+}
+
+}  // namespace
+}  // namespace focusdepth
