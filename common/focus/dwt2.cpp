@@ -1,6 +1,7 @@
 #include "focus/dwt2.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -47,7 +48,15 @@ void check_image(const cv::Mat& image) {
 }  // namespace
 
 int dwt_length(int n, Wavelet w) { return (n + filter_length(w) - 1) / 2; }
-int aligned_offset(Wavelet w) { return filter_length(w) / 4; }
+AlignedOffsets aligned_offsets(Wavelet w) {
+  const WaveletFilters f = wavelet_filters(w);
+  auto offset = [](std::span<const double> taps) {
+    double centroid = 0;
+    for (std::size_t j = 0; j < taps.size(); ++j) centroid += static_cast<double>(j) * taps[j] * taps[j];
+    return static_cast<int>(std::lround((centroid - 0.5) / 2.0));
+  };
+  return {offset(f.dec_lo), offset(f.dec_hi)};
+}
 int aligned_length(int n) { return (n + 1) / 2; }
 
 Dwt2::Dwt2(Wavelet w) : wavelet_(w) {
@@ -169,9 +178,17 @@ void Dwt2::compute_full(const cv::Mat& image, Dwt2Bands& out) {
 
 void Dwt2::compute_aligned(const cv::Mat& image, Dwt2Bands& out) {
   check_image(image);
-  const int off = aligned_offset(wavelet_);
-  compute(image, cv::Range(off, off + aligned_length(image.rows)), cv::Range(off, off + aligned_length(image.cols)),
-          out);
+  const AlignedOffsets off = aligned_offsets(wavelet_);
+  const int first = std::min(off.low, off.high), last = std::max(off.low, off.high);
+  const int rows = aligned_length(image.rows), cols = aligned_length(image.cols);
+  compute(image, cv::Range(first, last + rows), cv::Range(first, last + cols), union_);
+  auto cut = [&](const cv::Mat& band, int row_off, int col_off) {
+    return band(cv::Rect(col_off - first, row_off - first, cols, rows));
+  };
+  out.approx = cut(union_.approx, off.low, off.low);
+  out.horizontal = cut(union_.horizontal, off.high, off.low);  // high-pass down the columns, low-pass along rows
+  out.vertical = cut(union_.vertical, off.low, off.high);
+  out.diagonal = cut(union_.diagonal, off.high, off.high);
 }
 
 Dwt2Bands dwt2(const cv::Mat& image_f32, Wavelet w) {

@@ -6,8 +6,13 @@
 //
 // Along one axis of length n, pywt's output has floor((n + F - 1) / 2) samples (F = filter length) and
 //   out[o] = sum_j f[j] * x[2o + 1 - j]     (x mirrored beyond its ends),
-// so sample o is centred on input position 2o + 1.5 - F/2. The focus measure wants the samples centred on the pixel
-// pairs (2a, 2a+1), a = 0..ceil(n/2)-1: those are o = a + aligned_offset(w), a contiguous window of pywt's output.
+// so sample o sees inputs 2o+2-F .. 2o+1. Daubechies filters are minimum-phase, not symmetric: dec_hi's energy sits
+// near its first taps and dec_lo's near its last, so along an axis the high-pass sample o responds around input
+// 2o + 1 - c_hi and the low-pass one around 2o + 1 - c_lo (c = sum_j j f[j]^2, the energy centroid). The focus
+// measure wants every band's sample a to respond around the pixel pair (2a, 2a+1), a = 0..ceil(n/2)-1: that is
+// o = a + round((c - 1/2) / 2) for the filter used along that axis (db6: 1 for high-pass, 4 for low-pass), so the
+// four bands are four different windows of pywt's output. Without this the H and V bands of db6 would sit 7 pixels
+// apart and VWC would add up the energy of different places.
 #include <opencv2/core.hpp>
 
 #include <vector>
@@ -24,9 +29,11 @@ struct Dwt2Bands {
 };
 
 int dwt_length(int n, Wavelet w);  // pywt.dwt_coeff_len(n, F, 'symmetric')
-// First pywt sample centred on pixels (0, 1): N/2 for dbN (N odd: exactly centred; N even: one full-resolution pixel
-// late, as an even filter length has no centred sample).
-int aligned_offset(Wavelet w);
+struct AlignedOffsets {
+  int low;   // first pywt sample of the low-pass filter's output centred on pixels (0, 1)
+  int high;  // the same for the high-pass filter
+};
+AlignedOffsets aligned_offsets(Wavelet w);  // from the filters' energy centroids, within half a sample
 int aligned_length(int n);         // ceil(n / 2): one sample per pixel pair
 
 // A reusable transform: keeps its scratch rows, so computing frame after frame of one size allocates nothing.
@@ -39,7 +46,9 @@ class Dwt2 {
   void compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols, Dwt2Bands& out);
   // All of pywt's output: dwt2(image, wavelet, mode='symmetric').
   void compute_full(const cv::Mat& image, Dwt2Bands& out);
-  // The pixel-aligned window: aligned_length(rows) x aligned_length(cols) samples.
+  // The pixel-aligned bands: aligned_length(rows) x aligned_length(cols) samples each, every band cut from pywt's
+  // output at its own offsets (rows: the filter applied down the columns; cols: the one along the rows). The bands
+  // are views into this transform's scratch: valid until its next compute, so chain levels with two transforms.
   void compute_aligned(const cv::Mat& image, Dwt2Bands& out);
 
  private:
@@ -49,6 +58,7 @@ class Dwt2 {
   std::vector<int> col_map_;          // mirrored input column of each extended-row sample
   cv::Mat row_lo_, row_hi_;           // the row pass: the input rows the column pass reads, filtered and decimated
   std::vector<int> row_map_;          // for each extended row, its row in row_lo_/row_hi_
+  Dwt2Bands union_;                   // compute_aligned: the window covering all four bands' offsets
 };
 
 // Convenience: a fresh transform of a CV_32F (or 8U/16U) image, all of pywt's output.

@@ -16,7 +16,8 @@ std::optional<std::pair<std::string, std::string>> problem(const FocusMeasurePar
   if (p.stride < 1) return std::pair{"stride", "must be at least 1"};
   if (p.window < 1) return std::pair{"window", "must be at least 1"};
   if (p.kind == FocusMeasureKind::vwc) {
-    const int needed = p.levels == 2 ? 4 : 2;  // at least one band sample per window at the deepest level
+    // The deepest level's window must hold at least 2x2 band samples: a one-sample window has zero variance.
+    const int needed = p.levels == 2 ? 8 : 4;
     if (p.window < needed)
       return std::pair{"window", "vwc with " + std::to_string(p.levels) + " level(s) needs a window of at least " +
                                      std::to_string(needed) + " pixels, got " + std::to_string(p.window)};

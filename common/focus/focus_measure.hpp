@@ -23,7 +23,8 @@ std::string focus_measure_kind_name(FocusMeasureKind kind);
 struct FocusMeasureParams {
   FocusMeasureKind kind = FocusMeasureKind::vwc;
   int levels = 2;  // VWC: 1 or 2 decomposition levels
-  // Sliding window side in full-resolution pixels. VWC uses window/2 on the level-1 bands and window/4 on level 2.
+  // Sliding window side in full-resolution pixels. VWC uses window/2 on the level-1 bands and window/4 on level 2,
+  // each at least 2 (so window >= 4 for one level, >= 8 for two).
   int window = 16;
   // Output grid step in full-resolution pixels. Output cell (r, c) covers pixels [r*stride, (r+1)*stride) and the
   // measure is taken at its centre; size = ceil(H/stride) x ceil(W/stride). 2 is VWC's own grid (the level-1 bands:

@@ -7,7 +7,7 @@
 namespace focusdepth {
 
 VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
-    : params_(p), dwt_(p.wavelet) {
+    : params_(p), dwt1_(p.wavelet), dwt2_(p.wavelet) {
   params_.validate();
 }
 
@@ -60,11 +60,11 @@ void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, Clip
 
 void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {
   detail::check_focus_frame(frame, params_.window);
-  dwt_.compute_aligned(frame, level1_);
+  dwt1_.compute_aligned(frame, level1_);
   box1_.configure(level1_.horizontal.size(), params_.window / 2);
   detail_variance(level1_, box1_, fm);
   if (params_.levels >= 2) {
-    dwt_.compute_aligned(level1_.approx, level2_);
+    dwt2_.compute_aligned(level1_.approx, level2_);
     box2_.configure(level2_.horizontal.size(), params_.window / 4);
     detail_variance(level2_, box2_, variance2_);
     // Level-2 sample c covers level-1 samples 2c and 2c+1: centred at 2c + 0.5 in level-1 units, a stride-1 output.

@@ -8,8 +8,8 @@
 // level2_weight. The level-2 coefficients of an orthonormal transform carry four level-1 pixels' worth of energy
 // each; weight 1 adds them as the thesis does (energy per coefficient), 0.25 would add energy per pixel.
 //
-// The native grid is the level-1 band grid (one sample per 2x2 pixels, see aligned_offset in dwt2.hpp): the window
-// variance has no finer detail, so stride 2 is exact and stride 1 is bilinear interpolation of it.
+// The native grid is the level-1 band grid (one sample per 2x2 pixels, every band aligned on it: aligned_offsets in
+// dwt2.hpp): the window variance has no finer detail, so stride 2 is exact and stride 1 is bilinear interpolation.
 #include <opencv2/core.hpp>
 
 #include "focus/clipped_box_sum.hpp"
@@ -32,7 +32,7 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst);
 
   FocusMeasureParams params_;
-  Dwt2 dwt_;
+  Dwt2 dwt1_, dwt2_;  // one per level: compute_aligned returns views into its transform's scratch
   Dwt2Bands level1_, level2_;
   ClippedBoxSum box1_, box2_;
   GridResampler level2_up_, output_;

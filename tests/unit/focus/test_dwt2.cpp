@@ -59,12 +59,12 @@ TEST(Dwt2, AlignedIsCropOfFullAndReuseIsClean) {
     transform.compute_aligned(f.image, aligned);
     ASSERT_EQ(aligned.diagonal.rows, 9);
     ASSERT_EQ(aligned.diagonal.cols, 12);
-    const int off = aligned_offset(w);
-    const cv::Rect crop(off, off, 12, 9);
-    EXPECT_EQ(cv::norm(aligned.approx, full.approx(crop), cv::NORM_INF), 0.0);
-    EXPECT_EQ(cv::norm(aligned.horizontal, full.horizontal(crop), cv::NORM_INF), 0.0);
-    EXPECT_EQ(cv::norm(aligned.vertical, full.vertical(crop), cv::NORM_INF), 0.0);
-    EXPECT_EQ(cv::norm(aligned.diagonal, full.diagonal(crop), cv::NORM_INF), 0.0);
+    const AlignedOffsets off = aligned_offsets(w);
+    auto crop = [](int row_off, int col_off) { return cv::Rect(col_off, row_off, 12, 9); };
+    EXPECT_EQ(cv::norm(aligned.approx, full.approx(crop(off.low, off.low)), cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(aligned.horizontal, full.horizontal(crop(off.high, off.low)), cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(aligned.vertical, full.vertical(crop(off.low, off.high)), cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(aligned.diagonal, full.diagonal(crop(off.high, off.high)), cv::NORM_INF), 0.0);
   }
 }
 
@@ -89,6 +89,45 @@ TEST(Dwt2, RejectsBadImages) {
   Dwt2 t(Wavelet::db2);
   Dwt2Bands b;
   EXPECT_THROW(t.compute(cv::Mat(8, 8, CV_32F, cv::Scalar::all(1)), cv::Range(0, 6), cv::Range(0, 2), b), InputError);
+}
+
+}  // namespace
+}  // namespace focusdepth
+
+namespace focusdepth {
+namespace {
+
+double column_centroid(const cv::Mat& band) {
+  double total = 0, moment = 0;
+  for (int c = 0; c < band.cols; ++c) {
+    const double e = cv::norm(band.col(c), cv::NORM_L2SQR);
+    total += e;
+    moment += c * e;
+  }
+  return moment / total;
+}
+
+// Every aligned band's sample a responds around pixels (2a, 2a+1): a bright column there puts each band's energy
+// centroid at band column a, within 3/4 sample (db1: exactly), whichever filter runs along the rows.
+TEST(Dwt2, AlignedSamplesOfEveryBandSitOnTheirPixelPair) {
+  for (Wavelet w : {Wavelet::db1, Wavelet::db2, Wavelet::db3, Wavelet::db4, Wavelet::db5, Wavelet::db6}) {
+    for (int x : {20, 21}) {
+      SCOPED_TRACE(wavelet_name(w) + " column " + std::to_string(x));
+      cv::Mat img(16, 48, CV_32F, cv::Scalar(0));
+      img.col(x).setTo(100);
+      img.row(5).setTo(50);  // gives the horizontal and diagonal bands energy too
+      Dwt2 t(w);
+      Dwt2Bands b;
+      t.compute_aligned(img, b);
+      const double tolerance = w == Wavelet::db1 ? 0.25 + 1e-9 : 0.75;  // offsets are rounded to whole samples
+      const double column = (x - 0.5) / 2, row = (5 - 0.5) / 2;  // the pixels' positions in band samples
+      EXPECT_NEAR(column_centroid(b.vertical), column, tolerance);
+      EXPECT_NEAR(column_centroid(b.diagonal), column, tolerance);
+      EXPECT_NEAR(column_centroid(b.approx.rowRange(6, 8)), column, tolerance);  // rows away from the bright row
+      EXPECT_NEAR(column_centroid(b.horizontal.t()), row, tolerance);
+      EXPECT_NEAR(column_centroid(b.approx.colRange(0, 6).t()), row, tolerance);  // columns away from the column
+    }
+  }
 }
 
 }  // namespace
