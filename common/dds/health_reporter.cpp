@@ -1,0 +1,83 @@
+#include "dds/health_reporter.hpp"
+
+#include <limits>
+
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+namespace {
+// ServiceHealth.last_error is string<240>: a longer one would make the sample unserializable.
+constexpr std::size_t kMaxErrorLength = 240;
+}  // namespace
+
+HealthReporter::HealthReporter(DdsParticipant& participant, std::string service, std::uint32_t instance,
+                               std::chrono::milliseconds period)
+    : writer_(participant.make_writer<msg::ServiceHealth>()),
+      service_(std::move(service)),
+      instance_(instance),
+      period_(period),
+      temperature_c_(std::numeric_limits<double>::quiet_NaN()) {
+  thread_ = std::thread([this] { run(); });
+}
+
+HealthReporter::~HealthReporter() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    state_ = msg::HEALTH_STOPPING;
+  }
+  wake_.notify_all();
+  thread_.join();
+  publish_now();
+}
+
+void HealthReporter::error(const std::string& message) {
+  ++errors_;
+  std::lock_guard lock(mutex_);
+  last_error_ = message.substr(0, kMaxErrorLength);
+  if (state_ == msg::HEALTH_OK) state_ = msg::HEALTH_DEGRADED;
+}
+
+void HealthReporter::set_state(msg::HealthState state) {
+  std::lock_guard lock(mutex_);
+  state_ = state;
+}
+
+void HealthReporter::set_temperature_c(double celsius) {
+  std::lock_guard lock(mutex_);
+  temperature_c_ = celsius;
+}
+
+HealthReporter::Snapshot HealthReporter::snapshot() const {
+  std::lock_guard lock(mutex_);
+  return Snapshot{state_, received_.load(), published_.load(), errors_.load(), last_error_};
+}
+
+void HealthReporter::publish_now() {
+  msg::ServiceHealth h;
+  h.service(service_.substr(0, 32));
+  h.instance(instance_);
+  h.stamp_ns(stamp_now_ns());
+  h.received(received_.load());
+  h.published(published_.load());
+  h.errors(errors_.load());
+  {
+    std::lock_guard lock(mutex_);
+    h.state(state_);
+    h.last_error(last_error_);
+    h.temperature_c(temperature_c_);
+  }
+  writer_->publish(h);
+}
+
+void HealthReporter::run() {
+  std::unique_lock lock(mutex_);
+  while (!stop_) {
+    lock.unlock();
+    publish_now();
+    lock.lock();
+    wake_.wait_for(lock, period_, [this] { return stop_; });
+  }
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,62 @@
+// HealthReporter publishes heartbeats with its counters, turns DEGRADED on an error, and says STOPPING last.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "dds/health_reporter.hpp"
+
+namespace focusdepth {
+namespace {
+
+using namespace std::chrono_literals;
+
+DdsSettings local_settings() {
+  DdsSettings s;
+  s.profile_file = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml";
+  s.domain_id = 100 + static_cast<int>(getpid() % 120);
+  return s;
+}
+
+TEST(HealthReporter, HeartbeatsCarryCountersAndState) {
+  DdsParticipant participant(local_settings(), "test_health");
+  std::mutex mutex;
+  std::vector<msg::ServiceHealth> got;
+  auto reader = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
+    std::lock_guard lock(mutex);
+    got.push_back(h);
+  });
+  auto last = [&] {
+    std::lock_guard lock(mutex);
+    return got.empty() ? msg::ServiceHealth{} : got.back();
+  };
+  auto wait_for = [&](auto pred) {
+    for (int i = 0; i < 400 && !pred(last()); ++i) std::this_thread::sleep_for(10ms);
+    return pred(last());
+  };
+  {
+    HealthReporter health(participant, "lens_control", 2, 50ms);
+    EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.service() == "lens_control"; }));
+    EXPECT_EQ(last().instance(), 2u);
+    EXPECT_EQ(last().state(), msg::HEALTH_STARTING);
+    health.set_state(msg::HEALTH_OK);
+    health.count_received(3);
+    health.count_published();
+    EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.state() == msg::HEALTH_OK && h.received() == 3; }));
+    EXPECT_EQ(last().published(), 1u);
+    health.error("lens: no reply to PwDA within 3 tries");
+    EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.errors() == 1; }));
+    EXPECT_EQ(last().state(), msg::HEALTH_DEGRADED);
+    EXPECT_EQ(last().last_error(), "lens: no reply to PwDA within 3 tries");
+    health.error(std::string(1000, 'x'));  // longer than the IDL bound: cut, not dropped
+    EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.errors() == 2; }));
+    EXPECT_EQ(last().last_error().size(), 240u);
+  }
+  EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.state() == msg::HEALTH_STOPPING; }));
+}
+
+}  // namespace
+}  // namespace focusdepth
