@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# Shared helpers for tests/integration/test_*.sh. Source it first thing:
+#   source "$(dirname "$0")/lib.sh"; fd_init "$@"
+# fd_init re-runs the script inside a loopback-only network namespace (in_loopback_netns.sh), picks a DDS domain
+# of its own (shared memory crosses namespaces; other runs share the machine), makes a scratch folder, and stops
+# every process fd_start started when the script exits.
+set -euo pipefail
+
+FD_LIB_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+
+# fd_init BUILD_DIR SOURCE_DIR: sets FD_BUILD, FD_SOURCE, FD_TMP, FOCUSDEPTH_DDS_DOMAIN.
+fd_init() {
+  if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
+    exec "$FD_LIB_DIR/in_loopback_netns.sh" bash "$0" "$@"
+  fi
+  [[ $# -ge 2 ]] || { echo "usage: $0 BUILD_DIR SOURCE_DIR" >&2; exit 2; }
+  FD_BUILD=$(cd "$1" && pwd)
+  FD_SOURCE=$(cd "$2" && pwd)
+  FD_TMP=$(mktemp -d "${TMPDIR:-/tmp}/fd_$(basename "$0" .sh).XXXXXX")
+  export FOCUSDEPTH_DDS_DOMAIN=${FOCUSDEPTH_DDS_DOMAIN:-$((100 + RANDOM % 120))}
+  FD_PIDS=()
+  FD_NAMES=()
+  trap fd_cleanup EXIT
+}
+
+fd_log() { echo "[$(basename "$0" .sh)] $*" >&2; }
+
+# fd_fail MESSAGE: prints MESSAGE and the logs of every started process, exits 1.
+fd_fail() {
+  fd_log "FAIL: $*"
+  local i
+  for i in "${!FD_NAMES[@]}"; do
+    for f in "$FD_TMP/${FD_NAMES[$i]}.out" "$FD_TMP/${FD_NAMES[$i]}.err"; do
+      [[ -s "$f" ]] && { echo "--- $(basename "$f") (last 30 lines)" >&2; tail -n 30 "$f" >&2; }
+    done
+  done
+  exit 1
+}
+
+# fd_start NAME CMD [ARGS...]: starts CMD in the background, stdout to $FD_TMP/NAME.out, stderr to NAME.err.
+fd_start() {
+  local name=$1; shift
+  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" &
+  FD_PIDS+=("$!")
+  FD_NAMES+=("$name")
+}
+
+# fd_pid NAME: the pid fd_start recorded.
+fd_pid() {
+  local i
+  for i in "${!FD_NAMES[@]}"; do
+    [[ "${FD_NAMES[$i]}" == "$1" ]] && { echo "${FD_PIDS[$i]}"; return 0; }
+  done
+  return 1
+}
+
+# fd_wait_line FILE REGEX TIMEOUT_S: waits until a line of FILE matches REGEX (extended); prints it.
+fd_wait_line() {
+  local file=$1 regex=$2 timeout=$3 end=$((SECONDS + $3))
+  while ((SECONDS <= end)); do
+    if [[ -f "$file" ]] && grep -Eq -- "$regex" "$file"; then
+      grep -E -m1 -- "$regex" "$file"
+      return 0
+    fi
+    sleep 0.05
+  done
+  fd_log "no line matching '$regex' in $file within ${timeout}s"
+  return 1
+}
+
+# fd_stop NAME [TIMEOUT_S]: SIGTERM, wait up to TIMEOUT_S (default 10), then SIGKILL. Returns the exit status
+# (143 = killed by the TERM itself, i.e. no handler), or 124 if it had to be killed.
+fd_stop() {
+  local pid status=0 end
+  pid=$(fd_pid "$1") || return 0
+  end=$((SECONDS + ${2:-10}))
+  kill -TERM "$pid" 2>/dev/null || true
+  while kill -0 "$pid" 2>/dev/null && ((SECONDS <= end)); do sleep 0.05; done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -KILL "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    return 124
+  fi
+  wait "$pid" 2>/dev/null || status=$?
+  return "$status"
+}
+
+# fd_alive NAME: true while the process runs.
+fd_alive() { local pid; pid=$(fd_pid "$1") && kill -0 "$pid" 2>/dev/null; }
+
+fd_cleanup() {
+  local status=$? i
+  for i in "${!FD_PIDS[@]}"; do
+    kill -TERM "${FD_PIDS[$i]}" 2>/dev/null || true
+  done
+  for i in "${!FD_PIDS[@]}"; do
+    wait "${FD_PIDS[$i]}" 2>/dev/null || true
+  done
+  if [[ $status -eq 0 && -z "${FD_KEEP_TMP:-}" ]]; then rm -rf "$FD_TMP"; else fd_log "logs kept in $FD_TMP"; fi
+}
