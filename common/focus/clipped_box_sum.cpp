@@ -14,6 +14,26 @@ std::vector<float> inverse_counts(int n, int before, int after) {
   return inv;
 }
 
+// d[c] = p[c] + ... + p[c+k-1], four taps per pass so the running output is loaded and stored k/4 times, not k.
+void horizontal_sum(const float* __restrict p, float* __restrict d, int n, int k) {
+  int i = 0;
+  if (k >= 4) {
+    for (int c = 0; c < n; ++c) d[c] = (p[c] + p[c + 1]) + (p[c + 2] + p[c + 3]);
+    i = 4;
+  } else {
+    for (int c = 0; c < n; ++c) d[c] = p[c];
+    i = 1;
+  }
+  for (; i + 4 <= k; i += 4) {
+    const float* q = p + i;
+    for (int c = 0; c < n; ++c) d[c] += (q[c] + q[c + 1]) + (q[c + 2] + q[c + 3]);
+  }
+  for (; i < k; ++i) {
+    const float* q = p + i;
+    for (int c = 0; c < n; ++c) d[c] += q[c];
+  }
+}
+
 }  // namespace
 
 void ClippedBoxSum::configure(cv::Size size, int k) {
@@ -50,13 +70,7 @@ void ClippedBoxSum::sum(const cv::Mat& src, cv::Mat& dst) {
         for (int c = 0; c < cols; ++c) column_sum[c] -= s[c];
       }
     }
-    float* d = dst.ptr<float>(a);
-    const float* p = padded_.data();
-    std::copy(p, p + cols, d);
-    for (int i = 1; i < k_; ++i) {
-      const float* q = p + i;
-      for (int c = 0; c < cols; ++c) d[c] += q[c];
-    }
+    horizontal_sum(padded_.data(), dst.ptr<float>(a), cols, k_);
   }
 }
 

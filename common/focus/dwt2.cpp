@@ -37,6 +37,67 @@ void split_row(const T* src, const std::vector<int>& map, int interior_begin, in
   }
 }
 
+// Row pass for H = F/2 taps per polyphase branch: lo[t] = sum_m ce_lo[m]*even[t+m] + co_lo[m]*odd[t+m] (and hi),
+// the sums held in registers across the taps; the tap count is a template argument so the loop over t vectorises.
+template <int H>
+void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps, float* __restrict lo,
+                float* __restrict hi, int n) {
+  float cel[H], col[H], ceh[H], coh[H];  // local copies: provably unaliased by the stores
+  for (int m = 0; m < H; ++m) {
+    cel[m] = taps[m];
+    col[m] = taps[H + m];
+    ceh[m] = taps[2 * H + m];
+    coh[m] = taps[3 * H + m];
+  }
+  for (int t = 0; t < n; ++t) {
+    float sl = 0.0f, sh = 0.0f;
+    for (int m = 0; m < H; ++m) {
+      sl += cel[m] * even[t + m] + col[m] * odd[t + m];
+      sh += ceh[m] * even[t + m] + coh[m] * odd[t + m];
+    }
+    lo[t] = sl;
+    hi[t] = sh;
+  }
+}
+
+// Column pass for F taps: each output row is a weighted sum of F rows of the row pass, four bands at once.
+template <int F>
+void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo, const float* dec_hi,
+                   float* __restrict approx, float* __restrict horizontal, float* __restrict vertical,
+                   float* __restrict diagonal, int n) {
+  const float* l[F];
+  const float* h[F];
+  float fl[F], fh[F];
+  for (int j = 0; j < F; ++j) {
+    l[j] = lo_rows[j];
+    h[j] = hi_rows[j];
+    fl[j] = dec_lo[j];
+    fh[j] = dec_hi[j];
+  }
+  for (int c = 0; c < n; ++c) {
+    float sa = 0.0f, sh = 0.0f, sv = 0.0f, sd = 0.0f;
+    for (int j = 0; j < F; ++j) {
+      const float x = l[j][c], y = h[j][c];
+      sa += fl[j] * x;
+      sh += fh[j] * x;
+      sv += fl[j] * y;
+      sd += fh[j] * y;
+    }
+    approx[c] = sa;
+    horizontal[c] = sh;
+    vertical[c] = sv;
+    diagonal[c] = sd;
+  }
+}
+
+using RowKernel = void (*)(const float*, const float*, const float*, float*, float*, int);
+using ColumnKernel = void (*)(const float* const*, const float* const*, const float*, const float*, float*, float*,
+                              float*, float*, int);
+constexpr RowKernel kRowKernels[] = {row_kernel<1>, row_kernel<2>, row_kernel<3>,
+                                     row_kernel<4>, row_kernel<5>, row_kernel<6>};
+constexpr ColumnKernel kColumnKernels[] = {column_kernel<2>, column_kernel<4>,  column_kernel<6>,
+                                           column_kernel<8>, column_kernel<10>, column_kernel<12>};
+
 void check_image(const cv::Mat& image) {
   if (image.empty()) throw InputError("dwt2: empty image");
   if (image.channels() != 1)
@@ -87,13 +148,16 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
   while (interior_end > interior_begin && base_c + 2 * interior_end - 1 >= image.cols) --interior_end;
   even_.resize(np);
   odd_.resize(np);
-  float ce_lo[12], co_lo[12], ce_hi[12], co_hi[12];
+  // Polyphase taps, reversed: ce = f[2(h-1-m)+1] multiplies even[t+m], co = f[2(h-1-m)] multiplies odd[t+m].
+  float taps[4 * 6];
   for (int m = 0; m < h; ++m) {
-    ce_lo[m] = lo_[2 * (h - 1 - m) + 1];
-    co_lo[m] = lo_[2 * (h - 1 - m)];
-    ce_hi[m] = hi_[2 * (h - 1 - m) + 1];
-    co_hi[m] = hi_[2 * (h - 1 - m)];
+    taps[m] = lo_[2 * (h - 1 - m) + 1];
+    taps[h + m] = lo_[2 * (h - 1 - m)];
+    taps[2 * h + m] = hi_[2 * (h - 1 - m) + 1];
+    taps[3 * h + m] = hi_[2 * (h - 1 - m)];
   }
+  const RowKernel row_kernel = kRowKernels[h - 1];
+  const ColumnKernel column_kernel = kColumnKernels[h - 1];
 
   // Rows: the column pass reads extended rows e = 0 .. 2*nr+F-3, i.e. input rows mirror(base_r + e).
   const int base_r = 2 * out_rows.start + 2 - F;
@@ -123,23 +187,7 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
         split_row(image.ptr<float>(r), col_map_, interior_begin, interior_end, base_c, even_.data(), odd_.data(), np);
         break;
     }
-    float* lo = row_lo_.ptr<float>(r - rmin);
-    float* hi = row_hi_.ptr<float>(r - rmin);
-    const float* ev = even_.data();
-    const float* od = odd_.data();
-    for (int t = 0; t < nc; ++t) {
-      lo[t] = ce_lo[0] * ev[t] + co_lo[0] * od[t];
-      hi[t] = ce_hi[0] * ev[t] + co_hi[0] * od[t];
-    }
-    for (int m = 1; m < h; ++m) {
-      const float el = ce_lo[m], ol = co_lo[m], eh = ce_hi[m], oh = co_hi[m];
-      const float* e = ev + m;
-      const float* o = od + m;
-      for (int t = 0; t < nc; ++t) {
-        lo[t] += el * e[t] + ol * o[t];
-        hi[t] += eh * e[t] + oh * o[t];
-      }
-    }
+    row_kernel(even_.data(), odd_.data(), taps, row_lo_.ptr<float>(r - rmin), row_hi_.ptr<float>(r - rmin), nc);
   }
 
   // Column pass: output row t = sum_j f[j] * extended row (2t + F - 1 - j), a weighted sum of whole rows.
@@ -147,27 +195,16 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
   out.horizontal.create(nr, nc, CV_32F);
   out.vertical.create(nr, nc, CV_32F);
   out.diagonal.create(nr, nc, CV_32F);
+  const float* lo_rows[12];
+  const float* hi_rows[12];
   for (int t = 0; t < nr; ++t) {
-    float* a = out.approx.ptr<float>(t);
-    float* hz = out.horizontal.ptr<float>(t);
-    float* v = out.vertical.ptr<float>(t);
-    float* d = out.diagonal.ptr<float>(t);
-    std::fill(a, a + nc, 0.0f);
-    std::fill(hz, hz + nc, 0.0f);
-    std::fill(v, v + nc, 0.0f);
-    std::fill(d, d + nc, 0.0f);
     for (int j = 0; j < F; ++j) {
       const int e = row_map_[2 * t + F - 1 - j];
-      const float* rl = row_lo_.ptr<float>(e);
-      const float* rh = row_hi_.ptr<float>(e);
-      const float fl = lo_[j], fh = hi_[j];
-      for (int c = 0; c < nc; ++c) {
-        a[c] += fl * rl[c];
-        hz[c] += fh * rl[c];
-        v[c] += fl * rh[c];
-        d[c] += fh * rh[c];
-      }
+      lo_rows[j] = row_lo_.ptr<float>(e);
+      hi_rows[j] = row_hi_.ptr<float>(e);
     }
+    column_kernel(lo_rows, hi_rows, lo_.data(), hi_.data(), out.approx.ptr<float>(t), out.horizontal.ptr<float>(t),
+                  out.vertical.ptr<float>(t), out.diagonal.ptr<float>(t), nc);
   }
 }
 
