@@ -136,7 +136,9 @@ std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::
     if (static_cast<int>(pending_total_) >= config_.max_pending_measures) {
       reject(where + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
     }
-    s.pending.push_back(m);
+    PlaneMeasure held = m;
+    held.fm = m.fm.clone();  // the caller's map may be a view into a sample it reuses
+    s.pending.push_back(std::move(held));
     ++pending_total_;
     return out;
   }

@@ -1,0 +1,152 @@
+#include "depth_fit_node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "config/config_error.hpp"
+#include "dds/stamp.hpp"
+#include "io/atomic_output.hpp"
+#include "io/depth_colormap.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr const char* kService = "depth_fit";
+constexpr std::size_t kMaxPngBacklog = 4;  // a slow disk drops pictures, never holds depth back
+
+DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
+
+void copy_mat(const cv::Mat& m, std::vector<float>& out) {
+  out.resize(m.total());
+  for (int r = 0; r < m.rows; ++r) std::copy(m.ptr<float>(r), m.ptr<float>(r) + m.cols, out.begin() + r * m.cols);
+}
+
+}  // namespace
+
+DepthFitNode::DepthFitNode(const DdsSettings& dds, const DepthFitConfig& config)
+    : config_(config),
+      participant_(dds, kService),
+      map_writer_(participant_.make_writer<msg::DepthMap>()),
+      health_(participant_, kService, 0, std::chrono::milliseconds(static_cast<int>(config.health_period_s * 1000))),
+      core_(config) {
+  if (!config_.png_dir.empty()) std::filesystem::create_directories(config_.png_dir);
+  info_reader_ = participant_.make_reader<msg::SweepInfo>([this](const msg::SweepInfo& s) { on_sweep_info(s); });
+  measure_reader_ =
+      participant_.make_reader<msg::FocusMeasure>([this](const msg::FocusMeasure& m) { on_measure(m); });
+  health_.set_state(msg::HEALTH_OK);
+}
+
+DepthFitNode::~DepthFitNode() {
+  measure_reader_.reset();
+  info_reader_.reset();
+}
+
+void DepthFitNode::on_sweep_info(const msg::SweepInfo& info) {
+  SweepPlanInfo plan;
+  plan.sweep_id = info.sweep_id();
+  plan.plane_count = static_cast<int>(info.plane_count());
+  plan.distance_m = info.distance_m();
+  std::lock_guard lock(mutex_);
+  health_.count_received();
+  try {
+    publish(core_.on_sweep_info(plan, now()));
+  } catch (const InputError& e) {
+    health_.error(e.what());
+    std::fprintf(stderr, "depth_fit: rejected SweepInfo: %s\n", e.what());
+  }
+}
+
+void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
+  std::lock_guard lock(mutex_);
+  health_.count_received();
+  try {
+    if (static_cast<std::uint64_t>(m.width()) * m.height() != m.values().size()) {
+      throw InputError("sweep " + std::to_string(m.sweep_id()) + " plane " + std::to_string(m.plane_index()) +
+                       ": FocusMeasure of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
+                       " carries " + std::to_string(m.values().size()) + " values");
+    }
+    PlaneMeasure pm;
+    pm.sweep_id = m.sweep_id();
+    pm.plane_index = static_cast<int>(m.plane_index());
+    // A view into the sample: the accumulator folds or copies it before the reader reuses the buffer.
+    pm.fm = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
+                    const_cast<float*>(m.values().data()));
+    pm.frame_stamp_ns = m.frame_stamp_ns();
+    publish(core_.on_measure(pm, now()));
+  } catch (const InputError& e) {
+    health_.error(e.what());
+    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", e.what());
+  }
+}
+
+void DepthFitNode::publish(std::vector<SweepResult> results) {
+  for (SweepResult& r : results) {
+    const std::uint64_t stamp = stamp_now_ns();
+    out_.stamp_ns(stamp);
+    out_.sweep_id(r.sweep_id);
+    out_.width(static_cast<std::uint32_t>(r.map.depth.cols));
+    out_.height(static_cast<std::uint32_t>(r.map.depth.rows));
+    out_.metric(r.map.metric);
+    copy_mat(r.map.depth, out_.depth());
+    copy_mat(r.map.confidence, out_.confidence());
+    out_.coverage(r.map.coverage);
+    out_.frames_used(static_cast<std::uint32_t>(r.frames_used));
+    out_.frames_expected(static_cast<std::uint32_t>(r.frames_expected));
+    out_.complete(r.complete);
+    out_.missing_planes().assign(r.missing_planes.begin(), r.missing_planes.end());
+    out_.latency_s(r.first_frame_stamp_ns == 0 ? 0.0 : stamp_seconds_between(r.first_frame_stamp_ns, stamp));
+    if (map_writer_->publish(out_)) {
+      health_.count_published();
+    } else {
+      health_.error("sweep " + std::to_string(r.sweep_id) + ": DepthMap not accepted by DDS");
+    }
+    if (!r.complete) {
+      std::fprintf(stderr, "depth_fit: sweep %u incomplete (%s): %d of %d frames\n", r.sweep_id, r.reason.c_str(),
+                   r.frames_used, r.frames_expected);
+    }
+    if (!config_.png_dir.empty() && !r.map.depth.empty() && png_queue_.size() < kMaxPngBacklog) {
+      png_queue_.push_back(std::move(r));
+    }
+  }
+}
+
+void DepthFitNode::write_pngs() {
+  for (;;) {
+    SweepResult r;
+    {
+      std::lock_guard lock(mutex_);
+      if (png_queue_.empty()) return;
+      r = std::move(png_queue_.front());
+      png_queue_.pop_front();
+    }
+    DepthColormapStyle style;
+    style.metric = r.map.metric;
+    char name[64];
+    std::snprintf(name, sizeof name, "depth_%06u.png", r.sweep_id);
+    try {
+      write_image_atomically((std::filesystem::path(config_.png_dir) / name).string(),
+                             render_depth_colormap(r.map.depth, style));
+    } catch (const InputError& e) {
+      health_.error(e.what());
+    }
+  }
+}
+
+void DepthFitNode::spin(const volatile std::sig_atomic_t& stop) {
+  using Clock = DepthFitCore::Clock;
+  while (stop == 0) {
+    {
+      std::lock_guard lock(mutex_);
+      publish(core_.on_timer(Clock::now()));
+    }
+    write_pngs();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::lock_guard lock(mutex_);
+  publish(core_.flush());  // what is in flight goes out marked incomplete, not silently dropped
+}
+
+}  // namespace focusdepth

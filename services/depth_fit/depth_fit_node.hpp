@@ -1,0 +1,48 @@
+#pragma once
+// depth_fit's DDS node: SweepInfo + FocusMeasure → DepthFitCore → DepthMap (and optionally a colour PNG per sweep);
+// a periodic check finishes timed-out sweeps; ServiceHealth heartbeat.
+#include <csignal>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+
+#include <focusdepth.h>
+
+#include "dds/health_reporter.hpp"
+#include "dds/participant.hpp"
+#include "depth_fit_core.hpp"
+
+namespace focusdepth {
+
+class DepthFitNode {
+ public:
+  DepthFitNode(const DdsSettings& dds, const DepthFitConfig& config);
+  ~DepthFitNode();
+  DepthFitNode(const DepthFitNode&) = delete;
+  DepthFitNode& operator=(const DepthFitNode&) = delete;
+
+  // Checks sweep timeouts and writes PNGs until `stop` becomes non-zero.
+  void spin(const volatile std::sig_atomic_t& stop);
+
+ private:
+  void on_sweep_info(const msg::SweepInfo& info);  // listener threads
+  void on_measure(const msg::FocusMeasure& m);
+  void publish(std::vector<SweepResult> results);  // called with mutex_ held
+  void write_pngs();
+
+  DepthFitConfig config_;
+  DdsParticipant participant_;  // first: destroyed last
+  std::unique_ptr<Writer<msg::DepthMap>> map_writer_;
+  HealthReporter health_;
+
+  std::mutex mutex_;  // guards everything below: the readers' listeners may run on different threads
+  DepthFitCore core_;
+  msg::DepthMap out_;                 // reused: large
+  std::deque<SweepResult> png_queue_;  // written by spin(), off the latency path
+
+  std::unique_ptr<Reader<msg::SweepInfo>> info_reader_;  // last: no callback before the rest exists
+  std::unique_ptr<Reader<msg::FocusMeasure>> measure_reader_;
+};
+
+}  // namespace focusdepth

@@ -1,0 +1,144 @@
+#include "focus_measure_node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "camera/focal_frame_codec.hpp"
+#include "config/config_error.hpp"
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr const char* kService = "focus_measure";
+
+}  // namespace
+
+FocusMeasureNode::FocusMeasureNode(const DdsSettings& dds, std::uint32_t worker_id, const FocusWorkerConfig& config,
+                                   const FocusMeasureParams& focus)
+    : worker_id_(worker_id),
+      config_(config),
+      participant_(dds, std::string(kService) + "_" + std::to_string(worker_id)),
+      measure_writer_(participant_.make_writer<msg::FocusMeasure>()),
+      status_writer_(participant_.make_writer<msg::WorkerStatus>()),
+      health_(participant_, kService, worker_id,
+              std::chrono::milliseconds(static_cast<int>(config.health_period_s * 1000))),
+      core_(focus) {
+  worker_ = std::thread([this] { work(); });
+  ReaderOptions options;
+  options.worker_id = worker_id_;
+  frame_reader_ = participant_.make_reader<msg::FocalFrame>([this](const msg::FocalFrame& f) { on_frame(f); },
+                                                            options);
+  health_.set_state(msg::HEALTH_OK);
+  publish_status();
+}
+
+FocusMeasureNode::~FocusMeasureNode() {
+  frame_reader_.reset();  // no more frames
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void FocusMeasureNode::on_frame(const msg::FocalFrame& frame) {
+  {
+    std::unique_lock lock(mutex_);
+    // A full queue holds the listener, and through reliable flow control the writer: frames wait, they are not lost.
+    queue_cv_.wait(lock, [&] { return stopping_ || static_cast<int>(queue_.size()) < config_.queue_capacity; });
+    if (stopping_) return;
+    queue_.push_back(frame);
+  }
+  health_.count_received();
+  queue_cv_.notify_all();
+}
+
+void FocusMeasureNode::work() {
+  for (;;) {
+    msg::FocalFrame frame;
+    {
+      std::unique_lock lock(mutex_);
+      queue_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping with nothing left
+      frame = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+    }
+    queue_cv_.notify_all();
+    process(frame);
+    busy_ = false;
+    publish_status();
+  }
+}
+
+void FocusMeasureNode::process(const msg::FocalFrame& frame) {
+  const std::string label = "sweep " + std::to_string(frame.sweep_id()) + " plane " +
+                            std::to_string(frame.plane_index());
+  std::optional<std::string> error;
+  {
+    std::lock_guard lock(mutex_);  // the operator runs on this thread only; the lock covers the counters
+    try {
+      const cv::Mat image = decode_focal_frame(frame);  // a view into `frame`, which outlives it
+      error = core_.process(image, label, fm_);
+    } catch (const InputError& e) {
+      error = std::string(e.what());
+      core_.count_error(*error);
+    }
+  }
+  if (error) {
+    std::fprintf(stderr, "focus_measure %u: rejected frame: %s\n", worker_id_, error->c_str());
+    health_.error(*error);
+    return;
+  }
+  out_.stamp_ns(stamp_now_ns());
+  out_.sweep_id(frame.sweep_id());
+  out_.plane_index(frame.plane_index());
+  out_.worker_id(worker_id_);
+  out_.frame_stamp_ns(frame.stamp_ns());
+  out_.focus_distance_m(frame.focus_distance_m());
+  out_.width(static_cast<std::uint32_t>(fm_.cols));
+  out_.height(static_cast<std::uint32_t>(fm_.rows));
+  out_.stride(static_cast<std::uint32_t>(core_.stride()));
+  std::vector<float>& values = out_.values();
+  values.resize(fm_.total());
+  if (fm_.isContinuous()) {
+    std::copy(fm_.ptr<float>(), fm_.ptr<float>() + fm_.total(), values.begin());
+  } else {
+    for (int r = 0; r < fm_.rows; ++r) std::copy(fm_.ptr<float>(r), fm_.ptr<float>(r) + fm_.cols, &values[r * fm_.cols]);
+  }
+  if (measure_writer_->publish(out_)) {
+    health_.count_published();
+  } else {
+    health_.error(label + ": FocusMeasure not accepted by DDS");
+  }
+}
+
+void FocusMeasureNode::publish_status() {
+  msg::WorkerStatus s;
+  s.worker_id(worker_id_);
+  s.stamp_ns(stamp_now_ns());
+  std::lock_guard lock(mutex_);
+  s.backlog(static_cast<std::uint32_t>(queue_.size() + (busy_ ? 1 : 0)));
+  s.processed(core_.counters().processed);
+  s.errors(core_.counters().errors);
+  status_writer_->publish(s);
+}
+
+void FocusMeasureNode::spin(const volatile std::sig_atomic_t& stop) {
+  using Clock = std::chrono::steady_clock;
+  const auto status_period = std::chrono::duration<double>(config_.status_period_s);
+  Clock::time_point next_status = Clock::now();
+  while (stop == 0) {
+    const Clock::time_point now = Clock::now();
+    if (now >= next_status) {
+      publish_status();
+      next_status = now + std::chrono::duration_cast<Clock::duration>(status_period);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+}  // namespace focusdepth
