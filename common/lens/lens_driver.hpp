@@ -15,7 +15,7 @@ namespace focusdepth {
 struct LensDriverOptions {
   std::chrono::milliseconds reply_timeout{100};
   int attempts = 3;                            // tries per exchange (>= 1)
-  std::optional<LensFirmware> firmware;        // expected type; nullopt = take what `H` says
+  std::optional<LensFirmware> firmware{};      // expected type; nullopt = take what `H` says
   double temperature_lower_c = 20.0;           // user range, sent with PwTA before focal-power mode
   double temperature_upper_c = 60.0;
 };
