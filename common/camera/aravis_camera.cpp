@@ -35,6 +35,26 @@ struct AravisCamera::Impl {
   // GigE Vision 1.x block ids are 16 bit (wrap 65535 → 1); other transports report 64-bit ids.
   FrameSequenceMonitor sequence{0};
   StreamCounters counted;
+  StreamCounters last_stream;  // the stream's statistics when it was last destroyed (stop), so they outlive it
+
+  // The stream's own statistics (zero without a stream).
+  StreamCounters stream_statistics() const {
+    if (stream == nullptr) return last_stream;
+    StreamCounters c;
+    guint64 completed = 0, failures = 0, underruns = 0;
+    arv_stream_get_statistics(stream, &completed, &failures, &underruns);
+    c.completed = completed;
+    c.failures = failures;
+    c.underruns = underruns;
+    const guint n = arv_stream_get_n_infos(stream);
+    for (guint i = 0; i < n; ++i) {
+      if (arv_stream_get_info_type(stream, i) != G_TYPE_UINT64) continue;
+      c.stream_info[or_empty(arv_stream_get_info_name(stream, i))] = arv_stream_get_info_uint64(stream, i);
+    }
+    if (auto it = c.stream_info.find("n_resent_packets"); it != c.stream_info.end()) c.resent_packets = it->second;
+    if (auto it = c.stream_info.find("n_missing_packets"); it != c.stream_info.end()) c.missing_packets = it->second;
+    return c;
+  }
 
   const std::string& dev() const { return settings.device; }
 
@@ -204,6 +224,7 @@ void AravisCamera::stop() {
     impl_->acquiring = false;
   }
   if (impl_->stream) {
+    impl_->last_stream = impl_->stream_statistics();
     g_object_unref(impl_->stream);  // frees the queued buffers
     impl_->stream = nullptr;
   }
@@ -242,23 +263,12 @@ std::optional<GrabbedFrame> AravisCamera::grab(std::chrono::milliseconds timeout
 }
 
 StreamCounters AravisCamera::counters() const {
-  StreamCounters c = impl_->counted;
+  StreamCounters c = impl_->stream_statistics();
+  c.grabbed = impl_->counted.grabbed;
+  c.timeouts = impl_->counted.timeouts;
+  c.incomplete = impl_->counted.incomplete;
   c.dropped = impl_->sequence.dropped();
   c.out_of_order = impl_->sequence.out_of_order();
-  if (ArvStream* s = impl_->stream) {
-    guint64 completed = 0, failures = 0, underruns = 0;
-    arv_stream_get_statistics(s, &completed, &failures, &underruns);
-    c.completed = completed;
-    c.failures = failures;
-    c.underruns = underruns;
-    const guint n = arv_stream_get_n_infos(s);
-    for (guint i = 0; i < n; ++i) {
-      if (arv_stream_get_info_type(s, i) != G_TYPE_UINT64) continue;
-      c.stream_info[or_empty(arv_stream_get_info_name(s, i))] = arv_stream_get_info_uint64(s, i);
-    }
-    if (auto it = c.stream_info.find("n_resent_packets"); it != c.stream_info.end()) c.resent_packets = it->second;
-    if (auto it = c.stream_info.find("n_missing_packets"); it != c.stream_info.end()) c.missing_packets = it->second;
-  }
   return c;
 }
 

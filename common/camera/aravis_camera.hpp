@@ -86,6 +86,7 @@ class AravisCamera {
   std::optional<GrabbedFrame> grab(std::chrono::milliseconds timeout);
   std::optional<GrabbedFrame> grab() { return grab(std::chrono::milliseconds(settings().timeout_ms)); }
 
+  // The stream's statistics are those of the current (or last stopped) stream; the rest count since construction.
   StreamCounters counters() const;
 
  private:

@@ -60,6 +60,7 @@ TEST_F(AravisCameraFake, StreamsFramesOfTheConfiguredSizeWithConsecutiveIds) {
   EXPECT_EQ(c.dropped, frames.back().frame_id - frames.front().frame_id - 4);  // the id span beyond 5 frames
   camera.stop();
   EXPECT_FALSE(camera.running());
+  EXPECT_GE(camera.counters().completed, 5u);  // the stream's statistics outlive the stream
 }
 
 TEST_F(AravisCameraFake, GrabWithoutFramesTimesOutAndIsCounted) {

@@ -1,0 +1,38 @@
+#include "fake_camera_link.hpp"
+
+#include <cmath>
+
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+
+FakeCameraLink::FakeCameraLink(const DdsSettings& settings, SceneCamera& camera)
+    : camera_(camera), participant_(settings, "fake_camera") {
+  vehicle_ = participant_.make_writer<msg::VehicleState>();
+  lens_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) { on_lens_state(s); });
+}
+
+FakeCameraLink::~FakeCameraLink() {
+  lens_.reset();  // no callback after this
+  vehicle_.reset();
+}
+
+void FakeCameraLink::on_lens_state(const msg::LensState& state) {
+  // A failed command leaves the lens where it was; the image follows what the lens did, not what was asked.
+  if (state.status() != msg::LENS_OK || !std::isfinite(state.applied_power_dpt())) {
+    ++ignored_;
+    return;
+  }
+  camera_.set_focal_power(state.applied_power_dpt());
+  ++applied_;
+}
+
+void FakeCameraLink::publish_vehicle_state() {
+  msg::VehicleState v;
+  v.stamp_ns(stamp_now_ns());
+  v.speed_mps(camera_.approach_speed_mps());
+  v.accel_mps2(0.0);
+  vehicle_->publish(v);
+}
+
+}  // namespace focusdepth
