@@ -50,19 +50,6 @@ DepthThreshold DepthThreshold::parse(const std::string& spec) {
   return t;
 }
 
-bool DepthThreshold::accepts(double sigma2, double depth) const {
-  if (std::isnan(sigma2) || std::isnan(depth)) return false;
-  switch (kind) {
-    case Kind::none:
-      return true;
-    case Kind::fixed:
-      return sigma2 <= value;
-    case Kind::variable:
-      return sigma2 <= slope * depth + shift;  // §3.2.3: far surfaces are less localised, so allow more
-  }
-  return false;
-}
-
 std::string DepthThreshold::to_string() const {
   std::ostringstream out;
   out.precision(17);

@@ -4,6 +4,7 @@
 //
 // σ² here is always the NORMALISED uncertainty of HeisenbergAccumulator (N · eq. 3.13, a flat curve gives 1), so a
 // threshold means the same for a 40-plane and a 200-plane sweep.
+#include <cmath>
 #include <string>
 
 namespace focusdepth {
@@ -17,7 +18,19 @@ struct DepthThreshold {
   static DepthThreshold parse(const std::string& spec);
 
   // True when a pixel with this σ² and depth keeps its depth. A NaN σ² or depth is never accepted.
-  bool accepts(double sigma2, double depth) const;
+  // Inline: finish() asks once per cell.
+  bool accepts(double sigma2, double depth) const {
+    if (std::isnan(depth)) return false;
+    switch (kind) {
+      case Kind::none:
+        return !std::isnan(sigma2);
+      case Kind::fixed:
+        return sigma2 <= value;
+      case Kind::variable:
+        return sigma2 <= slope * depth + shift;  // §3.2.3: far surfaces are less localised, so allow more
+    }
+    return false;
+  }
 
   // The spec again, in the form parse() reads (round-trips).
   std::string to_string() const;

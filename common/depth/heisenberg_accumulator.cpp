@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -75,6 +76,31 @@ void fold_row(const FoldRow& r, int width, float plane, float c) {
     }
     r.last[x] = v;
   }
+}
+
+// The first value of a CV_32F map that is negative, NaN or infinite. (cv::checkRange does the same one value at a
+// time and cost as much as folding the map.)
+std::optional<cv::Point> first_bad_value(const cv::Mat& fm) {
+  for (int y = 0; y < fm.rows; ++y) {
+    const float* f = fm.ptr<float>(y);
+    int x = 0;
+    bool row_ok = true;
+#if CV_SIMD128
+    const cv::v_float32x4 zero = cv::v_setzero_f32(), top = cv::v_setall_f32(FLT_MAX);
+    cv::v_float32x4 all_ok = zero == zero;
+    for (; x + 4 <= fm.cols; x += 4) {
+      const cv::v_float32x4 v = cv::v_load(f + x);
+      all_ok = all_ok & (v >= zero) & (v <= top);  // both false for NaN
+    }
+    row_ok = cv::v_check_all(all_ok);
+#endif
+    for (; x < fm.cols; ++x) row_ok = row_ok && f[x] >= 0 && f[x] <= FLT_MAX;
+    if (row_ok) continue;
+    for (x = 0; x < fm.cols; ++x) {
+      if (!(f[x] >= 0 && f[x] <= FLT_MAX)) return cv::Point(x, y);
+    }
+  }
+  return std::nullopt;
 }
 
 std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
@@ -171,10 +197,9 @@ void HeisenbergAccumulator::validate(int plane, const cv::Mat& fm, const cv::Mat
     fail_plane(plane, "focus-measure map is " + size_text(fm.size()) + " " + type_text(fm.type()) + ", expected " +
                           size_text(fm_size_) + " CV_32FC1");
   }
-  cv::Point bad;
-  if (!cv::checkRange(fm, true, &bad, 0.0, DBL_MAX)) {
-    fail_plane(plane, "focus-measure value " + std::to_string(fm.at<float>(bad)) + " at (" + std::to_string(bad.x) +
-                          "," + std::to_string(bad.y) + ") is negative or not finite");
+  if (const auto bad = first_bad_value(fm)) {
+    fail_plane(plane, "focus-measure value " + std::to_string(fm.at<float>(*bad)) + " at (" + std::to_string(bad->x) +
+                          "," + std::to_string(bad->y) + ") is negative or not finite");
   }
   if (received_count_ > 0 && frame.empty() == frames_given_) {
     fail_plane(plane, frames_given_ ? "no frame, but earlier planes came with one"
@@ -282,6 +307,12 @@ const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& sc
 }
 
 DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine) const {
+  DepthMap out;
+  finish(threshold, refine, out);
+  return out;
+}
+
+void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine, DepthMap& out) const {
   if (received_count_ == 0) throw InputError("HeisenbergAccumulator: finish() before any plane was added");
   State scratch;
   const State& s = folded_view(scratch);
@@ -293,7 +324,28 @@ DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool ref
     spread[static_cast<std::size_t>(k)] = s.q2 - 2 * c0 * s.q1 + s.n * c0 * c0;
   }
 
-  DepthMap out;
+  // 1 / (diopters of plane k±1 − diopters of plane k): fractional plane index of a refined peak without a division.
+  std::vector<double> inv_gap_up(spread.size(), 0.0), inv_gap_down(spread.size(), 0.0);
+  for (int k = 2; k < num_planes_ && metric(); ++k) {
+    const double xk = diopters_[static_cast<std::size_t>(k - 1)];
+    inv_gap_up[static_cast<std::size_t>(k)] = 1.0 / (diopters_[static_cast<std::size_t>(k)] - xk);
+    inv_gap_down[static_cast<std::size_t>(k)] = 1.0 / (diopters_[static_cast<std::size_t>(k - 2)] - xk);
+  }
+
+  // ln(FM(k∓1) / FM(k)) for the refinement, in whole-map vectorised passes (a scalar log per cell would cost more
+  // than everything else in finish()). The floor keeps the logs finite; cells whose neighbour is not positive are
+  // not refined anyway.
+  cv::Mat& log_below = log_below_;
+  cv::Mat& log_above = log_above_;
+  if (refine) {
+    cv::divide(s.below, s.max_fm, log_below);
+    cv::divide(s.above, s.max_fm, log_above);
+    cv::max(log_below, FLT_MIN, log_below);
+    cv::max(log_above, FLT_MIN, log_above);
+    cv::log(log_below, log_below);
+    cv::log(log_above, log_above);
+  }
+
   out.metric = metric();
   out.depth.create(fm_size_, CV_32F);
   out.confidence.create(fm_size_, CV_32F);
@@ -312,6 +364,8 @@ DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool ref
     float* conf = out.confidence.ptr<float>(y);
     float* sig = out.sigma2.ptr<float>(y);
     float* peak = out.peak_index.ptr<float>(y);
+    const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
+    const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
     for (int x = 0; x < fm_size_.width; ++x) {
       if (!(mx[x] > 0)) {  // all-zero curve: nothing to localise
         depth[x] = sig[x] = peak[x] = kNaN;
@@ -332,30 +386,30 @@ DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool ref
           const double xk = diopters_[static_cast<std::size_t>(k - 1)];
           const double xl = diopters_[static_cast<std::size_t>(k - 2)];
           const double xh = diopters_[static_cast<std::size_t>(k)];
-          if (const auto v = gaussian_peak(xl, below[x], xk, mx[x], xh, above[x])) {
+          if (const auto v = gaussian_vertex(xl, l_below[x], xk, xh, l_above[x])) {
             d = 1.0 / *v;
-            // Back to a fractional plane index, linearly in diopters between the peak and the neighbour it moved to.
-            const bool toward_high = (*v - xk) * (xh - xk) > 0;
-            p = toward_high ? k + (*v - xk) / (xh - xk) : k - (*v - xk) / (xl - xk);
+            // Back to a fractional plane index, linearly in diopters toward the neighbour the peak moved to.
+            // The side is a coin toss to the branch predictor, so it is selected by arithmetic.
+            const double shift = *v - xk;
+            const double up = shift * (xh - xk) > 0 ? 1.0 : 0.0;
+            p = k + shift * (up * inv_gap_up[static_cast<std::size_t>(k)] -
+                             (1.0 - up) * inv_gap_down[static_cast<std::size_t>(k)]);
           }
-        } else if (const auto v = gaussian_peak(k - 1, below[x], k, mx[x], k + 1, above[x])) {
+        } else if (const auto v = gaussian_vertex(k - 1, l_below[x], k, k + 1, l_above[x])) {
           d = p = *v;
         }
       }
       sig[x] = static_cast<float>(sigma2);
       peak[x] = static_cast<float>(p);
-      if (threshold.accepts(sigma2, d)) {
-        depth[x] = static_cast<float>(d);
-        conf[x] = static_cast<float>(std::clamp(1.0 - std::sqrt(sigma2), 0.0, 1.0));
-        ++known;
-      } else {
-        depth[x] = kNaN;
-        conf[x] = 0;
-      }
+      // Selects rather than branches: whether a cell passes is as good as random to the branch predictor.
+      const bool keep = threshold.accepts(sigma2, d);
+      const double c = std::clamp(1.0 - std::sqrt(sigma2), 0.0, 1.0);
+      depth[x] = keep ? static_cast<float>(d) : kNaN;
+      conf[x] = keep ? static_cast<float>(c) : 0.0f;
+      known += keep;
     }
   }
   out.coverage = static_cast<double>(known) / static_cast<double>(fm_size_.area());
-  return out;
 }
 
 cv::Mat HeisenbergAccumulator::all_in_focus() const {

@@ -56,6 +56,10 @@ class HeisenbergAccumulator {
 
   // The depth map of the planes received so far (at least one). refine: sub-frame Gaussian interpolation.
   DepthMap finish(const DepthThreshold& threshold, bool refine = true) const;
+  // The same into `out`, reusing its buffers when they have the right size and type (a service that keeps one
+  // DepthMap saves four fresh allocations, whose page faults cost more than the arithmetic). Nothing else may hold a
+  // reference to those buffers. Not for concurrent calls on one accumulator (shares scratch).
+  void finish(const DepthThreshold& threshold, bool refine, DepthMap& out) const;
 
   // Each full-resolution pixel from the plane that is sharpest in its focus-measure cell; the type of the frames
   // given; empty if none were given.
@@ -102,6 +106,7 @@ class HeisenbergAccumulator {
   State state_;
   int next_plane_ = 1;  // lowest plane not folded yet
   std::map<int, HeldPlane> held_;
+  mutable cv::Mat log_below_, log_above_;  // finish() scratch, kept so that repeated finishes allocate nothing
   std::vector<bool> received_;
   int received_count_ = 0;
   // All-in-focus geometry, fixed by the first frame.
