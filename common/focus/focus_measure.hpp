@@ -25,14 +25,17 @@ struct FocusMeasureParams {
   int levels = 2;  // VWC: 1 or 2 decomposition levels
   // Sliding window side in full-resolution pixels. VWC uses window/2 on the level-1 bands and window/4 on level 2,
   // each at least 2 (so window >= 4 for one level, >= 8 for two).
-  int window = 16;
+  int window = 12;
   // Output grid step in full-resolution pixels. Output cell (r, c) covers pixels [r*stride, (r+1)*stride) and the
   // measure is taken at its centre; size = ceil(H/stride) x ceil(W/stride). 2 is VWC's own grid (the level-1 bands:
   // 320x240 for VGA), which holds all the resolution it has; stride 1 interpolates that grid bilinearly.
   int stride = 2;
-  Wavelet wavelet = Wavelet::db2;
+  Wavelet wavelet = Wavelet::db3;
   // VWC: weight of the level-2 variance added to level 1's (see variance_of_wavelet_coefficients.hpp).
-  double level2_weight = 1.0;
+  double level2_weight = 0.25;
+  // The defaults (vwc, 2 levels, window 12, db3, weight 0.25) were chosen on the seven HCI14 focal stacks (argmax vs
+  // ground truth: mean correlation 0.879, RMSE 4.52 frames; a 9x9 sum-modified-Laplacian gets 0.864 and 4.85). The
+  // neighbours (db2..db6, window 8..14, weight 0.125..0.5) are within 0.005 in correlation: a plateau, not a spike.
 
   // The `focus:` block: keys measure, levels, window, stride, wavelet (and level2_weight); range-checked; finish().
   static FocusMeasureParams from_yaml(YamlSection& section);

@@ -34,18 +34,24 @@ void run(benchmark::State& state, const FocusMeasureParams& p) {
   state.SetLabel(std::to_string(fm.cols) + "x" + std::to_string(fm.rows));
 }
 
-FocusMeasureParams params(FocusMeasureKind kind, int levels = 2, int stride = 2, Wavelet w = Wavelet::db2) {
+// The defaults (window, wavelet, stride 2) with the given kind, levels and stride.
+FocusMeasureParams params(FocusMeasureKind kind, int levels = 2, int stride = 2) {
   FocusMeasureParams p;
   p.kind = kind;
   p.levels = levels;
   p.stride = stride;
+  return p;
+}
+
+FocusMeasureParams with_wavelet(FocusMeasureParams p, Wavelet w) {
   p.wavelet = w;
   return p;
 }
 
 void BM_Vwc_L1L2(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc)); }
 void BM_Vwc_L1(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 1)); }
-void BM_Vwc_L1L2_db6(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 2, 2, Wavelet::db6)); }
+void BM_Vwc_L1L2_db1(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db1)); }
+void BM_Vwc_L1L2_db6(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db6)); }
 void BM_Vwc_L1L2_stride1(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 2, 1)); }
 void BM_Lapm(benchmark::State& s) { run(s, params(FocusMeasureKind::lapm)); }
 void BM_Teng(benchmark::State& s) { run(s, params(FocusMeasureKind::teng)); }
@@ -113,6 +119,7 @@ void BM_Vwc_L1L2_OpenCvReference(benchmark::State& state) {
 BENCHMARK(BM_Vwc_L1L2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_OpenCvReference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Vwc_L1L2_db1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_db6)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_stride1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lapm)->Unit(benchmark::kMicrosecond);

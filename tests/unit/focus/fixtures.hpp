@@ -8,7 +8,7 @@
 #include <string>
 #include <tuple>
 
-namespace focusdepth::testing {
+namespace focusdepth {
 
 struct PywtFixture {
   cv::Mat image;                                                    // CV_32F
@@ -51,4 +51,4 @@ inline PywtFixture load_pywt_fixture(const std::string& name) {
   return f;
 }
 
-}  // namespace focusdepth::testing
+}  // namespace focusdepth

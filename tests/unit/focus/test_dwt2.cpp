@@ -22,7 +22,7 @@ class Dwt2VersusPywt : public ::testing::TestWithParam<const char*> {};
 
 // dwt2 equals pywt.dwt2(mode='symmetric') to 1e-4 for db1..db6; level 2 is dwt2 of level 1's approximation.
 TEST_P(Dwt2VersusPywt, BothLevelsEveryWavelet) {
-  const testing::PywtFixture f = testing::load_pywt_fixture(GetParam());
+  const PywtFixture f = load_pywt_fixture(GetParam());
   for (Wavelet w : kAll) {
     SCOPED_TRACE(wavelet_name(w));
     cv::Mat input = f.image;
@@ -48,7 +48,7 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, Dwt2VersusPywt, ::testing::Values("dwt2_17x23
 // The aligned window is exactly the crop of pywt's output the header promises, and a reused transform gives the
 // same result as a fresh one (scratch carries nothing over).
 TEST(Dwt2, AlignedIsCropOfFullAndReuseIsClean) {
-  const testing::PywtFixture f = testing::load_pywt_fixture("dwt2_17x23.txt");
+  const PywtFixture f = load_pywt_fixture("dwt2_17x23.txt");
   for (Wavelet w : kAll) {
     SCOPED_TRACE(wavelet_name(w));
     Dwt2 transform(w);
