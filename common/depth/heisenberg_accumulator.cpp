@@ -154,6 +154,7 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
 void HeisenbergAccumulator::reset() {
   init_state(state_);
   next_plane_ = 1;
+  for (auto& [plane, held] : held_) spare_.push_back(std::move(held));
   held_.clear();
   received_.assign(static_cast<std::size_t>(num_planes_) + 1, false);
   received_count_ = 0;
@@ -235,13 +236,17 @@ void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fra
   received_[static_cast<std::size_t>(plane)] = true;
   ++received_count_;
   if (plane != next_plane_) {  // early: keep a copy until its predecessors are folded
-    held_.emplace(plane, HeldPlane{fm.clone(), frame.empty() ? cv::Mat() : frame.clone()});
+    HeldPlane h = take_spare();
+    fm.copyTo(h.fm);
+    if (!frame.empty()) frame.copyTo(h.frame);
+    held_.emplace(plane, std::move(h));
     return;
   }
   fold(state_, plane, fm, frame);
   ++next_plane_;
   for (auto it = held_.begin(); it != held_.end() && it->first == next_plane_; it = held_.erase(it)) {
     fold(state_, it->first, it->second.fm, it->second.frame);
+    spare_.push_back(std::move(it->second));
     ++next_plane_;
   }
 }
@@ -285,6 +290,15 @@ void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const c
       }
     }
   }
+}
+
+// A buffer for a held map: a recycled one when there is one, because fresh memory costs a page fault per 4 KiB
+// (on the reference machine more than the copy itself).
+HeisenbergAccumulator::HeldPlane HeisenbergAccumulator::take_spare() {
+  if (spare_.empty()) return HeldPlane{};
+  HeldPlane h = std::move(spare_.back());
+  spare_.pop_back();
+  return h;
 }
 
 const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& scratch) const {

@@ -9,12 +9,18 @@
 // and is reported NORMALISED, multiplied by n, so that a flat curve gives 1 whatever the number of planes (a delta
 // gives 0). With a partial sweep every sum, n included, runs over the planes received.
 //
-// Order independence, exactly (bit for bit): floating-point sums depend on the order of their terms, so maps are
-// folded into the state in plane order. A map that arrives before its predecessors is kept (copied) until they have
-// come; in-order arrival therefore keeps a single map (the previous one, whose values are FM(k−1) when plane k becomes
-// the argmax), and k+1 is read when plane k+1 is folded. Reverse-order arrival keeps the whole sweep. finish() on a
-// sweep with holes folds the kept maps past the hole, in plane order, into a copy of the state, so its result depends
-// only on the set of maps received, never on their order.
+// The sums are kept in float about the sweep's centre (c = i − (N+1)/2, which shrinks the terms that cancel in
+// S2 − 2 i0 S1 + i0² S0) and combined in double: against a double-precision batch computation σ² is off by a few
+// 1e-6 absolute (3.3e-6 worst measured over 200 planes), far below any useful threshold.
+//
+// Order independence, exactly (bit for bit). Floating-point sums depend on the order of their terms, so keeping a
+// map only until its two index neighbours have arrived (enough for max, argmax and FM(k±1)) would still make σ²
+// depend on arrival order in its last bits. Instead maps are folded in plane order: a map that arrives before its
+// predecessors is copied and held until they have come. In-order arrival holds nothing beyond the previous map
+// (whose values are FM(k−1) when plane k becomes the argmax; FM(k+1) is read when plane k+1 is folded); a few
+// workers' jitter holds a few maps; reverse order, or a plane lost early, holds the rest of the sweep.
+// finish() on a sweep with holes folds the held maps past each hole, in plane order, into a copy of the state (so
+// it costs one fold per held map), and the result depends only on the set of maps received, never on their order.
 //
 // Depth: the argmax plane (ties go to the lowest index). With refinement, a Gaussian through the peak and its two
 // neighbours (gaussian_peak.hpp). Blur is symmetric in diopters, not metres, so with focus distances the abscissae are
@@ -65,7 +71,7 @@ class HeisenbergAccumulator {
   // given; empty if none were given.
   cv::Mat all_in_focus() const;
 
-  // Forget every plane (sizes and distances stay), ready for the next sweep.
+  // Forget every plane (sizes and distances stay), ready for the next sweep. Buffers are kept for reuse.
   void reset();
 
   cv::Size fm_size() const { return fm_size_; }
@@ -92,6 +98,7 @@ class HeisenbergAccumulator {
   };
 
   void validate(int plane, const cv::Mat& fm, const cv::Mat& frame) const;
+  HeldPlane take_spare();
   void init_state(State& s) const;
   void fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const;
   // The state with every held map folded in (a copy only when maps are held).
@@ -106,6 +113,7 @@ class HeisenbergAccumulator {
   State state_;
   int next_plane_ = 1;  // lowest plane not folded yet
   std::map<int, HeldPlane> held_;
+  std::vector<HeldPlane> spare_;  // buffers of held maps already folded, reused (kept across reset())
   mutable cv::Mat log_below_, log_above_;  // finish() scratch, kept so that repeated finishes allocate nothing
   std::vector<bool> received_;
   int received_count_ = 0;
