@@ -1,0 +1,306 @@
+#include "sim/sweep_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "sim/defocus_blur.hpp"
+#include "sim/procedural_texture.hpp"
+#include "sim/scratch_buffer.hpp"
+#include "sim/sensor_noise.hpp"
+
+namespace focusdepth {
+namespace {
+
+// Blur margins are planned for focal planes down to this distance (nearer planes still render, with the margin
+// capped, which can only darken the outermost pixels of a very blurred surface that continues out of frame).
+constexpr double kNearestPlanM = 0.2;
+constexpr int kMaxMarginPx = 384;
+// Procedural textures are generated at most this many texels on their long side.
+constexpr double kMaxTexels = 2048.0;
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// Fraction of each pixel [origin+i, origin+i+1) covered by the interval [a, b): exact anti-aliased edges.
+std::vector<float> coverage(int origin, int n, double a, double b) {
+  std::vector<float> c(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double lo = std::max<double>(origin + i, a), hi = std::min<double>(origin + i + 1, b);
+    c[static_cast<std::size_t>(i)] = static_cast<float>(std::max(0.0, hi - lo));
+  }
+  return c;
+}
+
+std::vector<cv::Mat> build_pyramid(cv::Mat base) {
+  std::vector<cv::Mat> p{std::move(base)};
+  while (std::max(p.back().cols, p.back().rows) > 8) {
+    cv::Mat half;
+    cv::resize(p.back(), half, cv::Size(std::max(1, p.back().cols / 2), std::max(1, p.back().rows / 2)), 0, 0,
+               cv::INTER_AREA);
+    p.push_back(std::move(half));
+  }
+  return p;
+}
+
+// out = premultiplied + (1 − alpha)·out on `region` (image coordinates), from a blurred sprite whose pixel (0, 0)
+// lies at `origin`.
+void composite_over(cv::Mat& out, const cv::Mat& blurred, cv::Point origin, const cv::Rect& region) {
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    float* o = out.ptr<float>(y);
+    const cv::Vec2f* s = blurred.ptr<cv::Vec2f>(y - origin.y);
+    for (int x = region.x; x < region.x + region.width; ++x) {
+      const cv::Vec2f& pa = s[x - origin.x];
+      o[x] = pa[0] + (1.0f - pa[1]) * o[x];
+    }
+  }
+}
+
+}  // namespace
+
+SweepRenderer::SweepRenderer(Scene scene, TwoLensOptics optics) : scene_(std::move(scene)), optics_(optics) {
+  if (scene_.depth_map) prepare_depth_slices();
+  else prepare_layers();
+}
+
+SweepRenderer::SweepRenderer(Scene scene)
+    : SweepRenderer(scene, TwoLensOptics(scene.optics.value_or(OpticsParams{}))) {}
+
+int SweepRenderer::max_margin_px(double distance_m) const {
+  const double sigma = std::max(optics_.total_blur_px(distance_m, kNearestPlanM),
+                                optics_.total_blur_px(distance_m, std::numeric_limits<double>::infinity()));
+  return std::min(defocus_margin_px(sigma), kMaxMarginPx);
+}
+
+void SweepRenderer::prepare_layers() {
+  const double f = scene_.focal_length_px();
+  layers_.reserve(scene_.layers.size());
+  for (const SceneLayer& layer : scene_.layers) {
+    // Texels enough for the layer's closest approach, so an approaching surface never looks blurred by upsampling.
+    const double near = layer.nearest_distance_m();
+    const double w = layer.size_m.width * f / near, h = layer.size_m.height * f / near;
+    const double scale = std::min(1.0, kMaxTexels / std::max(w, h));
+    const cv::Size texels(std::max(1, static_cast<int>(std::ceil(w * scale))),
+                          std::max(1, static_cast<int>(std::ceil(h * scale))));
+    const LayerTexture& t = layer.texture;
+    cv::Mat base;
+    switch (t.kind) {
+      case LayerTexture::Kind::file: base = t.image; break;
+      case LayerTexture::Kind::checkerboard: base = checkerboard_texture(texels, t.squares); break;
+      case LayerTexture::Kind::noise:
+        // scale_px image pixels at distance_m are scale_px·distance_m/near texels at the closest approach.
+        base = value_noise_texture(texels, t.scale_px * scale * layer.distance_m / near, t.seed);
+        break;
+      case LayerTexture::Kind::flat: base = flat_texture(cv::Size(4, 4), t.value); break;
+    }
+    LayerSource source;
+    source.pyramid = build_pyramid(base);
+    source.moving = layer.approach_speed_mps != 0.0;
+    if (!source.moving)
+      source.cached = project_layer(layer, source, layer.distance_m, max_margin_px(layer.distance_m));
+    layers_.push_back(std::move(source));
+  }
+}
+
+SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, const LayerSource& source,
+                                                   double distance_m, int margin_px) const {
+  // Pinhole projection: x right, y up in metres → pixel edges at integer coordinates, the axis at the image centre.
+  const double f = scene_.focal_length_px() / distance_m;
+  const double w_px = layer.size_m.width * f, h_px = layer.size_m.height * f;
+  const double u0 = 0.5 * scene_.image_size.width + (layer.center_m.x - 0.5 * layer.size_m.width) * f;
+  const double v0 = 0.5 * scene_.image_size.height - (layer.center_m.y + 0.5 * layer.size_m.height) * f;
+
+  Sprite sprite;
+  sprite.distance_m = distance_m;
+  const cv::Rect bounds(static_cast<int>(std::floor(u0)), static_cast<int>(std::floor(v0)), 0, 0);
+  const cv::Rect content(bounds.x, bounds.y, static_cast<int>(std::ceil(u0 + w_px)) - bounds.x,
+                         static_cast<int>(std::ceil(v0 + h_px)) - bounds.y);
+  const cv::Rect room(-margin_px, -margin_px, scene_.image_size.width + 2 * margin_px,
+                      scene_.image_size.height + 2 * margin_px);
+  const cv::Rect box =
+      cv::Rect(content.x - margin_px, content.y - margin_px, content.width + 2 * margin_px,
+               content.height + 2 * margin_px) & room;
+  if (box.empty() || (content & room).empty()) return sprite;
+  sprite.rect = box;
+  sprite.content = content & room;
+
+  // The smallest pyramid level still at least as fine as the projection keeps bilinear sampling alias-free enough.
+  std::size_t level = 0;
+  for (std::size_t k = source.pyramid.size(); k-- > 0;) {
+    if (source.pyramid[k].cols >= w_px && source.pyramid[k].rows >= h_px) {
+      level = k;
+      break;
+    }
+  }
+  const cv::Mat& tex = source.pyramid[level];
+  const double sx = w_px / tex.cols, sy = h_px / tex.rows;
+  // Texel centre (i + 0.5) lands at u0 + sx·(i + 0.5) in edge coordinates, i.e. minus 0.5 in OpenCV's centre ones.
+  const cv::Matx23d to_box(sx, 0, u0 + 0.5 * sx - 0.5 - box.x, 0, sy, v0 + 0.5 * sy - 0.5 - box.y);
+  cv::Mat warped;
+  cv::warpAffine(tex, warped, to_box, box.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+
+  const auto ax = coverage(box.x, box.width, u0, u0 + w_px);
+  const auto ay = coverage(box.y, box.height, v0, v0 + h_px);
+  sprite.premultiplied_alpha.create(box.size(), CV_32FC2);
+  for (int y = 0; y < box.height; ++y) {
+    const float* t = warped.ptr<float>(y);
+    cv::Vec2f* o = sprite.premultiplied_alpha.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const float a = ax[static_cast<std::size_t>(x)] * ay[static_cast<std::size_t>(y)];
+      o[x] = cv::Vec2f(t[x] * a, a);
+    }
+  }
+  return sprite;
+}
+
+void SweepRenderer::prepare_depth_slices() {
+  const DepthMapSurface& dm = *scene_.depth_map;
+  double d_min = std::numeric_limits<double>::infinity(), d_max = 0;
+  for (int y = 0; y < dm.depth.rows; ++y)
+    for (int x = 0; x < dm.depth.cols; ++x) {
+      const float d = dm.depth.at<float>(y, x);
+      if (std::isnan(d)) continue;
+      d_min = std::min<double>(d_min, d);
+      d_max = std::max<double>(d_max, d);
+    }
+  const int margin = std::max(max_margin_px(d_min), max_margin_px(d_max));
+  // Reflected padding stands in for the scene beyond the frame, which blurs into its edges.
+  cv::Mat depth, aif;
+  cv::copyMakeBorder(dm.depth, depth, margin, margin, margin, margin, cv::BORDER_REFLECT_101);
+  cv::copyMakeBorder(dm.all_in_focus, aif, margin, margin, margin, margin, cv::BORDER_REFLECT_101);
+
+  // Slices equal in diopters (blur is near-linear in 1/o, eq. 3.25); each renders at its pixels' mean diopter, so a
+  // surface of one depth renders exactly.
+  const double p_lo = 1.0 / d_max, p_hi = 1.0 / d_min;
+  const int n = (p_hi - p_lo) < 1e-9 ? 1 : scene_.depth_map->slices;
+  cv::Mat index(depth.size(), CV_32SC1);
+  std::vector<cv::Rect> box(static_cast<std::size_t>(n));
+  std::vector<double> sum_p(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x);
+      int k = -1;
+      if (!std::isnan(d)) {
+        const double p = 1.0 / d;
+        k = n == 1 ? 0 : std::clamp(static_cast<int>((p - p_lo) / (p_hi - p_lo) * n), 0, n - 1);
+        const auto ku = static_cast<std::size_t>(k);
+        box[ku] = count[ku] == 0 ? cv::Rect(x, y, 1, 1) : (box[ku] | cv::Rect(x, y, 1, 1));
+        sum_p[ku] += p;
+        ++count[ku];
+      }
+      index.at<int>(y, x) = k;
+    }
+
+  const cv::Rect padded(0, 0, depth.cols, depth.rows);
+  for (int k = 0; k < n; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    if (count[ku] == 0) continue;
+    Sprite s;
+    s.distance_m = count[ku] / sum_p[ku];
+    const int m = max_margin_px(s.distance_m);
+    cv::Rect r(box[ku].x - m, box[ku].y - m, box[ku].width + 2 * m, box[ku].height + 2 * m);
+    r &= padded;
+    s.premultiplied_alpha = cv::Mat::zeros(r.size(), CV_32FC2);
+    for (int y = 0; y < r.height; ++y) {
+      const int* idx = index.ptr<int>(y + r.y);
+      const float* a = aif.ptr<float>(y + r.y);
+      cv::Vec2f* o = s.premultiplied_alpha.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < r.width; ++x)
+        if (idx[x + r.x] == k) o[x] = cv::Vec2f(a[x + r.x], 1.0f);
+    }
+    s.rect = r - cv::Point(margin, margin);
+    s.content = box[ku] - cv::Point(margin, margin);
+    slices_.push_back(std::move(s));
+  }
+}
+
+std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time_s, double plane_m,
+                                                                     std::vector<Sprite>& scratch) const {
+  struct Entry {
+    double distance;
+    std::size_t order;
+    const Sprite* sprite;
+  };
+  std::vector<Entry> entries;
+  scratch.clear();
+  scratch.reserve(layers_.size());
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const LayerSource& src = layers_[i];
+    if (!src.moving) {
+      entries.push_back({src.cached.distance_m, i, &src.cached});
+      continue;
+    }
+    const SceneLayer& layer = scene_.layers[i];
+    const double d = layer.distance_at(time_s);
+    const int margin =
+        plane_m > 0 ? std::min(defocus_margin_px(optics_.total_blur_px(d, plane_m)), kMaxMarginPx) : 0;
+    scratch.push_back(project_layer(layer, src, d, margin));
+    entries.push_back({d, i, &scratch.back()});
+  }
+  for (std::size_t i = 0; i < slices_.size(); ++i) entries.push_back({slices_[i].distance_m, i, &slices_[i]});
+  // Far to near; at equal distance the later surface is drawn later, i.e. in front.
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.distance > b.distance; });
+  std::vector<const Sprite*> out;
+  for (const Entry& e : entries)
+    if (!e.sprite->rect.empty()) out.push_back(e.sprite);
+  return out;
+}
+
+void SweepRenderer::irradiance_into(cv::Mat& out, double plane_m, double time_s) const {
+  if (!(plane_m > 0.0)) throw std::invalid_argument("SweepRenderer: plane distance must be > 0");
+  const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
+  out.setTo(cv::Scalar::all(0));
+  std::vector<Sprite> scratch;
+  thread_local cv::Mat blurred_pool;
+  for (const Sprite* s : surfaces_at(time_s, plane_m, scratch)) {
+    const double sigma = optics_.total_blur_px(s->distance_m, plane_m);  // eq. 3.25 + floor
+    const int m = defocus_margin_px(sigma);
+    // Only what can reach the image after blurring is blurred, and only the visible part is kept.
+    const cv::Rect spread(s->content.x - m, s->content.y - m, s->content.width + 2 * m, s->content.height + 2 * m);
+    const cv::Rect reach = s->rect & spread & cv::Rect(-m, -m, image.width + 2 * m, image.height + 2 * m);
+    const cv::Rect visible = reach & image;
+    if (visible.empty()) continue;
+    cv::Mat blurred = scratch_view(blurred_pool, visible.size(), CV_32FC2);
+    defocus_blur(s->premultiplied_alpha(reach - s->rect.tl()), blurred, sigma, visible - reach.tl());
+    composite_over(out, blurred, visible.tl(), visible);
+  }
+}
+
+cv::Mat SweepRenderer::render_irradiance(double plane_m, double time_s) const {
+  cv::Mat out(scene_.image_size, CV_32FC1);
+  irradiance_into(out, plane_m, time_s);
+  return out;
+}
+
+cv::Mat SweepRenderer::render(double plane_m, std::uint64_t seed, double time_s) const {
+  thread_local cv::Mat irradiance_pool;
+  cv::Mat irradiance = scratch_view(irradiance_pool, scene_.image_size, CV_32FC1);
+  irradiance_into(irradiance, plane_m, time_s);
+  return apply_sensor_noise(irradiance, scene_.noise, splitmix64(scene_.seed ^ splitmix64(seed)));
+}
+
+cv::Mat SweepRenderer::ground_truth_depth(double time_s) const {
+  if (scene_.depth_map) return scene_.depth_map->depth.clone();
+  const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
+  cv::Mat depth(scene_.image_size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Sprite> scratch;
+  for (const Sprite* s : surfaces_at(time_s, 0.0, scratch)) {
+    const cv::Rect visible = s->rect & image;
+    for (int y = visible.y; y < visible.y + visible.height; ++y) {
+      float* d = depth.ptr<float>(y);
+      const cv::Vec2f* pa = s->premultiplied_alpha.ptr<cv::Vec2f>(y - s->rect.y);
+      for (int x = visible.x; x < visible.x + visible.width; ++x)
+        if (pa[x - s->rect.x][1] > 0.5f) d[x] = static_cast<float>(s->distance_m);
+    }
+  }
+  return depth;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,68 @@
+#pragma once
+// Renders what the camera sees of a Scene with the focus at one plane: each surface blurred by the two-lens PSF
+// (eq. 3.25 plus the blur floor, as a Gaussian), composited far to near so that nearer surfaces hide farther ones
+// (their blurred edges overlap what is behind, as a real defocused occluder does), then sensor noise and 8-bit
+// quantisation. Static surfaces are warped once, at construction; a moving layer is warped per frame from a texture
+// pyramid. render() is const and keeps no state, so one renderer can serve several threads.
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "optics/two_lens_optics.hpp"
+#include "sim/scene.hpp"
+
+namespace focusdepth {
+
+class SweepRenderer {
+ public:
+  SweepRenderer(Scene scene, TwoLensOptics optics);
+  // With the scene's own optics block, or the default optics if it has none.
+  explicit SweepRenderer(Scene scene);
+
+  cv::Size image_size() const { return scene_.image_size; }
+  const Scene& scene() const { return scene_; }
+  const TwoLensOptics& optics() const { return optics_; }
+
+  // One frame focused at plane_m (> 0), at scene time time_s (moving layers), noise drawn from `seed` (mixed with
+  // the scene's seed). CV_8U grey; equal arguments give equal frames.
+  cv::Mat render(double plane_m, std::uint64_t seed, double time_s = 0.0) const;
+  // The noise-free irradiance of the same frame, CV_32F, 1.0 = a white surface.
+  cv::Mat render_irradiance(double plane_m, double time_s = 0.0) const;
+  // CV_32F metres: the nearest surface's distance per pixel (where its coverage exceeds half), NaN where none.
+  cv::Mat ground_truth_depth(double time_s = 0.0) const;
+
+ private:
+  // A surface on a rectangle of the image plane: premultiplied irradiance and coverage (alpha) as 2 channels.
+  // `rect` is in image pixels and may reach outside the image, so that out-of-frame texture blurs into it.
+  struct Sprite {
+    cv::Rect rect;                // the pixels stored: `content` grown by a blur margin
+    cv::Rect content;             // where the surface is (non-zero coverage)
+    cv::Mat premultiplied_alpha;  // CV_32FC2
+    double distance_m = 0;
+  };
+  struct LayerSource {
+    std::vector<cv::Mat> pyramid;  // the texture, then each level half the size
+    bool moving = false;
+    Sprite cached;                 // static layers only
+  };
+
+  void prepare_layers();
+  void prepare_depth_slices();
+  // The texture of `layer` projected at `distance_m`, on its bounding box grown by margin_px (room for the blur) and
+  // clipped to the image grown by margin_px.
+  Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px) const;
+  // Every surface at time_s, in compositing order (far to near). Moving layers are built into `scratch`.
+  std::vector<const Sprite*> surfaces_at(double time_s, double plane_m, std::vector<Sprite>& scratch) const;
+  // The irradiance of one frame into `out` (CV_32F of image_size()).
+  void irradiance_into(cv::Mat& out, double plane_m, double time_s) const;
+  // The widest blur margin a surface at distance_m can need for any plane nearer than infinity.
+  int max_margin_px(double distance_m) const;
+
+  Scene scene_;
+  TwoLensOptics optics_;
+  std::vector<LayerSource> layers_;
+  std::vector<Sprite> slices_;  // depth-map scenes
+};
+
+}  // namespace focusdepth
