@@ -15,3 +15,38 @@ lens_control:
   retries: 3                         # per command, on bad CRC / bad echo / short read / timeout
   health_period_s: 1.0               # ServiceHealth heartbeat (and temperature) period
   instance: 0
+
+focus_measure:                       # each worker (focus_measure --worker-id K); the operator itself is `focus:`
+  queue_capacity: 16                 # frames held between DDS and the operator; full → DDS flow control holds the writer
+  status_period_s: 0.2               # WorkerStatus at least this often (also after every frame)
+  health_period_s: 1.0
+
+depth_fit:
+  method: heisenberg                 # argmax + Heisenberg σ² (thesis §3.2.1), streaming; the only method so far
+  threshold: none                    # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1)
+  refine: true                       # sub-plane Gaussian peak in diopters
+  sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete
+  max_sweeps_in_flight: 4
+  max_pending_measures: 256          # measures held while their SweepInfo is on its way
+  png_dir: ""                        # colour depth maps (depth_NNNNNN.png) here when set; the demo passes out/
+  health_period_s: 1.0
+
+brake_monitor:
+  roi_x0: 0.25                       # region of interest, fractions of the map (x to the right, y down)
+  roi_y0: 0.25
+  roi_x1: 0.75
+  roi_y1: 1.0
+  min_pixels: 150                    # an obstacle is the nearest depth at least this many ROI pixels reach …
+  outlier_fraction: 0.02             # … or this fraction of the valid ROI pixels, whichever is more
+  min_confidence: 0.0
+  max_range_m: 20.0
+  reaction_time_s: 0.5               # stopping distance = v·t + v²/(2a) + margin
+  deceleration_mps2: 6.0
+  margin_m: 1.0
+  warn_lead_s: 1.0                   # WARN this much travel time before BRAKE
+  depth_deadline_s: 1.5              # FAULT when no usable DepthMap for this long
+  startup_grace_s: 15.0              # first DepthMap due this long after start
+  vehicle_timeout_s: 1.0             # FAULT when the speed is older than this
+  check_period_s: 0.02
+  health_period_s: 1.0
+  print_decisions: true              # one line per decision on stdout

@@ -13,6 +13,6 @@ if(TARGET focusdepth_dds)
   file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)
   if(dds_cmd_sources)
     target_sources(focusdepth PRIVATE ${dds_cmd_sources})
-    target_link_libraries(focusdepth PRIVATE focusdepth_dds)
+    target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # replay: FocalFrame pixels
   endif()
 endif()
