@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "config/deployment_file.hpp"
 #include "brake_monitor_node.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    YamlSection root = YamlSection::load_file(argv[2]);
+    YamlSection root = load_deployment(argv[2]);
     YamlSection dds_section = root.section("dds", true);
     YamlSection own_section = root.section("brake_monitor", true);
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "config/deployment_file.hpp"
 #include "config/config_error.hpp"
 #include "depth_fit_node.hpp"
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    YamlSection root = YamlSection::load_file(config_path);
+    YamlSection root = load_deployment(config_path);
     YamlSection dds_section = root.section("dds", true);
     YamlSection own_section = root.section("depth_fit", true);
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "config/deployment_file.hpp"
 #include "focus_measure_node.hpp"
 
 namespace {
@@ -30,9 +31,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    YamlSection root = YamlSection::load_file(config_path);
+    YamlSection root = load_deployment(config_path);
     YamlSection dds_section = root.section("dds", true);
-    YamlSection focus_section = root.section("focus", true);
+    YamlSection focus_section = root.section("focus");
     YamlSection own_section = root.section("focus_measure", true);
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);
     const FocusMeasureParams focus = FocusMeasureParams::from_yaml(focus_section);

@@ -1,0 +1,149 @@
+#pragma once
+// The sweep state machine of acquisition, with no DDS and no camera in it: events in (LensState replies, grab
+// results, WorkerStatus reports, a worker lost, the clock), actions out (publish SweepInfo, send a LensCommand,
+// trigger and grab, publish a frame to a worker, a sweep finished). The node performs the actions and feeds back the
+// results, so every rule here — waiting for the lens, retries and timeouts, worker choice, resending the frames of a
+// vanished worker — is tested with plain data.
+//
+// One sweep: SweepInfo, then for each plane: LensCommand → the matching LensState (same sweep and plane, LENS_OK,
+// settled, applied power within tolerance) → trigger and grab → the frame to the least loaded live worker.
+// A lens that does not answer in time gets the command again (lens_retries), then the sweep is aborted; a lens that
+// reports an error aborts it at once; a trigger that brings no frame is repeated (grab_retries), then the sweep is
+// aborted. An aborted sweep is reported (sweep_finished with aborted = true, and an error); the frames it did publish
+// stay published, so depth_fit reports that sweep incomplete with the missing planes.
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "acquisition_params.hpp"
+#include "optics/focal_sweep_plan.hpp"
+#include "worker_pool.hpp"
+
+namespace focusdepth {
+
+// A LensState, reduced to what the sequencing needs.
+struct LensReply {
+  std::uint32_t sweep_id = 0;
+  std::uint32_t plane_index = 0;
+  bool ok = false;  // LENS_OK
+  bool settled = false;
+  double applied_power_dpt = 0;
+  std::string message;  // the lens's error message when not ok
+};
+
+// What the camera gave for one trigger.
+struct GrabResult {
+  bool frame = false;               // false: no frame within the camera's timeout (late or lost)
+  std::uint64_t frame_id = 0;
+  std::uint64_t dropped_before = 0;  // frame-id gap before it (frames the camera sent that never arrived)
+};
+
+struct SweepReport {
+  std::uint32_t sweep_id = 0;
+  int planes = 0;            // in the plan
+  int frames = 0;            // grabbed and handed to workers (or kept for one)
+  bool aborted = false;
+  std::string reason;        // why it was aborted
+  double duration_s = 0;     // SweepInfo → last frame (or abort)
+};
+
+struct AcquisitionAction {
+  enum class Kind {
+    publish_sweep_info,  // sweep_id (the plan is plan())
+    send_lens_command,   // sweep_id, plane_index, power_dpt
+    trigger_and_grab,    // sweep_id, plane_index: trigger the camera, grab, call on_grab
+    publish_frame,       // sweep_id, plane_index, worker_id, resend: publish the frame of that plane to that worker
+    forget_sweep,        // sweep_id: its frames will not be resent any more; drop them
+    sweep_finished,      // report
+    error,               // message: count it and say it (ServiceHealth)
+    finished,            // every sweep asked for is done
+  };
+  Kind kind;
+  std::uint32_t sweep_id = 0;
+  int plane_index = 0;
+  double power_dpt = 0;
+  std::uint32_t worker_id = 0;
+  bool resend = false;
+  std::string message;
+  SweepReport report;
+};
+
+struct AcquisitionCounters {
+  std::uint64_t sweeps_started = 0, sweeps_completed = 0, sweeps_aborted = 0;
+  std::uint64_t lens_commands = 0, lens_timeouts = 0, lens_errors = 0, stale_lens_states = 0;
+  std::uint64_t frames_grabbed = 0, grab_timeouts = 0, camera_dropped = 0;
+  std::uint64_t frames_published = 0, frames_resent = 0, frames_lost = 0, frames_waiting = 0;
+  std::uint64_t workers_joined = 0, workers_lost = 0;
+};
+
+class AcquisitionCore {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Actions = std::vector<AcquisitionAction>;
+  enum class Phase { idle, waiting_workers, waiting_lens, grabbing, between_sweeps, finished };
+
+  // Throws std::invalid_argument for an empty plan.
+  AcquisitionCore(AcquisitionParams params, FocalSweepPlan plan);
+
+  Actions start(Clock::time_point now);
+  Actions on_lens_state(const LensReply& reply, Clock::time_point now);
+  Actions on_grab(const GrabResult& grab, Clock::time_point now);
+  Actions on_worker_status(const WorkerReport& report, Clock::time_point now);
+  Actions on_worker_lost(std::uint32_t worker_id, Clock::time_point now);
+  // DDS said a WorkerStatus writer lost its liveliness without saying whose: workers silent for over two status
+  // periods are taken as lost now, instead of after worker_timeout_ms.
+  Actions on_worker_liveliness_lost(Clock::time_point now);
+  Actions tick(Clock::time_point now);  // timeouts: lens, workers' silence, the next sweep's start
+  Actions stop(Clock::time_point now);  // aborts a sweep in progress; no further sweeps
+
+  // When tick must be called next at the latest (nullopt: only events can change anything).
+  std::optional<Clock::time_point> next_deadline() const;
+
+  Phase phase() const { return phase_; }
+  bool finished() const { return phase_ == Phase::finished; }
+  std::uint32_t sweep_id() const { return sweep_id_; }
+  int plane_index() const;  // 1-based plane in progress, 0 when none
+  const FocalSweepPlan& plan() const { return plan_; }
+  const AcquisitionParams& params() const { return params_; }
+  const AcquisitionCounters& counters() const { return counters_; }
+  const WorkerPool& workers() const { return workers_; }
+  // The worker a frame went to (nullopt: waiting for a worker, or not grabbed / forgotten).
+  std::optional<std::uint32_t> frame_worker(std::uint32_t sweep_id, int plane_index) const;
+
+ private:
+  using FrameKey = std::pair<std::uint32_t, int>;  // sweep id, plane index
+
+  void try_begin_sweep(Clock::time_point now, Actions& out);
+  void command_lens(Clock::time_point now, Actions& out);
+  void trigger(Actions& out);
+  void deliver(FrameKey key, bool resend, Actions& out);
+  void deliver_waiting(Actions& out);
+  void next_plane(Clock::time_point now, Actions& out);
+  void finish_sweep(Clock::time_point now, bool aborted, const std::string& reason, Actions& out);
+  void abort_sweep(Clock::time_point now, const std::string& reason, Actions& out);
+  void lose_worker(std::uint32_t worker_id, const std::string& why, Actions& out);
+  const FocalPlane& plane() const { return plan_.planes[plane_pos_]; }
+  std::string where() const;  // "sweep S plane P"
+
+  AcquisitionParams params_;
+  FocalSweepPlan plan_;
+  WorkerPool workers_;
+  AcquisitionCounters counters_;
+  Phase phase_ = Phase::idle;
+  std::uint32_t sweep_id_ = 0;         // the sweep in progress or last run
+  std::uint32_t next_sweep_id_;
+  int sweeps_done_ = 0;
+  bool stopping_ = false;
+  std::size_t plane_pos_ = 0;          // 0-based into plan_.planes
+  int lens_attempts_ = 0, grab_attempts_ = 0, frames_this_sweep_ = 0;
+  Clock::time_point lens_deadline_{}, sweep_started_{}, next_sweep_at_{};
+  std::map<FrameKey, std::optional<std::uint32_t>> ledger_;  // frames of the retained sweeps → their worker
+  std::deque<std::uint32_t> retained_;                        // sweep ids whose frames are kept, oldest first
+};
+
+}  // namespace focusdepth

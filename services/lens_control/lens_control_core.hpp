@@ -1,0 +1,76 @@
+#pragma once
+// lens_control's logic without DDS: owns the lens session, applies a target focal power (set, wait for the lens
+// to settle, read back, compare), polls temperature, reconnects after the device went away. Every outcome is a
+// LensApplyResult: a failed or missing reply is an error with its kind and message, never a silent success.
+// Not thread-safe: the node serialises calls.
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "config/yaml_section.hpp"
+#include "lens/lens_driver.hpp"
+#include "lens/lens_transport.hpp"
+
+namespace focusdepth {
+
+struct LensControlConfig {
+  std::string device;                        // serial device path (e.g. /dev/ttyACM0, or the emulator's pty)
+  std::optional<LensFirmware> firmware;      // nullopt: "auto", take the device's word
+  double temperature_lower_c = 20.0;
+  double temperature_upper_c = 60.0;
+  double settle_time_s = 0.005;              // thesis: 5 ms per plane
+  double reply_timeout_s = 0.1;
+  int attempts = 3;                          // per exchange
+  double health_period_s = 1.0;              // ServiceHealth + temperature
+  double reconnect_period_s = 2.0;
+  int instance = 0;
+
+  static LensControlConfig from_yaml(YamlSection& section);  // the `lens_control:` block; calls finish()
+  LensDriverOptions driver_options() const;
+};
+
+struct LensApplyResult {
+  double target_dpt = 0;
+  double applied_dpt;                        // read back; NaN if unknown
+  bool settled = false;
+  double settle_time_s = 0;                  // write -> confirmed read-back
+  std::optional<LensErrorKind> error;        // nullopt = success
+  std::string message;                       // what went wrong, naming device and command
+};
+
+class LensControlCore {
+ public:
+  using TransportFactory = std::function<std::unique_ptr<LensTransport>(const std::string& device)>;
+  using Sleeper = std::function<void(std::chrono::duration<double>)>;
+
+  // Default factory: SerialTransport; default sleeper: std::this_thread::sleep_for.
+  explicit LensControlCore(LensControlConfig config, TransportFactory open = {}, Sleeper sleep = {});
+
+  // Opens the device and runs the session start-up; on failure keeps the message in last_error() and returns false.
+  bool connect();
+  bool connected() const { return driver_ != nullptr; }
+  const std::optional<LensInfo>& info() const { return info_; }
+  const std::string& last_error() const { return last_error_; }
+
+  // Applies one target. Not connected: tries to connect first. A timeout or lost device drops the session, so
+  // the next call (or reconnect()) starts with a fresh handshake.
+  LensApplyResult apply(double target_dpt);
+  // Reads the temperature; nullopt on failure (last_error() says why).
+  std::optional<double> read_temperature_c();
+  const LensControlConfig& config() const { return config_; }
+
+ private:
+  void drop_session(const LensError& e);
+
+  LensControlConfig config_;
+  TransportFactory open_;
+  Sleeper sleep_;
+  std::unique_ptr<LensTransport> transport_;
+  std::unique_ptr<LensDriver> driver_;
+  std::optional<LensInfo> info_;
+  std::string last_error_;
+};
+
+}  // namespace focusdepth

@@ -1,0 +1,120 @@
+#include "lens_control_node.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <thread>
+
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+
+msg::LensStatus to_lens_status(const std::optional<LensErrorKind>& error) {
+  if (!error) return msg::LENS_OK;
+  switch (*error) {
+    case LensErrorKind::timeout: return msg::LENS_TIMEOUT;
+    case LensErrorKind::bad_reply: return msg::LENS_BAD_REPLY;
+    case LensErrorKind::out_of_range: return msg::LENS_OUT_OF_RANGE;
+    case LensErrorKind::temperature: return msg::LENS_TEMPERATURE;
+    case LensErrorKind::not_connected: return msg::LENS_NOT_CONNECTED;
+    case LensErrorKind::device_error: return msg::LENS_DEVICE_ERROR;
+  }
+  return msg::LENS_DEVICE_ERROR;
+}
+
+LensControlNode::LensControlNode(const DdsSettings& dds, LensControlCore& core)
+    : core_(core),
+      participant_(dds, "lens_control"),
+      health_(participant_, "lens_control", static_cast<std::uint32_t>(core.config().instance),
+              std::chrono::milliseconds(static_cast<long>(core.config().health_period_s * 1000))),
+      temperature_c_(std::numeric_limits<double>::quiet_NaN()) {
+  state_writer_ = participant_.make_writer<msg::LensState>();
+  {
+    std::lock_guard lock(core_mutex_);
+    if (core_.connected() || core_.connect()) {
+      const LensInfo& info = *core_.info();
+      std::cerr << "lens_control: lens " << core_.config().device << " firmware " << to_letter(info.firmware) << " "
+                << info.version.to_string() << " serial " << info.serial << ", focal power " << info.range.min_dpt
+                << ".." << info.range.max_dpt << " dpt" << std::endl;
+      health_.set_state(msg::HEALTH_OK);
+    } else {
+      std::cerr << "lens_control: " << core_.last_error() << std::endl;
+      health_.error(core_.last_error());
+      health_.set_state(msg::HEALTH_FAILED);
+    }
+  }
+  command_reader_ = participant_.make_reader<msg::LensCommand>([this](const msg::LensCommand& c) { on_command(c); });
+}
+
+void LensControlNode::on_command(const msg::LensCommand& command) {
+  health_.count_received();
+  LensApplyResult r;
+  bool connected = false;
+  {
+    std::lock_guard lock(core_mutex_);
+    r = core_.apply(command.target_power_dpt());
+    connected = core_.connected();
+  }
+  msg::LensState s;
+  s.stamp_ns(stamp_now_ns());
+  s.sweep_id(command.sweep_id());
+  s.plane_index(command.plane_index());
+  s.target_power_dpt(command.target_power_dpt());
+  s.applied_power_dpt(r.applied_dpt);
+  s.settled(r.settled && !r.error);
+  s.settle_time_s(r.settle_time_s);
+  s.status(to_lens_status(r.error));
+  s.message(r.message.substr(0, 160));
+  s.temperature_c(temperature_c_);
+  if (state_writer_->publish(s)) health_.count_published();
+  if (r.error) {
+    health_.error("sweep " + std::to_string(command.sweep_id()) + " plane " + std::to_string(command.plane_index()) +
+                  ": " + r.message);
+    if (!connected) health_.set_state(msg::HEALTH_FAILED);
+  } else {
+    const auto snap = health_.snapshot();
+    if (snap.state == msg::HEALTH_FAILED || snap.state == msg::HEALTH_STARTING) health_.set_state(msg::HEALTH_OK);
+  }
+}
+
+void LensControlNode::housekeeping() {
+  std::lock_guard lock(core_mutex_);
+  if (!core_.connected()) {
+    if (core_.connect()) {
+      std::cerr << "lens_control: reconnected to " << core_.config().device << std::endl;
+      health_.set_state(msg::HEALTH_OK);
+    } else {
+      health_.error(core_.last_error());
+      health_.set_state(msg::HEALTH_FAILED);
+      return;
+    }
+  }
+  if (const auto t = core_.read_temperature_c()) {
+    temperature_c_ = *t;
+    health_.set_temperature_c(*t);
+  } else {
+    health_.error(core_.last_error());
+    if (!core_.connected()) health_.set_state(msg::HEALTH_FAILED);
+  }
+}
+
+void LensControlNode::run(const std::atomic<bool>& stop) {
+  using clock = std::chrono::steady_clock;
+  const auto health_period = std::chrono::duration<double>(core_.config().health_period_s);
+  const auto reconnect_period = std::chrono::duration<double>(core_.config().reconnect_period_s);
+  auto next = clock::now();
+  while (!stop) {
+    if (clock::now() >= next) {
+      housekeeping();
+      const bool up = [&] {
+        std::lock_guard lock(core_mutex_);
+        return core_.connected();
+      }();
+      next = clock::now() + std::chrono::duration_cast<clock::duration>(up ? health_period : reconnect_period);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  health_.set_state(msg::HEALTH_STOPPING);
+}
+
+}  // namespace focusdepth

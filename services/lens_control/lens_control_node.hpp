@@ -1,0 +1,35 @@
+#pragma once
+// lens_control's DDS side: LensCommand in, LensState out (one per command, with the applied value or the error),
+// ServiceHealth heartbeat with the lens temperature. The core does the work; this class only translates.
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+#include "dds/health_reporter.hpp"
+#include "dds/participant.hpp"
+#include "lens_control_core.hpp"
+
+namespace focusdepth {
+
+msg::LensStatus to_lens_status(const std::optional<LensErrorKind>& error);
+
+class LensControlNode {
+ public:
+  LensControlNode(const DdsSettings& dds, LensControlCore& core);
+  // Reconnects and polls temperature every period until `stop` is set; returns then.
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  void on_command(const msg::LensCommand& command);
+  void housekeeping();
+
+  LensControlCore& core_;
+  std::mutex core_mutex_;  // commands (listener thread) and housekeeping (run) share the device
+  DdsParticipant participant_;
+  HealthReporter health_;
+  std::unique_ptr<Writer<msg::LensState>> state_writer_;
+  std::unique_ptr<Reader<msg::LensCommand>> command_reader_;
+  double temperature_c_;
+};
+
+}  // namespace focusdepth

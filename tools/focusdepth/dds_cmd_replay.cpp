@@ -1,0 +1,356 @@
+// focusdepth replay SWEEP.yaml... : recorded sweeps published from memory in place of acquisition (SweepInfo, then
+// FocalFrame addressed to the focus workers), and the DepthMaps that come back timed and counted.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <focusdepth.h>
+
+#include "camera/focal_frame_codec.hpp"
+#include "command.hpp"
+#include "command_line.hpp"
+#include "config/deployment_file.hpp"
+#include "dds/participant.hpp"
+#include "dds/stamp.hpp"
+#include "io/frame_io.hpp"
+#include "io/sweep_manifest.hpp"
+#include "optics/two_lens_optics.hpp"
+
+namespace focusdepth {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+const char* const kUsage =
+    "usage: focusdepth replay SWEEP.yaml... [options]\n"
+    "Publishes the sweeps (loaded into memory first) as acquisition would: a SweepInfo, then each frame as a\n"
+    "FocalFrame addressed to a focus worker (the least loaded; at most --window frames in flight per worker, from\n"
+    "their WorkerStatus). Several SWEEP.yaml files are replayed in turn. Then waits for the DepthMaps and reports\n"
+    "frames/s, frames lost and the latency from the last frame of a sweep to its DepthMap.\n\n"
+    "options:\n"
+    "  --config FILE        deployment file whose dds: section to use (default: deploy/dds/local.xml or the env)\n"
+    "  --workers K          focus workers 0..K-1 to address (default 1)\n"
+    "  --sweeps N           sweeps to publish (default: one per SWEEP.yaml)\n"
+    "  --rate FPS           frames per second (default 0 = as fast as the workers take them)\n"
+    "  --window N           frames in flight per worker (default 4)\n"
+    "  --first-sweep-id ID  id of the first sweep (default 1)\n"
+    "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10)\n"
+    "  --worker-timeout S   a worker whose frames are not done this long is dropped (default 2)\n"
+    "  --wait S             after the last frame, wait this long for the DepthMaps (default 5)\n"
+    "  --print-maps         one line per DepthMap received\n"
+    "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n";
+
+// One recorded sweep, ready to publish: the plan and every frame's sample (pixels included).
+struct ReplaySweep {
+  msg::SweepInfo info;
+  std::vector<msg::FocalFrame> frames;
+};
+
+constexpr std::size_t kMaxPlanes = 256;  // SweepInfo's bound
+
+ReplaySweep load_replay_sweep(const std::string& path) {
+  const SweepManifest m = SweepManifest::load(path);
+  if (m.frames.size() > kMaxPlanes) {
+    throw InputError(path + ": " + std::to_string(m.frames.size()) + " frames, more than a SweepInfo carries (" +
+                     std::to_string(kMaxPlanes) + ")");
+  }
+  std::optional<TwoLensOptics> optics;
+  if (m.optics) optics.emplace(*m.optics);
+  const std::vector<double> distances = m.distances_m();
+  ReplaySweep s;
+  FrameSizeCheck sizes;
+  for (std::size_t i = 0; i < m.frames.size(); ++i) {
+    const cv::Mat image = load_frame_gray(m.frame_path(i));
+    sizes.check(image, m.frame_label(i));
+    msg::FocalFrame f;
+    f.plane_index(static_cast<std::uint32_t>(i + 1));
+    f.frame_id(i + 1);
+    const double d = distances.empty() ? std::nan("") : distances[i];
+    f.focus_distance_m(d);
+    f.power_dpt(optics && !distances.empty() ? optics->focal_power_dpt(d) : std::nan(""));
+    f.exposure_us(std::nan(""));
+    set_focal_frame_pixels(f, image);
+    s.frames.push_back(std::move(f));
+  }
+  s.info.plane_count(static_cast<std::uint32_t>(m.frames.size()));
+  s.info.plan_kind(msg::PLAN_EXPLICIT);
+  s.info.subsampled(false);
+  s.info.distance_m(distances);
+  if (optics && !distances.empty()) {
+    for (double d : distances) s.info.power_dpt().push_back(optics->focal_power_dpt(d));
+  }
+  s.info.width(s.frames.front().width());
+  s.info.height(s.frames.front().height());
+  return s;
+}
+
+// Frames in flight per worker: sent minus done (processed + rejected) as its WorkerStatus reports. The counters in
+// WorkerStatus are the worker's lifetime totals, so the first report of each worker is the baseline.
+class WorkerWindow {
+ public:
+  WorkerWindow(int workers, int window) : window_(window), workers_(static_cast<std::size_t>(workers)) {}
+
+  void on_status(const msg::WorkerStatus& s) {
+    std::lock_guard lock(mutex_);
+    if (s.worker_id() >= workers_.size()) return;
+    Worker& w = workers_[s.worker_id()];
+    const std::uint64_t done = s.processed() + s.errors();
+    if (!w.base) w.base = done;
+    if (done - *w.base > w.done) {
+      w.done = done - *w.base;
+      w.progress_at = Clock::now();
+    }
+    cv_.notify_all();
+  }
+
+  // True once every worker has reported (so it is running and its baseline is known).
+  bool wait_all_reported(Clock::time_point until) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_until(lock, until, [&] {
+      return std::all_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.base.has_value(); });
+    });
+  }
+
+  // The least loaded live worker with room in its window (ties: round robin), waiting for room. A worker whose
+  // frames have not progressed for `worker_timeout` is dropped. nullopt when no worker is left.
+  std::optional<std::uint32_t> acquire(Clock::duration worker_timeout) {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      const Clock::time_point now = Clock::now();
+      std::optional<std::uint32_t> best;
+      std::uint64_t best_load = 0;
+      for (std::size_t k = 0; k < workers_.size(); ++k) {
+        const std::size_t i = (next_ + k) % workers_.size();
+        Worker& w = workers_[i];
+        if (w.dropped) continue;
+        const std::uint64_t load = w.sent - w.done;
+        if (load > 0 && now - w.progress_at > worker_timeout) {
+          w.dropped = true;
+          std::fprintf(stderr, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s\n", i,
+                       static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
+          continue;
+        }
+        if (load < static_cast<std::uint64_t>(window_) && (!best || load < best_load)) {
+          best = static_cast<std::uint32_t>(i);
+          best_load = load;
+        }
+      }
+      if (best) {
+        Worker& w = workers_[*best];
+        if (w.sent == w.done) w.progress_at = now;  // an idle worker's clock starts with its next frame
+        ++w.sent;
+        next_ = (*best + 1) % workers_.size();
+        return best;
+      }
+      if (std::all_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.dropped; })) return std::nullopt;
+      cv_.wait_for(lock, milliseconds(20));
+    }
+  }
+
+  std::uint64_t lost() const {  // frames sent to workers that were dropped and never done
+    std::lock_guard lock(mutex_);
+    std::uint64_t n = 0;
+    for (const Worker& w : workers_) {
+      if (w.dropped) n += w.sent - w.done;
+    }
+    return n;
+  }
+
+ private:
+  struct Worker {
+    std::optional<std::uint64_t> base;
+    std::uint64_t sent = 0, done = 0;
+    Clock::time_point progress_at = Clock::now();
+    bool dropped = false;
+  };
+  const int window_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<Worker> workers_;
+  std::size_t next_ = 0;
+};
+
+// What came back for one sweep.
+struct SweepOutcome {
+  std::uint64_t first_frame_ns = 0, last_frame_ns = 0;  // publish stamps
+  std::uint32_t frames_sent = 0, frames_expected = 0;
+  bool map_received = false, complete = false;
+  std::uint32_t frames_used = 0;
+  double last_frame_to_map_s = 0, first_frame_to_map_s = 0;
+  std::uint64_t map_received_ns = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+DdsSettings dds_settings(const CommandLine& cl) {
+  if (const auto config = cl.value("--config")) {
+    YamlSection root = load_deployment(*config);
+    YamlSection dds = root.section("dds", true);
+    return DdsSettings::from_yaml(dds);
+  }
+  return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
+}
+
+int run(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
+                              {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
+                              {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
+                              {"--require-complete", false}});
+  if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
+  const int workers = cl.int_value("--workers", 1, 1, 1024);
+  const int sweeps = cl.int_value("--sweeps", static_cast<int>(cl.positional().size()), 1, 1'000'000);
+  const double rate = cl.double_value("--rate", 0.0, 0.0, 1e6);
+  const int window = cl.int_value("--window", 4, 1, 64);
+  const auto first_id = static_cast<std::uint32_t>(cl.uint64_value("--first-sweep-id", 1));
+  const double discovery_s = cl.double_value("--discovery-timeout", 10.0, 0.0, 600.0);
+  const auto worker_timeout = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0)));
+  const double wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
+  const bool print_maps = cl.flag("--print-maps");
+
+  std::vector<ReplaySweep> recorded;
+  for (const std::string& path : cl.positional()) recorded.push_back(load_replay_sweep(path));
+  std::size_t total_frames = 0;
+  for (int n = 0; n < sweeps; ++n) total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
+
+  DdsParticipant participant(dds_settings(cl), "replay");
+  auto info_writer = participant.make_writer<msg::SweepInfo>();
+  auto frame_writer = participant.make_writer<msg::FocalFrame>();
+  WorkerWindow balance(workers, window);
+  std::mutex outcome_mutex;
+  std::condition_variable outcome_cv;
+  std::map<std::uint32_t, SweepOutcome> outcomes;
+  std::size_t maps_received = 0;
+  auto status_reader =
+      participant.make_reader<msg::WorkerStatus>([&](const msg::WorkerStatus& s) { balance.on_status(s); });
+  auto map_reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) {
+    const std::uint64_t now = stamp_now_ns();
+    std::lock_guard lock(outcome_mutex);
+    auto it = outcomes.find(m.sweep_id());
+    if (it == outcomes.end() || it->second.map_received) return;  // not ours (another source), or a repeat
+    SweepOutcome& o = it->second;
+    o.map_received = true;
+    o.map_received_ns = now;
+    o.complete = m.complete();
+    o.frames_used = m.frames_used();
+    o.last_frame_to_map_s = stamp_seconds_between(o.last_frame_ns, now);
+    o.first_frame_to_map_s = stamp_seconds_between(o.first_frame_ns, now);
+    ++maps_received;
+    if (print_maps) {
+      std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, last frame -> map %.2f ms\n", m.sweep_id(),
+                  m.frames_used(), m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100,
+                  o.last_frame_to_map_s * 1e3);
+    }
+    outcome_cv.notify_all();
+  });
+
+  // Discovery: every worker reports, and someone (depth_fit) takes SweepInfo and sends DepthMap.
+  const Clock::time_point until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(discovery_s));
+  if (!balance.wait_all_reported(until)) {
+    throw std::runtime_error("not every focus worker 0.." + std::to_string(workers - 1) + " reported within " +
+                             std::to_string(discovery_s) + " s");
+  }
+  const auto remaining = [&] { return std::chrono::duration_cast<milliseconds>(until - Clock::now()); };
+  if (!frame_writer->wait_for_matched(workers, std::max(milliseconds(0), remaining())) ||
+      !info_writer->wait_for_matched(1, std::max(milliseconds(0), remaining())) ||
+      !map_reader->wait_for_matched(1, std::max(milliseconds(0), remaining()))) {
+    throw std::runtime_error("the workers' frame readers or depth_fit were not discovered within " +
+                             std::to_string(discovery_s) + " s");
+  }
+
+  std::size_t sent = 0;
+  bool out_of_workers = false;
+  const Clock::time_point start = Clock::now();
+  const std::uint64_t start_ns = stamp_now_ns();
+  for (int n = 0; n < sweeps && !out_of_workers; ++n) {
+    ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
+    const std::uint32_t id = first_id + static_cast<std::uint32_t>(n);
+    {
+      std::lock_guard lock(outcome_mutex);
+      outcomes[id].frames_expected = static_cast<std::uint32_t>(s.frames.size());
+    }
+    s.info.stamp_ns(stamp_now_ns());
+    s.info.sweep_id(id);
+    if (!info_writer->publish(s.info)) throw std::runtime_error("sweep " + std::to_string(id) + ": SweepInfo refused");
+    for (msg::FocalFrame& f : s.frames) {
+      if (rate > 0) {
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(static_cast<double>(sent) / rate)));
+      }
+      const std::optional<std::uint32_t> worker = balance.acquire(worker_timeout);
+      if (!worker) {
+        out_of_workers = true;
+        std::fprintf(stderr, "focusdepth replay: every worker was dropped; stopping at sweep %u\n", id);
+        break;
+      }
+      f.worker_id(*worker);
+      f.sweep_id(id);
+      const std::uint64_t stamp = stamp_now_ns();
+      f.stamp_ns(stamp);
+      if (!frame_writer->publish(f)) {
+        std::fprintf(stderr, "focusdepth replay: sweep %u plane %u refused by DDS\n", id, f.plane_index());
+        continue;
+      }
+      ++sent;
+      std::lock_guard lock(outcome_mutex);
+      SweepOutcome& o = outcomes[id];
+      if (o.frames_sent++ == 0) o.first_frame_ns = stamp;
+      o.last_frame_ns = stamp;
+    }
+  }
+  const double send_s = std::chrono::duration<double>(Clock::now() - start).count();
+
+  std::unique_lock lock(outcome_mutex);
+  outcome_cv.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return maps_received == outcomes.size(); });
+  std::vector<double> last_to_map, first_to_map;
+  std::size_t complete = 0, incomplete = 0, missing = 0;
+  std::uint64_t frames_lost = 0, last_map_ns = start_ns;
+  for (const auto& [id, o] : outcomes) {
+    if (!o.map_received) {
+      ++missing;
+      frames_lost += o.frames_expected;
+      continue;
+    }
+    (o.complete ? complete : incomplete) += 1;
+    frames_lost += o.frames_expected - std::min(o.frames_used, o.frames_expected);
+    last_to_map.push_back(o.last_frame_to_map_s * 1e3);
+    first_to_map.push_back(o.first_frame_to_map_s * 1e3);
+    last_map_ns = std::max(last_map_ns, o.map_received_ns);
+  }
+  const double end_to_end_s = stamp_seconds_between(start_ns, last_map_ns);
+  std::printf("replay: %zu sweeps, %zu of %zu frames sent in %.3f s (%.1f frames/s sent), %d worker(s)\n",
+              outcomes.size(), sent, total_frames, send_s, static_cast<double>(sent) / send_s, workers);
+  std::printf("replay: depth maps %zu complete, %zu incomplete, %zu missing; frames lost %llu (%llu at dropped "
+              "workers); %.1f frames/s first frame -> last map\n",
+              complete, incomplete, missing, static_cast<unsigned long long>(frames_lost),
+              static_cast<unsigned long long>(balance.lost()),
+              end_to_end_s > 0 ? static_cast<double>(sent) / end_to_end_s : 0.0);
+  std::printf("replay: latency last frame -> DepthMap median %.2f ms, p95 %.2f ms, max %.2f ms; first frame -> "
+              "DepthMap median %.1f ms\n",
+              percentile(last_to_map, 0.5), percentile(last_to_map, 0.95), percentile(last_to_map, 1.0),
+              percentile(first_to_map, 0.5));
+  std::fflush(stdout);
+  if (cl.flag("--require-complete") && (complete != outcomes.size() || out_of_workers)) return 1;
+  return 0;
+}
+
+const RegisterCommand kRegister{
+    {"replay", "publish recorded sweeps over DDS in place of acquisition, and time the depth maps", kUsage, run}};
+
+}  // namespace
+}  // namespace focusdepth
