@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "config/config_error.hpp"
+#include "config/yaml_section.hpp"
 
 namespace focusdepth {
 namespace {
@@ -48,6 +49,15 @@ DepthThreshold DepthThreshold::parse(const std::string& spec) {
     bad_spec(spec, "unknown kind '" + kind + "'");
   }
   return t;
+}
+
+DepthThreshold DepthThreshold::from_yaml(YamlSection& section, const std::string& key, const std::string& fallback) {
+  const std::string spec = section.get<std::string>(key, fallback);
+  try {
+    return parse(spec);
+  } catch (const InputError& e) {
+    section.fail(key, e.what());
+  }
 }
 
 std::string DepthThreshold::to_string() const {

@@ -9,6 +9,8 @@
 
 namespace focusdepth {
 
+class YamlSection;
+
 struct DepthThreshold {
   enum class Kind { none, fixed, variable } kind = Kind::none;
   double value = 0;             // fixed: accept σ² <= value
@@ -16,6 +18,10 @@ struct DepthThreshold {
 
   // "none" | "fixed:V" | "variable:A,B" (V, A, B decimal numbers, V >= 0). Throws InputError quoting the spec.
   static DepthThreshold parse(const std::string& spec);
+  // The spec string at `key` of a config section (absent → `fallback`); a bad spec throws ConfigError naming the
+  // file, line and key.
+  static DepthThreshold from_yaml(YamlSection& section, const std::string& key = "threshold",
+                                  const std::string& fallback = "none");
 
   // True when a pixel with this σ² and depth keeps its depth. A NaN σ² or depth is never accepted.
   // Inline: finish() asks once per cell.

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
+#include "config/yaml_section.hpp"
 #include "depth/depth_threshold.hpp"
 
 using namespace focusdepth;
@@ -57,5 +58,26 @@ TEST(DepthThreshold, RejectsMalformedSpecsQuotingThem) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("'" + std::string(spec) + "'"), std::string::npos) << e.what();
     }
+  }
+}
+
+TEST(DepthThreshold, ReadsItsConfigKeyAndNamesFileAndLineOnError) {
+  auto ok = YamlSection::from_string("method: argmax\nthreshold: variable:0.01,0.02\n", "depth.yaml");
+  const auto t = DepthThreshold::from_yaml(ok);
+  EXPECT_EQ(t.kind, DepthThreshold::Kind::variable);
+  EXPECT_DOUBLE_EQ(t.shift, 0.02);
+
+  auto absent = YamlSection::from_string("method: argmax\n", "depth.yaml");
+  EXPECT_EQ(DepthThreshold::from_yaml(absent, "threshold", "fixed:0.3").value, 0.3);
+
+  auto bad = YamlSection::from_string("method: argmax\nthreshold: fixed:-2\n", "depth.yaml");
+  try {
+    DepthThreshold::from_yaml(bad);
+    ADD_FAILURE() << "accepted fixed:-2";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("depth.yaml:2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("threshold"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("value must be >= 0"), std::string::npos) << msg;
   }
 }
