@@ -10,14 +10,16 @@ namespace {
 using Kind = AcquisitionAction::Kind;
 
 AcquisitionAction action(Kind kind, std::uint32_t sweep_id = 0, int plane_index = 0) {
-  AcquisitionAction a{kind};
+  AcquisitionAction a;
+  a.kind = kind;
   a.sweep_id = sweep_id;
   a.plane_index = plane_index;
   return a;
 }
 
 AcquisitionAction error(std::string message) {
-  AcquisitionAction a{Kind::error};
+  AcquisitionAction a;
+  a.kind = Kind::error;
   a.message = std::move(message);
   return a;
 }
@@ -248,6 +250,7 @@ AcquisitionCore::Actions AcquisitionCore::on_worker_liveliness_lost(Clock::time_
 
 AcquisitionCore::Actions AcquisitionCore::tick(Clock::time_point now) {
   Actions out;
+  if (phase_ == Phase::finished) return out;
   for (std::uint32_t id : workers_.expire(now, ms(params_.worker_timeout_ms))) {
     lose_worker(id, "silent for over " + std::to_string(params_.worker_timeout_ms) + " ms", out);
   }

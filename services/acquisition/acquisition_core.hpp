@@ -63,7 +63,7 @@ struct AcquisitionAction {
     error,               // message: count it and say it (ServiceHealth)
     finished,            // every sweep asked for is done
   };
-  Kind kind;
+  Kind kind = Kind::error;
   std::uint32_t sweep_id = 0;
   int plane_index = 0;
   double power_dpt = 0;

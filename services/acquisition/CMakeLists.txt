@@ -1,0 +1,5 @@
+# acquisition: the pure sweep state machine (focusdepth_acquisition, unit-tested with plain data), and the service
+# that runs it against the camera and DDS.
+fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp
+           DEPS focusdepth_optics focusdepth_config)
+target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
