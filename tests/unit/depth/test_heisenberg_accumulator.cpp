@@ -608,3 +608,19 @@ TEST(HeisenbergAccumulator, ResetStartsTheNextSweep) {
   for (int p = 1; p <= n; ++p) acc.add(p, b[p - 1]);
   expect_bit_identical(acc.finish(DepthThreshold{}), accumulate(b, in_order(n)).finish(DepthThreshold{}));
 }
+
+TEST(HeisenbergAccumulator, FinishIntoAKeptDepthMapOverwritesEverything) {
+  const int n = 15;
+  const Stack a = mixed_stack(cv::Size(9, 7), n, 40), b = mixed_stack(cv::Size(9, 7), n, 41);
+  const auto dist = uneven_distances(n, 2);
+  const auto acc_a = accumulate(a, in_order(n), dist);
+  const auto acc_b = accumulate(b, in_order(n));
+  DepthMap kept;
+  acc_a.finish(DepthThreshold{}, true, kept);
+  const float* buffer = kept.depth.ptr<float>();
+  expect_bit_identical(kept, acc_a.finish(DepthThreshold{}));
+  // Another sweep, another threshold, no refinement, index units: nothing of the first result survives.
+  acc_b.finish(DepthThreshold::parse("fixed:0.2"), false, kept);
+  EXPECT_EQ(kept.depth.ptr<float>(), buffer);  // the same memory, reused
+  expect_bit_identical(kept, acc_b.finish(DepthThreshold::parse("fixed:0.2"), false));
+}
