@@ -11,7 +11,7 @@ namespace focusdepth {
 namespace {
 
 // Largest sigma blurred directly; beyond it the kernel (6 sigma + 1 taps) costs more than the pyramid detour.
-constexpr double kDirectSigmaMax = 4.0;
+constexpr double kDirectSigmaMax = 2.5;
 
 int kernel_size(double sigma) { return 2 * static_cast<int>(std::ceil(3.0 * sigma)) + 1; }
 
@@ -35,7 +35,7 @@ void defocus_blur(const cv::Mat& src, cv::Mat& dst, double sigma_px, cv::Rect wa
     out(want).copyTo(dst);
     return;
   }
-  // n pyramid levels with sigma/2^n in (2, 4]. Each cv::pyrDown and cv::pyrUp filters with the binomial
+  // n pyramid levels with sigma/2^n in (1.25, 2.5]. Each cv::pyrDown and cv::pyrUp filters with the binomial
   // [1 4 6 4 1]/16 (variance 1 px² at the finer of its two levels) and keeps every point's centroid where it was,
   // so down and up through level l add 2·4^l full-resolution px²; the Gaussian on the smallest level adds the rest.
   int n = 0;

@@ -109,7 +109,7 @@ void SweepRenderer::prepare_layers() {
 }
 
 SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, const LayerSource& source,
-                                                   double distance_m, int margin_px) const {
+                                                   double distance_m, int margin_px, cv::Mat* pool) const {
   // Pinhole projection: x right, y up in metres → pixel edges at integer coordinates, the axis at the image centre.
   const double f = scene_.focal_length_px() / distance_m;
   const double w_px = layer.size_m.width * f, h_px = layer.size_m.height * f;
@@ -142,12 +142,13 @@ SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, cons
   const double sx = w_px / tex.cols, sy = h_px / tex.rows;
   // Texel centre (i + 0.5) lands at u0 + sx·(i + 0.5) in edge coordinates, i.e. minus 0.5 in OpenCV's centre ones.
   const cv::Matx23d to_box(sx, 0, u0 + 0.5 * sx - 0.5 - box.x, 0, sy, v0 + 0.5 * sy - 0.5 - box.y);
-  cv::Mat warped;
+  thread_local cv::Mat warped_pool;
+  cv::Mat warped = scratch_view(warped_pool, box.size(), CV_32FC1);
   cv::warpAffine(tex, warped, to_box, box.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
 
   const auto ax = coverage(box.x, box.width, u0, u0 + w_px);
   const auto ay = coverage(box.y, box.height, v0, v0 + h_px);
-  sprite.premultiplied_alpha.create(box.size(), CV_32FC2);
+  sprite.premultiplied_alpha = pool ? scratch_view(*pool, box.size(), CV_32FC2) : cv::Mat(box.size(), CV_32FC2);
   for (int y = 0; y < box.height; ++y) {
     const float* t = warped.ptr<float>(y);
     cv::Vec2f* o = sprite.premultiplied_alpha.ptr<cv::Vec2f>(y);
@@ -231,6 +232,8 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   std::vector<Entry> entries;
   scratch.clear();
   scratch.reserve(layers_.size());
+  thread_local std::vector<cv::Mat> moving_pools;
+  if (moving_pools.size() < layers_.size()) moving_pools.resize(layers_.size());
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     const LayerSource& src = layers_[i];
     if (!src.moving) {
@@ -241,7 +244,7 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
     const double d = layer.distance_at(time_s);
     const int margin =
         plane_m > 0 ? std::min(defocus_margin_px(optics_.total_blur_px(d, plane_m)), kMaxMarginPx) : 0;
-    scratch.push_back(project_layer(layer, src, d, margin));
+    scratch.push_back(project_layer(layer, src, d, margin, &moving_pools[i]));
     entries.push_back({d, i, &scratch.back()});
   }
   for (std::size_t i = 0; i < slices_.size(); ++i) entries.push_back({slices_[i].distance_m, i, &slices_[i]});

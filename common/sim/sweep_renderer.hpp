@@ -51,7 +51,9 @@ class SweepRenderer {
   void prepare_depth_slices();
   // The texture of `layer` projected at `distance_m`, on its bounding box grown by margin_px (room for the blur) and
   // clipped to the image grown by margin_px.
-  Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px) const;
+  // With `pool` the pixels go into that reusable buffer (per-frame sprites of moving layers), else into new memory.
+  Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px,
+                       cv::Mat* pool = nullptr) const;
   // Every surface at time_s, in compositing order (far to near). Moving layers are built into `scratch`.
   std::vector<const Sprite*> surfaces_at(double time_s, double plane_m, std::vector<Sprite>& scratch) const;
   // The irradiance of one frame into `out` (CV_32F of image_size()).
