@@ -44,34 +44,36 @@ void ClippedBoxSum::configure(cv::Size size, int k) {
   after_ = k / 2;
   inv_rows_ = inverse_counts(size.height, before_, after_);
   inv_cols_ = inverse_counts(size.width, before_, after_);
-  padded_.assign(static_cast<std::size_t>(size.width + k), 0.0f);
+  padded_.assign(static_cast<std::size_t>(kMaxSources) * (size.width + k), 0.0f);
+  out_rows_.assign(static_cast<std::size_t>(kMaxSources) * size.width, 0.0f);
+}
+
+void ClippedBoxSum::advance(int a, const cv::Mat& src, int i) {
+  const int rows = size_.height, cols = size_.width;
+  float* column_sum = padded(i) + before_;
+  if (a % k_ == 0) {
+    std::fill(column_sum, column_sum + cols, 0.0f);
+    const int r_end = std::min(rows, a + after_ + 1);
+    for (int r = std::max(0, a - before_); r < r_end; ++r) {
+      const float* s = src.ptr<float>(r);
+      for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
+    }
+  } else {
+    if (a + after_ < rows) {
+      const float* s = src.ptr<float>(a + after_);
+      for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
+    }
+    if (a - before_ - 1 >= 0) {
+      const float* s = src.ptr<float>(a - before_ - 1);
+      for (int c = 0; c < cols; ++c) column_sum[c] -= s[c];
+    }
+  }
+  horizontal_sum(padded(i), out_row(i), cols, k_);
 }
 
 void ClippedBoxSum::sum(const cv::Mat& src, cv::Mat& dst) {
-  CV_Assert(src.type() == CV_32F && src.size() == size_);
-  const int rows = size_.height, cols = size_.width;
   dst.create(size_, CV_32F);
-  float* column_sum = padded_.data() + before_;
-  for (int a = 0; a < rows; ++a) {
-    if (a % k_ == 0) {
-      std::fill(column_sum, column_sum + cols, 0.0f);
-      const int r_end = std::min(rows, a + after_ + 1);
-      for (int r = std::max(0, a - before_); r < r_end; ++r) {
-        const float* s = src.ptr<float>(r);
-        for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
-      }
-    } else {
-      if (a + after_ < rows) {
-        const float* s = src.ptr<float>(a + after_);
-        for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
-      }
-      if (a - before_ - 1 >= 0) {
-        const float* s = src.ptr<float>(a - before_ - 1);
-        for (int c = 0; c < cols; ++c) column_sum[c] -= s[c];
-      }
-    }
-    horizontal_sum(padded_.data(), dst.ptr<float>(a), cols, k_);
-  }
+  sum_rows({&src}, [&](int a, const float* const* sums) { std::copy(sums[0], sums[0] + size_.width, dst.ptr<float>(a)); });
 }
 
 }  // namespace focusdepth

@@ -4,6 +4,7 @@
 // count is separable, so a window mean is sum * inverse_row_count(a) * inverse_col_count(b).
 #include <opencv2/core.hpp>
 
+#include <initializer_list>
 #include <vector>
 
 namespace focusdepth {
@@ -16,6 +17,12 @@ class ClippedBoxSum {
   // Column sums run down the image (add the entering row, drop the leaving one) and are re-summed directly every k
   // rows, so float rounding cannot drift further than k rows; row sums are direct (k adds, vectorised).
   void sum(const cv::Mat& src, cv::Mat& dst);
+  // The window sums of up to kMaxSources images of the configured size, one output row at a time, so a caller that
+  // combines them (VWC's variance) reads them while they are still in cache: row_done(a, sums) gets row a of each
+  // source's sums in source order (sums[i][c], valid during the call).
+  static constexpr int kMaxSources = 4;
+  template <class RowFn>
+  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done);
   const std::vector<float>& inverse_row_counts() const { return inv_rows_; }
   const std::vector<float>& inverse_col_counts() const { return inv_cols_; }
   int k() const { return k_; }
@@ -24,7 +31,29 @@ class ClippedBoxSum {
   cv::Size size_{0, 0};
   int k_ = 0, before_ = 0, after_ = 0;
   std::vector<float> inv_rows_, inv_cols_;
-  std::vector<float> padded_;  // one row of column sums with `before_` zeros in front and `after_` behind
+  // Source i's column sums for output row a into its padded row, then their row sums into its output row.
+  void advance(int a, const cv::Mat& src, int i);
+  float* padded(int i) { return padded_.data() + static_cast<std::size_t>(i) * (size_.width + k_); }
+  float* out_row(int i) { return out_rows_.data() + static_cast<std::size_t>(i) * size_.width; }
+
+  // Per source: one row of column sums with `before_` zeros in front and `after_` behind, and one row of window sums.
+  std::vector<float> padded_, out_rows_;
 };
+
+template <class RowFn>
+void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done) {
+  CV_Assert(static_cast<int>(sources.size()) <= kMaxSources);
+  for (const cv::Mat* s : sources) CV_Assert(s->type() == CV_32F && s->size() == size_);
+  const float* sums[kMaxSources] = {};
+  for (int a = 0; a < size_.height; ++a) {
+    int i = 0;
+    for (const cv::Mat* s : sources) {
+      advance(a, *s, i);
+      sums[i] = out_row(i);
+      ++i;
+    }
+    row_done(a, static_cast<const float* const*>(sums));
+  }
+}
 
 }  // namespace focusdepth

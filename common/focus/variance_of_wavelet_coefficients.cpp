@@ -28,34 +28,25 @@ void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, Clip
     for (int c = 0; c < cols; ++c) q[c] = h[c] * h[c] + v[c] * v[c] + d[c] * d[c];
   }
   const std::vector<float>& inv_r = box.inverse_row_counts();
-  const std::vector<float>& inv_c = box.inverse_col_counts();
-  // Variance = E[x^2] - E[x]^2 per band (eq. 2.11–2.13 expanded), summed: start from the E[x^2] term ...
-  box.sum(squares_, sums_);
+  const float* inv_c = box.inverse_col_counts().data();
   dst.create(size, CV_32F);
-  for (int r = 0; r < size.height; ++r) {
-    const float* s = sums_.ptr<float>(r);
-    float* o = dst.ptr<float>(r);
-    const float ir = inv_r[r];
-    for (int c = 0; c < cols; ++c) o[c] = s[c] * (ir * inv_c[c]);
-  }
-  // ... then take off each band's squared window mean.
-  for (const cv::Mat* band : {&bands.horizontal, &bands.vertical, &bands.diagonal}) {
-    box.sum(*band, sums_);
-    for (int r = 0; r < size.height; ++r) {
-      const float* s = sums_.ptr<float>(r);
-      float* o = dst.ptr<float>(r);
-      const float ir = inv_r[r];
-      for (int c = 0; c < cols; ++c) {
-        const float mean = s[c] * (ir * inv_c[c]);
-        o[c] -= mean * mean;
-      }
-    }
-  }
-  // Rounding can leave a flat window a hair below zero.
-  for (int r = 0; r < size.height; ++r) {
-    float* o = dst.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) o[c] = std::max(o[c], 0.0f);
-  }
+  // Variance = E[x^2] - E[x]^2 per band (eqs. 2.11–2.13 expanded), summed over the bands, row by row as the window
+  // sums come out.
+  box.sum_rows({&squares_, &bands.horizontal, &bands.vertical, &bands.diagonal},
+               [&](int a, const float* const* sums) {
+                 const float* s2 = sums[0];
+                 const float* sh = sums[1];
+                 const float* sv = sums[2];
+                 const float* sd = sums[3];
+                 float* o = dst.ptr<float>(a);
+                 const float ir = inv_r[a];
+                 for (int c = 0; c < cols; ++c) {
+                   const float inv = ir * inv_c[c];
+                   const float mh = sh[c] * inv, mv = sv[c] * inv, md = sd[c] * inv;
+                   // Rounding can leave a flat window a hair below zero; NaN passes through to the finite check.
+                   o[c] = std::max(s2[c] * inv - mh * mh - mv * mv - md * md, 0.0f);
+                 }
+               });
 }
 
 void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {

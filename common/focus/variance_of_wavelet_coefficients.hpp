@@ -37,7 +37,7 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   Dwt2Bands level1_, level2_;
   ClippedBoxSum box1_, box2_;
   GridResampler level2_up_, output_;
-  cv::Mat squares_, sums_, variance2_, variance2_up_, native_;
+  cv::Mat squares_, variance2_, variance2_up_, native_;
 };
 
 }  // namespace focusdepth
