@@ -18,8 +18,6 @@ namespace {
 constexpr float kUnset = -1.0f;  // focus values are >= 0, so −1 marks "not received"
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// One row of the running state. The plane number is held as a float (exact up to 2^24) so that every lane of the
-// loop below has the same width and the compiler vectorises it.
 // One row of the running state, folded with one plane's row of focus values. GCC 12 does not if-convert these
 // selects, so the body uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM ECUs) and a scalar tail does
 // the last width % 4 cells with the same operations; a cell always takes the same path, whatever the plane order.

@@ -32,6 +32,9 @@
 //
 // A cell whose curve is all zero (no texture at all) has no peak: its depth, σ² and peak index are NaN whatever the
 // threshold. Otherwise depth is NaN exactly where the threshold rejects the cell.
+//
+// One thread at a time, const calls included (finish() keeps scratch buffers). Reuse one accumulator across sweeps
+// of the same geometry with reset(): its buffers stay allocated.
 #include <map>
 #include <vector>
 
@@ -64,7 +67,7 @@ class HeisenbergAccumulator {
   DepthMap finish(const DepthThreshold& threshold, bool refine = true) const;
   // The same into `out`, reusing its buffers when they have the right size and type (a service that keeps one
   // DepthMap saves four fresh allocations, whose page faults cost more than the arithmetic). Nothing else may hold a
-  // reference to those buffers. Not for concurrent calls on one accumulator (shares scratch).
+  // reference to those buffers.
   void finish(const DepthThreshold& threshold, bool refine, DepthMap& out) const;
 
   // Each full-resolution pixel from the plane that is sharpest in its focus-measure cell; the type of the frames
