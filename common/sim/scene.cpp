@@ -123,7 +123,7 @@ DepthMapSurface parse_depth_map(YamlSection& root, const std::string& base_dir) 
     }
   }
   if (valid == 0) root.fail("depth", "has no pixel with a surface (all NaN, infinite or <= 0)");
-  d.slices = root.get<int>("slices", d.slices, {1, 1000});
+  d.slices = root.get<int>("slices", d.slices, {1, 1000});  // 0 (absent) = automatic
   return d;
 }
 

@@ -25,7 +25,8 @@
 // 2. An all-in-focus image with its depth map, rendered by slicing the depth (in diopters) into layers:
 //      all_in_focus: aif.png                              # 8/16-bit grey or colour (luminance is used)
 //      depth: depth.tiff                                  # float TIFF, metres; NaN, ±inf or <= 0 = no surface
-//      slices: 48                                         # optional, number of depth slices
+//      slices: 64                                         # optional, number of depth slices; absent → enough
+//                                                         #   that each is half a 1 px depth of field thick
 //      image: {...}, optics, noise, seed                  # as above; image must match the files if given
 //    (`camera` and `layers` are rejected here: the image already fixes the projection.)
 //
@@ -72,7 +73,7 @@ struct DepthMapSurface {
   std::string all_in_focus_file, depth_file;
   cv::Mat all_in_focus;  // CV_32F in [0, 1]
   cv::Mat depth;         // CV_32F metres, NaN where there is no surface
-  int slices = 48;
+  int slices = 0;        // 0: chosen by the renderer from the optics' depth of field
 };
 
 struct Scene {

@@ -20,6 +20,8 @@ constexpr double kNearestPlanM = 0.2;
 constexpr int kMaxMarginPx = 384;
 // Procedural textures are generated at most this many texels on their long side.
 constexpr double kMaxTexels = 2048.0;
+// Upper bound of the automatic number of depth slices (each costs one blur per frame).
+constexpr int kMaxAutoSlices = 256;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
@@ -179,7 +181,11 @@ void SweepRenderer::prepare_depth_slices() {
   // Slices equal in diopters (blur is near-linear in 1/o, eq. 3.25); each renders at its pixels' mean diopter, so a
   // surface of one depth renders exactly.
   const double p_lo = 1.0 / d_max, p_hi = 1.0 / d_min;
-  const int n = (p_hi - p_lo) < 1e-9 ? 1 : scene_.depth_map->slices;
+  // Automatic: slices half as thick as the 1 px depth of field (constant in diopters, eq. 3.8), so that the blur
+  // of a pixel is off by well under a pixel wherever the focus is.
+  const double dof_dpt = optics_.depth_of_field_far_dpt(1.0) - optics_.depth_of_field_near_dpt(1.0);
+  const int automatic = std::clamp(static_cast<int>(std::ceil((p_hi - p_lo) / (0.5 * dof_dpt))), 1, kMaxAutoSlices);
+  const int n = (p_hi - p_lo) < 1e-9 ? 1 : (dm.slices > 0 ? dm.slices : automatic);
   cv::Mat index(depth.size(), CV_32SC1);
   std::vector<cv::Rect> box(static_cast<std::size_t>(n));
   std::vector<double> sum_p(static_cast<std::size_t>(n), 0.0);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "io/float_tiff.hpp"
 #include "optics/focal_sweep_plan.hpp"
@@ -209,4 +210,19 @@ TEST(SweepRenderer, ShippedScenesRenderWithObjectsInFocusAtTheirDistance) {
 TEST(SweepRenderer, RejectsNonPositivePlane) {
   const SweepRenderer r(parse(kWall));
   EXPECT_THROW(r.render(0.0, 1), std::invalid_argument);
+}
+
+TEST(SweepRenderer, ConcurrentRendersEqualSequentialOnes) {
+  // The fake camera may render from several threads: frames must not depend on which thread drew them.
+  const std::string dir = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/scenes/";
+  const SweepRenderer r(Scene::load(dir + "approaching_obstacle.yaml"));
+  const std::vector<double> planes{0.7, 2.0, 5.0, 9.0};
+  std::vector<cv::Mat> sequential;
+  for (std::size_t k = 0; k < planes.size(); ++k) sequential.push_back(r.render(planes[k], k, 0.1 * k));
+  std::vector<cv::Mat> parallel(planes.size());
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < planes.size(); ++k)
+    threads.emplace_back([&, k] { parallel[k] = r.render(planes[k], k, 0.1 * k); });
+  for (auto& t : threads) t.join();
+  for (std::size_t k = 0; k < planes.size(); ++k) EXPECT_EQ(cv::norm(sequential[k], parallel[k], cv::NORM_INF), 0.0) << k;
 }
