@@ -326,3 +326,31 @@ TEST(FocusMeasureParams, FromYaml) {
 
 }  // namespace
 }  // namespace focusdepth
+
+namespace focusdepth {
+namespace {
+
+// A worker computes frame after frame into one output: same size, same buffer, and the result does not depend on
+// what the operator saw before (its scratch carries nothing over).
+TEST(FocusMeasure, ReusesItsOutputAndCarriesNothingOver) {
+  cv::Mat a(64, 80, CV_8U), b(40, 48, CV_8U);
+  cv::randu(a, 0, 256);
+  cv::randu(b, 0, 256);
+  for (FocusMeasureKind kind : {FocusMeasureKind::vwc, FocusMeasureKind::lapm}) {
+    FocusMeasureParams p;
+    p.kind = kind;
+    auto m = make_focus_measure(p);
+    cv::Mat fm, first;
+    m->compute(a, fm);
+    first = fm.clone();
+    const uchar* buffer = fm.data;
+    m->compute(a, fm);
+    EXPECT_EQ(fm.data, buffer);
+    m->compute(b, fm);
+    m->compute(a, fm);
+    EXPECT_EQ(cv::norm(fm, first, cv::NORM_INF), 0.0) << focus_measure_kind_name(kind);
+  }
+}
+
+}  // namespace
+}  // namespace focusdepth
