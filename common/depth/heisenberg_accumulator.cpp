@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -76,15 +77,15 @@ void fold_row(const FoldRow& r, int width, float plane, float c) {
   }
 }
 
-// The first value of a CV_32F map that is negative, NaN or infinite. (cv::checkRange does the same one value at a
-// time and cost as much as folding the map.)
-std::optional<cv::Point> first_bad_value(const cv::Mat& fm) {
+// The first value of a CV_32F map that is negative, NaN or above `limit` (so also infinite). (cv::checkRange does the
+// same one value at a time and cost as much as folding the map.)
+std::optional<cv::Point> first_bad_value(const cv::Mat& fm, float limit) {
   for (int y = 0; y < fm.rows; ++y) {
     const float* f = fm.ptr<float>(y);
     int x = 0;
     bool row_ok = true;
 #if CV_SIMD128
-    const cv::v_float32x4 zero = cv::v_setzero_f32(), top = cv::v_setall_f32(FLT_MAX);
+    const cv::v_float32x4 zero = cv::v_setzero_f32(), top = cv::v_setall_f32(limit);
     cv::v_float32x4 all_ok = zero == zero;
     for (; x + 4 <= fm.cols; x += 4) {
       const cv::v_float32x4 v = cv::v_load(f + x);
@@ -92,10 +93,10 @@ std::optional<cv::Point> first_bad_value(const cv::Mat& fm) {
     }
     row_ok = cv::v_check_all(all_ok);
 #endif
-    for (; x < fm.cols; ++x) row_ok = row_ok && f[x] >= 0 && f[x] <= FLT_MAX;
+    for (; x < fm.cols; ++x) row_ok = row_ok && f[x] >= 0 && f[x] <= limit;
     if (row_ok) continue;
     for (x = 0; x < fm.cols; ++x) {
-      if (!(f[x] >= 0 && f[x] <= FLT_MAX)) return cv::Point(x, y);
+      if (!(f[x] >= 0 && f[x] <= limit)) return cv::Point(x, y);
     }
   }
   return std::nullopt;
@@ -146,6 +147,9 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
     }
   }
   centre_ = 0.5 * (num_planes_ + 1);
+  // S2 <= n · (N/2)² · FM²max must stay finite in float, with a factor 4 to spare.
+  const double half = 0.5 * num_planes_ + 1;
+  max_focus_value_ = static_cast<float>(std::sqrt(FLT_MAX / (4.0 * num_planes_ * half * half)));
   reset();
 }
 
@@ -196,9 +200,13 @@ void HeisenbergAccumulator::validate(int plane, const cv::Mat& fm, const cv::Mat
     fail_plane(plane, "focus-measure map is " + size_text(fm.size()) + " " + type_text(fm.type()) + ", expected " +
                           size_text(fm_size_) + " CV_32FC1");
   }
-  if (const auto bad = first_bad_value(fm)) {
-    fail_plane(plane, "focus-measure value " + std::to_string(fm.at<float>(*bad)) + " at (" + std::to_string(bad->x) +
-                          "," + std::to_string(bad->y) + ") is negative or not finite");
+  if (const auto bad = first_bad_value(fm, max_focus_value_)) {
+    std::ostringstream what;
+    what << "focus-measure value " << fm.at<float>(*bad) << " at (" << bad->x << "," << bad->y << ") is "
+         << (fm.at<float>(*bad) > max_focus_value_ ? "above " + std::to_string(max_focus_value_) +
+                                                         ", whose square the float sums cannot hold"
+                                                   : std::string("negative or not finite"));
+    fail_plane(plane, what.str());
   }
   if (received_count_ > 0 && frame.empty() == frames_given_) {
     fail_plane(plane, frames_given_ ? "no frame, but earlier planes came with one"

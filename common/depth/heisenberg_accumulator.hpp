@@ -52,7 +52,7 @@ class HeisenbergAccumulator {
   // Throws InputError on any other input.
   HeisenbergAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m = {});
 
-  // fm: CV_32F, single channel, fm_size, every value finite and >= 0. frame (optional, for all_in_focus): the plane's
+  // fm: CV_32F, single channel, fm_size, every value finite, >= 0 and <= max_focus_value(). frame (optional, for all_in_focus): the plane's
   // single-channel CV_8U, CV_16U or CV_32F image at full resolution, fm_size × stride give or take stride−1 pixels
   // in each direction, the same size and type for every plane; give it for every plane or for none.
   // Throws InputError naming the plane on a plane outside 1..N, a plane added twice or a malformed map or frame;
@@ -80,6 +80,9 @@ class HeisenbergAccumulator {
   cv::Size fm_size() const { return fm_size_; }
   int num_planes() const { return num_planes_; }
   bool metric() const { return !distance_m_.empty(); }
+  // The largest focus value add() takes: its square, summed with weights (i − centre)² over N planes, must stay
+  // finite in float (1.3e16 for 200 planes; any real measure is far below; a larger one is a malformed map).
+  float max_focus_value() const { return max_focus_value_; }
   // Maps held back because an earlier plane has not arrived yet (memory use: each is one fm map, plus its frame).
   std::size_t held_planes() const { return held_.size(); }
 
@@ -112,6 +115,7 @@ class HeisenbergAccumulator {
   std::vector<double> distance_m_;
   std::vector<double> diopters_;  // 1 / distance, the abscissa of refinement
   double centre_;                 // (N + 1) / 2
+  float max_focus_value_;
 
   State state_;
   int next_plane_ = 1;  // lowest plane not folded yet

@@ -485,6 +485,8 @@ TEST(HeisenbergAccumulator, RejectsBadPlanesNamingThemAndStaysUnchanged) {
   not_finite.at<float>(1, 3) = NAN;
   cv::Mat infinite = stack[0].clone();
   infinite.at<float>(0, 0) = INFINITY;
+  cv::Mat huge = stack[0].clone();
+  huge.at<float>(1, 2) = 2 * acc.max_focus_value();
   struct Case {
     int plane;
     cv::Mat fm;
@@ -501,7 +503,8 @@ TEST(HeisenbergAccumulator, RejectsBadPlanesNamingThemAndStaysUnchanged) {
       {1, cv::Mat(), "plane 1: focus-measure map is 0x0"},
       {1, negative, "plane 1: focus-measure value -0.5"},
       {1, not_finite, "at (3,1) is negative or not finite"},
-      {1, infinite, "at (0,0) is negative or not finite"},
+      {1, infinite, "at (0,0) is above"},
+      {1, huge, "at (2,1) is above"},
   };
   for (const auto& c : cases) {
     const std::string msg = error_of([&] { acc.add(c.plane, c.fm); });
@@ -509,6 +512,7 @@ TEST(HeisenbergAccumulator, RejectsBadPlanesNamingThemAndStaysUnchanged) {
   }
   EXPECT_EQ(acc.planes_received(), 1);
   expect_bit_identical(acc.finish(DepthThreshold{}), before);
+  EXPECT_GT(acc.max_focus_value(), 1e16f);  // 5 planes: far above any real focus measure
   // Still usable: the rest of the sweep goes in.
   for (int p : {1, 3, 4, 5}) acc.add(p, stack[p - 1]);
   expect_bit_identical(acc.finish(DepthThreshold{}), accumulate(stack, in_order(n)).finish(DepthThreshold{}));
@@ -623,4 +627,21 @@ TEST(HeisenbergAccumulator, FinishIntoAKeptDepthMapOverwritesEverything) {
   acc_b.finish(DepthThreshold::parse("fixed:0.2"), false, kept);
   EXPECT_EQ(kept.depth.ptr<float>(), buffer);  // the same memory, reused
   expect_bit_identical(kept, acc_b.finish(DepthThreshold::parse("fixed:0.2"), false));
+}
+
+TEST(HeisenbergAccumulator, TheLargestAcceptedFocusValueStillGivesFiniteResults) {
+  const int n = 200;
+  HeisenbergAccumulator acc(cv::Size(2, 1), n);
+  const float top = acc.max_focus_value();
+  for (int p = 1; p <= n; ++p) {
+    cv::Mat fm(1, 2, CV_32F);
+    fm.at<float>(0, 0) = top;                                    // flat at the limit
+    fm.at<float>(0, 1) = p == 1 ? top : gaussian(p, 1.0, 3.0, top);  // peaked at the first plane, where c² is largest
+    acc.add(p, fm);
+  }
+  const DepthMap d = acc.finish(DepthThreshold{});
+  EXPECT_NEAR(d.sigma2.at<float>(0, 0), 1.0, 1e-5);
+  EXPECT_TRUE(std::isfinite(d.sigma2.at<float>(0, 1)));
+  EXPECT_LT(d.sigma2.at<float>(0, 1), 0.01);
+  EXPECT_EQ(d.depth.at<float>(0, 1), 1.0f);
 }
