@@ -75,6 +75,16 @@ double TwoLensOptics::total_blur_px(double object_m, double plane_m) const {
   return std::hypot(blur_radius_px(object_m, plane_m), params_.blur_floor_px);
 }
 
+double TwoLensOptics::blur_radius_px_at_power(double object_m, double power_dpt) const {
+  require_positive(object_m, "object distance");
+  const double delta = (power_dpt - beta_dpt_) - 1.0 / object_m;  // eq. 3.11 gives 1/i = P − β
+  return r_m_ / pitch_m_ * std::abs(defocus_ratio(delta));
+}
+
+double TwoLensOptics::total_blur_px_at_power(double object_m, double power_dpt) const {
+  return std::hypot(blur_radius_px_at_power(object_m, power_dpt), params_.blur_floor_px);
+}
+
 double TwoLensOptics::depth_of_field_far_dpt(double blur_threshold_px) const {
   require_positive(blur_threshold_px, "blur threshold");
   return delta_for_defocus_ratio(blur_threshold_px * pitch_m_ / r_m_);

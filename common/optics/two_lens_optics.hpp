@@ -33,6 +33,10 @@ class TwoLensOptics {
   double blur_radius_px(double object_m, double plane_m) const;
   // The PSF's Gaussian sigma: hypot(eq. 3.25, blur_floor_px).
   double total_blur_px(double object_m, double plane_m) const;
+  // The same for an active-lens power instead of a focal plane: Δ = (P − β) − 1/o. A power below β focuses "beyond
+  // infinity" (1/i < 0), which a liquid lens can be driven to and eq. 3.25 still describes.
+  double blur_radius_px_at_power(double object_m, double power_dpt) const;
+  double total_blur_px_at_power(double object_m, double power_dpt) const;
 
   // Section 3.1.1 / eq. 3.3 and 3.8: solve blur_radius_px(o, plane) = threshold on each side of the plane. The
   // geometric blur is compared (as the thesis compares r with the pixel), not the floor. In diopters the depth of

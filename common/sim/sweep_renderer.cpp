@@ -228,7 +228,7 @@ void SweepRenderer::prepare_depth_slices() {
   }
 }
 
-std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time_s, double plane_m,
+std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time_s, std::optional<double> power_dpt,
                                                                      std::vector<Sprite>& scratch) const {
   struct Entry {
     double distance;
@@ -249,7 +249,7 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
     const SceneLayer& layer = scene_.layers[i];
     const double d = layer.distance_at(time_s);
     const int margin =
-        plane_m > 0 ? std::min(defocus_margin_px(optics_.total_blur_px(d, plane_m)), kMaxMarginPx) : 0;
+        power_dpt ? std::min(defocus_margin_px(optics_.total_blur_px_at_power(d, *power_dpt)), kMaxMarginPx) : 0;
     scratch.push_back(project_layer(layer, src, d, margin, &moving_pools[i]));
     entries.push_back({d, i, &scratch.back()});
   }
@@ -262,14 +262,14 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   return out;
 }
 
-void SweepRenderer::irradiance_into(cv::Mat& out, double plane_m, double time_s) const {
-  if (!(plane_m > 0.0)) throw std::invalid_argument("SweepRenderer: plane distance must be > 0");
+void SweepRenderer::irradiance_into(cv::Mat& out, double power_dpt, double time_s) const {
+  if (!std::isfinite(power_dpt)) throw std::invalid_argument("SweepRenderer: focal power must be finite");
   const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
   out.setTo(cv::Scalar::all(0));
   std::vector<Sprite> scratch;
   thread_local cv::Mat blurred_pool;
-  for (const Sprite* s : surfaces_at(time_s, plane_m, scratch)) {
-    const double sigma = optics_.total_blur_px(s->distance_m, plane_m);  // eq. 3.25 + floor
+  for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch)) {
+    const double sigma = optics_.total_blur_px_at_power(s->distance_m, power_dpt);  // eq. 3.25 + floor
     const int m = defocus_margin_px(sigma);
     // Only what can reach the image after blurring is blurred, and only the visible part is kept.
     const cv::Rect spread(s->content.x - m, s->content.y - m, s->content.width + 2 * m, s->content.height + 2 * m);
@@ -282,17 +282,26 @@ void SweepRenderer::irradiance_into(cv::Mat& out, double plane_m, double time_s)
   }
 }
 
-cv::Mat SweepRenderer::render_irradiance(double plane_m, double time_s) const {
+cv::Mat SweepRenderer::render_irradiance_at_power(double power_dpt, double time_s) const {
   cv::Mat out(scene_.image_size, CV_32FC1);
-  irradiance_into(out, plane_m, time_s);
+  irradiance_into(out, power_dpt, time_s);
   return out;
 }
 
-cv::Mat SweepRenderer::render(double plane_m, std::uint64_t seed, double time_s) const {
+cv::Mat SweepRenderer::render_at_power(double power_dpt, std::uint64_t seed, double time_s) const {
   thread_local cv::Mat irradiance_pool;
   cv::Mat irradiance = scratch_view(irradiance_pool, scene_.image_size, CV_32FC1);
-  irradiance_into(irradiance, plane_m, time_s);
+  irradiance_into(irradiance, power_dpt, time_s);
   return apply_sensor_noise(irradiance, scene_.noise, splitmix64(scene_.seed ^ splitmix64(seed)));
+}
+
+// A plane's power by eq. 3.11 (std::invalid_argument for plane_m <= 0).
+cv::Mat SweepRenderer::render_irradiance(double plane_m, double time_s) const {
+  return render_irradiance_at_power(optics_.focal_power_dpt(plane_m), time_s);
+}
+
+cv::Mat SweepRenderer::render(double plane_m, std::uint64_t seed, double time_s) const {
+  return render_at_power(optics_.focal_power_dpt(plane_m), seed, time_s);
 }
 
 cv::Mat SweepRenderer::ground_truth_depth(double time_s) const {
@@ -300,7 +309,7 @@ cv::Mat SweepRenderer::ground_truth_depth(double time_s) const {
   const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
   cv::Mat depth(scene_.image_size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   std::vector<Sprite> scratch;
-  for (const Sprite* s : surfaces_at(time_s, 0.0, scratch)) {
+  for (const Sprite* s : surfaces_at(time_s, std::nullopt, scratch)) {
     const cv::Rect visible = s->rect & image;
     for (int y = visible.y; y < visible.y + visible.height; ++y) {
       float* d = depth.ptr<float>(y);

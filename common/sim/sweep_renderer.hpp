@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "optics/two_lens_optics.hpp"
@@ -29,6 +30,9 @@ class SweepRenderer {
   cv::Mat render(double plane_m, std::uint64_t seed, double time_s = 0.0) const;
   // The noise-free irradiance of the same frame, CV_32F, 1.0 = a white surface.
   cv::Mat render_irradiance(double plane_m, double time_s = 0.0) const;
+  // The same two with the active lens at power_dpt (what a lens reports), which may focus beyond infinity.
+  cv::Mat render_at_power(double power_dpt, std::uint64_t seed, double time_s = 0.0) const;
+  cv::Mat render_irradiance_at_power(double power_dpt, double time_s = 0.0) const;
   // CV_32F metres: the nearest surface's distance per pixel (where its coverage exceeds half), NaN where none.
   cv::Mat ground_truth_depth(double time_s = 0.0) const;
 
@@ -54,10 +58,12 @@ class SweepRenderer {
   // With `pool` the pixels go into that reusable buffer (per-frame sprites of moving layers), else into new memory.
   Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px,
                        cv::Mat* pool = nullptr) const;
-  // Every surface at time_s, in compositing order (far to near). Moving layers are built into `scratch`.
-  std::vector<const Sprite*> surfaces_at(double time_s, double plane_m, std::vector<Sprite>& scratch) const;
-  // The irradiance of one frame into `out` (CV_32F of image_size()).
-  void irradiance_into(cv::Mat& out, double plane_m, double time_s) const;
+  // Every surface at time_s, in compositing order (far to near). Moving layers are built into `scratch`, with room
+  // for the blur at power_dpt (none without).
+  std::vector<const Sprite*> surfaces_at(double time_s, std::optional<double> power_dpt,
+                                         std::vector<Sprite>& scratch) const;
+  // The irradiance of one frame into `out` (CV_32F of image_size()), the active lens at power_dpt.
+  void irradiance_into(cv::Mat& out, double power_dpt, double time_s) const;
   // The widest blur margin a surface at distance_m can need for any plane nearer than infinity.
   int max_margin_px(double distance_m) const;
 

@@ -149,3 +149,19 @@ TEST(TwoLensOptics, RejectsInconsistentParams) {
   p.lens_separation_mm = 40.0;  // below the 51.9 mm conjugate distance
   EXPECT_THROW(TwoLensOptics{p}, std::invalid_argument);
 }
+
+TEST(TwoLensOptics, BlurAtPowerMatchesBlurAtPlaneAndCoversBeyondInfinity) {
+  const TwoLensOptics optics;
+  for (double plane : {0.5, 1.3, 7.0})
+    for (double o : {0.6, 2.0, 30.0})
+      EXPECT_NEAR(optics.blur_radius_px_at_power(o, optics.focal_power_dpt(plane)), optics.blur_radius_px(o, plane),
+                  1e-9);
+  // Below β the focus lies beyond infinity: even an object at infinity is blurred, more so the lower the power.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(optics.blur_radius_px_at_power(inf, optics.beta_dpt()), 0.0, 1e-9);
+  const double a = optics.blur_radius_px_at_power(inf, optics.beta_dpt() - 0.05);
+  const double b = optics.blur_radius_px_at_power(inf, optics.beta_dpt() - 0.2);
+  EXPECT_GT(a, 1.0);
+  EXPECT_GT(b, 3.0 * a);
+  EXPECT_NEAR(optics.total_blur_px_at_power(inf, optics.beta_dpt() - 0.05), std::hypot(a, 0.8), 1e-12);
+}

@@ -226,3 +226,17 @@ TEST(SweepRenderer, ConcurrentRendersEqualSequentialOnes) {
   for (auto& t : threads) t.join();
   for (std::size_t k = 0; k < planes.size(); ++k) EXPECT_EQ(cv::norm(sequential[k], parallel[k], cv::NORM_INF), 0.0) << k;
 }
+
+TEST(SweepRenderer, RendersAtALensPowerIncludingBeyondInfinity) {
+  const SweepRenderer r(parse(kWall));
+  const cv::Rect centre(200, 140, 240, 200);
+  const double beta = r.optics().beta_dpt();
+  // Power for the wall's 2 m is sharp; going past infinity (power below β) blurs it further than infinity does.
+  const double at_wall = sharpness(r.render_irradiance_at_power(r.optics().focal_power_dpt(2.0)), centre);
+  const double at_infinity = sharpness(r.render_irradiance_at_power(beta), centre);
+  const double beyond = sharpness(r.render_irradiance_at_power(beta - 0.3), centre);
+  EXPECT_GT(at_wall, 3.0 * at_infinity);
+  EXPECT_GT(at_infinity, 1.5 * beyond);
+  EXPECT_EQ(r.render_at_power(beta - 0.3, 4).size(), r.image_size());
+  EXPECT_THROW(r.render_at_power(std::numeric_limits<double>::quiet_NaN(), 1), std::invalid_argument);
+}
