@@ -52,9 +52,10 @@ class HeisenbergAccumulator {
   // Throws InputError on any other input.
   HeisenbergAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m = {});
 
-  // fm: CV_32F, single channel, fm_size, every value finite, >= 0 and <= max_focus_value(). frame (optional, for all_in_focus): the plane's
-  // single-channel CV_8U, CV_16U or CV_32F image at full resolution, fm_size × stride give or take stride−1 pixels
-  // in each direction, the same size and type for every plane; give it for every plane or for none.
+  // fm: CV_32F, single channel, fm_size, every value finite, >= 0 and <= max_focus_value().
+  // frame (optional, for all_in_focus): the plane's single-channel CV_8U, CV_16U or CV_32F image at full resolution,
+  // fm_size × stride give or take stride−1 pixels in each direction, the same size and type for every plane; give it
+  // for every plane or for none.
   // Throws InputError naming the plane on a plane outside 1..N, a plane added twice or a malformed map or frame;
   // the accumulator is then unchanged.
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
@@ -81,7 +82,7 @@ class HeisenbergAccumulator {
   int num_planes() const { return num_planes_; }
   bool metric() const { return !distance_m_.empty(); }
   // The largest focus value add() takes: its square, summed with weights (i − centre)² over N planes, must stay
-  // finite in float (1.3e16 for 200 planes; any real measure is far below; a larger one is a malformed map).
+  // finite in float (6.5e15 for 200 planes; any real measure is far below; a larger one is a malformed map).
   float max_focus_value() const { return max_focus_value_; }
   // Maps held back because an earlier plane has not arrived yet (memory use: each is one fm map, plus its frame).
   std::size_t held_planes() const { return held_.size(); }
