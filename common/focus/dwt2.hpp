@@ -29,6 +29,7 @@ struct Dwt2Bands {
 };
 
 int dwt_length(int n, Wavelet w);  // pywt.dwt_coeff_len(n, F, 'symmetric')
+
 struct AlignedOffsets {
   int low;   // first pywt sample of the low-pass filter's output centred on pixels (0, 1)
   int high;  // the same for the high-pass filter
