@@ -12,7 +12,8 @@ lens_control:
   temperature_limits_c: [20.0, 60.0] # lower, upper: required before focal-power mode
   settle_time_s: 0.005               # thesis: 5 ms per plane
   reply_timeout_s: 0.1
-  retries: 3                         # per command, on bad CRC / bad echo / short read / timeout
+  attempts: 3                        # tries per exchange, on bad CRC / bad echo / short read / timeout
+  reconnect_period_s: 2.0            # while the device is missing or silent
   health_period_s: 1.0               # ServiceHealth heartbeat (and temperature) period
   instance: 0
 

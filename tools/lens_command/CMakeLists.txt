@@ -1,0 +1,1 @@
+fd_executable(lens_command SOURCES main.cpp DEPS focusdepth_dds)

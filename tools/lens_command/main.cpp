@@ -1,0 +1,162 @@
+// lens_command: sends one LensCommand to lens_control and prints the LensState that answers it, or waits for
+// lens_control's ServiceHealth. For integrators checking a lens and for the integration tests.
+//   lens_command --config DEPLOYMENT.yaml --power DPT [--sweep N] [--plane N] [--timeout S]
+//   lens_command --config DEPLOYMENT.yaml --health [--timeout S]
+// Exit: 0 answered LENS_OK (or health received), 1 answered with an error status, 2 bad arguments/config,
+// 3 no answer within the timeout.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "config/deployment_file.hpp"
+#include "dds/participant.hpp"
+#include "dds/stamp.hpp"
+
+namespace {
+
+using namespace focusdepth;
+
+const char* status_name(msg::LensStatus s) {
+  switch (s) {
+    case msg::LENS_OK: return "LENS_OK";
+    case msg::LENS_TIMEOUT: return "LENS_TIMEOUT";
+    case msg::LENS_BAD_REPLY: return "LENS_BAD_REPLY";
+    case msg::LENS_OUT_OF_RANGE: return "LENS_OUT_OF_RANGE";
+    case msg::LENS_TEMPERATURE: return "LENS_TEMPERATURE";
+    case msg::LENS_NOT_CONNECTED: return "LENS_NOT_CONNECTED";
+    case msg::LENS_DEVICE_ERROR: return "LENS_DEVICE_ERROR";
+  }
+  return "?";
+}
+
+const char* health_name(msg::HealthState s) {
+  switch (s) {
+    case msg::HEALTH_STARTING: return "STARTING";
+    case msg::HEALTH_OK: return "OK";
+    case msg::HEALTH_DEGRADED: return "DEGRADED";
+    case msg::HEALTH_FAILED: return "FAILED";
+    case msg::HEALTH_STOPPING: return "STOPPING";
+  }
+  return "?";
+}
+
+struct Args {
+  std::string config;
+  std::optional<double> power;
+  bool health = false;
+  std::uint32_t sweep = 0, plane = 0;
+  double timeout_s = 10;
+};
+
+double number(const std::string& key, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !std::isfinite(d)) throw InputError(key + ": '" + v + "' is not a number");
+  return d;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--health") {
+      a.health = true;
+      continue;
+    }
+    if (i + 1 >= argc) throw InputError(key + ": needs a value (or is unknown)");
+    const std::string v = argv[++i];
+    if (key == "--config") a.config = v;
+    else if (key == "--power") a.power = number(key, v);
+    else if (key == "--sweep") a.sweep = static_cast<std::uint32_t>(number(key, v));
+    else if (key == "--plane") a.plane = static_cast<std::uint32_t>(number(key, v));
+    else if (key == "--timeout") a.timeout_s = number(key, v);
+    else throw InputError("unknown option " + key);
+  }
+  if (a.config.empty() || a.health == a.power.has_value()) {
+    throw InputError("give --config and exactly one of --power DPT or --health");
+  }
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  DdsSettings dds;
+  try {
+    args = parse(argc, argv);
+    YamlSection root = load_deployment(args.config);
+    YamlSection section = root.section("dds", true);
+    dds = DdsSettings::from_yaml(section);
+  } catch (const InputError& e) {
+    std::cerr << "lens_command: " << e.what() << "\n";
+    return 2;
+  }
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout_s * 1000));
+  try {
+    DdsParticipant participant(dds, "lens_command");
+    std::mutex mutex;
+    std::condition_variable cv;
+    if (args.health) {
+      std::optional<msg::ServiceHealth> got;
+      auto reader = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
+        if (h.service() != "lens_control") return;
+        std::lock_guard lock(mutex);
+        got = h;
+        cv.notify_all();
+      });
+      std::unique_lock lock(mutex);
+      if (!cv.wait_for(lock, timeout, [&] { return got.has_value(); })) {
+        std::cerr << "lens_command: no ServiceHealth from lens_control within " << args.timeout_s << " s\n";
+        return 3;
+      }
+      std::cout << "state=" << health_name(got->state()) << " received=" << got->received()
+                << " published=" << got->published() << " errors=" << got->errors()
+                << " temperature_c=" << got->temperature_c() << " last_error=\"" << got->last_error() << "\""
+                << std::endl;
+      return 0;
+    }
+    std::optional<msg::LensState> answer;
+    auto reader = participant.make_reader<msg::LensState>([&](const msg::LensState& s) {
+      if (s.sweep_id() != args.sweep || s.plane_index() != args.plane) return;
+      std::lock_guard lock(mutex);
+      answer = s;
+      cv.notify_all();
+    });
+    auto writer = participant.make_writer<msg::LensCommand>();
+    if (!writer->wait_for_matched(1, timeout) || !reader->wait_for_matched(1, timeout)) {
+      std::cerr << "lens_command: no lens_control found within " << args.timeout_s << " s\n";
+      return 3;
+    }
+    msg::LensCommand c;
+    c.stamp_ns(stamp_now_ns());
+    c.sweep_id(args.sweep);
+    c.plane_index(args.plane);
+    c.target_power_dpt(*args.power);
+    writer->publish(c);
+    std::unique_lock lock(mutex);
+    if (!cv.wait_for(lock, timeout, [&] { return answer.has_value(); })) {
+      std::cerr << "lens_command: no LensState for sweep " << args.sweep << " plane " << args.plane << " within "
+                << args.timeout_s << " s\n";
+      return 3;
+    }
+    std::cout << "status=" << status_name(answer->status()) << " target_dpt=" << answer->target_power_dpt()
+              << " applied_dpt=" << answer->applied_power_dpt() << " settled=" << answer->settled()
+              << " settle_time_s=" << answer->settle_time_s() << " message=\"" << answer->message() << "\""
+              << std::endl;
+    return answer->status() == msg::LENS_OK ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "lens_command: " << e.what() << "\n";
+    return 1;
+  }
+}

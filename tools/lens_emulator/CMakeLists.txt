@@ -1,0 +1,1 @@
+fd_executable(lens_emulator SOURCES main.cpp DEPS focusdepth_lens util)

@@ -1,0 +1,155 @@
+// lens_emulator: an Optotune Lens Driver 4 on a pseudo-terminal, for running lens_control and the demo without
+// hardware. Prints the device path (the pty's slave side) as its first stdout line, then serves the protocol
+// (common/lens/emulated_lens.hpp) until SIGINT/SIGTERM. SIGUSR1 toggles silence (a hung device).
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "lens/emulated_lens.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_toggle_silence = 0;
+
+const char* kUsage =
+    "usage: lens_emulator [--firmware A|B|C|E|F] [--min-dpt D] [--max-dpt D] [--temperature C]\n"
+    "                     [--settle-ms MS] [--serial ID] [--bad-crc-every N] [--silent-after N]\n"
+    "Prints the emulated device's path on the first line of stdout. SIGUSR1 toggles silence.\n";
+
+double to_double(const std::string& key, const std::string& v) {
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || v.empty()) throw std::invalid_argument(key + ": '" + v + "' is not a number");
+  return d;
+}
+
+int to_int(const std::string& key, const std::string& v) {
+  const double d = to_double(key, v);
+  if (d != static_cast<int>(d)) throw std::invalid_argument(key + ": '" + v + "' is not an integer");
+  return static_cast<int>(d);
+}
+
+focusdepth::EmulatedLensConfig parse(int argc, char** argv) {
+  using focusdepth::EmulatedLensConfig;
+  EmulatedLensConfig c;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) throw std::invalid_argument(key + ": needs a value (or is unknown)");
+    const std::string v = argv[++i];
+    if (key == "--firmware") {
+      const auto fw = v.size() == 1 ? focusdepth::lens_firmware_from_letter(v[0]) : std::nullopt;
+      if (!fw) throw std::invalid_argument("--firmware: '" + v + "' is not one of A, B, C, E, F");
+      c.firmware = *fw;
+    } else if (key == "--min-dpt") {
+      c.min_dpt = to_double(key, v);
+    } else if (key == "--max-dpt") {
+      c.max_dpt = to_double(key, v);
+    } else if (key == "--temperature") {
+      c.temperature_c = to_double(key, v);
+    } else if (key == "--settle-ms") {
+      const double ms = to_double(key, v);
+      if (ms < 0) throw std::invalid_argument("--settle-ms: must be >= 0");
+      c.settle = std::chrono::microseconds(static_cast<long>(ms * 1000));
+    } else if (key == "--serial") {
+      if (v.empty() || v.size() > 8) throw std::invalid_argument("--serial: 1 to 8 characters");
+      c.serial = v;
+    } else if (key == "--bad-crc-every") {
+      c.bad_crc_every = to_int(key, v);
+      if (c.bad_crc_every < 0) throw std::invalid_argument("--bad-crc-every: must be >= 0");
+    } else if (key == "--silent-after") {
+      c.silent_after = to_int(key, v);
+      if (c.silent_after < 0) throw std::invalid_argument("--silent-after: must be >= 0");
+    } else {
+      throw std::invalid_argument("unknown option " + key);
+    }
+  }
+  if (!(c.min_dpt < c.max_dpt)) throw std::invalid_argument("--min-dpt must be below --max-dpt");
+  // The range must be encodable for the chosen firmware, as the device's replies carry it.
+  focusdepth::encode_focal_power(c.min_dpt, c.firmware);
+  focusdepth::encode_focal_power(c.max_dpt, c.firmware);
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  focusdepth::EmulatedLensConfig config;
+  try {
+    config = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "lens_emulator: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+
+  int master = -1, slave = -1;
+  char name[256];
+  if (openpty(&master, &slave, name, nullptr, nullptr) != 0) {
+    std::cerr << "lens_emulator: openpty failed: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  termios tio{};
+  tcgetattr(master, &tio);
+  cfmakeraw(&tio);
+  tcsetattr(master, TCSANOW, &tio);
+  // The slave stays open here for the emulator's life: with no slave open, reads on the master fail with EIO.
+  std::printf("%s\n", name);
+  std::fflush(stdout);
+
+  struct sigaction sa {};
+  sa.sa_handler = [](int) { g_stop = 1; };
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sa.sa_handler = [](int) { g_toggle_silence = 1; };
+  sigaction(SIGUSR1, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  focusdepth::EmulatedLens lens(config);
+  std::cerr << "lens_emulator: firmware " << focusdepth::to_letter(config.firmware) << ", " << config.min_dpt
+            << ".." << config.max_dpt << " dpt, serving on " << name << std::endl;
+  std::uint8_t buf[512];
+  while (!g_stop) {
+    if (g_toggle_silence) {
+      g_toggle_silence = 0;
+      lens.set_silent(!lens.silent());
+      std::cerr << "lens_emulator: " << (lens.silent() ? "silent" : "answering") << std::endl;
+    }
+    pollfd p{master, POLLIN, 0};
+    const int r = poll(&p, 1, 50);
+    if (r <= 0) continue;
+    const ssize_t n = read(master, buf, sizeof buf);
+    if (n <= 0) continue;
+    const focusdepth::LensBytes reply = lens.receive(std::span(buf, static_cast<std::size_t>(n)));
+    std::size_t done = 0;
+    while (done < reply.size()) {
+      const ssize_t w = write(master, reply.data() + done, reply.size() - done);
+      if (w <= 0) break;
+      done += static_cast<std::size_t>(w);
+    }
+  }
+  std::cerr << "lens_emulator: " << lens.commands() << " commands, " << lens.bad_crcs() << " bad CRC dropped, "
+            << lens.discarded_bytes() << " bytes discarded" << std::endl;
+  close(slave);
+  close(master);
+  return 0;
+}
