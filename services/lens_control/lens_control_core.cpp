@@ -61,12 +61,14 @@ bool LensControlCore::connect() {
   } catch (const LensError& e) {
     transport_.reset();
     last_error_ = e.what();
+    last_error_kind_ = e.kind();
     return false;
   }
 }
 
 void LensControlCore::drop_session(const LensError& e) {
   last_error_ = e.what();
+  last_error_kind_ = e.kind();
   // A silent or vanished device may have reset: the next use starts over with a handshake.
   if (e.kind() == LensErrorKind::timeout || e.kind() == LensErrorKind::not_connected) {
     driver_.reset();
@@ -79,7 +81,7 @@ LensApplyResult LensControlCore::apply(double target_dpt) {
   r.target_dpt = target_dpt;
   r.applied_dpt = std::numeric_limits<double>::quiet_NaN();
   if (!connected() && !connect()) {
-    r.error = LensErrorKind::not_connected;
+    r.error = last_error_kind_;
     r.message = last_error_;
     return r;
   }
@@ -96,6 +98,7 @@ LensApplyResult LensControlCore::apply(double target_dpt) {
     r.settle_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!r.settled) {
       r.error = LensErrorKind::device_error;
+      last_error_kind_ = LensErrorKind::device_error;
       r.message = "lens " + config_.device + ": at " + std::to_string(r.applied_dpt) + " dpt " +
                   std::to_string(r.settle_time_s) + " s after setting " + std::to_string(target_dpt) + " dpt";
       last_error_ = r.message;

@@ -53,8 +53,10 @@ class LensControlCore {
   bool connected() const { return driver_ != nullptr; }
   const std::optional<LensInfo>& info() const { return info_; }
   const std::string& last_error() const { return last_error_; }
+  LensErrorKind last_error_kind() const { return last_error_kind_; }
 
-  // Applies one target. Not connected: tries to connect first. A timeout or lost device drops the session, so
+  // Applies one target. Not connected: tries to connect first (a failure is reported with its own kind: a lens
+  // that answers with bad CRCs is bad_reply, a missing one not_connected). A timeout or lost device drops the session, so
   // the next call (or reconnect()) starts with a fresh handshake.
   LensApplyResult apply(double target_dpt);
   // Reads the temperature; nullopt on failure (last_error() says why).
@@ -71,6 +73,7 @@ class LensControlCore {
   std::unique_ptr<LensDriver> driver_;
   std::optional<LensInfo> info_;
   std::string last_error_;
+  LensErrorKind last_error_kind_ = LensErrorKind::not_connected;
 };
 
 }  // namespace focusdepth

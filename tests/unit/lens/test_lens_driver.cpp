@@ -8,11 +8,11 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <deque>
 #include <functional>
 #include <thread>
 
 #include "lens/emulated_lens.hpp"
+#include "lens/emulated_lens_transport.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/serial_transport.hpp"
 
@@ -29,31 +29,7 @@ struct FakeClock {
   }
 };
 
-// Wires the driver straight to the model: what the driver writes, the model answers at once.
-class ModelTransport : public LensTransport {
- public:
-  explicit ModelTransport(EmulatedLens& lens) : lens_(lens) {}
-  void write(std::span<const std::uint8_t> bytes) override {
-    ++writes;
-    const LensBytes r = lens_.receive(bytes);
-    inbox_.insert(inbox_.end(), r.begin(), r.end());
-  }
-  std::size_t read(std::span<std::uint8_t> out, std::chrono::milliseconds) override {
-    std::size_t n = 0;
-    while (n < out.size() && !inbox_.empty()) {
-      out[n++] = inbox_.front();
-      inbox_.pop_front();
-    }
-    return n;
-  }
-  void discard_input() override { inbox_.clear(); }
-  std::string describe() const override { return "model"; }
-  int writes = 0;
-
- private:
-  EmulatedLens& lens_;
-  std::deque<std::uint8_t> inbox_;
-};
+using ModelTransport = EmulatedLensTransport;
 
 std::string error_of(const std::function<void()>& f, LensErrorKind* kind = nullptr) {
   try {
@@ -104,11 +80,11 @@ TEST(LensDriverErrors, OutOfRangeIsRefusedNotClamped) {
   ModelTransport transport(lens);
   LensDriver driver(transport);
   driver.open();
-  const int writes = transport.writes;
+  const int writes = transport.writes();
   LensErrorKind kind{};
   EXPECT_NE(error_of([&] { driver.set_focal_power(25.0); }, &kind).find("outside the lens's range"), std::string::npos);
   EXPECT_EQ(kind, LensErrorKind::out_of_range);
-  EXPECT_EQ(transport.writes, writes) << "nothing may be sent for a refused target";
+  EXPECT_EQ(transport.writes(), writes) << "nothing may be sent for a refused target";
   EXPECT_FALSE(error_of([&] { driver.set_focal_power(std::numeric_limits<double>::quiet_NaN()); }).empty());
 }
 

@@ -1,0 +1,140 @@
+// lens_control's core: config validation, apply = set + settle + read-back, and every failure reported with its
+// kind (never a silent success), reconnecting after the device went silent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lens/emulated_lens_transport.hpp"
+#include "lens_control_core.hpp"
+
+namespace focusdepth {
+namespace {
+
+using namespace std::chrono_literals;
+
+// The core under test talks to an in-process lens model; the model's clock advances only when the core sleeps.
+struct Rig {
+  explicit Rig(EmulatedLensConfig lens_cfg = {}, LensControlConfig cfg = default_config())
+      : lens(lens_cfg, [this] { return now; }),
+        core(cfg,
+             [this](const std::string& device) -> std::unique_ptr<LensTransport> {
+               ++opens;
+               if (device == "missing") throw LensError(LensErrorKind::not_connected, "lens missing: cannot open");
+               return std::make_unique<EmulatedLensTransport>(lens);
+             },
+             [this](std::chrono::duration<double> d) {
+               now += std::chrono::duration_cast<EmulatedLens::Clock::duration>(d);
+               slept += d.count();
+             }) {}
+  static LensControlConfig default_config() {
+    LensControlConfig c;
+    c.device = "emulated";
+    return c;
+  }
+  EmulatedLens::Clock::time_point now{};
+  EmulatedLens lens;
+  LensControlCore core;
+  int opens = 0;
+  double slept = 0;
+};
+
+TEST(LensControlConfig, ReadsAndValidatesTheSection) {
+  YamlSection s = YamlSection::from_string(
+      "device: /dev/ttyACM3\nfirmware: B\ntemperature_limits_c: [10, 50]\nsettle_time_s: 0.01\nattempts: 5\n",
+      "dep.yaml");
+  const LensControlConfig c = LensControlConfig::from_yaml(s);
+  EXPECT_EQ(c.device, "/dev/ttyACM3");
+  EXPECT_EQ(c.firmware, LensFirmware::B);
+  EXPECT_EQ(c.temperature_lower_c, 10.0);
+  EXPECT_EQ(c.temperature_upper_c, 50.0);
+  EXPECT_EQ(c.driver_options().attempts, 5);
+  EXPECT_EQ(c.driver_options().reply_timeout, 100ms);
+
+  auto error_of = [](const std::string& yaml) {
+    try {
+      YamlSection bad = YamlSection::from_string(yaml, "dep.yaml");
+      LensControlConfig::from_yaml(bad);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("firmware: A\n").find("device"), std::string::npos);
+  EXPECT_NE(error_of("device: x\nfirmware: D\n").find("firmware"), std::string::npos);
+  EXPECT_NE(error_of("device: x\ntemperature_limits_c: [50, 10]\n").find("lower < upper"), std::string::npos);
+  EXPECT_NE(error_of("device: x\nattempts: 0\n").find("attempts"), std::string::npos);
+  EXPECT_NE(error_of("device: x\nretries: 3\n").find("retries"), std::string::npos) << "unknown keys are errors";
+}
+
+TEST(LensControlCore, AppliesAndConfirmsByReadBack) {
+  Rig rig;
+  ASSERT_TRUE(rig.core.connect()) << rig.core.last_error();
+  const LensApplyResult r = rig.core.apply(18.25);
+  EXPECT_FALSE(r.error) << r.message;
+  EXPECT_TRUE(r.settled);
+  EXPECT_NEAR(r.applied_dpt, 18.25, 0.005);
+  EXPECT_NEAR(rig.slept, 0.005, 1e-9) << "one settle period when the lens is on time";
+  EXPECT_NEAR(*rig.core.read_temperature_c(), 30.0, 1e-9);
+}
+
+TEST(LensControlCore, ASlowLensIsAnErrorNotASuccess) {
+  EmulatedLensConfig slow;
+  slow.settle = 50ms;  // ten times the configured settle time
+  Rig rig(slow);
+  const LensApplyResult r = rig.core.apply(12.0);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(*r.error, LensErrorKind::device_error);
+  EXPECT_FALSE(r.settled);
+  EXPECT_NE(r.message.find("after setting 12"), std::string::npos) << r.message;
+}
+
+TEST(LensControlCore, OutOfRangeKeepsTheSession) {
+  Rig rig;
+  const LensApplyResult r = rig.core.apply(30.0);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(*r.error, LensErrorKind::out_of_range);
+  EXPECT_TRUE(std::isnan(r.applied_dpt));
+  EXPECT_TRUE(rig.core.connected());
+  EXPECT_FALSE(rig.core.apply(10.0).error);
+}
+
+TEST(LensControlCore, SilenceDropsTheSessionAndReconnects) {
+  Rig rig;
+  ASSERT_FALSE(rig.core.apply(10.0).error);
+  rig.lens.set_silent(true);
+  const LensApplyResult r = rig.core.apply(11.0);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(*r.error, LensErrorKind::timeout);
+  EXPECT_NE(r.message.find("no reply"), std::string::npos) << r.message;
+  EXPECT_FALSE(rig.core.connected());
+  // Still silent: the reconnect's handshake fails and says so.
+  const LensApplyResult again = rig.core.apply(11.0);
+  ASSERT_TRUE(again.error);
+  EXPECT_EQ(*again.error, LensErrorKind::not_connected);
+  rig.lens.set_silent(false);
+  const LensApplyResult back = rig.core.apply(11.0);
+  EXPECT_FALSE(back.error) << back.message;
+  EXPECT_EQ(rig.opens, 3);
+}
+
+TEST(LensControlCore, MissingDeviceAndCorruptLensKeepTheirKind) {
+  LensControlConfig cfg = Rig::default_config();
+  cfg.device = "missing";
+  Rig missing({}, cfg);
+  EXPECT_FALSE(missing.core.connect());
+  const LensApplyResult r = missing.core.apply(10.0);
+  ASSERT_TRUE(r.error);
+  EXPECT_EQ(*r.error, LensErrorKind::not_connected);
+  EXPECT_NE(r.message.find("cannot open"), std::string::npos);
+
+  EmulatedLensConfig corrupt;
+  corrupt.bad_crc_every = 1;
+  Rig bad(corrupt);
+  const LensApplyResult b = bad.core.apply(10.0);
+  ASSERT_TRUE(b.error);
+  EXPECT_EQ(*b.error, LensErrorKind::bad_reply);
+  EXPECT_NE(b.message.find("CRC mismatch"), std::string::npos) << b.message;
+}
+
+}  // namespace
+}  // namespace focusdepth
