@@ -3,12 +3,14 @@
 # The executable: main.cpp + every cmd_*.cpp; with the DDS layer also every dds_cmd_*.cpp (added by other modules).
 fd_library(cli
   SOURCES command.cpp command_line.cpp sweep_depth.cpp depth_outputs.cpp depth_cli_options.cpp sweep_plan_options.cpp
-          eval_metrics.cpp thesis_results.cpp
+          eval_metrics.cpp thesis_results.cpp eval_experiments.cpp
   DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli Threads::Threads)
+# `eval` finds deploy/scenes and ../shared/data/hci14 from the source tree when run from anywhere.
+target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET focusdepth_dds)
   file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)
   if(dds_cmd_sources)

@@ -15,7 +15,7 @@ const char* const kUsage =
     "usage: focusdepth depth SWEEP.yaml -o DIR [options]\n"
     "Estimates depth from the focal sweep SWEEP.yaml, loading one frame at a time (focus measure, then the\n"
     "Heisenberg accumulator). Writes DIR/depth.tiff (float32, metres, NaN = unknown; frame-index units when the\n"
-    "sweep has no focus distances), confidence.tiff, depth.png (colour with a scale bar), all_in_focus.png and\n"
+    "sweep has no focus distances), confidence.tiff, sigma2.tiff (normalised sigma^2, flat curve = 1), depth.png (colour with a scale bar), all_in_focus.png and\n"
     "depth.yaml. DIR appears whole or not at all.\n\n"
     "options:\n"
     "  -o DIR                         output folder (required)\n";
@@ -49,7 +49,7 @@ int run(const std::vector<std::string>& args) {
   std::cout << "focusdepth depth: " << sweep.frames.size() << " frames " << size_text(result.frame_size) << " from "
             << sweep.path << "; " << describe(options) << "\n";
   print_depth_summary(std::cout, result);
-  std::cout << "wrote " << out.dir() << "/{depth.tiff, confidence.tiff, depth.png, "
+  std::cout << "wrote " << out.dir() << "/{depth.tiff, confidence.tiff, sigma2.tiff, depth.png, "
             << (result.all_in_focus.empty() ? "" : "all_in_focus.png, ") << "depth.yaml}\n";
   return 0;
 }

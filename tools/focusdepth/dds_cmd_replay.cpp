@@ -1,6 +1,7 @@
 // focusdepth replay SWEEP.yaml... : recorded sweeps published from memory in place of acquisition (SweepInfo, then
 // FocalFrame addressed to the focus workers), and the DepthMaps that come back timed and counted.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -18,6 +19,7 @@
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
@@ -44,6 +46,8 @@ const char* const kUsage =
     "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10)\n"
     "  --worker-timeout S   a worker whose frames are not done this long is dropped (default 2)\n"
     "  --wait S             after the last frame, wait this long for the DepthMaps (default 5)\n"
+    "  --vehicle-speed V    also publish VehicleState at 20 Hz with this speed (m/s), standing in for the vehicle\n"
+    "  --save-depth DIR     write each DepthMap received as DIR/depth_<sweep id>.tiff (float metres, NaN unknown)\n"
     "  --print-maps         one line per DepthMap received\n"
     "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n";
 
@@ -209,6 +213,7 @@ int run(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
+                              {"--vehicle-speed", true}, {"--save-depth", true},
                               {"--require-complete", false}});
   if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
   const int workers = cl.int_value("--workers", 1, 1, 1024);
@@ -221,6 +226,9 @@ int run(const std::vector<std::string>& args) {
       std::chrono::duration<double>(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0)));
   const double wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
   const bool print_maps = cl.flag("--print-maps");
+  const std::optional<std::string> save_depth = cl.value("--save-depth");
+  std::optional<double> vehicle_speed;
+  if (cl.value("--vehicle-speed")) vehicle_speed = cl.double_value("--vehicle-speed", 0.0, -100.0, 100.0);
 
   std::vector<ReplaySweep> recorded;
   for (const std::string& path : cl.positional()) recorded.push_back(load_replay_sweep(path));
@@ -250,6 +258,15 @@ int run(const std::vector<std::string>& args) {
     o.last_frame_to_map_s = stamp_seconds_between(o.last_frame_ns, now);
     o.first_frame_to_map_s = stamp_seconds_between(o.first_frame_ns, now);
     ++maps_received;
+    if (save_depth && m.width() > 0 && m.depth().size() == static_cast<std::size_t>(m.width()) * m.height()) {
+      const cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
+                          const_cast<float*>(m.depth().data()));
+      try {
+        write_float_tiff(*save_depth + "/depth_" + std::to_string(m.sweep_id()) + ".tiff", depth);
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "focusdepth replay: %s\n", e.what());  // a listener must not throw into DDS
+      }
+    }
     if (print_maps) {
       std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, last frame -> map %.2f ms\n", m.sweep_id(),
                   m.frames_used(), m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100,
@@ -272,6 +289,35 @@ int run(const std::vector<std::string>& args) {
     throw std::runtime_error("the workers' frame readers or depth_fit were not discovered within " +
                              std::to_string(discovery_s) + " s");
   }
+  // Matching is seen from our side first; a reader that has not matched us back yet drops what we send, and a
+  // keep-last writer history does not wait for it. Let discovery finish on the far side too.
+  std::this_thread::sleep_for(milliseconds(300));
+
+  // The vehicle stand-in: VehicleState well within its 200 ms deadline, until the report is printed.
+  std::unique_ptr<Writer<msg::VehicleState>> vehicle_writer;
+  std::atomic<bool> vehicle_stop{false};
+  std::thread vehicle_thread;
+  if (vehicle_speed) {
+    vehicle_writer = participant.make_writer<msg::VehicleState>();
+    vehicle_thread = std::thread([&] {
+      msg::VehicleState v;
+      v.speed_mps(*vehicle_speed);
+      v.accel_mps2(0.0);
+      while (!vehicle_stop) {
+        v.stamp_ns(stamp_now_ns());
+        vehicle_writer->publish(v);
+        std::this_thread::sleep_for(milliseconds(50));
+      }
+    });
+  }
+  struct JoinVehicle {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~JoinVehicle() {
+      stop = true;
+      if (thread.joinable()) thread.join();
+    }
+  } join_vehicle{vehicle_stop, vehicle_thread};
 
   std::size_t sent = 0;
   bool out_of_workers = false;

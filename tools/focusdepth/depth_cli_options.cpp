@@ -7,7 +7,7 @@ namespace focusdepth {
 std::vector<OptionSpec> depth_option_specs() {
   return {{"--measure", true}, {"--levels", true},    {"--window", true},
           {"--stride", true},  {"--wavelet", true},   {"--threshold", true},
-          {"--no-refine", false}};
+          {"--no-refine", false}, {"--keep-end-peaks", false}};
 }
 
 const char* const kDepthOptionsUsage =
@@ -18,7 +18,9 @@ const char* const kDepthOptionsUsage =
     "  --wavelet db1..db6             VWC wavelet\n"
     "  --threshold SPEC               Heisenberg rejection on normalised sigma^2 (flat curve = 1):\n"
     "                                 none | fixed:V | variable:A,B (accept sigma^2 <= A*depth + B)\n"
-    "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n";
+    "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
+    "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
+    "                                 default they are rejected: the curve is cut off by the sweep)\n";
 
 SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o) {
   if (auto m = cl.value("--measure")) {
@@ -43,6 +45,7 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
     }
   }
   if (cl.flag("--no-refine")) o.refine = false;
+  if (cl.flag("--keep-end-peaks")) o.reject_end_peaks = false;
   try {
     o.focus.validate();
   } catch (const ConfigError& e) {

@@ -34,6 +34,7 @@ std::string describe(const SweepDepthOptions& o) {
   s << focus_measure_kind_name(o.focus.kind);
   if (o.focus.kind == FocusMeasureKind::vwc) s << " levels " << o.focus.levels << " " << wavelet_name(o.focus.wavelet);
   s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << o.threshold.to_string()
+    << (o.threshold.kind != DepthThreshold::Kind::none && o.reject_end_peaks ? " + end peaks" : "")
     << (o.refine ? "" : ", no refinement");
   return s.str();
 }
@@ -42,6 +43,8 @@ void stage_depth_outputs(AtomicOutputDir& out, const SweepDepth& r, const SweepD
                          const std::string& source) {
   out.write_image("depth.tiff", r.depth);
   out.write_image("confidence.tiff", r.confidence);
+  // σ² at frame resolution, for choosing a --threshold (normalised: flat curve = 1)
+  out.write_image("sigma2.tiff", upsample_nearest(r.grid.sigma2, r.frame_size, r.stride));
   DepthColormapStyle style;
   style.metric = r.grid.metric;
   out.write_image("depth.png", render_depth_colormap(r.depth, style));

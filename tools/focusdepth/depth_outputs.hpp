@@ -8,7 +8,8 @@
 
 namespace focusdepth {
 
-// Stages depth.tiff (float32, metres or frame index, NaN unknown), confidence.tiff, depth.png (colour, scale bar),
+// Stages depth.tiff (float32, metres or frame index, NaN unknown), confidence.tiff, sigma2.tiff (normalised σ²,
+// for choosing a threshold), depth.png (colour, scale bar),
 // all_in_focus.png (when present) and depth.yaml (units, coverage, range, the method used) into `out`.
 void stage_depth_outputs(AtomicOutputDir& out, const SweepDepth& result, const SweepDepthOptions& options,
                          const std::string& source);

@@ -1,6 +1,8 @@
 #include "sweep_depth.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include "config/config_error.hpp"
 #include "depth/heisenberg_accumulator.hpp"
@@ -28,6 +30,42 @@ cv::Mat upsample_nearest(const cv::Mat& grid, cv::Size size, int stride) {
   return out;
 }
 
+namespace {
+bool is_end_peak(float peak_index, int num_planes) {
+  return std::isfinite(peak_index) && (peak_index <= 1.0f || peak_index >= static_cast<float>(num_planes));
+}
+}  // namespace
+
+void reject_sweep_end_peaks(DepthMap& map, int num_planes) {
+  std::size_t known = 0;
+  for (int r = 0; r < map.depth.rows; ++r) {
+    float* d = map.depth.ptr<float>(r);
+    float* c = map.confidence.ptr<float>(r);
+    const float* p = map.peak_index.ptr<float>(r);
+    for (int x = 0; x < map.depth.cols; ++x) {
+      if (is_end_peak(p[x], num_planes)) {
+        d[x] = std::numeric_limits<float>::quiet_NaN();
+        c[x] = 0.0f;
+      }
+      known += std::isfinite(d[x]) ? 1 : 0;
+    }
+  }
+  map.coverage = map.depth.empty() ? 0.0 : static_cast<double>(known) / static_cast<double>(map.depth.total());
+}
+
+cv::Mat rejected_depth(const DepthMap& full, const DepthThreshold& threshold, int num_planes, bool reject_end_peaks) {
+  cv::Mat out = full.depth.clone();
+  for (int r = 0; r < out.rows; ++r) {
+    float* d = out.ptr<float>(r);
+    const float* s2 = full.sigma2.ptr<float>(r);
+    const float* p = full.peak_index.ptr<float>(r);
+    for (int c = 0; c < out.cols; ++c)
+      if (!threshold.accepts(s2[c], d[c]) || (reject_end_peaks && is_end_peak(p[c], num_planes)))
+        d[c] = std::numeric_limits<float>::quiet_NaN();
+  }
+  return out;
+}
+
 SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const std::vector<double>& distances_m,
                                 const SweepDepthOptions& options) {
   const auto t_start = Clock::now();
@@ -37,6 +75,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   std::optional<HeisenbergAccumulator> acc;
   SweepDepth out;
   out.stride = options.focus.stride;
+  out.num_planes = num_planes;
   cv::Mat fm;
   double load_ms = 0, focus_ms = 0, acc_ms = 0;
   for (int plane = 1; plane <= num_planes; ++plane) {
@@ -60,6 +99,8 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   }
   auto t0 = Clock::now();
   out.grid = acc->finish(options.threshold, options.refine);
+  if (options.reject_end_peaks && options.threshold.kind != DepthThreshold::Kind::none)
+    reject_sweep_end_peaks(out.grid, num_planes);
   out.timings.finish = ms_since(t0);
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);

@@ -19,6 +19,10 @@ struct SweepDepthOptions {
   DepthThreshold threshold;
   bool refine = true;
   bool all_in_focus = true;  // keep the sharpest pixels too (costs a frame-sized buffer)
+  // With a threshold, also reject cells whose peak is the first or last plane: that curve is cut off by the sweep,
+  // so the surface may lie outside it (a wall beyond the far plane), or the "peak" is the defocus spread of an edge
+  // into a flat region, which grows toward the sweep's end.
+  bool reject_end_peaks = true;
 };
 
 struct SweepDepthTimings {  // milliseconds
@@ -31,6 +35,7 @@ struct SweepDepth {
   cv::Mat confidence;      // frame resolution
   cv::Mat all_in_focus;    // frame type; empty unless asked for
   cv::Size frame_size;
+  int num_planes = 0;
   int stride = 1;
   SweepDepthTimings timings;
 };
@@ -45,6 +50,13 @@ struct FrameSource {
 // distances_m: one per plane in plane order, or empty for frame-index units.
 SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const std::vector<double>& distances_m,
                                 const SweepDepthOptions& options);
+
+// Sets depth NaN and confidence 0 where the peak is plane 1 or plane num_planes; updates coverage.
+void reject_sweep_end_peaks(DepthMap& map, int num_planes);
+
+// The depth grid of `map` as `threshold` (and, if asked, the end-peak rule) would leave it: for trying several
+// rejections on one full-coverage result without another pass over the frames.
+cv::Mat rejected_depth(const DepthMap& full, const DepthThreshold& threshold, int num_planes, bool reject_end_peaks);
 
 // Nearest-neighbour from a stride-s grid to `size`: pixel (y, x) takes cell (y / s, x / s), clamped to the grid
 // (FocusMeasureParams: cell (r, c) covers pixels [r·s, (r+1)·s)). NaN stays NaN.

@@ -1,0 +1,97 @@
+#include "eval_experiments.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "config/config_error.hpp"
+#include "io/float_tiff.hpp"
+#include "io/frame_io.hpp"
+#include "io/sweep_manifest.hpp"
+#include "sim/sweep_renderer.hpp"
+#include "sweep_plan_options.hpp"
+
+namespace fs = std::filesystem;
+
+namespace focusdepth {
+namespace {
+
+// GT pixels within this many metres of a layer's distance belong to that layer (layers are metres apart).
+constexpr double kLayerTolerance_m = 1e-4;
+
+}  // namespace
+
+SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan, const SweepDepthOptions& options,
+                                 std::uint64_t seed) {
+  const SweepRenderer renderer(scene);
+  FrameSource frames;
+  frames.load = [&](int plane) {
+    const auto& p = plan.planes.at(static_cast<std::size_t>(plane - 1));
+    return renderer.render(p.distance_m, frame_seed(seed, p.index));
+  };
+  frames.name = [&](int plane) { return scene.path + ": rendered plane " + std::to_string(plane); };
+  SimulatedRun run{estimate_sweep_depth(static_cast<int>(plan.size()), frames, plan.distances_m(), options),
+                   renderer.ground_truth_depth(), renderer.optics()};
+  return run;
+}
+
+TargetDistanceResult run_target_at_distance(Scene scene, std::size_t target_layer, double distance_m,
+                                            const FocalSweepPlan& plan, const SweepDepthOptions& options,
+                                            std::uint64_t seed) {
+  scene.set_layer_distance(target_layer, distance_m);
+  SweepDepthOptions o = options;
+  o.all_in_focus = false;
+  const SimulatedRun run = run_simulated_sweep(scene, plan, o, seed);
+  TargetDistanceResult r;
+  r.distance_m = distance_m;
+  r.stats = roi_stats(run.result.depth, mask_where_equal(run.gt_depth, distance_m, kLayerTolerance_m), distance_m);
+  r.depth_of_field = run.optics.depth_of_field(distance_m);
+  return r;
+}
+
+std::vector<RoiStats> object_stats(const SimulatedRun& run, const std::vector<double>& object_distances_m) {
+  std::vector<RoiStats> out;
+  for (double d : object_distances_m)
+    out.push_back(roi_stats(run.result.depth, mask_where_equal(run.gt_depth, d, kLayerTolerance_m), d));
+  return out;
+}
+
+Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,
+                            const DepthThreshold& rejection) {
+  const SweepManifest sweep = SweepManifest::load((fs::path(scene_dir) / "sweep.yaml").string());
+  const cv::Mat gt = read_float_tiff((fs::path(scene_dir) / "gt_index.tiff").string());
+  FrameSizeCheck sizes;
+  FrameSource frames;
+  frames.name = [&](int plane) { return sweep.frame_path(static_cast<std::size_t>(plane - 1)); };
+  frames.load = [&](int plane) {
+    cv::Mat f = load_frame_gray(frames.name(plane));
+    sizes.check(f, frames.name(plane));
+    return f;
+  };
+  // One pass over the frames: the threshold only changes finish(), so run at full coverage and derive the
+  // rejected variant from its σ² and peak maps.
+  SweepDepthOptions o = options;
+  o.threshold = DepthThreshold{};
+  o.all_in_focus = false;
+  const SweepDepth full = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), frames, {}, o);
+  // No end-peak rule here: gt_index is min-max normalised over the stack, so its nearest and farthest surfaces
+  // are in focus exactly at the first and last frames.
+  const cv::Mat kept_grid = rejected_depth(full.grid, rejection, full.num_planes, false);
+  const auto at_gt = [&](const cv::Mat& grid) {
+    cv::Mat m = upsample_nearest(grid, full.frame_size, full.stride);
+    if (m.size() != gt.size()) cv::resize(m, m, gt.size(), 0, 0, cv::INTER_NEAREST);
+    return m;
+  };
+  return {fs::path(scene_dir).filename().string(), agreement(at_gt(full.grid.depth), gt),
+          agreement(at_gt(kept_grid), gt)};
+}
+
+std::vector<std::string> hci14_scene_dirs(const std::string& root) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_directory() && fs::exists(e.path() / "sweep.yaml")) out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,51 @@
+#pragma once
+// The experiments of `focusdepth eval`: each renders (or loads) one sweep, runs the streaming depth estimate on it and
+// measures the result against ground truth. Each call is self-contained (its own renderer, focus measure and
+// accumulator), so calls may run on several threads at once.
+#include <string>
+#include <vector>
+
+#include "eval_metrics.hpp"
+#include "optics/focal_sweep_plan.hpp"
+#include "optics/two_lens_optics.hpp"
+#include "sim/scene.hpp"
+#include "sweep_depth.hpp"
+
+namespace focusdepth {
+
+// Renders `scene` (its optics, else the defaults) along `plan` and estimates depth; also returns the GT depth.
+struct SimulatedRun {
+  SweepDepth result;
+  cv::Mat gt_depth;  // CV_32F metres, NaN where no surface
+  TwoLensOptics optics;
+};
+SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan, const SweepDepthOptions& options,
+                                 std::uint64_t seed);
+
+// Thesis Appendix B: the target layer moved to `distance_m`; statistics over the pixels where the GT is the target.
+struct TargetDistanceResult {
+  double distance_m = 0;
+  RoiStats stats;
+  DepthOfField depth_of_field{0, 0};
+};
+TargetDistanceResult run_target_at_distance(Scene scene, std::size_t target_layer, double distance_m,
+                                            const FocalSweepPlan& plan, const SweepDepthOptions& options,
+                                            std::uint64_t seed);
+
+// Thesis Table 3.1: statistics for each object whose GT distance is one of `object_distances_m`.
+std::vector<RoiStats> object_stats(const SimulatedRun& run, const std::vector<double>& object_distances_m);
+
+// One HCI14 scene folder (sweep.yaml, gt_index.tiff): agreement of the depth (frame-index units) with the GT index,
+// at the GT's resolution, with and without the Heisenberg rejection.
+struct Hci14Result {
+  std::string scene;
+  Agreement full;         // threshold none: every pixel
+  Agreement thresholded;  // with the given threshold (its coverage says how many pixels kept a depth)
+};
+Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,
+                            const DepthThreshold& rejection);
+
+// The HCI14 scene folders under `root` (those with a sweep.yaml), sorted by name.
+std::vector<std::string> hci14_scene_dirs(const std::string& root);
+
+}  // namespace focusdepth
