@@ -173,10 +173,12 @@ void SweepRenderer::prepare_depth_slices() {
       d_max = std::max<double>(d_max, d);
     }
   const int margin = std::max(max_margin_px(d_min), max_margin_px(d_max));
-  // Reflected padding stands in for the scene beyond the frame, which blurs into its edges.
+  // The frame's edge pixels, extended outward, stand in for the scene beyond it, which blurs into the edges.
+  // (Replication, not reflection: a reflected border would put every depth slice on both sides of the frame and
+  // make their bounding boxes, and so memory and blur work, frame-sized.)
   cv::Mat depth, aif;
-  cv::copyMakeBorder(dm.depth, depth, margin, margin, margin, margin, cv::BORDER_REFLECT_101);
-  cv::copyMakeBorder(dm.all_in_focus, aif, margin, margin, margin, margin, cv::BORDER_REFLECT_101);
+  cv::copyMakeBorder(dm.depth, depth, margin, margin, margin, margin, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(dm.all_in_focus, aif, margin, margin, margin, margin, cv::BORDER_REPLICATE);
 
   // Slices equal in diopters (blur is near-linear in 1/o, eq. 3.25); each renders at its pixels' mean diopter, so a
   // surface of one depth renders exactly.
@@ -211,9 +213,9 @@ void SweepRenderer::prepare_depth_slices() {
     if (count[ku] == 0) continue;
     Sprite s;
     s.distance_m = count[ku] / sum_p[ku];
-    const int m = max_margin_px(s.distance_m);
-    cv::Rect r(box[ku].x - m, box[ku].y - m, box[ku].width + 2 * m, box[ku].height + 2 * m);
-    r &= padded;
+    // Stored tight (no blur margin): a smooth depth map has many slices as wide as the frame, and the renderer
+    // pads a sprite with zeros when its blur needs room.
+    const cv::Rect r = box[ku] & padded;
     s.premultiplied_alpha = cv::Mat::zeros(r.size(), CV_32FC2);
     for (int y = 0; y < r.height; ++y) {
       const int* idx = index.ptr<int>(y + r.y);
@@ -225,7 +227,9 @@ void SweepRenderer::prepare_depth_slices() {
     s.rect = r - cv::Point(margin, margin);
     s.content = box[ku] - cv::Point(margin, margin);
     slices_.push_back(std::move(s));
+    slice_pixels_.push_back(count[ku]);
   }
+  // Slice k holds diopters rising with k, so the list already runs far to near, the compositing order.
 }
 
 std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time_s, std::optional<double> power_dpt,
@@ -253,7 +257,6 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
     scratch.push_back(project_layer(layer, src, d, margin, &moving_pools[i]));
     entries.push_back({d, i, &scratch.back()});
   }
-  for (std::size_t i = 0; i < slices_.size(); ++i) entries.push_back({slices_[i].distance_m, i, &slices_[i]});
   // Far to near; at equal distance the later surface is drawn later, i.e. in front.
   std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.distance > b.distance; });
   std::vector<const Sprite*> out;
@@ -262,24 +265,76 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   return out;
 }
 
+void SweepRenderer::blur_over(cv::Mat& out, const Sprite& s, double sigma) const {
+  thread_local cv::Mat blurred_pool, padded_pool;
+  const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
+  const int m = defocus_margin_px(sigma);
+  // Only what can reach the image after blurring is blurred, and only the visible part is kept.
+  const cv::Rect spread(s.content.x - m, s.content.y - m, s.content.width + 2 * m, s.content.height + 2 * m);
+  const cv::Rect reach = spread & cv::Rect(-m, -m, image.width + 2 * m, image.height + 2 * m);
+  const cv::Rect visible = reach & image;
+  if (visible.empty()) return;
+  cv::Mat source;
+  if ((reach & s.rect) == reach) {
+    source = s.premultiplied_alpha(reach - s.rect.tl());
+  } else {  // the sprite has no stored room for this blur: zeros around it
+    source = scratch_view(padded_pool, reach.size(), CV_32FC2);
+    source.setTo(cv::Scalar::all(0));
+    const cv::Rect stored = reach & s.rect;
+    s.premultiplied_alpha(stored - s.rect.tl()).copyTo(source(stored - reach.tl()));
+  }
+  cv::Mat blurred = scratch_view(blurred_pool, visible.size(), CV_32FC2);
+  defocus_blur(source, blurred, sigma, visible - reach.tl());
+  composite_over(out, blurred, visible.tl(), visible);
+}
+
+void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
+  // Neighbouring slices whose blurs differ by less than 0.25 px + 10 % are blurred as one, at
+  // their pixel-weighted mean sigma: near the focus every slice stays apart (blur differs by ~1 px a slice), far from
+  // it a few merge, where a few per cent of a large sigma is invisible. Slices are disjoint, so merging is adding.
+  thread_local cv::Mat group_pool;
+  std::vector<double> sigma(slices_.size());
+  for (std::size_t k = 0; k < slices_.size(); ++k)
+    sigma[k] = optics_.total_blur_px_at_power(slices_[k].distance_m, power_dpt);  // eq. 3.25 + floor
+  std::size_t k = 0;
+  while (k < slices_.size()) {
+    const double tolerance = 0.25 + 0.1 * sigma[k];
+    std::size_t j = k + 1;
+    while (j < slices_.size() && std::abs(sigma[j] - sigma[k]) <= tolerance) ++j;
+    if (j == k + 1) {
+      blur_over(out, slices_[k], sigma[k]);
+      k = j;
+      continue;
+    }
+    Sprite group;
+    double weighted = 0, weight = 0;
+    for (std::size_t i = k; i < j; ++i) {
+      group.content = group.content.empty() ? slices_[i].content : (group.content | slices_[i].content);
+      weighted += sigma[i] * slice_pixels_[i];
+      weight += slice_pixels_[i];
+    }
+    group.rect = group.content;
+    group.premultiplied_alpha = scratch_view(group_pool, group.rect.size(), CV_32FC2);
+    group.premultiplied_alpha.setTo(cv::Scalar::all(0));
+    for (std::size_t i = k; i < j; ++i) {
+      cv::Mat target = group.premultiplied_alpha(slices_[i].rect - group.rect.tl());
+      target += slices_[i].premultiplied_alpha;
+    }
+    blur_over(out, group, weighted / weight);
+    k = j;
+  }
+}
+
 void SweepRenderer::irradiance_into(cv::Mat& out, double power_dpt, double time_s) const {
   if (!std::isfinite(power_dpt)) throw std::invalid_argument("SweepRenderer: focal power must be finite");
-  const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
   out.setTo(cv::Scalar::all(0));
-  std::vector<Sprite> scratch;
-  thread_local cv::Mat blurred_pool;
-  for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch)) {
-    const double sigma = optics_.total_blur_px_at_power(s->distance_m, power_dpt);  // eq. 3.25 + floor
-    const int m = defocus_margin_px(sigma);
-    // Only what can reach the image after blurring is blurred, and only the visible part is kept.
-    const cv::Rect spread(s->content.x - m, s->content.y - m, s->content.width + 2 * m, s->content.height + 2 * m);
-    const cv::Rect reach = s->rect & spread & cv::Rect(-m, -m, image.width + 2 * m, image.height + 2 * m);
-    const cv::Rect visible = reach & image;
-    if (visible.empty()) continue;
-    cv::Mat blurred = scratch_view(blurred_pool, visible.size(), CV_32FC2);
-    defocus_blur(s->premultiplied_alpha(reach - s->rect.tl()), blurred, sigma, visible - reach.tl());
-    composite_over(out, blurred, visible.tl(), visible);
+  if (scene_.depth_map) {
+    blur_slices_over(out, power_dpt);
+    return;
   }
+  std::vector<Sprite> scratch;
+  for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch))
+    blur_over(out, *s, optics_.total_blur_px_at_power(s->distance_m, power_dpt));  // eq. 3.25 + floor
 }
 
 cv::Mat SweepRenderer::render_irradiance_at_power(double power_dpt, double time_s) const {

@@ -40,7 +40,7 @@ class SweepRenderer {
   // A surface on a rectangle of the image plane: premultiplied irradiance and coverage (alpha) as 2 channels.
   // `rect` is in image pixels and may reach outside the image, so that out-of-frame texture blurs into it.
   struct Sprite {
-    cv::Rect rect;                // the pixels stored: `content` grown by a blur margin
+    cv::Rect rect;                // the pixels stored: `content`, for layers grown by room for the widest blur
     cv::Rect content;             // where the surface is (non-zero coverage)
     cv::Mat premultiplied_alpha;  // CV_32FC2
     double distance_m = 0;
@@ -58,10 +58,14 @@ class SweepRenderer {
   // With `pool` the pixels go into that reusable buffer (per-frame sprites of moving layers), else into new memory.
   Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px,
                        cv::Mat* pool = nullptr) const;
-  // Every surface at time_s, in compositing order (far to near). Moving layers are built into `scratch`, with room
+  // Every layer at time_s, in compositing order (far to near). Moving layers are built into `scratch`, with room
   // for the blur at power_dpt (none without).
   std::vector<const Sprite*> surfaces_at(double time_s, std::optional<double> power_dpt,
                                          std::vector<Sprite>& scratch) const;
+  // Blurs sprite `s` by sigma and composites it over `out`.
+  void blur_over(cv::Mat& out, const Sprite& s, double sigma) const;
+  // The depth-map slices, far to near, each or a few neighbours together blurred for the active lens at power_dpt.
+  void blur_slices_over(cv::Mat& out, double power_dpt) const;
   // The irradiance of one frame into `out` (CV_32F of image_size()), the active lens at power_dpt.
   void irradiance_into(cv::Mat& out, double power_dpt, double time_s) const;
   // The widest blur margin a surface at distance_m can need for any plane nearer than infinity.
@@ -70,7 +74,8 @@ class SweepRenderer {
   Scene scene_;
   TwoLensOptics optics_;
   std::vector<LayerSource> layers_;
-  std::vector<Sprite> slices_;  // depth-map scenes
+  std::vector<Sprite> slices_;      // depth-map scenes, far to near
+  std::vector<int> slice_pixels_;  // pixels in each slice
 };
 
 }  // namespace focusdepth
