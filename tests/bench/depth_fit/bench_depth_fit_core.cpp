@@ -1,0 +1,83 @@
+// depth_fit's share of the pipeline's latency: folding one plane's focus measure into its sweep, and finishing
+// the sweep into a DepthMap, at the VGA focus-measure grid (320×240, stride 2).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "depth_fit_core.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr int kPlanes = 30;
+
+std::vector<PlaneMeasure> sweep_measures(std::uint32_t id, cv::Size size) {
+  std::vector<PlaneMeasure> out;
+  cv::RNG rng(7);
+  for (int p = 1; p <= kPlanes; ++p) {
+    PlaneMeasure m;
+    m.sweep_id = id;
+    m.plane_index = p;
+    m.fm = cv::Mat(size, CV_32F);
+    rng.fill(m.fm, cv::RNG::UNIFORM, 0.0f, 1.0f);
+    m.fm += static_cast<float>(std::exp(-0.1 * (p - 12) * (p - 12)));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<double> distances() {
+  std::vector<double> d;
+  for (int p = 1; p <= kPlanes; ++p) d.push_back(0.5 + 0.3 * p);
+  return d;
+}
+
+// A whole sweep in plane order: kPlanes measures folded, then the map; reported per sweep.
+void BM_DepthFitSweep(benchmark::State& state) {
+  DepthFitConfig c;
+  DepthFitCore core(c);
+  const auto base = sweep_measures(0, {320, 240});
+  std::uint32_t id = 1;
+  const DepthFitCore::Clock::time_point t0{};
+  for (auto _ : state) {
+    core.on_sweep_info({id, kPlanes, distances()}, t0);
+    for (const PlaneMeasure& m : base) {
+      PlaneMeasure x = m;
+      x.sweep_id = id;
+      auto done = core.on_measure(x, t0);
+      benchmark::DoNotOptimize(done);
+    }
+    ++id;
+  }
+  state.counters["planes/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kPlanes,
+                                                  benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DepthFitSweep)->Unit(benchmark::kMillisecond);
+
+// Only the last plane and the finish: what stands between the last FocusMeasure and the DepthMap.
+void BM_DepthFitLastPlane(benchmark::State& state) {
+  DepthFitConfig c;
+  DepthFitCore core(c);
+  const auto base = sweep_measures(0, {320, 240});
+  std::uint32_t id = 1;
+  const DepthFitCore::Clock::time_point t0{};
+  for (auto _ : state) {
+    state.PauseTiming();
+    core.on_sweep_info({id, kPlanes, distances()}, t0);
+    for (int i = 0; i + 1 < kPlanes; ++i) {
+      PlaneMeasure x = base[static_cast<std::size_t>(i)];
+      x.sweep_id = id;
+      core.on_measure(x, t0);
+    }
+    PlaneMeasure last = base.back();
+    last.sweep_id = id;
+    state.ResumeTiming();
+    auto done = core.on_measure(last, t0);
+    benchmark::DoNotOptimize(done);
+    ++id;
+  }
+}
+BENCHMARK(BM_DepthFitLastPlane)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace focusdepth
