@@ -52,14 +52,17 @@ std::vector<cv::Mat> build_pyramid(cv::Mat base) {
 }
 
 // out = premultiplied + (1 − alpha)·out on `region` (image coordinates), from a blurred sprite whose pixel (0, 0)
-// lies at `origin`.
-void composite_over(cv::Mat& out, const cv::Mat& blurred, cv::Point origin, const cv::Rect& region) {
+// lies at `origin`; the same for the accumulated coverage if one is given.
+void composite_over(cv::Mat& out, cv::Mat* coverage, const cv::Mat& blurred, cv::Point origin,
+                    const cv::Rect& region) {
   for (int y = region.y; y < region.y + region.height; ++y) {
     float* o = out.ptr<float>(y);
+    float* c = coverage ? coverage->ptr<float>(y) : nullptr;
     const cv::Vec2f* s = blurred.ptr<cv::Vec2f>(y - origin.y);
     for (int x = region.x; x < region.x + region.width; ++x) {
       const cv::Vec2f& pa = s[x - origin.x];
       o[x] = pa[0] + (1.0f - pa[1]) * o[x];
+      if (c) c[x] = pa[1] + (1.0f - pa[1]) * c[x];
     }
   }
 }
@@ -265,7 +268,7 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   return out;
 }
 
-void SweepRenderer::blur_over(cv::Mat& out, const Sprite& s, double sigma) const {
+void SweepRenderer::blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double sigma) const {
   thread_local cv::Mat blurred_pool, padded_pool;
   const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
   const int m = defocus_margin_px(sigma);
@@ -285,14 +288,16 @@ void SweepRenderer::blur_over(cv::Mat& out, const Sprite& s, double sigma) const
   }
   cv::Mat blurred = scratch_view(blurred_pool, visible.size(), CV_32FC2);
   defocus_blur(source, blurred, sigma, visible - reach.tl());
-  composite_over(out, blurred, visible.tl(), visible);
+  composite_over(out, coverage, blurred, visible.tl(), visible);
 }
 
 void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
   // Neighbouring slices whose blurs differ by less than 0.25 px + 10 % are blurred as one, at
   // their pixel-weighted mean sigma: near the focus every slice stays apart (blur differs by ~1 px a slice), far from
   // it a few merge, where a few per cent of a large sigma is invisible. Slices are disjoint, so merging is adding.
-  thread_local cv::Mat group_pool;
+  thread_local cv::Mat group_pool, coverage_pool;
+  cv::Mat coverage = scratch_view(coverage_pool, out.size(), CV_32FC1);
+  coverage.setTo(cv::Scalar::all(0));
   std::vector<double> sigma(slices_.size());
   for (std::size_t k = 0; k < slices_.size(); ++k)
     sigma[k] = optics_.total_blur_px_at_power(slices_[k].distance_m, power_dpt);  // eq. 3.25 + floor
@@ -302,7 +307,7 @@ void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
     std::size_t j = k + 1;
     while (j < slices_.size() && std::abs(sigma[j] - sigma[k]) <= tolerance) ++j;
     if (j == k + 1) {
-      blur_over(out, slices_[k], sigma[k]);
+      blur_over(out, &coverage, slices_[k], sigma[k]);
       k = j;
       continue;
     }
@@ -320,8 +325,17 @@ void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
       cv::Mat target = group.premultiplied_alpha(slices_[i].rect - group.rect.tl());
       target += slices_[i].premultiplied_alpha;
     }
-    blur_over(out, group, weighted / weight);
+    blur_over(out, &coverage, group, weighted / weight);
     k = j;
+  }
+  // Slices tile the surface, but each one's blurred edge is composited over the next one's separately, which
+  // leaves the coverage short of 1 along their seams (dark lines). Dividing by the coverage restores the tiling;
+  // where there is (almost) no surface the pixel stays dark.
+  for (int y = 0; y < out.rows; ++y) {
+    float* o = out.ptr<float>(y);
+    const float* c = coverage.ptr<float>(y);
+    for (int x = 0; x < out.cols; ++x)
+      if (c[x] > 0.05f) o[x] /= c[x];
   }
 }
 
@@ -334,7 +348,7 @@ void SweepRenderer::irradiance_into(cv::Mat& out, double power_dpt, double time_
   }
   std::vector<Sprite> scratch;
   for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch))
-    blur_over(out, *s, optics_.total_blur_px_at_power(s->distance_m, power_dpt));  // eq. 3.25 + floor
+    blur_over(out, nullptr, *s, optics_.total_blur_px_at_power(s->distance_m, power_dpt));  // eq. 3.25 + floor
 }
 
 cv::Mat SweepRenderer::render_irradiance_at_power(double power_dpt, double time_s) const {

@@ -62,8 +62,8 @@ class SweepRenderer {
   // for the blur at power_dpt (none without).
   std::vector<const Sprite*> surfaces_at(double time_s, std::optional<double> power_dpt,
                                          std::vector<Sprite>& scratch) const;
-  // Blurs sprite `s` by sigma and composites it over `out`.
-  void blur_over(cv::Mat& out, const Sprite& s, double sigma) const;
+  // Blurs sprite `s` by sigma and composites it over `out` (and its coverage over `coverage`, if given).
+  void blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double sigma) const;
   // The depth-map slices, far to near, each or a few neighbours together blurred for the active lens at power_dpt.
   void blur_slices_over(cv::Mat& out, double power_dpt) const;
   // The irradiance of one frame into `out` (CV_32F of image_size()), the active lens at power_dpt.

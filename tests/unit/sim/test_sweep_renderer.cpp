@@ -240,3 +240,25 @@ TEST(SweepRenderer, RendersAtALensPowerIncludingBeyondInfinity) {
   EXPECT_EQ(r.render_at_power(beta - 0.3, 4).size(), r.image_size());
   EXPECT_THROW(r.render_at_power(std::numeric_limits<double>::quiet_NaN(), 1), std::invalid_argument);
 }
+
+TEST(SweepRenderer, DepthMapSliceSeamsLeaveNoDarkLines) {
+  // A uniform grey surface on a depth ramp from 0.5 m to 10 m: many slices, and whatever the focus, the irradiance
+  // must stay the surface's grey (a seam between separately blurred slices would show as a dark line).
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("fd_sim_ramp_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::create_directories(dir);
+  const cv::Mat aif(96, 128, CV_8UC1, cv::Scalar(128));
+  cv::Mat depth(96, 128, CV_32FC1);
+  for (int y = 0; y < depth.rows; ++y) depth.row(y).setTo(1.0 / (0.1 + 1.9 * y / (depth.rows - 1.0)));
+  ASSERT_TRUE(cv::imwrite((dir / "aif.png").string(), aif));
+  write_float_tiff((dir / "depth.tiff").string(), depth);
+  std::ofstream(dir / "s.yaml") << "all_in_focus: aif.png\ndepth: depth.tiff\n";
+  const SweepRenderer r(Scene::load((dir / "s.yaml").string()));
+  std::filesystem::remove_all(dir);
+  for (double plane : {0.6, 2.0, 9.0}) {
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(r.render_irradiance(plane), &lo, &hi);
+    EXPECT_NEAR(lo, 128.0 / 255.0, 0.01) << plane;
+    EXPECT_NEAR(hi, 128.0 / 255.0, 0.01) << plane;
+  }
+}
