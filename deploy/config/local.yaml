@@ -24,7 +24,8 @@ focus_measure:                       # each worker (focus_measure --worker-id K)
 
 depth_fit:
   method: heisenberg                 # argmax + Heisenberg σ² (thesis §3.2.1), streaming; the only method so far
-  threshold: none                    # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1)
+  threshold: fixed:0.3               # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1); any
+                                     # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
   refine: true                       # sub-plane Gaussian peak in diopters
   sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete
   max_sweeps_in_flight: 4
