@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -29,6 +30,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
+
+// SIGINT/SIGTERM: stop sending, report what came back, exit cleanly (so DDS releases its shared memory).
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
 
 const char* const kUsage =
     "usage: focusdepth replay SWEEP.yaml... [options]\n"
@@ -123,10 +128,10 @@ class WorkerWindow {
   }
 
   // The least loaded live worker with room in its window (ties: round robin), waiting for room. A worker whose
-  // frames have not progressed for `worker_timeout` is dropped. nullopt when no worker is left.
+  // frames have not progressed for `worker_timeout` is dropped. nullopt when no worker is left, or on a signal.
   std::optional<std::uint32_t> acquire(Clock::duration worker_timeout) {
     std::unique_lock lock(mutex_);
-    for (;;) {
+    while (g_stop == 0) {
       const Clock::time_point now = Clock::now();
       std::optional<std::uint32_t> best;
       std::uint64_t best_load = 0;
@@ -156,6 +161,7 @@ class WorkerWindow {
       if (std::all_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.dropped; })) return std::nullopt;
       cv_.wait_for(lock, milliseconds(20));
     }
+    return std::nullopt;
   }
 
   std::uint64_t lost() const {  // frames sent to workers that were dropped and never done
@@ -227,6 +233,8 @@ int run(const std::vector<std::string>& args) {
   const double wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
   const bool print_maps = cl.flag("--print-maps");
   const std::optional<std::string> save_depth = cl.value("--save-depth");
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   std::optional<double> vehicle_speed;
   if (cl.value("--vehicle-speed")) vehicle_speed = cl.double_value("--vehicle-speed", 0.0, -100.0, 100.0);
 
@@ -323,7 +331,7 @@ int run(const std::vector<std::string>& args) {
   bool out_of_workers = false;
   const Clock::time_point start = Clock::now();
   const std::uint64_t start_ns = stamp_now_ns();
-  for (int n = 0; n < sweeps && !out_of_workers; ++n) {
+  for (int n = 0; n < sweeps && !out_of_workers && g_stop == 0; ++n) {
     ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
     const std::uint32_t id = first_id + static_cast<std::uint32_t>(n);
     {
@@ -339,6 +347,7 @@ int run(const std::vector<std::string>& args) {
                                                   std::chrono::duration<double>(static_cast<double>(sent) / rate)));
       }
       const std::optional<std::uint32_t> worker = balance.acquire(worker_timeout);
+      if (!worker && g_stop != 0) break;
       if (!worker) {
         out_of_workers = true;
         std::fprintf(stderr, "focusdepth replay: every worker was dropped; stopping at sweep %u\n", id);
@@ -362,7 +371,11 @@ int run(const std::vector<std::string>& args) {
   const double send_s = std::chrono::duration<double>(Clock::now() - start).count();
 
   std::unique_lock lock(outcome_mutex);
-  outcome_cv.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return maps_received == outcomes.size(); });
+  const Clock::time_point wait_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                         std::chrono::duration<double>(wait_s));
+  while (g_stop == 0 && maps_received < outcomes.size() && Clock::now() < wait_until) {
+    outcome_cv.wait_for(lock, milliseconds(50));
+  }
   std::vector<double> last_to_map, first_to_map;
   std::size_t complete = 0, incomplete = 0, missing = 0;
   std::uint64_t frames_lost = 0, last_map_ns = start_ns;

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# CLEAR → WARN → BRAKE as the obstacle of approaching_obstacle.yaml comes closer: sweeps rendered at scene times
+# 0 s (12 m, beyond the sweep), 0.8 s (4 m) and 1.0 s (2 m), replayed through focus_measure → depth_fit →
+# brake_monitor with the vehicle at 3 m/s (stopping distance 0.9 + 0.6 + 1 = 2.5 m, warning distance 5.5 m).
+source "$(dirname "$0")/lib.sh"
+fd_init "$@"
+CLI=$FD_BUILD/tools/focusdepth/focusdepth
+CONFIG=$FD_SOURCE/deploy/config/local.yaml
+
+sweeps=()
+for t in 0 0.8 1.0; do
+  "$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/t$t" --plan depth_of_field \
+    --frames 30 --time "$t" >/dev/null || fd_fail "render at t=$t failed"
+  sweeps+=("$FD_TMP/t$t/sweep.yaml")
+done
+fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0
+fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
+fd_start brake "$FD_BUILD/services/brake_monitor/brake_monitor" --config "$CONFIG"
+fd_wait_line "$FD_TMP/brake.err" "ready" 20 >/dev/null || fd_fail "brake_monitor did not start"
+"$CLI" replay "${sweeps[@]}" --workers 1 --vehicle-speed 3 --require-complete >"$FD_TMP/replay.out" \
+  2>"$FD_TMP/replay.err" || { cat "$FD_TMP/replay.err" >&2; fd_fail "replay"; }
+fd_wait_line "$FD_TMP/brake.out" "^sweep 3 " 10 >/dev/null || fd_fail "no decision for sweep 3"
+cat "$FD_TMP/brake.out" >&2
+
+# "sweep N  frames …  nearest D m  ttc T s  STATE  (reason)"
+state() { grep -E "^sweep $1 " "$FD_TMP/brake.out" | head -n1 | grep -oE '  (CLEAR|WARN|BRAKE|FAULT)  ' | tr -d ' '; }
+nearest() { grep -E "^sweep $1 " "$FD_TMP/brake.out" | head -n1 | sed -nE 's/.*nearest ([0-9.]+) m.*/\1/p'; }
+[[ $(state 1) == CLEAR ]] || fd_fail "sweep 1 (obstacle at 12 m): expected CLEAR, got $(state 1)"
+[[ $(state 2) == WARN ]] || fd_fail "sweep 2 (obstacle at 4 m): expected WARN, got $(state 2)"
+[[ $(state 3) == BRAKE ]] || fd_fail "sweep 3 (obstacle at 2 m): expected BRAKE, got $(state 3)"
+awk -v a="$(nearest 2)" -v b="$(nearest 3)" 'BEGIN { exit !(a > 3.6 && a < 4.6 && b > 1.8 && b < 2.2) }' \
+  || fd_fail "nearest obstacle $(nearest 2) m / $(nearest 3) m, expected about 4 m / 2 m"
+fd_stop brake || fd_fail "brake_monitor did not exit cleanly"
+fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
+fd_stop fm0 || fd_fail "focus_measure did not exit cleanly"
+fd_log "PASS"
