@@ -207,3 +207,26 @@ TEST(Scene, ShippedScenesLoad) {
     EXPECT_DOUBLE_EQ(s->hfov_deg, 23.7);
   }
 }
+
+TEST(Scene, MalformedDocumentsAreConfigErrorsNotCrashes) {
+  const char* documents[] = {
+      "layers: 5\n",
+      "layers: [5]\n",
+      "layers: [{distance_m: [1, 2], size_m: [1, 1], texture: {flat: {}}}]\n",
+      "layers: [{distance_m: 1, size_m: 1, texture: {flat: {}}}]\n",
+      "layers: [{distance_m: 1, size_m: [1, 1], texture: file.png}]\n",
+      "layers: [{distance_m: 1, size_m: [1, 1], texture: {noise: 3}}]\n",
+      "layers: [{distance_m: 1, size_m: [1, 1], texture: {flat: {value: 2}}}]\n",
+      "layers: [{distance_m: 1, size_m: [1, 1], texture: {flat: {}}, approach_speed_mps: fast}]\n",
+      "image: 5\nlayers: [{distance_m: 1, size_m: [1, 1], texture: {flat: {}}}]\n",
+      "image: {width: 2}\nlayers: [{distance_m: 1, size_m: [1, 1], texture: {flat: {}}}]\n",
+      "seed: -3\nlayers: [{distance_m: 1, size_m: [1, 1], texture: {flat: {}}}]\n",
+      "all_in_focus: [a, b]\ndepth: d.tiff\n",
+      "[1, 2, 3]\n",
+      "layers: [{distance_m: 1\n",
+  };
+  for (const char* doc : documents) {
+    EXPECT_THROW(parse(doc), ConfigError) << doc;
+    EXPECT_NE(error_of([&] { parse(doc); }).find("scene.yaml"), std::string::npos) << doc;
+  }
+}
