@@ -35,15 +35,15 @@ depth_fit:
 
 brake_monitor:
   roi_x0: 0.25                       # region of interest, fractions of the map (x to the right, y down)
-  roi_y0: 0.25
+  roi_y0: 0.3
   roi_x1: 0.75
-  roi_y1: 1.0
+  roi_y1: 0.8                        # the bottom fifth is road surface, not an obstacle
   min_pixels: 150                    # an obstacle is the nearest depth at least this many ROI pixels reach …
   outlier_fraction: 0.02             # … or this fraction of the valid ROI pixels, whichever is more
   min_confidence: 0.0
-  max_range_m: 20.0
-  reaction_time_s: 0.5               # stopping distance = v·t + v²/(2a) + margin
-  deceleration_mps2: 6.0
+  max_range_m: 9.5                   # the sweep ends at 10 m: a depth there means 'that far or beyond'
+  reaction_time_s: 0.3               # stopping distance = v·t + v²/(2a) + margin (automated: no driver)
+  deceleration_mps2: 7.5
   margin_m: 1.0
   warn_lead_s: 1.0                   # WARN this much travel time before BRAKE
   depth_deadline_s: 1.5              # FAULT when no usable DepthMap for this long
