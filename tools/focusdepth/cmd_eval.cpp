@@ -26,8 +26,11 @@ namespace fs = std::filesystem;
 namespace focusdepth {
 namespace {
 
-// Heisenberg rejection for the simulated experiments (metres, 5 cm sweep) and for HCI14 (frame-index units):
-// normalised σ² (flat curve = 1). Chosen so that coverage is of the order of the thesis's (section "eval" of README).
+// Heisenberg rejection (normalised σ², flat curve = 1) for the simulated experiments (with the end-peak rule) and
+// for HCI14. fixed:0.05 measured best on the simulated scenes with the focus module's defaults: looser lets the
+// defocus spread of edges into flat regions through (they peak at far planes), stricter empties 6-8 m, whose true
+// curves are wide in index units (the depth of field spans ~40 planes of 5 cm there). The variable form of
+// section 3.2.3 cannot help: those false peaks claim far depths, where it is most lenient.
 constexpr const char* kThesisThreshold = "fixed:0.05";
 constexpr const char* kHci14Threshold = "fixed:0.2";
 constexpr std::uint64_t kEvalSeed = 1;
@@ -179,10 +182,13 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
   parallel_indices(dirs.size(), threads, [&](std::size_t i) { results[i] = run_hci14_scene(dirs[i], options, rejection); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  SweepDepthOptions shown = options;
+  shown.threshold = rejection;
+  shown.reject_end_peaks = false;
   std::printf("\nHCI14 (%s): depth in frame-index units vs gt_index.tiff at GT resolution; %s\n", root.c_str(),
-              describe(options).c_str());
-  std::printf("%-16s | full coverage: %-6s %-6s %-7s | rejection %s: %-8s %-6s %-6s %-7s\n", "scene", "corr", "RMSE",
-              "affine", rejection.to_string().c_str(), "coverage", "corr", "RMSE", "affine");
+              describe(shown).c_str());
+  std::printf("%-22s | full coverage: %-6s %-6s %-7s | with rejection: %-8s %-6s %-6s %-7s\n", "scene", "corr", "RMSE",
+              "affine", "coverage", "corr", "RMSE", "affine");
   Agreement mean_full, mean_kept;
   mean_full.correlation = mean_full.rmse = mean_full.affine_rmse = 0;
   mean_kept.correlation = mean_kept.rmse = mean_kept.affine_rmse = 0;
@@ -193,9 +199,9 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
     m.coverage += a.coverage / results.size();
   };
   auto row = [](const std::string& name, const Agreement& f, const Agreement* k) {
-    std::printf("%-16s |                %6.3f %6.2f %7.2f |", name.c_str(), f.correlation, f.rmse, f.affine_rmse);
+    std::printf("%-22s |                %6.3f %6.2f %7.2f |", name.c_str(), f.correlation, f.rmse, f.affine_rmse);
     if (k)
-      std::printf("%*s %s %6.3f %6.2f %7.2f\n", 12, "", pct(k->coverage).c_str(), k->correlation, k->rmse,
+      std::printf("%*s %s %6.3f %6.2f %7.2f\n", 16, "", pct(k->coverage).c_str(), k->correlation, k->rmse,
                   k->affine_rmse);
     else
       std::printf("\n");

@@ -279,6 +279,7 @@ int run(const std::vector<std::string>& args) {
       std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, last frame -> map %.2f ms\n", m.sweep_id(),
                   m.frames_used(), m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100,
                   o.last_frame_to_map_s * 1e3);
+      std::fflush(stdout);  // scripts follow these lines as they come
     }
     outcome_cv.notify_all();
   });

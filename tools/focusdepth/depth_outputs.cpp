@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -29,11 +30,24 @@ ValueRange finite_value_range(const cv::Mat& m) {
   return {*lo, median, *hi};
 }
 
+namespace {
+// DepthThreshold::to_string() prints 17 digits (exact round trip); a console line wants the short form.
+std::string threshold_text(const DepthThreshold& t) {
+  char b[64];
+  switch (t.kind) {
+    case DepthThreshold::Kind::fixed: std::snprintf(b, sizeof b, "fixed:%g", t.value); return b;
+    case DepthThreshold::Kind::variable: std::snprintf(b, sizeof b, "variable:%g,%g", t.slope, t.shift); return b;
+    case DepthThreshold::Kind::none: break;
+  }
+  return "none";
+}
+}  // namespace
+
 std::string describe(const SweepDepthOptions& o) {
   std::ostringstream s;
   s << focus_measure_kind_name(o.focus.kind);
   if (o.focus.kind == FocusMeasureKind::vwc) s << " levels " << o.focus.levels << " " << wavelet_name(o.focus.wavelet);
-  s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << o.threshold.to_string()
+  s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << threshold_text(o.threshold)
     << (o.threshold.kind != DepthThreshold::Kind::none && o.reject_end_peaks ? " + end peaks" : "")
     << (o.refine ? "" : ", no refinement");
   return s.str();
