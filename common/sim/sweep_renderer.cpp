@@ -128,9 +128,10 @@ SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, cons
                          static_cast<int>(std::ceil(v0 + h_px)) - bounds.y);
   const cv::Rect room(-margin_px, -margin_px, scene_.image_size.width + 2 * margin_px,
                       scene_.image_size.height + 2 * margin_px);
+  // Static sprites store their blur room (no per-frame padding); per-frame ones store only the surface.
+  const int grow = pool ? 0 : margin_px;
   const cv::Rect box =
-      cv::Rect(content.x - margin_px, content.y - margin_px, content.width + 2 * margin_px,
-               content.height + 2 * margin_px) & room;
+      cv::Rect(content.x - grow, content.y - grow, content.width + 2 * grow, content.height + 2 * grow) & room;
   if (box.empty() || (content & room).empty()) return sprite;
   sprite.rect = box;
   sprite.content = content & room;

@@ -53,9 +53,9 @@ class SweepRenderer {
 
   void prepare_layers();
   void prepare_depth_slices();
-  // The texture of `layer` projected at `distance_m`, on its bounding box grown by margin_px (room for the blur) and
-  // clipped to the image grown by margin_px.
-  // With `pool` the pixels go into that reusable buffer (per-frame sprites of moving layers), else into new memory.
+  // The texture of `layer` projected at `distance_m`, on its bounding box clipped to the image grown by margin_px.
+  // Without `pool` (static layers) the box is grown by margin_px too, room for the blur, in new memory; with it
+  // (per-frame sprites of moving layers) the box is the surface only, in that reusable buffer.
   Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px,
                        cv::Mat* pool = nullptr) const;
   // Every layer at time_s, in compositing order (far to near). Moving layers are built into `scratch`, with room
