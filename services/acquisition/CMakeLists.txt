@@ -3,3 +3,5 @@
 fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp
            DEPS focusdepth_optics focusdepth_config)
 target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+fd_executable(acquisition SOURCES main.cpp acquisition_config.cpp acquisition_node.cpp
+              DEPS focusdepth_acquisition focusdepth_camera focusdepth_camera_msg focusdepth_dds)

@@ -9,3 +9,4 @@ target_include_directories(focusdepth_fake_camera_core PUBLIC ${CMAKE_CURRENT_SO
 fd_executable(fake_camera SOURCES main.cpp gv_camera_host.cpp fake_camera_link.cpp
               DEPS focusdepth_fake_camera_core focusdepth_dds focusdepth_io PkgConfig::ARAVIS)
 fd_executable(camera_probe SOURCES camera_probe.cpp DEPS focusdepth_camera focusdepth_io)
+fd_executable(frame_sink SOURCES frame_sink.cpp DEPS focusdepth_camera_msg focusdepth_dds focusdepth_io)

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "camera/aravis_camera.hpp"
-#include "config/yaml_section.hpp"
+#include "config/deployment_file.hpp"
 #include "io/atomic_output.hpp"
 
 using namespace focusdepth;
@@ -48,7 +48,7 @@ ProbeOptions parse(const std::vector<std::string>& args) {
   ProbeOptions o;
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == "--config") {
-      YamlSection root = YamlSection::load_file(args[i + 1]);
+      YamlSection root = load_deployment(args[i + 1]);
       YamlSection camera = root.section("camera", true);
       o.camera = CameraSettings::from_yaml(camera);
     }

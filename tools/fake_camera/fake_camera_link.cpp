@@ -10,10 +10,13 @@ FakeCameraLink::FakeCameraLink(const DdsSettings& settings, SceneCamera& camera)
     : camera_(camera), participant_(settings, "fake_camera") {
   vehicle_ = participant_.make_writer<msg::VehicleState>();
   lens_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) { on_lens_state(s); });
+  commands_ = participant_.make_reader<msg::LensCommand>(
+      [this](const msg::LensCommand& c) { camera_.lens_commanded(c.sweep_id(), c.plane_index()); });
 }
 
 FakeCameraLink::~FakeCameraLink() {
-  lens_.reset();  // no callback after this
+  commands_.reset();  // no callback after this
+  lens_.reset();
   vehicle_.reset();
 }
 
@@ -21,9 +24,10 @@ void FakeCameraLink::on_lens_state(const msg::LensState& state) {
   // A failed command leaves the lens where it was; the image follows what the lens did, not what was asked.
   if (state.status() != msg::LENS_OK || !std::isfinite(state.applied_power_dpt())) {
     ++ignored_;
+    camera_.lens_state(state.sweep_id(), state.plane_index(), std::nullopt);
     return;
   }
-  camera_.set_focal_power(state.applied_power_dpt());
+  camera_.lens_state(state.sweep_id(), state.plane_index(), state.applied_power_dpt());
   ++applied_;
 }
 

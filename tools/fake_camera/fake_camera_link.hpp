@@ -1,5 +1,6 @@
 #pragma once
-// fake_camera's DDS side. It follows the lens (LensState: the applied focal power sets the rendered focal plane) and,
+// fake_camera's DDS side. It follows the lens (LensCommand: the lens moves; LensState: the applied focal power sets
+// the rendered focal plane) and,
 // since it owns the simulated world, publishes VehicleState: the ego vehicle closing on the scene at the scene's
 // approach speed.
 #include <atomic>
@@ -28,6 +29,7 @@ class FakeCameraLink {
   DdsParticipant participant_;  // before the endpoints: destroyed after them
   std::unique_ptr<Writer<msg::VehicleState>> vehicle_;
   std::unique_ptr<Reader<msg::LensState>> lens_;
+  std::unique_ptr<Reader<msg::LensCommand>> commands_;
 };
 
 }  // namespace focusdepth

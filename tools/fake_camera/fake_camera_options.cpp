@@ -5,6 +5,7 @@
 
 #include "camera/camera_settings.hpp"
 #include "config/config_error.hpp"
+#include "config/deployment_file.hpp"
 #include "config/yaml_section.hpp"
 
 namespace focusdepth {
@@ -29,7 +30,7 @@ SceneClock parse_clock(const std::string& value) {
 // The deployment's sections, below the command line: `scene:` (the simulated world and the camera that shows it),
 // `camera:` (whose device address the fake serves on, so acquisition finds it), `optics:`.
 void apply_config(FakeCameraOptions& o) {
-  YamlSection root = YamlSection::load_file(o.config_file);
+  YamlSection root = load_deployment(o.config_file);
   if (root.has("optics")) {
     YamlSection optics = root.section("optics");
     o.optics = OpticsParams::from_yaml(optics);

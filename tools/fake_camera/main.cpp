@@ -5,7 +5,7 @@
 #include <iostream>
 #include <memory>
 
-#include "config/yaml_section.hpp"
+#include "config/deployment_file.hpp"
 #include "dds/dds_settings.hpp"
 #include "fake_camera_link.hpp"
 #include "fake_camera_options.hpp"
@@ -32,7 +32,7 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
 
   std::unique_ptr<FakeCameraLink> link;
   if (o.dds) {
-    YamlSection root = YamlSection::load_file(o.config_file);
+    YamlSection root = load_deployment(o.config_file);
     YamlSection dds = root.section("dds", true);
     link = std::make_unique<FakeCameraLink>(DdsSettings::from_yaml(dds), camera);
   }
@@ -48,7 +48,11 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
     if (link) link->publish_vehicle_state();
   }
   std::cerr << "fake_camera: stopping after " << camera.frames() << " frames";
-  if (link) std::cerr << ", " << link->lens_states_applied() << " lens states applied";
+  if (link) {
+    std::cerr << ", " << link->lens_states_applied() << " lens states applied, " << link->lens_states_ignored()
+              << " ignored";
+  }
+  if (camera.frames_while_moving() > 0) std::cerr << ", " << camera.frames_while_moving() << " with the lens moving";
   if (host.fill_errors() > 0) std::cerr << ", " << host.fill_errors() << " frames not rendered";
   std::cerr << std::endl;
   return 0;

@@ -10,7 +10,32 @@ namespace focusdepth {
 
 SceneCamera::SceneCamera(SweepRenderer renderer, SceneClock clock, std::optional<std::uint64_t> fixed_seed)
     : renderer_(std::move(renderer)), clock_(clock), fixed_seed_(fixed_seed), power_dpt_(renderer_.optics().beta_dpt()) {
+  // Until a lens says otherwise: relaxed at β, the focus at infinity.
   if (clock_ == SceneClock::since_start) origin_ = std::chrono::steady_clock::now();
+}
+
+void SceneCamera::set_focal_power(double power_dpt) {
+  std::lock_guard lock(lens_mutex_);
+  power_dpt_ = power_dpt;
+}
+
+double SceneCamera::focal_power() const {
+  std::lock_guard lock(lens_mutex_);
+  return power_dpt_;
+}
+
+void SceneCamera::lens_commanded(std::uint32_t sweep_id, std::uint32_t plane_index) {
+  std::lock_guard lock(lens_mutex_);
+  moving_ = std::make_pair(sweep_id, plane_index);
+}
+
+void SceneCamera::lens_state(std::uint32_t sweep_id, std::uint32_t plane_index, std::optional<double> applied) {
+  {
+    std::lock_guard lock(lens_mutex_);
+    if (applied) power_dpt_ = *applied;
+    if (moving_ == std::make_pair(sweep_id, plane_index)) moving_.reset();
+  }
+  lens_settled_.notify_all();
 }
 
 double SceneCamera::plane_for_power_m(double power_dpt) const {
@@ -32,7 +57,13 @@ double SceneCamera::scene_time_s(std::chrono::steady_clock::time_point now) {
 cv::Mat SceneCamera::next_frame(std::chrono::steady_clock::time_point now) {
   const std::uint64_t n = frames_.fetch_add(1);
   const double t = scene_time_s(now);
-  return renderer_.render(plane_for_power_m(focal_power()), fixed_seed_.value_or(n), t);
+  double power = 0;
+  {
+    std::unique_lock lock(lens_mutex_);
+    if (!lens_settled_.wait_for(lock, lens_wait_, [this] { return !moving_; })) ++frames_while_moving_;
+    power = power_dpt_;
+  }
+  return renderer_.render(plane_for_power_m(power), fixed_seed_.value_or(n), t);
 }
 
 void SceneCamera::write_buffer(const cv::Mat& frame, int width, int height, int bits_per_pixel, std::uint8_t* data) {

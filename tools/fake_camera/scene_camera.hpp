@@ -1,11 +1,19 @@
 #pragma once
 // The fake camera's picture source: the core simulator's rendering of a scene, focused where the lens's current
-// focal power puts the focal plane (eq. 3.11 inverted), at the scene time of the exposure. The lens power is set
-// from another thread (the LensState subscription) and read by the frame thread, hence the atomics.
+// focal power puts the focal plane (eq. 3.11 inverted), at the scene time of the exposure. The lens is followed
+// from another thread (the LensCommand and LensState subscriptions) and read by the frame thread.
+//
+// Why LensCommand too: acquisition triggers the moment it has the LensState, and this camera learns that LensState
+// over the same DDS at about the same moment; a real camera sees the lens itself. So a LensCommand marks the lens
+// as moving, and a frame exposed while it moves waits (at most lens_wait) for the matching LensState, as the
+// real frame would show the lens where it settled.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <optional>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -26,8 +34,14 @@ class SceneCamera {
   const SweepRenderer& renderer() const { return renderer_; }
   cv::Size image_size() const { return renderer_.image_size(); }
 
-  void set_focal_power(double power_dpt) { power_dpt_.store(power_dpt); }
-  double focal_power() const { return power_dpt_.load(); }
+  void set_focal_power(double power_dpt);
+  double focal_power() const;
+  // A LensCommand for (sweep, plane) was sent: the lens is moving until its LensState (lens_state) comes.
+  void lens_commanded(std::uint32_t sweep_id, std::uint32_t plane_index);
+  // The LensState of (sweep, plane): the applied power (nullopt: the lens did not move, e.g. an error).
+  void lens_state(std::uint32_t sweep_id, std::uint32_t plane_index, std::optional<double> applied_power_dpt);
+  void set_lens_wait(std::chrono::milliseconds wait) { lens_wait_ = wait; }
+  std::uint64_t frames_while_moving() const { return frames_while_moving_.load(); }
   // The focal plane of a focal power. At or below β (focus at or past infinity) the plane is kFarPlane_m: the
   // renderer needs a finite plane, and beyond that distance nothing in a scene changes.
   double plane_for_power_m(double power_dpt) const;
@@ -39,7 +53,7 @@ class SceneCamera {
   // The scene time of a frame exposed now (starts the clock on the first call for since_first_frame).
   double scene_time_s(std::chrono::steady_clock::time_point now);
 
-  // The next frame at the current focal power and scene time: CV_8U of image_size().
+  // The next frame at the current focal power (after waiting for a moving lens) and scene time: CV_8U.
   cv::Mat next_frame(std::chrono::steady_clock::time_point now);
 
   // Writes `frame` into a width × height camera buffer of `bits_per_pixel` (8, 10, 12 or 16; wider samples are
@@ -52,8 +66,13 @@ class SceneCamera {
   SweepRenderer renderer_;
   SceneClock clock_;
   std::optional<std::uint64_t> fixed_seed_;
-  std::atomic<double> power_dpt_;
+  mutable std::mutex lens_mutex_;  // guards power_dpt_, moving_
+  std::condition_variable lens_settled_;
+  double power_dpt_;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> moving_;  // the command whose LensState is awaited
+  std::chrono::milliseconds lens_wait_{100};
   std::atomic<std::uint64_t> frames_{0};
+  std::atomic<std::uint64_t> frames_while_moving_{0};  // exposed after the wait, with the lens still moving
   std::optional<std::chrono::steady_clock::time_point> origin_;
 };
 

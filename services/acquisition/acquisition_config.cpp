@@ -1,0 +1,32 @@
+#include "acquisition_config.hpp"
+
+#include "config/deployment_file.hpp"
+
+namespace focusdepth {
+
+AcquisitionConfig AcquisitionConfig::load(const std::string& deployment_path) {
+  AcquisitionConfig c;
+  YamlSection root = load_deployment(deployment_path);
+  YamlSection dds = root.section("dds", true);
+  c.dds = DdsSettings::from_yaml(dds);
+  YamlSection acquisition = root.section("acquisition");
+  c.params = AcquisitionParams::from_yaml(acquisition);
+  YamlSection camera = root.section("camera");
+  c.camera = CameraSettings::from_yaml(camera);
+  YamlSection optics = root.section("optics");
+  c.optics = OpticsParams::from_yaml(optics);
+  YamlSection sweep = root.section("sweep");
+  // SweepInfo names the kind of plan; FocalSweepPlan validates the block (and rejects a bad `plan`) itself.
+  if (sweep.node()["plan"] && sweep.node()["plan"].IsScalar()) c.plan_kind = sweep.node()["plan"].as<std::string>();
+  if (sweep.node()["subsample"] && sweep.node()["subsample"].IsScalar()) {
+    c.subsampled = sweep.node()["subsample"].as<std::string>() != "0";
+  }
+  c.plan = FocalSweepPlan::from_yaml(sweep, TwoLensOptics(c.optics));
+  if (c.plan.planes.size() > 256) {
+    root.fail("sweep", "the plan has " + std::to_string(c.plan.planes.size()) +
+                           " planes; SweepInfo carries at most 256 (use subsample)");
+  }
+  return c;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,231 @@
+#include "acquisition_node.hpp"
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "camera/focal_frame_codec.hpp"
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+namespace {
+
+msg::SweepPlanKind plan_kind(const std::string& name) {
+  if (name == "uniform_distance") return msg::PLAN_UNIFORM_DISTANCE;
+  if (name == "uniform_diopters") return msg::PLAN_UNIFORM_DIOPTERS;
+  if (name == "depth_of_field") return msg::PLAN_DEPTH_OF_FIELD;
+  return msg::PLAN_EXPLICIT;
+}
+
+LensReply to_reply(const msg::LensState& s) {
+  return {s.sweep_id(), s.plane_index(), s.status() == msg::LENS_OK, s.settled(), s.applied_power_dpt(),
+          std::string(s.message().c_str())};
+}
+
+}  // namespace
+
+AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
+    : config_(config),
+      core_(config.params, config.plan),
+      camera_(config.camera),
+      participant_(config.dds, "acquisition"),
+      health_(participant_, "acquisition", config.params.instance,
+              std::chrono::milliseconds(static_cast<int>(config.params.health_period_s * 1000))) {
+  sweep_writer_ = participant_.make_writer<msg::SweepInfo>();
+  lens_writer_ = participant_.make_writer<msg::LensCommand>();
+  frame_writer_ = participant_.make_writer<msg::FocalFrame>();
+  lens_reader_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) {
+    health_.count_received();
+    push(to_reply(s));
+  });
+  worker_reader_ = participant_.make_reader<msg::WorkerStatus>(
+      [this](const msg::WorkerStatus& w) {
+        health_.count_received();
+        push(WorkerReport{w.worker_id(), w.backlog(), w.processed(), w.errors()});
+      },
+      ReaderOptions{.on_liveliness_changed = [this](int alive) {
+        if (alive < alive_workers_.exchange(alive)) push(LivelinessLost{});
+      }});
+}
+
+AcquisitionNode::~AcquisitionNode() {
+  worker_reader_.reset();  // no callback after this
+  lens_reader_.reset();
+}
+
+void AcquisitionNode::push(Event e) {
+  {
+    std::lock_guard lock(mutex_);
+    events_.push_back(std::move(e));
+  }
+  wake_.notify_one();
+}
+
+int AcquisitionNode::run(const std::atomic<bool>& stop) {
+  // Volatile topics lose what is written before the peer is discovered: the first LensCommands would vanish.
+  const auto discovery = std::chrono::seconds(10);
+  if (!lens_writer_->wait_for_matched(1, discovery) || !lens_reader_->wait_for_matched(1, discovery)) {
+    error("no lens_control discovered within 10 s (LensCommand/LensState); sweeping anyway");
+  }
+  camera_.start();
+  health_.set_state(msg::HEALTH_OK);
+  health_.publish_now();
+  using Clock = AcquisitionCore::Clock;
+  perform(core_.start(Clock::now()));
+  bool said_waiting = false;
+  while (!core_.finished() && !stop) {
+    // Wake for an event, a deadline of the core, or every 50 ms to look at `stop`.
+    Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
+    if (auto d = core_.next_deadline()) wake_at = std::min(wake_at, *d);
+    std::deque<Event> events;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait_until(lock, wake_at, [this] { return !events_.empty(); });
+      events.swap(events_);
+    }
+    for (const Event& e : events) {
+      const auto now = Clock::now();
+      if (const auto* r = std::get_if<LensReply>(&e)) perform(core_.on_lens_state(*r, now));
+      if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core_.on_worker_status(*w, now));
+      if (std::holds_alternative<LivelinessLost>(e)) perform(core_.on_worker_liveliness_lost(now));
+    }
+    perform(core_.tick(Clock::now()));
+    if (core_.phase() == AcquisitionCore::Phase::waiting_workers && !said_waiting) {
+      std::cerr << "acquisition: waiting for " << config_.params.min_workers << " focus worker(s)" << std::endl;
+      said_waiting = true;
+    }
+  }
+  if (!core_.finished()) perform(core_.stop(Clock::now()));
+  // Reliable frames still in flight to the workers: let them be acknowledged before the writers go away.
+  frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
+  camera_.stop();
+  const AcquisitionCounters& c = core_.counters();
+  const StreamCounters s = camera_.counters();
+  std::cerr << "acquisition: " << c.sweeps_completed << " sweeps complete, " << c.sweeps_aborted << " aborted; "
+            << c.frames_published << " frames published, " << c.frames_resent << " resent, " << c.frames_lost
+            << " lost; lens timeouts " << c.lens_timeouts << ", errors " << c.lens_errors << "; camera timeouts "
+            << s.timeouts << ", dropped " << s.dropped << ", incomplete " << s.incomplete << "; workers lost "
+            << c.workers_lost << std::endl;
+  health_.set_state(msg::HEALTH_STOPPING);
+  return aborted_any_ ? 1 : 0;
+}
+
+void AcquisitionNode::perform(const AcquisitionCore::Actions& actions) {
+  using Kind = AcquisitionAction::Kind;
+  for (const AcquisitionAction& a : actions) {
+    switch (a.kind) {
+      case Kind::publish_sweep_info: publish_sweep_info(a.sweep_id); break;
+      case Kind::send_lens_command: send_lens_command(a); break;
+      case Kind::trigger_and_grab: {
+        const GrabResult g = trigger_and_grab(a);
+        perform(core_.on_grab(g, AcquisitionCore::Clock::now()));
+        break;
+      }
+      case Kind::publish_frame: publish_frame(a); break;
+      case Kind::forget_sweep:
+        for (auto it = frames_.lower_bound({a.sweep_id, 0}); it != frames_.end() && it->first.first == a.sweep_id;) {
+          it = frames_.erase(it);
+        }
+        break;
+      case Kind::sweep_finished: report_sweep(a.report); break;
+      case Kind::error: error(a.message); break;
+      case Kind::finished: break;
+    }
+  }
+}
+
+void AcquisitionNode::publish_sweep_info(std::uint32_t sweep_id) {
+  msg::SweepInfo info;
+  info.stamp_ns(stamp_now_ns());
+  info.sweep_id(sweep_id);
+  info.plane_count(static_cast<std::uint32_t>(config_.plan.planes.size()));
+  info.plan_kind(plan_kind(config_.plan_kind));
+  info.subsampled(config_.subsampled);
+  for (const FocalPlane& p : config_.plan.planes) {
+    info.distance_m().push_back(p.distance_m);
+    info.power_dpt().push_back(p.power_dpt);
+  }
+  info.width(static_cast<std::uint32_t>(config_.camera.width));
+  info.height(static_cast<std::uint32_t>(config_.camera.height));
+  if (sweep_writer_->publish(info)) {
+    health_.count_published();
+  } else {
+    error("sweep " + std::to_string(sweep_id) + ": SweepInfo refused by DDS");
+  }
+}
+
+void AcquisitionNode::send_lens_command(const AcquisitionAction& a) {
+  msg::LensCommand c;
+  c.stamp_ns(stamp_now_ns());
+  c.sweep_id(a.sweep_id);
+  c.plane_index(static_cast<std::uint32_t>(a.plane_index));
+  c.target_power_dpt(a.power_dpt);
+  if (lens_writer_->publish(c)) {
+    health_.count_published();
+  } else {
+    error("sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index) +
+          ": LensCommand refused by DDS");
+  }
+}
+
+GrabResult AcquisitionNode::trigger_and_grab(const AcquisitionAction& a) {
+  GrabResult result;
+  const std::string where = "sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index);
+  try {
+    camera_.flush();  // a stale frame must not pass for this plane's
+    camera_.software_trigger();
+    const auto frame = camera_.grab();
+    if (!frame) return result;
+    const FocalPlane& plane = config_.plan.planes[static_cast<std::size_t>(a.plane_index - 1)];
+    msg::FocalFrame f;
+    f.stamp_ns(stamp_now_ns());
+    f.sweep_id(a.sweep_id);
+    f.plane_index(static_cast<std::uint32_t>(a.plane_index));
+    f.frame_id(frame->frame_id);
+    f.focus_distance_m(plane.distance_m);
+    f.power_dpt(plane.power_dpt);
+    f.exposure_us(config_.camera.exposure_us);
+    // Decoding validates the camera's bytes; MONO10/12 travel as their 16-bit container, Bayer as luminance.
+    set_focal_frame_pixels(f, frame->image());
+    frames_[{a.sweep_id, a.plane_index}] = std::move(f);
+    result.frame = true;
+    result.frame_id = frame->frame_id;
+    result.dropped_before = frame->dropped_before;
+  } catch (const InputError& e) {
+    error(where + ": " + e.what());
+  }
+  return result;
+}
+
+void AcquisitionNode::publish_frame(const AcquisitionAction& a) {
+  auto it = frames_.find({a.sweep_id, a.plane_index});
+  if (it == frames_.end()) {
+    error("sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index) + ": frame not kept");
+    return;
+  }
+  it->second.worker_id(a.worker_id);
+  if (frame_writer_->publish(it->second)) {
+    health_.count_published();
+  } else {
+    error("sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index) +
+          ": FocalFrame refused by DDS");
+  }
+}
+
+void AcquisitionNode::report_sweep(const SweepReport& r) {
+  std::ostringstream line;
+  line << "sweep " << r.sweep_id << ": " << r.frames << "/" << r.planes << " frames in " << std::fixed
+       << std::setprecision(3) << r.duration_s << " s";
+  if (r.aborted) {
+    line << ", ABORTED: " << r.reason;
+    aborted_any_ = true;
+  }
+  std::cout << line.str() << std::endl;
+}
+
+void AcquisitionNode::error(const std::string& message) {
+  health_.error(message);
+  std::cerr << "acquisition: " << message << std::endl;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Shared set-up of the test_acquisition_*.sh scripts (sourced after lib.sh's fd_init): a deployment file in $FD_TMP
+# and helpers that start the simulated lens (lens_emulator + lens_control), fake_camera and stand-in workers.
+
+# acq_deployment PLANES [EXTRA acquisition: LINES]: writes $FD_TMP/deploy.yaml — the three-object scene, a
+# depth-of-field sweep sub-sampled to PLANES planes, the local shared-memory DDS profile.
+acq_deployment() {
+  local planes=$1; shift
+  cat >"$FD_TMP/deploy.yaml" <<YAML
+dds:
+  profile_file: $FD_SOURCE/deploy/dds/local.xml
+  domain_id: 0
+lens_control:
+  device: /dev/null
+  settle_time_s: 0.002
+  health_period_s: 0.5
+camera:
+  device: 127.0.0.1
+  width: 640
+  height: 480
+  timeout_ms: 500
+sweep:
+  plan: depth_of_field
+  near_m: 0.5
+  far_m: 10.0
+  subsample: $planes
+acquisition:
+  sweeps: 3
+  lens_timeout_ms: 400
+  worker_timeout_ms: 1000
+  worker_status_period_ms: 100
+  health_period_s: 0.5
+$(for line in "$@"; do echo "  $line"; done)
+scene:
+  file: $FD_SOURCE/deploy/scenes/three_objects.yaml
+  fixed_seed: 5
+YAML
+}
+
+# acq_start_lens: lens_emulator on a pty, lens_control on it.
+acq_start_lens() {
+  fd_start lens_emulator "$FD_BUILD/tools/lens_emulator/lens_emulator" --settle-ms 1
+  local pty
+  pty=$(fd_wait_line "$FD_TMP/lens_emulator.out" '^/dev/' 10) || fd_fail "lens_emulator gave no device"
+  fd_start lens_control "$FD_BUILD/services/lens_control/lens_control" --config "$FD_TMP/deploy.yaml" --device "$pty"
+  fd_wait_line "$FD_TMP/lens_control.err" 'lens_control: lens ' 15 >/dev/null || fd_fail "lens_control did not connect"
+}
+
+# acq_start_camera: fake_camera following the lens over DDS.
+acq_start_camera() {
+  fd_start fake_camera "$FD_BUILD/tools/fake_camera/fake_camera" --config "$FD_TMP/deploy.yaml"
+  fd_wait_line "$FD_TMP/fake_camera.out" '^ready 127\.0\.0\.1 640x480' 30 >/dev/null || fd_fail "fake_camera not ready"
+}
+
+# acq_start_sink NAME WORKER_ID [ARGS...]: a stand-in focus worker saving frames into $FD_TMP/NAME/.
+acq_start_sink() {
+  local name=$1 id=$2; shift 2
+  mkdir -p "$FD_TMP/$name"
+  fd_start "$name" "$FD_BUILD/tools/fake_camera/frame_sink" --config "$FD_TMP/deploy.yaml" --worker-id "$id" \
+    --status-period-ms 100 --save-dir "$FD_TMP/$name" "$@"
+  fd_wait_line "$FD_TMP/$name.err" "worker $id ready" 15 >/dev/null || fd_fail "$name not ready"
+}
+
+# acq_run TIMEOUT_S [ARGS...]: runs acquisition to its end; its status in $acq_status.
+acq_run() {
+  local t=$1; shift
+  acq_status=0
+  timeout "$t" "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml" "$@" \
+    >"$FD_TMP/acquisition.out" 2>"$FD_TMP/acquisition.err" || acq_status=$?
+  fd_log "acquisition exited $acq_status"
+  cat "$FD_TMP/acquisition.out" >&2
+  tail -n 5 "$FD_TMP/acquisition.err" >&2
+}
