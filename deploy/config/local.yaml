@@ -52,3 +52,33 @@ brake_monitor:
   check_period_s: 0.02
   health_period_s: 1.0
   print_decisions: true              # one line per decision on stdout
+
+camera:                              # the camera acquisition drives through Aravis; here fake_camera serves it
+  device: 127.0.0.1                  # an IP address is opened directly (no discovery broadcast); or an Aravis id
+  pixel_format: MONO8                # MONO8 | MONO10 | MONO12 | MONO16 | BAYER_RG8 | BAYER_GR8 | BAYER_GB8 | BAYER_BG8
+  width: 640
+  height: 480
+  exposure_us: 1000
+  gain_db: 0
+  trigger: software                  # one frame per plane, after the lens settled (free_run needs frame_rate_hz)
+  buffer_count: 8
+  timeout_ms: 500                    # no frame this long after the trigger = a late frame (retried, then abort)
+
+acquisition:
+  sweeps: 0                          # 0 = until stopped (acquisition --sweeps N overrides)
+  sweep_interval_ms: 0               # start-to-start; 0 = back to back
+  lens_timeout_ms: 200               # LensCommand → settled LensState, else the command again …
+  lens_retries: 1                    # … this many times, then the sweep is aborted and reported
+  power_tolerance_dpt: 0.05          # applied vs target focal power
+  grab_retries: 1
+  min_workers: 1                     # focus workers alive before a sweep starts
+  worker_timeout_ms: 1000            # a worker silent this long is dropped; its frames go to another
+  worker_status_period_ms: 200       # = focus_measure.status_period_s
+  keep_sweeps: 2                     # sweeps whose frames are kept for resending
+  health_period_s: 1.0
+
+scene:                               # fake_camera: the simulated world it renders, and serves on camera.device
+  file: ../scenes/approaching_obstacle.yaml
+  clock: first-frame                 # scene time from the first frame (start = from fake_camera's start)
+  trigger_frequency_hz: 1000         # how often the fake camera polls its software trigger
+  vehicle_rate_hz: 20                # VehicleState (speed = the scene's approach speed)
