@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# `focusdepth eval --hci14 DIR` on a small stack laid out like HCI14 (frames without focus distances, gt_index.tiff
+# in frame-index units): the table names the scene and reports a high correlation (two planes; only the pixels
+# whose window straddles the boundary disagree); a missing folder is one
+# clear message with exit code 2.
+source "$(dirname "$0")/cli_lib.sh"
+cli_init "$@"
+
+cli_write_two_plane_scene "$T/scene.yaml"
+"$FD" render "$T/scene.yaml" -o "$T/r" --plan uniform_diopters --frames 12 >/dev/null
+mkdir -p "$T/stacks/twoplanes"
+"$PY" - "$T" <<'PY'
+import sys, shutil, re, cv2, numpy as np
+t = sys.argv[1]
+s = open(f'{t}/r/sweep.yaml').read()
+d = [float(x) for x in re.findall(r'focus_distance_m: ([0-9.]+)', s)]
+lines = ['frames:']
+for i in range(len(d)):
+    shutil.copy(f'{t}/r/frame_{i+1:03d}.png', f'{t}/stacks/twoplanes/f{i+1:02d}.png')
+    lines.append(f'  - {{file: f{i+1:02d}.png, index: {i+1}}}')
+open(f'{t}/stacks/twoplanes/sweep.yaml', 'w').write('\n'.join(lines) + '\n')
+gt = cv2.imread(f'{t}/r/gt_depth.tiff', cv2.IMREAD_UNCHANGED)
+# in-focus index: the planes are uniform in diopters, so interpolate 1/depth linearly between them
+p = np.array([1 / x for x in d])
+idx = 1 + (p[0] - 1 / gt) / (p[0] - p[-1]) * (len(d) - 1)
+cv2.imwrite(f'{t}/stacks/twoplanes/gt_index.tiff', idx.astype(np.float32))
+PY
+"$FD" eval --hci14 "$T/stacks" > "$T/eval.txt"
+cat "$T/eval.txt" >&2
+line=$(grep "^twoplanes" "$T/eval.txt") || cli_fail "no row for the scene"
+corr=$(echo "$line" | awk -F'|' '{print $2}' | awk '{print $1}')
+"$PY" -c "import sys; sys.exit(0 if float('$corr') > 0.9 else 1)" || cli_fail "correlation $corr, want > 0.9"
+grep -q "SML 9x9 argmax (peer)" "$T/eval.txt" || cli_fail "peer rows missing"
+grep -q "^Checkerboard" "$T/eval.txt" && cli_fail "--hci14 alone must not run the thesis part"
+
+rc=0; "$FD" eval --hci14 "$T/none" >/dev/null 2>"$T/err" || rc=$?
+[[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "missing HCI14 folder: exit $rc, $(cat "$T/err")"
+grep -qF "$T/none: HCI14 folder not found" "$T/err" || cli_fail "missing HCI14 folder: message $(cat "$T/err")"
+[[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
+cli_log "eval HCI14 layout ok (correlation $corr)"
