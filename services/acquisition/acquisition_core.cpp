@@ -250,7 +250,7 @@ AcquisitionCore::Actions AcquisitionCore::on_worker_liveliness_lost(Clock::time_
 
 AcquisitionCore::Actions AcquisitionCore::tick(Clock::time_point now) {
   Actions out;
-  if (phase_ == Phase::finished) return out;
+  if (stopping_) return out;  // stopped: nothing more is sent (a finished run still resends a lost worker's frames)
   for (std::uint32_t id : workers_.expire(now, ms(params_.worker_timeout_ms))) {
     lose_worker(id, "silent for over " + std::to_string(params_.worker_timeout_ms) + " ms", out);
   }
@@ -294,6 +294,14 @@ AcquisitionCore::Actions AcquisitionCore::stop(Clock::time_point now) {
     out.push_back(action(Kind::finished));
   }
   return out;
+}
+
+bool AcquisitionCore::drained() const {
+  if (phase_ != Phase::finished || counters_.frames_waiting > 0) return false;
+  for (std::uint32_t id : workers_.ids()) {
+    if (workers_.load(id).value_or(0) > 0) return false;
+  }
+  return true;
 }
 
 std::optional<AcquisitionCore::Clock::time_point> AcquisitionCore::next_deadline() const {

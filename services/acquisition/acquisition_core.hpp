@@ -106,6 +106,9 @@ class AcquisitionCore {
 
   Phase phase() const { return phase_; }
   bool finished() const { return phase_ == Phase::finished; }
+  // Finished, and every frame is with a worker that has reported it has nothing left (load 0) since: the run can
+  // end without losing a frame to a worker that dies now. Until then, tick still resends a lost worker's frames.
+  bool drained() const;
   std::uint32_t sweep_id() const { return sweep_id_; }
   int plane_index() const;  // 1-based plane in progress, 0 when none
   const FocalSweepPlan& plan() const { return plan_; }

@@ -1,6 +1,7 @@
 #include "acquisition_node.hpp"
 
 #include <iomanip>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -73,7 +74,18 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
   using Clock = AcquisitionCore::Clock;
   perform(core_.start(Clock::now()));
   bool said_waiting = false;
-  while (!core_.finished() && !stop) {
+  // After the last sweep, frames may still sit with a worker that could die: drain them (bounded).
+  const auto drain_limit = std::chrono::milliseconds(config_.params.worker_timeout_ms + 1000);
+  std::optional<Clock::time_point> drain_until;
+  while (!stop) {
+    if (core_.finished()) {
+      if (!drain_until) drain_until = Clock::now() + drain_limit;
+      if (core_.drained()) break;
+      if (Clock::now() >= *drain_until) {
+        error("workers still had frames " + std::to_string(drain_limit.count()) + " ms after the last sweep");
+        break;
+      }
+    }
     // Wake for an event, a deadline of the core, or every 50 ms to look at `stop`.
     Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
     if (auto d = core_.next_deadline()) wake_at = std::min(wake_at, *d);

@@ -2,7 +2,7 @@
 # Shared set-up of the test_acquisition_*.sh scripts (sourced after lib.sh's fd_init): a deployment file in $FD_TMP
 # and helpers that start the simulated lens (lens_emulator + lens_control), fake_camera and stand-in workers.
 
-# acq_deployment PLANES [EXTRA acquisition: LINES]: writes $FD_TMP/deploy.yaml — the three-object scene, a
+# acq_deployment PLANES [EXTRA acquisition: LINES (keys not set below; change those with sed)]: writes $FD_TMP/deploy.yaml — the three-object scene, a
 # depth-of-field sweep sub-sampled to PLANES planes, the local shared-memory DDS profile.
 acq_deployment() {
   local planes=$1; shift

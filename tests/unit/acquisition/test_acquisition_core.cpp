@@ -315,6 +315,27 @@ TEST(AcquisitionCore, SweepIntervalPacesTheSweeps) {
   EXPECT_EQ(find(a, Kind::publish_sweep_info)->sweep_id, 11u);
 }
 
+TEST(AcquisitionCore, AFinishedRunDrainsAndStillResendsALostWorkersFrames) {
+  AcquisitionParams p = params(1);
+  AcquisitionCore core(p, three_planes());
+  const auto t0 = Clock::time_point{};
+  core.on_worker_status({1, 0, 0, 0}, t0);
+  core.on_worker_status({2, 0, 0, 0}, t0);
+  core.start(t0);
+  for (int i = 0; i < 3; ++i) take_plane(core, t0, 1 + i);
+  ASSERT_TRUE(core.finished());
+  EXPECT_FALSE(core.drained());  // frames sent since the workers' last reports
+  core.on_worker_status({2, 0, 0, 0}, t0 + milliseconds(100));  // 2 caught up; 1 went silent holding frames
+  EXPECT_FALSE(core.drained());
+  Actions a = core.tick(t0 + milliseconds(1001));
+  auto resent = all(a, Kind::publish_frame);
+  ASSERT_EQ(resent.size(), 2u);  // planes 1 and 3 went to worker 1
+  EXPECT_EQ(resent[0]->worker_id, 2u);
+  EXPECT_FALSE(core.drained());
+  core.on_worker_status({2, 0, 0, 0}, t0 + milliseconds(1100));
+  EXPECT_TRUE(core.drained());
+}
+
 TEST(AcquisitionCore, StopAbortsTheSweepInProgressAndStartsNoOther) {
   AcquisitionCore core(params(0), three_planes());
   const auto t = Clock::time_point{};
