@@ -1,6 +1,7 @@
 // frame_sink: a stand-in focus worker for testing acquisition. It reports WorkerStatus as worker K, receives the
 // FocalFrames addressed to K, validates them (decode_focal_frame) and prints one line per frame; optionally saves them
-// as PNG, and can die abruptly after N frames (no clean DDS shutdown: its liveliness just stops).
+// as PNG, and can die abruptly after N frames (no clean DDS shutdown: its liveliness just stops). With --health
+// SERVICE it also prints that service's ServiceHealth heartbeats ("health service=... errors=... last_error=...").
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -29,6 +30,7 @@ struct SinkOptions {
   std::uint32_t backlog = 0;  // reported backlog (to steer acquisition's balancing)
   std::string save_dir;
   long crash_after = 0;       // 0 = never
+  std::string health_of;      // print this service's ServiceHealth
 };
 
 long to_long(const std::string& option, const std::string& v) {
@@ -61,9 +63,11 @@ SinkOptions parse(int argc, char** argv) {
       o.save_dir = v;
     } else if (a == "--crash-after") {
       o.crash_after = to_long(a, v);
+    } else if (a == "--health") {
+      o.health_of = v;
     } else {
       throw InputError("frame_sink: unknown option '" + a + "'\nusage: frame_sink --config DEPLOY.yaml --worker-id K "
-                       "[--status-period-ms MS] [--backlog N] [--save-dir DIR] [--crash-after N]");
+                       "[--status-period-ms MS] [--backlog N] [--save-dir DIR] [--crash-after N] [--health SERVICE]");
     }
   }
   if (o.config.empty() || !have_id) throw InputError("frame_sink: --config and --worker-id are required");
@@ -105,6 +109,16 @@ int main(int argc, char** argv) {
           }
         },
         ReaderOptions{.worker_id = o.worker_id});
+    std::unique_ptr<Reader<msg::ServiceHealth>> health;
+    if (!o.health_of.empty()) {
+      health = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
+        if (std::string(h.service().c_str()) != o.health_of) return;
+        std::lock_guard lock(out_mutex);
+        std::cout << "health service=" << h.service().c_str() << " state=" << static_cast<int>(h.state())
+                  << " received=" << h.received() << " published=" << h.published() << " errors=" << h.errors()
+                  << " last_error=" << h.last_error().c_str() << std::endl;
+      });
+    }
     // Announced only once its frame reader exists, so acquisition never sends to a worker that cannot receive.
     auto status = participant.make_writer<msg::WorkerStatus>();
     std::signal(SIGINT, [](int) { g_stop = true; });
@@ -120,6 +134,7 @@ int main(int argc, char** argv) {
       status->publish(s);
       std::this_thread::sleep_for(std::chrono::milliseconds(o.status_period_ms));
     }
+    health.reset();
     frames.reset();
     std::cerr << "frame_sink: worker " << o.worker_id << " processed " << processed << ", errors " << errors
               << std::endl;
