@@ -9,7 +9,7 @@ cli_init() {
   FD=$(cd "$1" && pwd)/tools/focusdepth/focusdepth
   SRC=$(cd "$2" && pwd)
   [[ -x "$FD" ]] || { echo "$0: $FD not built" >&2; exit 1; }
-  T=$(mktemp -d "${TMPDIR:-/tmp}/fd_$(basename "$0" .sh).XXXXXX")
+  T=$(mktemp -d)
   trap 'rm -rf "$T"' EXIT
   PY=/usr/bin/python3  # Debian's, with numpy and cv2 (platform notes)
   FAILS=0
