@@ -28,7 +28,7 @@ depth_fit:
                                      # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
   refine: true                       # sub-plane Gaussian peak in diopters
   sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete
-  max_sweeps_in_flight: 4
+  max_sweeps_in_flight: 16          # a memory guard (~3 MB a sweep): beyond, the oldest is finished incomplete
   max_pending_measures: 256          # measures held while their SweepInfo is on its way
   png_dir: ""                        # colour depth maps (depth_NNNNNN.png) here when set; the demo passes out/
   health_period_s: 1.0
