@@ -16,6 +16,7 @@ namespace {
 
 constexpr const char* kService = "depth_fit";
 constexpr std::size_t kMaxPngBacklog = 4;  // a slow disk drops pictures, never holds depth back
+constexpr std::size_t kInboxCapacity = 512;  // samples waiting to be folded; beyond, the listener waits (and DDS)
 
 DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
 
@@ -33,6 +34,7 @@ DepthFitNode::DepthFitNode(const DdsSettings& dds, const DepthFitConfig& config)
       health_(participant_, kService, 0, std::chrono::milliseconds(static_cast<int>(config.health_period_s * 1000))),
       core_(config) {
   if (!config_.png_dir.empty()) std::filesystem::create_directories(config_.png_dir);
+  fold_thread_ = std::thread([this] { fold(); });
   info_reader_ = participant_.make_reader<msg::SweepInfo>([this](const msg::SweepInfo& s) { on_sweep_info(s); });
   measure_reader_ =
       participant_.make_reader<msg::FocusMeasure>([this](const msg::FocusMeasure& m) { on_measure(m); });
@@ -42,43 +44,77 @@ DepthFitNode::DepthFitNode(const DdsSettings& dds, const DepthFitConfig& config)
 DepthFitNode::~DepthFitNode() {
   measure_reader_.reset();
   info_reader_.reset();
+  {
+    std::lock_guard lock(inbox_mutex_);
+    stopping_ = true;
+  }
+  inbox_cv_.notify_all();
+  if (fold_thread_.joinable()) fold_thread_.join();
+}
+
+void DepthFitNode::post(InboxItem item) {
+  {
+    std::unique_lock lock(inbox_mutex_);
+    inbox_cv_.wait(lock, [&] { return stopping_ || inbox_.size() < kInboxCapacity; });
+    if (stopping_) return;
+    inbox_.push_back(std::move(item));
+  }
+  inbox_cv_.notify_all();
 }
 
 void DepthFitNode::on_sweep_info(const msg::SweepInfo& info) {
-  SweepPlanInfo plan;
-  plan.sweep_id = info.sweep_id();
-  plan.plane_count = static_cast<int>(info.plane_count());
-  plan.distance_m = info.distance_m();
-  std::lock_guard lock(mutex_);
   health_.count_received();
-  try {
-    publish(core_.on_sweep_info(plan, now()));
-  } catch (const InputError& e) {
-    health_.error(e.what());
-    std::fprintf(stderr, "depth_fit: rejected SweepInfo: %s\n", e.what());
-  }
+  post(SweepPlanInfo{info.sweep_id(), static_cast<int>(info.plane_count()), info.distance_m()});
 }
 
 void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
-  std::lock_guard lock(mutex_);
   health_.count_received();
-  try {
-    if (static_cast<std::uint64_t>(m.width()) * m.height() != m.values().size()) {
-      throw InputError("sweep " + std::to_string(m.sweep_id()) + " plane " + std::to_string(m.plane_index()) +
-                       ": FocusMeasure of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
-                       " carries " + std::to_string(m.values().size()) + " values");
+  if (static_cast<std::uint64_t>(m.width()) * m.height() != m.values().size() || m.values().empty()) {
+    const std::string error = "sweep " + std::to_string(m.sweep_id()) + " plane " + std::to_string(m.plane_index()) +
+                              ": FocusMeasure of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
+                              " carries " + std::to_string(m.values().size()) + " values";
+    health_.error(error);
+    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", error.c_str());
+    return;
+  }
+  PlaneMeasure pm;
+  pm.sweep_id = m.sweep_id();
+  pm.plane_index = static_cast<int>(m.plane_index());
+  // A copy: the reader reuses the sample's buffer once this callback returns.
+  pm.fm = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
+                  const_cast<float*>(m.values().data()))
+              .clone();
+  pm.frame_stamp_ns = m.frame_stamp_ns();
+  post(std::move(pm));
+}
+
+void DepthFitNode::fold() {
+  for (;;) {
+    InboxItem item;
+    {
+      std::unique_lock lock(inbox_mutex_);
+      inbox_cv_.wait(lock, [&] { return stopping_ || !inbox_.empty(); });
+      if (inbox_.empty()) return;
+      item = std::move(inbox_.front());
+      inbox_.pop_front();
     }
-    PlaneMeasure pm;
-    pm.sweep_id = m.sweep_id();
-    pm.plane_index = static_cast<int>(m.plane_index());
-    // A view into the sample: the accumulator folds or copies it before the reader reuses the buffer.
-    pm.fm = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
-                    const_cast<float*>(m.values().data()));
-    pm.frame_stamp_ns = m.frame_stamp_ns();
-    publish(core_.on_measure(pm, now()));
+    inbox_cv_.notify_all();
+    handle(item);
+  }
+}
+
+void DepthFitNode::handle(const InboxItem& item) {
+  std::lock_guard lock(mutex_);
+  try {
+    if (const auto* plan = std::get_if<SweepPlanInfo>(&item)) {
+      publish(core_.on_sweep_info(*plan, now()));
+    } else {
+      publish(core_.on_measure(std::get<PlaneMeasure>(item), now()));
+    }
   } catch (const InputError& e) {
     health_.error(e.what());
-    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", e.what());
+    std::fprintf(stderr, "depth_fit: rejected %s: %s\n",
+                 std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
   }
 }
 
@@ -138,7 +174,14 @@ void DepthFitNode::write_pngs() {
 void DepthFitNode::spin(const volatile std::sig_atomic_t& stop) {
   using Clock = DepthFitCore::Clock;
   while (stop == 0) {
+    // A sweep's missing measures may be waiting in the inbox: time sweeps out only when it is empty, so a busy
+    // depth_fit never gives up on measures it has received but not folded yet.
+    bool idle = false;
     {
+      std::lock_guard lock(inbox_mutex_);
+      idle = inbox_.empty();
+    }
+    if (idle) {
       std::lock_guard lock(mutex_);
       publish(core_.on_timer(Clock::now()));
     }

@@ -1,11 +1,16 @@
 #pragma once
 // depth_fit's DDS node: SweepInfo + FocusMeasure → DepthFitCore → DepthMap (and optionally a colour PNG per sweep);
-// a periodic check finishes timed-out sweeps; ServiceHealth heartbeat.
+// a periodic check finishes timed-out sweeps; ServiceHealth heartbeat. The DDS listeners only copy samples into an
+// inbox: folding and finishing a sweep (milliseconds) on the listener thread would let the reader's keep-last
+// history overflow in a burst and lose measures.
+#include <condition_variable>
 #include <csignal>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <thread>
+#include <variant>
 
 #include <focusdepth.h>
 
@@ -26,8 +31,12 @@ class DepthFitNode {
   void spin(const volatile std::sig_atomic_t& stop);
 
  private:
-  void on_sweep_info(const msg::SweepInfo& info);  // listener threads
+  using InboxItem = std::variant<SweepPlanInfo, PlaneMeasure>;
+  void on_sweep_info(const msg::SweepInfo& info);  // listener threads: copy into the inbox
   void on_measure(const msg::FocusMeasure& m);
+  void post(InboxItem item);
+  void fold();                                     // the inbox's consumer thread
+  void handle(const InboxItem& item);
   void publish(std::vector<SweepResult> results);  // called with mutex_ held
   void write_pngs();
 
@@ -40,6 +49,12 @@ class DepthFitNode {
   DepthFitCore core_;
   msg::DepthMap out_;                 // reused: large
   std::deque<SweepResult> png_queue_;  // written by spin(), off the latency path
+
+  std::mutex inbox_mutex_;  // guards inbox_ and stopping_
+  std::condition_variable inbox_cv_;
+  std::deque<InboxItem> inbox_;
+  bool stopping_ = false;
+  std::thread fold_thread_;
 
   std::unique_ptr<Reader<msg::SweepInfo>> info_reader_;  // last: no callback before the rest exists
   std::unique_ptr<Reader<msg::FocusMeasure>> measure_reader_;

@@ -111,8 +111,15 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
   }
   if (measure_writer_->publish(out_)) {
     health_.count_published();
+    // Backpressure: FocusMeasure's writer keeps the last few samples only, so a depth_fit that falls behind would
+    // lose measures. Waiting for its acknowledgment holds this worker (and, through WorkerStatus, the frame source)
+    // back instead; the bound keeps a dead depth_fit from stopping the worker for good.
+    if (!measure_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500))) {
+      health_.error(label + ": FocusMeasure not acknowledged within 500 ms");
+    }
   } else {
     health_.error(label + ": FocusMeasure not accepted by DDS");
+    std::fprintf(stderr, "focus_measure %u: %s: FocusMeasure not accepted by DDS\n", worker_id_, label.c_str());
   }
 }
 
