@@ -55,7 +55,10 @@ AcquisitionCore::Actions AcquisitionCore::start(Clock::time_point now) {
 }
 
 void AcquisitionCore::try_begin_sweep(Clock::time_point now, Actions& out) {
-  if (workers_.size() < static_cast<std::size_t>(params_.min_workers)) {
+  // min_workers gates the first sweep (the deployment's workers come up); later ones go on with any live worker,
+  // so losing one of several workers does not stop depth.
+  const int needed = counters_.sweeps_started == 0 ? params_.min_workers : std::min(params_.min_workers, 1);
+  if (workers_.size() < static_cast<std::size_t>(needed)) {
     phase_ = Phase::waiting_workers;
     return;
   }
@@ -64,6 +67,7 @@ void AcquisitionCore::try_begin_sweep(Clock::time_point now, Actions& out) {
   sweep_started_ = now;
   plane_pos_ = 0;
   frames_this_sweep_ = 0;
+  lens_s_ = camera_s_ = 0;
   // Keep the frames of the last keep_sweeps sweeps (this one included) for resending.
   retained_.push_back(sweep_id_);
   while (retained_.size() > static_cast<std::size_t>(params_.keep_sweeps)) {
@@ -87,6 +91,7 @@ void AcquisitionCore::command_lens(Clock::time_point now, Actions& out) {
   a.power_dpt = plane().power_dpt;
   out.push_back(a);
   ++counters_.lens_commands;
+  if (lens_attempts_ == 0) lens_commanded_at_ = now;  // a retry keeps counting from the first command
   lens_deadline_ = now + ms(params_.lens_timeout_ms);
   phase_ = Phase::waiting_lens;
 }
@@ -117,6 +122,8 @@ AcquisitionCore::Actions AcquisitionCore::on_lens_state(const LensReply& r, Cloc
     return out;
   }
   if (!r.settled) return out;  // a later LensState may say settled; the timeout bounds the wait
+  lens_s_ += std::chrono::duration<double>(now - lens_commanded_at_).count();
+  triggered_at_ = now;
   grab_attempts_ = 0;
   trigger(out);
   return out;
@@ -137,6 +144,7 @@ AcquisitionCore::Actions AcquisitionCore::on_grab(const GrabResult& g, Clock::ti
     return out;
   }
   ++counters_.frames_grabbed;
+  camera_s_ += std::chrono::duration<double>(now - triggered_at_).count();
   if (g.dropped_before > 0) {
     counters_.camera_dropped += g.dropped_before;
     out.push_back(error(where() + ": camera frame ids skipped " + std::to_string(g.dropped_before) +
@@ -192,6 +200,8 @@ void AcquisitionCore::finish_sweep(Clock::time_point now, bool aborted, const st
   a.report.aborted = aborted;
   a.report.reason = reason;
   a.report.duration_s = std::chrono::duration<double>(now - sweep_started_).count();
+  a.report.lens_s = lens_s_;
+  a.report.camera_s = camera_s_;
   out.push_back(a);
   ++(aborted ? counters_.sweeps_aborted : counters_.sweeps_completed);
   ++sweeps_done_;

@@ -50,6 +50,8 @@ struct SweepReport {
   bool aborted = false;
   std::string reason;        // why it was aborted
   double duration_s = 0;     // SweepInfo → last frame (or abort)
+  double lens_s = 0;         // of which waiting for the lens (LensCommand → settled LensState), summed over planes
+  double camera_s = 0;       // and triggering + grabbing (settled LensState → frame), summed over planes
 };
 
 struct AcquisitionAction {
@@ -145,6 +147,8 @@ class AcquisitionCore {
   std::size_t plane_pos_ = 0;          // 0-based into plan_.planes
   int lens_attempts_ = 0, grab_attempts_ = 0, frames_this_sweep_ = 0;
   Clock::time_point lens_deadline_{}, sweep_started_{}, next_sweep_at_{};
+  Clock::time_point lens_commanded_at_{}, triggered_at_{};
+  double lens_s_ = 0, camera_s_ = 0;
   std::map<FrameKey, std::optional<std::uint32_t>> ledger_;  // frames of the retained sweeps → their worker
   std::deque<std::uint32_t> retained_;                        // sweep ids whose frames are kept, oldest first
 };

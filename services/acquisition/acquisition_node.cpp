@@ -227,7 +227,7 @@ void AcquisitionNode::publish_frame(const AcquisitionAction& a) {
 void AcquisitionNode::report_sweep(const SweepReport& r) {
   std::ostringstream line;
   line << "sweep " << r.sweep_id << ": " << r.frames << "/" << r.planes << " frames in " << std::fixed
-       << std::setprecision(3) << r.duration_s << " s";
+       << std::setprecision(3) << r.duration_s << " s (lens " << r.lens_s << " s, camera " << r.camera_s << " s)";
   if (r.aborted) {
     line << ", ABORTED: " << r.reason;
     aborted_any_ = true;

@@ -14,7 +14,7 @@ struct AcquisitionParams {
   int lens_retries = 1;             // … this many times, then abort the sweep
   double power_tolerance_dpt = 0.05;  // an applied power further than this from the target is a lens error
   int grab_retries = 1;             // a trigger that brought no frame is repeated this many times, then the sweep aborts
-  int min_workers = 1;              // a sweep starts only with this many live focus workers
+  int min_workers = 1;              // the first sweep waits for this many live focus workers; later ones for one
   int worker_timeout_ms = 1000;     // a worker not heard from (WorkerStatus) for this long is dropped
   int worker_status_period_ms = 250;  // how often workers report; on a liveliness loss, 2 periods of silence = lost
   int keep_sweeps = 2;              // frames of the last N sweeps are kept, to resend those of a worker that vanishes

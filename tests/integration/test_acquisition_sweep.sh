@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
 
-acq_deployment 8
+acq_deployment 8 "min_workers: 2"
 acq_start_lens
 acq_start_camera
 acq_start_sink sink1 1

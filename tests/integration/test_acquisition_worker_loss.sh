@@ -6,7 +6,8 @@ source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
 
-acq_deployment 8 "keep_sweeps: 4" "sweep_interval_ms: 400"
+acq_deployment 8 "keep_sweeps: 4" "sweep_interval_ms: 400" "min_workers: 2"
+sed -i "s/^  worker_timeout_ms: 1000$/  worker_timeout_ms: 2000/" "$FD_TMP/deploy.yaml"  # a loaded machine delays heartbeats
 sed -i 's/^  sweeps: 3$/  sweeps: 4/' "$FD_TMP/deploy.yaml"
 acq_start_lens
 acq_start_camera

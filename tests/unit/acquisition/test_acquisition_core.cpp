@@ -84,7 +84,9 @@ TEST(AcquisitionCore, WaitsForAWorkerThenRunsAWholeSweep) {
   EXPECT_FALSE(a[0].resend);
   EXPECT_EQ(a[1].plane_index, 2);
 
-  take_plane(core, t, 101);
+  // Plane 2: the lens takes 10 ms, the camera 5 ms.
+  core.on_lens_state(settled(10, 2, 18.2), t + milliseconds(10));
+  core.on_grab(frame(101), t + milliseconds(15));
   a = take_plane(core, t + milliseconds(30), 102);
   ASSERT_EQ(kinds(a), (std::vector<Kind>{Kind::publish_frame, Kind::sweep_finished, Kind::finished}));
   const SweepReport& r = a[1].report;
@@ -93,9 +95,35 @@ TEST(AcquisitionCore, WaitsForAWorkerThenRunsAWholeSweep) {
   EXPECT_EQ(r.frames, 3);
   EXPECT_FALSE(r.aborted);
   EXPECT_NEAR(r.duration_s, 0.030, 1e-9);
+  EXPECT_NEAR(r.lens_s, 0.010 + 0.015, 1e-9);  // plane 3 was commanded at 15 ms and settled at 30 ms
+  EXPECT_NEAR(r.camera_s, 0.005, 1e-9);
   EXPECT_TRUE(core.finished());
   EXPECT_EQ(core.counters().frames_published, 3u);
   EXPECT_EQ(core.counters().sweeps_completed, 1u);
+}
+
+TEST(AcquisitionCore, MinWorkersGatesOnlyTheFirstSweep) {
+  AcquisitionParams p = params(2);
+  p.min_workers = 2;
+  AcquisitionCore core(p, three_planes());
+  const auto t = Clock::time_point{};
+  core.start(t);
+  EXPECT_TRUE(core.on_worker_status({1, 0, 0, 0}, t).empty());  // one of two: still waiting
+  EXPECT_EQ(core.phase(), AcquisitionCore::Phase::waiting_workers);
+  EXPECT_NE(find(core.on_worker_status({2, 0, 0, 0}, t), Kind::publish_sweep_info), nullptr);
+  take_plane(core, t, 1);
+  core.on_worker_lost(2, t);
+  take_plane(core, t, 2);
+  Actions a = take_plane(core, t, 3);  // sweep 1 ends; sweep 2 starts with worker 1 alone
+  ASSERT_NE(find(a, Kind::publish_sweep_info), nullptr);
+  EXPECT_EQ(find(a, Kind::publish_sweep_info)->sweep_id, 11u);
+  core.on_worker_lost(1, t);
+  take_plane(core, t, 4);
+  take_plane(core, t, 5);
+  a = take_plane(core, t, 6);
+  // No worker left: every kept frame waits — sweep 1's (worker 1 had them all by then) and sweep 2's.
+  EXPECT_EQ(core.counters().frames_waiting, 6u);
+  EXPECT_TRUE(core.finished());
 }
 
 TEST(AcquisitionCore, IgnoresLensStatesOfOtherPlanesAndWaitsForSettled) {
