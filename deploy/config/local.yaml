@@ -71,7 +71,7 @@ acquisition:
   lens_retries: 1                    # … this many times, then the sweep is aborted and reported
   power_tolerance_dpt: 0.05          # applied vs target focal power
   grab_retries: 1
-  min_workers: 1                     # focus workers alive before a sweep starts
+  min_workers: 1                     # focus workers alive before the first sweep (later sweeps need one)
   worker_timeout_ms: 1000            # a worker silent this long is dropped; its frames go to another
   worker_status_period_ms: 200       # = focus_measure.status_period_s
   keep_sweeps: 2                     # sweeps whose frames are kept for resending
