@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # fake_camera serves the three-object scene focused at 2 m on 127.0.0.1; camera_probe grabs software-triggered
 # frames through AravisCamera (acquisition's driver) over GigE Vision. The frames must be, pixel for pixel, the
-# simulator's rendering of that scene at that focus (same noise seed), and differ from its rendering at 4 m.
+# simulator's rendering of that scene at that focus (same noise seed), and differ from its rendering at 4 m; in
+# Mono16 the same pixels scaled to 16 bits (×257); a pixel format the camera lacks is refused by name.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 bin=$FD_BUILD/tools/fake_camera
@@ -17,6 +18,14 @@ cat "$FD_TMP/probe.out" >&2
 grep -q 'format=Mono8' "$FD_TMP/probe.out" || fd_fail "not Mono8"
 [[ $(grep -c '^frame [0-9]* id=.* size=640x480 bytes=307200 ' "$FD_TMP/probe.out") -eq 3 ]] || fd_fail "not 3 whole frames"
 grep -Eq '^counters .* grabbed=3 timeouts=0 incomplete=0 dropped=0 ' "$FD_TMP/probe.out" || fd_fail "counters"
+
+"$bin/camera_probe" --device 127.0.0.1 --frames 1 --pixel-format MONO16 --out "$FD_TMP/grab16" >"$FD_TMP/probe16.out" 2>&1 ||
+  fd_fail "camera_probe MONO16 failed: $(cat "$FD_TMP/probe16.out")"
+grep -q 'format=Mono16' "$FD_TMP/probe16.out" || fd_fail "not Mono16"
+if "$bin/camera_probe" --device 127.0.0.1 --frames 1 --pixel-format MONO12 >"$FD_TMP/probe12.out" 2>&1; then
+  fd_fail "MONO12 accepted by a camera without it"
+fi
+grep -q "camera 127.0.0.1: set PixelFormat Mono12: .*not an entry" "$FD_TMP/probe12.out" || fd_fail "$(cat "$FD_TMP/probe12.out")"
 
 "$bin/fake_camera" --scene "$scene" --focus-m 2 --fixed-seed 5 --render-only "$FD_TMP/ref_2m.png" || fd_fail "render 2 m"
 "$bin/fake_camera" --scene "$scene" --focus-m 4 --fixed-seed 5 --render-only "$FD_TMP/ref_4m.png" || fd_fail "render 4 m"
@@ -34,8 +43,12 @@ for i in range(3):
     print(f"frame {i}: max |grab - render(2 m)| = {diff2}, mean |grab - render(4 m)| = {diff4:.2f}", file=sys.stderr)
     assert diff2 == 0, "differs from the 2 m rendering"
     assert diff4 > 1.0, "the 4 m rendering is as close: the focus is not applied"
+g16 = cv2.imread(f"{d}/grab16_000.png", cv2.IMREAD_UNCHANGED)
+assert g16.dtype == np.uint16, g16.dtype
+assert int(np.abs(g16.astype(int) - ref2 * 257).max()) == 0, "Mono16 is not the rendering x 257"
+print("Mono16 frame = rendering x 257", file=sys.stderr)
 PY
 
 fd_stop fake_camera || fd_fail "fake_camera did not exit cleanly on SIGTERM (status $?)"
-grep -q 'stopping after 3 frames' "$FD_TMP/fake_camera.err" || fd_fail "fake_camera did not count 3 frames"
+grep -q 'stopping after 4 frames' "$FD_TMP/fake_camera.err" || fd_fail "fake_camera did not count 4 frames"
 fd_log "PASS"
