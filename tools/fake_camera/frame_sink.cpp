@@ -1,7 +1,8 @@
 // frame_sink: a stand-in focus worker for testing acquisition. It reports WorkerStatus as worker K, receives the
 // FocalFrames addressed to K, validates them (decode_focal_frame) and prints one line per frame; optionally saves them
 // as PNG, and can die abruptly after N frames (no clean DDS shutdown: its liveliness just stops). With --health
-// SERVICE it also prints that service's ServiceHealth heartbeats ("health service=... errors=... last_error=...").
+// SERVICE it also prints that service's ServiceHealth heartbeats ("health service=... errors=... last_error=..."),
+// with --vehicle the VehicleState samples ("vehicle speed_mps=...").
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -31,6 +32,7 @@ struct SinkOptions {
   std::string save_dir;
   long crash_after = 0;       // 0 = never
   std::string health_of;      // print this service's ServiceHealth
+  bool vehicle = false;       // print VehicleState samples
 };
 
 long to_long(const std::string& option, const std::string& v) {
@@ -48,6 +50,10 @@ SinkOptions parse(int argc, char** argv) {
   bool have_id = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--vehicle") {
+      o.vehicle = true;
+      continue;
+    }
     if (i + 1 >= argc) throw InputError("frame_sink: " + a + " needs a value");
     const std::string v = argv[++i];
     if (a == "--config") {
@@ -67,7 +73,7 @@ SinkOptions parse(int argc, char** argv) {
       o.health_of = v;
     } else {
       throw InputError("frame_sink: unknown option '" + a + "'\nusage: frame_sink --config DEPLOY.yaml --worker-id K "
-                       "[--status-period-ms MS] [--backlog N] [--save-dir DIR] [--crash-after N] [--health SERVICE]");
+                       "[--status-period-ms MS] [--backlog N] [--save-dir DIR] [--crash-after N] [--health SERVICE] [--vehicle]");
     }
   }
   if (o.config.empty() || !have_id) throw InputError("frame_sink: --config and --worker-id are required");
@@ -119,6 +125,13 @@ int main(int argc, char** argv) {
                   << " last_error=" << h.last_error().c_str() << std::endl;
       });
     }
+    std::unique_ptr<Reader<msg::VehicleState>> vehicle;
+    if (o.vehicle) {
+      vehicle = participant.make_reader<msg::VehicleState>([&](const msg::VehicleState& v) {
+        std::lock_guard lock(out_mutex);
+        std::cout << "vehicle speed_mps=" << v.speed_mps() << " accel_mps2=" << v.accel_mps2() << std::endl;
+      });
+    }
     // Announced only once its frame reader exists, so acquisition never sends to a worker that cannot receive.
     auto status = participant.make_writer<msg::WorkerStatus>();
     std::signal(SIGINT, [](int) { g_stop = true; });
@@ -134,6 +147,7 @@ int main(int argc, char** argv) {
       status->publish(s);
       std::this_thread::sleep_for(std::chrono::milliseconds(o.status_period_ms));
     }
+    vehicle.reset();
     health.reset();
     frames.reset();
     std::cerr << "frame_sink: worker " << o.worker_id << " processed " << processed << ", errors " << errors
