@@ -32,8 +32,11 @@ void apply_common(const TopicSpec& spec, Qos& q) {
     q.liveliness().lease_duration = from_ms(spec.liveliness_lease_ms);
     q.liveliness().announcement_period = from_ms(spec.liveliness_lease_ms / 3);
   }
-  // Data sharing (same-host zero-copy pools) needs preallocated payloads; with realloc, unbounded types still work.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // No data sharing: discovery is asymmetric, and a data-sharing reader that matches after the writer already
+  // matched it starts at the pool's current end, silently missing what was written in between (measured: a whole
+  // burst of frames lost). The shared-memory transport (local.xml) repairs that like any reliable RTPS path.
+  q.data_sharing().off();
 }
 
 }  // namespace

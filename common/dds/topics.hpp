@@ -27,17 +27,22 @@ namespace topic {
 // A lens command is acted on once and answered by a LensState; a few in flight at most.
 inline constexpr TopicSpec kLensCommand{"focusdepth/LensCommand", "focusdepth::msg::LensCommand",
                                         Reliability::reliable, Durability::volatile_local, 8, 0, 0, 0, false};
+// Transient local: a reader whose match the writer has not seen yet (discovery is asymmetric) still gets the
+// answer to a command it just sent, and a late joiner learns the lens's latest state.
 inline constexpr TopicSpec kLensState{"focusdepth/LensState", "focusdepth::msg::LensState",
-                                      Reliability::reliable, Durability::volatile_local, 8, 0, 0, 2000, false};
+                                      Reliability::reliable, Durability::transient_local, 8, 0, 0, 2000, false};
 // A reader that starts late must still learn the plan of the sweep in progress.
 inline constexpr TopicSpec kSweepInfo{"focusdepth/SweepInfo", "focusdepth::msg::SweepInfo",
                                       Reliability::reliable, Durability::transient_local, 4, 0, 0, 0, false};
-// Frames come in bursts of one sweep; depth 8 per worker plus extra samples rides out a slow worker's hiccup.
+// Frames come in bursts of one sweep; depth 8 plus extra samples rides out a slow worker's hiccup. The finite
+// lease is also what keeps the worker filter on the reader side: Fast DDS 2.9.1 filters writer-side only for
+// writers with infinite liveliness, and there a filtered reader received nothing (fragmented samples, two
+// filtered readers: measured in tests/unit/dds, matches Fast-DDS issue 6017).
 inline constexpr TopicSpec kFocalFrame{"focusdepth/FocalFrame", "focusdepth::msg::FocalFrame",
-                                       Reliability::reliable, Durability::volatile_local, 8, 8, 0, 0, false};
-// depth_fit takes the measures of a whole sweep (up to ~64 planes) as they come, from every worker.
+                                       Reliability::reliable, Durability::volatile_local, 8, 8, 0, 2000, false};
+// depth_fit takes the measures of a sweep as they come from every worker; it accumulates each at once.
 inline constexpr TopicSpec kFocusMeasure{"focusdepth/FocusMeasure", "focusdepth::msg::FocusMeasure",
-                                         Reliability::reliable, Durability::volatile_local, 64, 16, 0, 0, false};
+                                         Reliability::reliable, Durability::volatile_local, 16, 8, 0, 0, false};
 // One instance per worker (@key worker_id); the lease lets acquisition drop a worker that died.
 inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth::msg::WorkerStatus",
                                          Reliability::reliable, Durability::volatile_local, 1, 0, 1000, 1500, true};

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 
@@ -16,6 +18,15 @@ namespace focusdepth {
 namespace {
 
 using namespace std::chrono_literals;
+
+// Participants of one process would otherwise talk intraprocess; these tests are about the transports (shared
+// memory, data sharing, UDP) that separate processes use. Set before any participant exists.
+const bool kIntraprocessOff = [] {
+  eprosima::fastrtps::LibrarySettingsAttributes settings;
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  return true;
+}();
 
 // A domain of its own per test process: shared memory reaches across network namespaces, and other test runs on
 // this machine must not see our samples.
@@ -145,6 +156,32 @@ TEST_P(RoundTrip, LivelinessLossIsReported) {
   }
   // The writer's participant is gone: its liveliness must be lost (removed), not silently kept.
   EXPECT_TRUE(wait_until([&] { return alive.load() == 0; }, 10s));
+}
+
+// Discovery is asymmetric: the writer may see the reader matched before the reader sees the writer. A sample
+// published at that moment must still arrive (over data sharing it did not, so data sharing is off).
+template <class Msg>
+void expect_publish_right_after_match_arrives(const char* profile) {
+  for (std::uint32_t round = 0; round < 4; ++round) {
+    DdsParticipant reader_side(settings_for(profile), "test_reader");
+    std::atomic<int> got{0};
+    auto reader = reader_side.make_reader<Msg>([&](const Msg& m) {
+      if (m.sweep_id() == round) ++got;
+    });
+    DdsParticipant writer_side(settings_for(profile), "test_writer");
+    auto writer = writer_side.make_writer<Msg>();
+    ASSERT_TRUE(writer->wait_for_matched(1, 10s));
+    Msg m;
+    m.sweep_id(round);
+    ASSERT_TRUE(writer->publish(m));
+    EXPECT_TRUE(wait_until([&] { return got.load() == 1; }, 10s)) << Msg().sweep_id() << " round " << round;
+  }
+}
+
+TEST_P(RoundTrip, APublishRightAfterMatchIsNotLost) {
+  expect_publish_right_after_match_arrives<msg::LensCommand>(GetParam());
+  expect_publish_right_after_match_arrives<msg::FocalFrame>(GetParam());
+  expect_publish_right_after_match_arrives<msg::DepthMap>(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, RoundTrip, ::testing::Values("local.xml", "loopback.xml"),
