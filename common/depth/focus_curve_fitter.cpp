@@ -1,0 +1,251 @@
+#include "depth/focus_curve_fitter.hpp"
+
+#include <ceres/tiny_solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <opencv2/core/utility.hpp>
+
+#include "config/config_error.hpp"
+#include "config/yaml_section.hpp"
+#include "depth/gaussian_peak.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A logistic position this close to 0 or 1 means the fit ran into the sweep's end.
+constexpr double kBoundMargin = 0.005;
+
+double sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+// The z whose sigmoid is t, t kept off 0 and 1 so that a start at a bound can still move.
+double logit(double t) {
+  t = std::clamp(t, 1e-3, 1.0 - 1e-3);
+  return std::log(t / (1.0 - t));
+}
+
+// The residuals a·g(x_k; u, w) + b − y_k and their Jacobian in the solver's coordinates (z_u, z_w, a, b).
+struct CurveCost {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = FocusCurveFitter::kParameters };
+
+  const FocusCurveModel* model;
+  const double* x;  // plane diopters
+  const double* y;  // normalised focus values
+  int n;
+  double u_lo, u_span, w_lo, w_span;
+
+  int NumResiduals() const { return n; }
+
+  bool operator()(const double* p, double* r, double* jacobian) const {
+    const double su = sigmoid(p[0]), sw = sigmoid(p[1]);
+    const double u = u_lo + u_span * su, w = w_lo + w_span * sw;
+    const double du_dz = u_span * su * (1.0 - su), dw_dz = w_span * sw * (1.0 - sw);
+    const double a = p[2], b = p[3];
+    for (int k = 0; k < n; ++k) {
+      const auto g = model->kernel(x[k], u, w);
+      r[k] = a * g.g + b - y[k];
+      if (jacobian) {  // column-major, n × 4
+        jacobian[k] = a * g.dg_du * du_dz;
+        jacobian[n + k] = a * g.dg_dw * dw_dz;
+        jacobian[2 * n + k] = g.g;
+        jacobian[3 * n + k] = 1.0;
+      }
+    }
+    return true;
+  }
+};
+
+[[noreturn]] void fail(const std::string& why) { throw InputError("focus-curve fit: " + why); }
+
+}  // namespace
+
+struct FocusCurveFitter::Workspace {
+  ceres::TinySolver<CurveCost> solver;
+  std::vector<double> y;
+};
+
+FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
+  FocusCurveFitOptions o;
+  o.kernel = parse_focus_curve_kernel(section.choice("kernel", {"normal", "lognormal"},
+                                                     focus_curve_kernel_name(o.kernel)));
+  o.min_width_px = section.get<double>("min_width_px", o.min_width_px, {1e-3, 100.0});
+  o.max_width_px = section.get<double>("max_width_px", o.max_width_px, {1e-3, 1000.0});
+  if (!(o.max_width_px > o.min_width_px)) section.fail("max_width_px", "must exceed min_width_px");
+  o.max_iterations = section.get<int>("max_iterations", o.max_iterations, {1, 1000});
+  o.min_explained = section.get<double>("min_explained", o.min_explained, {0.0, 1.0});
+  o.min_snr = section.get<double>("min_snr", o.min_snr, {0.0, 1e6});
+  o.max_stderr_dof = section.get<double>("max_stderr_dof", o.max_stderr_dof, {0.0, 1e6});
+  section.finish();
+  return o;
+}
+
+FocusCurveFitter::FocusCurveFitter(const TwoLensOptics& optics, std::vector<double> plane_distances_m,
+                                   FocusCurveFitOptions options)
+    : FocusCurveFitter(BlurProfile::from_optics(optics), std::move(plane_distances_m), options) {}
+
+FocusCurveFitter::FocusCurveFitter(BlurProfile blur, std::vector<double> plane_distances_m,
+                                   FocusCurveFitOptions options)
+    : model_(blur, options.kernel), options_(options) {
+  if (plane_distances_m.empty()) fail("the sweep has no focus distances (a model fit needs them)");
+  if (plane_distances_m.size() < static_cast<std::size_t>(kParameters + 1)) {
+    fail(std::to_string(plane_distances_m.size()) + " planes, but the model has " + std::to_string(kParameters) +
+         " parameters and needs at least " + std::to_string(kParameters + 1) + " planes");
+  }
+  if (!(options_.max_width_px > options_.min_width_px) || !(options_.min_width_px > 0)) {
+    fail("width bounds must satisfy 0 < min_width_px < max_width_px");
+  }
+  for (std::size_t i = 0; i < plane_distances_m.size(); ++i) {
+    const double d = plane_distances_m[i];
+    if (!(d > 0) || !std::isfinite(d)) {
+      fail("plane " + std::to_string(i + 1) + ": focus distance " + std::to_string(d) + " m is not positive");
+    }
+    plane_dpt_.push_back(1.0 / d);
+    if (i > 0 && (plane_dpt_[i] - plane_dpt_[i - 1]) * (plane_dpt_[1] - plane_dpt_[0]) <= 0) {
+      fail("plane " + std::to_string(i + 1) + ": focus distances are not strictly monotonic");
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(plane_dpt_.begin(), plane_dpt_.end());
+  u_lo_ = *lo;
+  u_hi_ = *hi;
+}
+
+double FocusCurveFitter::initial_inverse_distance(std::span<const double> fm) const {
+  const std::size_t k = static_cast<std::size_t>(std::max_element(fm.begin(), fm.end()) - fm.begin());
+  if (k == 0 || k + 1 == fm.size()) return plane_dpt_[k];
+  const auto v = gaussian_peak(plane_dpt_[k - 1], fm[k - 1], plane_dpt_[k], fm[k], plane_dpt_[k + 1], fm[k + 1]);
+  return v.value_or(plane_dpt_[k]);
+}
+
+FocusCurveFit FocusCurveFitter::fit(std::span<const double> fm) const { return fit(fm, initial_inverse_distance(fm)); }
+
+FocusCurveFit FocusCurveFitter::fit(std::span<const double> fm, double initial_dpt) const {
+  if (fm.size() != plane_dpt_.size()) {
+    fail(std::to_string(fm.size()) + " focus values for " + std::to_string(plane_dpt_.size()) + " planes");
+  }
+  Workspace ws;
+  return fit_with(ws, fm.data(), initial_dpt);
+}
+
+FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double initial_dpt) const {
+  const int n = static_cast<int>(plane_dpt_.size());
+  FocusCurveFit out;
+  const double peak = *std::max_element(fm, fm + n);
+  if (!(peak > 0) || !std::isfinite(peak) || !std::isfinite(initial_dpt)) {
+    out.params.inverse_distance_dpt = kNaN;
+    return out;
+  }
+  ws.y.resize(static_cast<std::size_t>(n));
+  double mean = 0;
+  for (int k = 0; k < n; ++k) mean += (ws.y[k] = fm[k] / peak);
+  mean /= n;
+  const double floor = *std::min_element(ws.y.begin(), ws.y.end());
+
+  const double u_span = u_hi_ - u_lo_, w_span = options_.max_width_px - options_.min_width_px;
+  const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span};
+  // Start: the peak at initial_dpt, as wide as the blur one plane gap away (the curve's half width then falls
+  // between samples), at least 1 px.
+  const std::size_t nearest = static_cast<std::size_t>(
+      std::min_element(plane_dpt_.begin(), plane_dpt_.end(),
+                       [&](double a, double b) { return std::abs(a - initial_dpt) < std::abs(b - initial_dpt); }) -
+      plane_dpt_.begin());
+  const double gap = std::abs(plane_dpt_[nearest == 0 ? 1 : nearest] - plane_dpt_[nearest == 0 ? 0 : nearest - 1]);
+  const double w0 = std::clamp(std::max(1.0, std::sqrt(model_.blur().squared_px(gap))), options_.min_width_px * 1.01,
+                               options_.max_width_px * 0.99);
+  Eigen::Vector4d p(logit((initial_dpt - u_lo_) / u_span), logit((w0 - options_.min_width_px) / w_span),
+                    1.0 - floor, floor);
+  ws.solver.options.max_num_iterations = options_.max_iterations;
+  ws.solver.options.function_tolerance = 1e-10;
+  ws.solver.options.parameter_tolerance = 1e-8;
+  const auto& summary = ws.solver.Solve(cost, &p);
+  out.iterations = summary.iterations;
+
+  const double tu = sigmoid(p[0]);
+  out.params.inverse_distance_dpt = u_lo_ + u_span * tu;
+  out.params.width_px = options_.min_width_px + w_span * sigmoid(p[1]);
+  out.params.gain = p[2] * peak;
+  out.params.offset = p[3] * peak;
+  out.at_bound = tu < kBoundMargin || tu > 1.0 - kBoundMargin;
+
+  // Residuals, variance explained, and the Gauss–Newton covariance of (u, w, a, b) at the optimum.
+  double ssr = 0, sst = 0;
+  Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const auto g = model_.kernel(plane_dpt_[k], out.params.inverse_distance_dpt, out.params.width_px);
+    const double r = p[2] * g.g + p[3] - ws.y[k];
+    ssr += r * r;
+    sst += (ws.y[k] - mean) * (ws.y[k] - mean);
+    const Eigen::Vector4d j(p[2] * g.dg_du, p[2] * g.dg_dw, g.g, 1.0);
+    jtj.noalias() += j * j.transpose();
+  }
+  out.explained = sst > 0 ? std::max(0.0, 1.0 - ssr / sst) : 0.0;
+  const Eigen::Matrix4d cov = jtj.ldlt().solve(Eigen::Matrix4d::Identity());
+  const double noise = std::sqrt(ssr / (n - kParameters));
+  out.snr = noise > 0 ? p[2] / noise : std::numeric_limits<double>::infinity();
+  const double var_u = noise * noise * cov(0, 0);
+  out.stderr_dpt = var_u >= 0 && std::isfinite(var_u) ? std::sqrt(var_u) : std::numeric_limits<double>::infinity();
+
+  const double dof_stderr = out.stderr_dpt * model_.blur().scale_px_per_dpt;
+  out.accepted = p[2] > 0 && !out.at_bound && std::isfinite(out.params.inverse_distance_dpt) &&
+                 out.explained >= options_.min_explained && out.snr >= options_.min_snr &&
+                 dof_stderr <= options_.max_stderr_dof;
+  const double snr_factor = std::isfinite(out.snr) ? 1.0 - options_.min_snr / std::max(out.snr, 1e-300) : 1.0;
+  out.confidence =
+      out.accepted ? std::clamp(out.explained * snr_factor / (1.0 + dof_stderr * dof_stderr), 0.0, 1.0) : 0.0;
+  return out;
+}
+
+FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const cv::Mat& initial_dpt) const {
+  if (fm.size() != plane_dpt_.size()) {
+    fail(std::to_string(fm.size()) + " focus-measure maps for " + std::to_string(plane_dpt_.size()) + " planes");
+  }
+  const cv::Size size = initial_dpt.size();
+  if (initial_dpt.type() != CV_32FC1) fail("the initial map is not CV_32FC1");
+  for (std::size_t k = 0; k < fm.size(); ++k) {
+    if (fm[k].type() != CV_32FC1 || fm[k].size() != size) {
+      fail("plane " + std::to_string(k + 1) + ": focus-measure map is not CV_32FC1 of the initial map's size");
+    }
+  }
+  FocusCurveFitMap out;
+  for (cv::Mat* m : {&out.inverse_distance_dpt, &out.width_px, &out.explained, &out.stderr_dpt, &out.confidence}) {
+    m->create(size, CV_32F);
+  }
+  out.accepted = cv::Mat::zeros(size, CV_8U);
+  const int n = static_cast<int>(fm.size());
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    Workspace ws;
+    std::vector<double> curve(static_cast<std::size_t>(n));
+    std::vector<const float*> src(static_cast<std::size_t>(n));
+    for (int y = rows.start; y < rows.end; ++y) {
+      for (int k = 0; k < n; ++k) src[k] = fm[k].ptr<float>(y);
+      const float* init = initial_dpt.ptr<float>(y);
+      float* u = out.inverse_distance_dpt.ptr<float>(y);
+      float* w = out.width_px.ptr<float>(y);
+      float* ex = out.explained.ptr<float>(y);
+      float* se = out.stderr_dpt.ptr<float>(y);
+      float* conf = out.confidence.ptr<float>(y);
+      std::uint8_t* ok = out.accepted.ptr<std::uint8_t>(y);
+      for (int x = 0; x < size.width; ++x) {
+        if (!std::isfinite(init[x])) {
+          u[x] = w[x] = ex[x] = se[x] = std::numeric_limits<float>::quiet_NaN();
+          conf[x] = 0;
+          continue;
+        }
+        for (int k = 0; k < n; ++k) curve[k] = src[k][x];
+        const FocusCurveFit f = fit_with(ws, curve.data(), init[x]);
+        u[x] = static_cast<float>(f.params.inverse_distance_dpt);
+        w[x] = static_cast<float>(f.params.width_px);
+        ex[x] = static_cast<float>(f.explained);
+        se[x] = static_cast<float>(f.stderr_dpt);
+        conf[x] = static_cast<float>(f.confidence);
+        ok[x] = f.accepted ? 1 : 0;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,101 @@
+#pragma once
+// Per-pixel least-squares fit of the focus-curve model (focus_curve_model.hpp) to one sweep's focus values
+// (thesis §3.3.4), with ceres::TinySolver (Levenberg–Marquardt, analytic Jacobian): a full ceres::Problem per pixel
+// costs ~15–25 µs, far too slow for a map (platform notes); TinySolver is header-only and allocation-free per fit.
+//
+// Bounds (TinySolver has none): u = 1/o is the logistic map u = u_lo + (u_hi − u_lo)·sigmoid(z) of a free z, with
+// [u_lo, u_hi] the sweep's diopter range, so the fit can never leave the sweep; w likewise between min_width_px and
+// max_width_px. a and b are free; a fit with a <= 0 (a dip, not a peak) is rejected.
+//
+// The focus values are divided by the curve's maximum before the fit (the model is linear in a, b, so this changes
+// nothing but the conditioning and the meaning of TinySolver's absolute tolerances).
+//
+// Confidence (thesis: "the error of the fit itself as a criteria for the noise"): two figures at the optimum —
+//   explained = 1 − SSR/SST, the share of the curve's variance the model accounts for (noise curves explain little);
+//   stderr_dpt = sqrt(SSR/(N−4) · [(JᵀJ)⁻¹]_uu), the standard error of u from the curvature of the cost (Gauss-Newton
+//   covariance in the parameters u, w, a, b);
+//   snr = a / sqrt(SSR/(N−4)), the peak's height over the residual noise.
+// With few planes the focus response (~1 px of blur wide, i.e. a fraction of a plane gap) is often one sample high
+// above a noise floor, and a narrow peak fits any single noise spike as well as a surface: explained variance cannot
+// tell them apart, the peak's height over the noise can (a noise curve's maximum stands ~2–3 residuals high).
+// A fit is accepted when a > 0, u is not pinned at the sweep's ends (a surface beyond the sweep, or a truncated
+// curve), explained >= min_explained, snr >= min_snr and stderr_dpt <= max_stderr_dof depth-of-field units (1 dof =
+// 1/s dpt, the defocus that blurs by 1 px). confidence = explained·(1 − min_snr/snr) / (1 + (stderr_dpt·s)²), in
+// [0, 1], 0 when rejected.
+#include <opencv2/core.hpp>
+
+#include <span>
+#include <vector>
+
+#include "depth/focus_curve_model.hpp"
+
+namespace focusdepth {
+
+class YamlSection;
+
+struct FocusCurveFitOptions {
+  FocusCurveKernel kernel = FocusCurveKernel::normal;
+  double min_width_px = 0.3, max_width_px = 30.0;
+  int max_iterations = 20;
+  double min_explained = 0.5;
+  double min_snr = 10.0;
+  double max_stderr_dof = 4.0;
+  // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
+  // max_stderr_dof (all
+  // optional, range-checked). Calls section.finish().
+  static FocusCurveFitOptions from_yaml(YamlSection& section);
+};
+
+struct FocusCurveFit {
+  FocusCurveParams params;
+  double explained = 0;
+  double stderr_dpt = 0;
+  double snr = 0;
+  double confidence = 0;
+  int iterations = 0;
+  bool at_bound = false;
+  bool accepted = false;
+};
+
+// The fits of a whole map; every image CV_32F of the focus-measure grid (NaN where not fitted) except accepted (CV_8U).
+struct FocusCurveFitMap {
+  cv::Mat inverse_distance_dpt, width_px, explained, stderr_dpt, confidence;
+  cv::Mat accepted;
+};
+
+class FocusCurveFitter {
+ public:
+  static constexpr int kParameters = 4;  // u, w, a, b
+
+  // plane_distances_m: the focus distance of each plane in plane order (strictly monotonic, > 0), at least
+  // kParameters + 1 of them (one residual degree of freedom for the confidence). Throws InputError otherwise.
+  FocusCurveFitter(const TwoLensOptics& optics, std::vector<double> plane_distances_m, FocusCurveFitOptions options);
+  FocusCurveFitter(BlurProfile blur, std::vector<double> plane_distances_m, FocusCurveFitOptions options);
+
+  const FocusCurveModel& model() const { return model_; }
+  const FocusCurveFitOptions& options() const { return options_; }
+  std::size_t num_planes() const { return plane_dpt_.size(); }
+  const std::vector<double>& plane_dpt() const { return plane_dpt_; }
+
+  // One curve (num_planes() values, plane order), started at initial_dpt (e.g. a refined argmax). A curve with no
+  // positive value is returned rejected without a fit.
+  FocusCurveFit fit(std::span<const double> fm, double initial_dpt) const;
+  // The same, started at the Gaussian vertex through the sampled maximum and its neighbours (gaussian_peak.hpp).
+  FocusCurveFit fit(std::span<const double> fm) const;
+  double initial_inverse_distance(std::span<const double> fm) const;
+
+  // Every cell of `fm` (one CV_32F map per plane, same size) where initial_dpt (CV_32F, that size) is finite;
+  // parallel over rows (cv::parallel_for_).
+  FocusCurveFitMap fit_map(const std::vector<cv::Mat>& fm, const cv::Mat& initial_dpt) const;
+
+ private:
+  struct Workspace;
+  FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt) const;
+
+  FocusCurveModel model_;
+  FocusCurveFitOptions options_;
+  std::vector<double> plane_dpt_;
+  double u_lo_, u_hi_;
+};
+
+}  // namespace focusdepth

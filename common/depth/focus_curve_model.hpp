@@ -1,0 +1,59 @@
+#pragma once
+// The focus curve of one pixel over a sweep (thesis §3.3.3): FM(i) ≈ a·g(σ(i; o), w) + b, where σ is the geometric
+// blur of eq. 3.25 for a surface at distance o with the focus at plane i (BlurProfile), and the kernel g smooths the
+// kink that |σ| has at focus (fig. 3-19) with a width w in pixels — the blur that is left in focus (diffraction,
+// pixel integration, the focus measure's own window), cf. the "compensation for Fourier optics" of §3.3.3.
+//
+// Both kernels are functions of q = σ²/w², so they are smooth through focus, peak at g = 1 where σ = 0, and a is
+// the curve's height above its floor b:
+//   normal:    g = 1 / (1 + q)                    = w² / (σ² + w²): the blur in quadrature with a floor w, and
+//                                                   FM ∝ 1/σ² far from focus (eq. 3.30).
+//   lognormal: g = exp(−½·ln²(1 + q))             : a Gaussian in L = ln(σ_eff²/w²), σ_eff² = σ² + w², i.e. a
+//                                                   log-normal bump in the effective blur (figs. 3-20..3-22). Near
+//                                                   focus g ≈ 1 − q²/2, flatter than normal's 1 − q (the smoother
+//                                                   transition at the maximum of fig. 3-22); far from focus it falls
+//                                                   faster than any power of σ.
+// Both are asymmetric in distance and in diopters through σ (eq. 3.25's 1 + κΔ), not through the kernel.
+// Free parameters per pixel: inverse distance u = 1/o (diopters: blur is nearly symmetric there, so the fit is well
+// conditioned), w, a, b. The optics (s, κ) are fixed by calibration.
+#include <string>
+
+#include "depth/blur_profile.hpp"
+
+namespace focusdepth {
+
+enum class FocusCurveKernel { normal, lognormal };
+FocusCurveKernel parse_focus_curve_kernel(const std::string& name);  // "normal" | "lognormal"; throws InputError
+std::string focus_curve_kernel_name(FocusCurveKernel kernel);
+
+struct FocusCurveParams {
+  double inverse_distance_dpt = 0;  // u = 1/o
+  double width_px = 1;              // w
+  double gain = 1;                  // a
+  double offset = 0;                // b
+};
+
+class FocusCurveModel {
+ public:
+  FocusCurveModel(BlurProfile blur, FocusCurveKernel kernel) : blur_(blur), kernel_(kernel) {}
+
+  const BlurProfile& blur() const { return blur_; }
+  FocusCurveKernel kernel() const { return kernel_; }
+
+  // g at a plane of inverse distance plane_dpt (1/i), and its partial derivatives in u and w.
+  struct KernelValue {
+    double g, dg_du, dg_dw;
+  };
+  KernelValue kernel(double plane_dpt, double inverse_distance_dpt, double width_px) const;
+
+  // a·g + b.
+  double evaluate(double plane_dpt, const FocusCurveParams& p) const {
+    return p.gain * kernel(plane_dpt, p.inverse_distance_dpt, p.width_px).g + p.offset;
+  }
+
+ private:
+  BlurProfile blur_;
+  FocusCurveKernel kernel_;
+};
+
+}  // namespace focusdepth

@@ -1,0 +1,92 @@
+#include "depth/model_fit_accumulator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "config/config_error.hpp"
+#include "depth/plane_position.hpp"
+
+namespace focusdepth {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::vector<double> checked_distances(std::vector<double> d, int num_planes) {
+  if (d.empty()) throw InputError("model fit: the sweep has no focus distances (a model fit needs them)");
+  if (num_planes < FocusCurveFitter::kParameters + 1) {
+    throw InputError("model fit: " + std::to_string(num_planes) + " planes, but the model has " +
+                     std::to_string(FocusCurveFitter::kParameters) + " parameters and needs at least " +
+                     std::to_string(FocusCurveFitter::kParameters + 1) + " planes");
+  }
+  return d;
+}
+
+}  // namespace
+
+ModelFitAccumulator::ModelFitAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m,
+                                         const TwoLensOptics& optics, FocusCurveFitOptions options)
+    : heisenberg_(fm_size, num_planes, checked_distances(focus_distance_m, num_planes)),
+      distance_m_(std::move(focus_distance_m)),
+      optics_(optics),
+      options_(options),
+      fm_(static_cast<std::size_t>(num_planes)) {
+  static_cast<void>(FocusCurveFitter{optics_, distance_m_, options_});  // validates the options and distances up front
+}
+
+void ModelFitAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
+  heisenberg_.add(plane, fm, frame);  // throws on a bad plane or map, before anything is kept
+  fm.copyTo(fm_[static_cast<std::size_t>(plane - 1)]);
+}
+
+void ModelFitAccumulator::reset() {
+  heisenberg_.reset();
+  for (auto& m : fm_) m.release();
+}
+
+DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
+  std::vector<double> distances;
+  std::vector<cv::Mat> maps;
+  for (std::size_t k = 0; k < fm_.size(); ++k) {
+    if (fm_[k].empty()) continue;
+    distances.push_back(distance_m_[k]);
+    maps.push_back(fm_[k]);
+  }
+  const FocusCurveFitter fitter(optics_, distances, options_);  // throws with fewer planes than it needs
+
+  DepthMap out = heisenberg_.finish(DepthThreshold{}, true);
+  // Start each fit at the refined argmax, in diopters; NaN (no fit) where the threshold rejects the σ².
+  std::vector<double> all_dpt;
+  for (double d : distance_m_) all_dpt.push_back(1.0 / d);
+  cv::Mat init(out.depth.size(), CV_32F);
+  for (int y = 0; y < init.rows; ++y) {
+    const float* d = out.depth.ptr<float>(y);
+    const float* s2 = out.sigma2.ptr<float>(y);
+    float* i = init.ptr<float>(y);
+    for (int x = 0; x < init.cols; ++x) {
+      i[x] = threshold.accepts(s2[x], d[x]) ? static_cast<float>(1.0 / d[x]) : kNaN;
+    }
+  }
+  last_fits_ = fitter.fit_map(maps, init);
+
+  std::size_t known = 0;
+  for (int y = 0; y < init.rows; ++y) {
+    const float* u = last_fits_.inverse_distance_dpt.ptr<float>(y);
+    const float* c = last_fits_.confidence.ptr<float>(y);
+    const std::uint8_t* ok = last_fits_.accepted.ptr<std::uint8_t>(y);
+    float* depth = out.depth.ptr<float>(y);
+    float* conf = out.confidence.ptr<float>(y);
+    float* peak = out.peak_index.ptr<float>(y);
+    for (int x = 0; x < init.cols; ++x) {
+      if (std::isfinite(u[x])) peak[x] = static_cast<float>(fractional_plane_index(all_dpt, u[x]));
+      depth[x] = ok[x] ? 1.0f / u[x] : kNaN;
+      conf[x] = ok[x] ? c[x] : 0.0f;
+      known += ok[x];
+    }
+  }
+  out.coverage = static_cast<double>(known) / static_cast<double>(init.total());
+  out.metric = true;
+  return out;
+}
+
+}  // namespace focusdepth
