@@ -71,6 +71,7 @@ void LensControlNode::on_command(const msg::LensCommand& command) {
     health_.error("sweep " + std::to_string(command.sweep_id()) + " plane " + std::to_string(command.plane_index()) +
                   ": " + r.message);
     if (!connected) health_.set_state(msg::HEALTH_FAILED);
+    health_.publish_now();  // an error is news: do not wait for the next heartbeat
   } else {
     const auto snap = health_.snapshot();
     if (snap.state == msg::HEALTH_FAILED || snap.state == msg::HEALTH_STARTING) health_.set_state(msg::HEALTH_OK);

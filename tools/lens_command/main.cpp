@@ -1,7 +1,7 @@
 // lens_command: sends one LensCommand to lens_control and prints the LensState that answers it, or waits for
 // lens_control's ServiceHealth. For integrators checking a lens and for the integration tests.
 //   lens_command --config DEPLOYMENT.yaml --power DPT [--sweep N] [--plane N] [--timeout S]
-//   lens_command --config DEPLOYMENT.yaml --health [--timeout S]
+//   lens_command --config DEPLOYMENT.yaml --health [--timeout S]   (the first heartbeat after the call)
 // Exit: 0 answered LENS_OK (or health received), 1 answered with an error status, 2 bad arguments/config,
 // 3 no answer within the timeout.
 #include <atomic>
@@ -109,8 +109,10 @@ int main(int argc, char** argv) {
     std::condition_variable cv;
     if (args.health) {
       std::optional<msg::ServiceHealth> got;
+      // ServiceHealth is transient-local: the first sample may be the last heartbeat from before we asked.
+      const std::uint64_t asked_ns = stamp_now_ns();
       auto reader = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
-        if (h.service() != "lens_control") return;
+        if (h.service() != "lens_control" || h.stamp_ns() < asked_ns) return;
         std::lock_guard lock(mutex);
         got = h;
         cv.notify_all();
