@@ -1,0 +1,64 @@
+// The `dds:` section: paths resolve against the YAML's folder, the environment overrides, bad values are named.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "dds/dds_settings.hpp"
+
+namespace focusdepth {
+namespace {
+
+const std::string kDeploy = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/config/x.yaml";
+
+DdsSettings from(const std::string& yaml) {
+  YamlSection s = YamlSection::from_string(yaml, kDeploy);
+  return DdsSettings::from_yaml(s);
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    from(yaml);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct EnvGuard {  // the overrides must not leak into other tests
+  ~EnvGuard() {
+    unsetenv("FOCUSDEPTH_DDS_PROFILE");
+    unsetenv("FOCUSDEPTH_DDS_DOMAIN");
+    unsetenv("FOCUSDEPTH_DDS_PARTICIPANT_PROFILE");
+  }
+};
+
+TEST(DdsSettings, ResolvesTheProfileNextToTheDeployment) {
+  EnvGuard guard;
+  const DdsSettings s = from("profile_file: ../dds/loopback.xml\ndomain_id: 7\n");
+  EXPECT_EQ(s.profile_file, std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/loopback.xml");
+  EXPECT_EQ(s.domain_id, 7);
+  EXPECT_EQ(s.profile_name(), "focusdepth_loopback");
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\nparticipant_profile: mine\n").profile_name(), "mine");
+}
+
+TEST(DdsSettings, EnvironmentOverridesFileAndDomain) {
+  EnvGuard guard;
+  setenv("FOCUSDEPTH_DDS_PROFILE", (std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/cross_host.xml").c_str(), 1);
+  setenv("FOCUSDEPTH_DDS_DOMAIN", "42", 1);
+  const DdsSettings s = from("profile_file: ../dds/local.xml\nparticipant_profile: mine\n");
+  EXPECT_EQ(s.domain_id, 42);
+  EXPECT_EQ(s.profile_name(), "focusdepth_cross_host") << "a new file brings its own profile name";
+  setenv("FOCUSDEPTH_DDS_DOMAIN", "300", 1);
+  EXPECT_THROW(from("profile_file: ../dds/local.xml\n"), ConfigError);
+}
+
+TEST(DdsSettings, BadValuesAreNamed) {
+  EnvGuard guard;
+  EXPECT_NE(error_of("domain_id: 3\n").find("profile_file"), std::string::npos);
+  EXPECT_NE(error_of("profile_file: ../dds/nope.xml\n").find("nope.xml not found"), std::string::npos);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\ndomain_id: 500\n").find("domain_id"), std::string::npos);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\ntransport: shm\n").find("transport"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace focusdepth
