@@ -8,6 +8,9 @@ fd_library(cli
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# The device tools (lens, camera) need the device stack (libusb, Aravis): added below only when it is built.
+set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_camera.cpp)
+list(REMOVE_ITEM cmd_sources ${device_cmd_sources})
 fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli Threads::Threads)
 # `eval` finds deploy/scenes and ../shared/data/hci14 from the source tree when run from anywhere.
 target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -17,4 +20,12 @@ if(TARGET focusdepth_dds)
     target_sources(focusdepth PRIVATE ${dds_cmd_sources})
     target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # replay: FocalFrame pixels
   endif()
+endif()
+if(TARGET PkgConfig::ARAVIS AND TARGET PkgConfig::LIBUSB)
+  foreach(src ${device_cmd_sources})
+    if(EXISTS ${src})
+      target_sources(focusdepth PRIVATE ${src})
+    endif()
+  endforeach()
+  target_link_libraries(focusdepth PRIVATE focusdepth_lens_control_core focusdepth_camera)
 endif()
