@@ -239,13 +239,18 @@ void AravisCamera::software_trigger() {
 }
 
 int AravisCamera::flush() {
-  int dropped = 0;
-  if (impl_->stream == nullptr) return dropped;
+  int flushed = 0;
+  if (impl_->stream == nullptr) return flushed;
   while (ArvBuffer* b = arv_stream_try_pop_buffer(impl_->stream)) {
+    // A whole frame thrown away on purpose is not a lost one: its id keeps the gap count honest.
+    if (arv_buffer_get_status(b) == ARV_BUFFER_STATUS_SUCCESS) {
+      impl_->sequence.observe(arv_buffer_get_frame_id(b));
+      ++impl_->counted.flushed;
+    }
     arv_stream_push_buffer(impl_->stream, b);
-    ++dropped;
+    ++flushed;
   }
-  return dropped;
+  return flushed;
 }
 
 std::optional<GrabbedFrame> AravisCamera::grab(std::chrono::milliseconds timeout) {
@@ -267,6 +272,7 @@ StreamCounters AravisCamera::counters() const {
   c.grabbed = impl_->counted.grabbed;
   c.timeouts = impl_->counted.timeouts;
   c.incomplete = impl_->counted.incomplete;
+  c.flushed = impl_->counted.flushed;
   c.dropped = impl_->sequence.dropped();
   c.out_of_order = impl_->sequence.out_of_order();
   return c;

@@ -49,6 +49,7 @@ struct StreamCounters {
   std::uint64_t grabbed = 0;     // frames returned by grab()
   std::uint64_t timeouts = 0;    // grab() calls that ended without a frame: late or lost frames
   std::uint64_t incomplete = 0;  // buffers popped with a status other than success (skipped)
+  std::uint64_t flushed = 0;     // whole frames dropped by flush() (stale: exposed before the last trigger)
   std::uint64_t dropped = 0;     // frame-id gaps
   std::uint64_t out_of_order = 0;
   std::map<std::string, std::uint64_t> stream_info;  // every integer statistic the stream exposes, by Aravis' name
@@ -80,7 +81,8 @@ class AravisCamera {
   bool running() const;
 
   void software_trigger();
-  // Drops frames already waiting (e.g. a frame of the previous plane), so the next grab is the next exposure.
+  // Drops frames already waiting (e.g. a late frame of the previous plane), so the next grab is the next exposure.
+  // Returns the buffers dropped; whole frames among them count as flushed, not as frame-id gaps.
   int flush();
   // The next complete frame, or nullopt when none arrived within the timeout (counted in timeouts).
   std::optional<GrabbedFrame> grab(std::chrono::milliseconds timeout);

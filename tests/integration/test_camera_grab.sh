@@ -17,7 +17,7 @@ fd_wait_line "$FD_TMP/fake_camera.out" '^ready 127\.0\.0\.1 640x480' 30 >/dev/nu
 cat "$FD_TMP/probe.out" >&2
 grep -q 'format=Mono8' "$FD_TMP/probe.out" || fd_fail "not Mono8"
 [[ $(grep -c '^frame [0-9]* id=.* size=640x480 bytes=307200 ' "$FD_TMP/probe.out") -eq 3 ]] || fd_fail "not 3 whole frames"
-grep -Eq '^counters .* grabbed=3 timeouts=0 incomplete=0 dropped=0 ' "$FD_TMP/probe.out" || fd_fail "counters"
+grep -Eq '^counters .* grabbed=3 timeouts=0 incomplete=0 flushed=0 dropped=0 ' "$FD_TMP/probe.out" || fd_fail "counters"
 
 "$bin/camera_probe" --device 127.0.0.1 --frames 1 --pixel-format MONO16 --out "$FD_TMP/grab16" >"$FD_TMP/probe16.out" 2>&1 ||
   fd_fail "camera_probe MONO16 failed: $(cat "$FD_TMP/probe16.out")"

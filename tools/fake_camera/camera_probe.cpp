@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     const StreamCounters c = camera.counters();
     std::cout << "counters completed=" << c.completed << " failures=" << c.failures << " underruns=" << c.underruns
               << " resent=" << c.resent_packets << " missing_packets=" << c.missing_packets
-              << " grabbed=" << c.grabbed << " timeouts=" << c.timeouts << " incomplete=" << c.incomplete
+              << " grabbed=" << c.grabbed << " timeouts=" << c.timeouts << " incomplete=" << c.incomplete << " flushed=" << c.flushed
               << " dropped=" << c.dropped << " out_of_order=" << c.out_of_order << std::endl;
     std::cout << "stream_info";
     for (const auto& [name, value] : c.stream_info) std::cout << " " << name << "=" << value;

@@ -5,6 +5,8 @@
 #include <arv.h>
 #include <gtest/gtest.h>
 
+#include <thread>
+
 namespace focusdepth {
 namespace {
 
@@ -71,6 +73,24 @@ TEST_F(AravisCameraFake, GrabWithoutFramesTimesOutAndIsCounted) {
   ASSERT_TRUE(camera.grab(std::chrono::milliseconds(3000)));
   EXPECT_FALSE(camera.grab(std::chrono::milliseconds(20)));
   EXPECT_EQ(camera.counters().timeouts, 1u);
+}
+
+TEST_F(AravisCameraFake, FlushedFramesAreNotCountedAsDropped) {
+  CameraSettings s = fake_settings();
+  s.frame_rate_hz = 50.0;
+  AravisCamera camera(s);
+  camera.start();
+  ASSERT_TRUE(camera.grab(std::chrono::milliseconds(2000)));
+  // Let frames pile up in the queue, throw them away, then take the next one.
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));  // ~3 frames: fewer than the 4 buffers
+  const int flushed = camera.flush();
+  EXPECT_GE(flushed, 1);
+  const auto next = camera.grab(std::chrono::milliseconds(2000));
+  ASSERT_TRUE(next);
+  const StreamCounters c = camera.counters();
+  EXPECT_EQ(c.flushed, static_cast<std::uint64_t>(flushed));
+  EXPECT_EQ(next->dropped_before, 0u);  // the flushed ids were seen
+  EXPECT_EQ(c.dropped, 0u);
 }
 
 TEST_F(AravisCameraFake, GrabBeforeStartIsAnError) {
