@@ -144,18 +144,45 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   mean /= n;
   const double floor = *std::min_element(ws.y.begin(), ws.y.end());
 
+  out = solve_from(ws, peak, mean, floor, initial_dpt);
+  if (out.accepted || (!out.at_bound && out.explained >= options_.min_explained)) return out;
+  // A second start, half-way from the plane nearest the first start toward its higher neighbour: the cost has a
+  // second minimum on the other side of a sampled peak (the kernels are nearly even in Δ), and the logistic bound
+  // can trap a start near the sweep's end. The better of the two fits is kept.
+  const std::size_t k = nearest_plane(initial_dpt);
+  const std::size_t lo = k == 0 ? 1 : k - 1, hi = k + 1 == plane_dpt_.size() ? k - 1 : k + 1;
+  const std::size_t side = ws.y[lo] >= ws.y[hi] ? lo : hi;
+  FocusCurveFit second = solve_from(ws, peak, mean, floor, 0.5 * (plane_dpt_[k] + plane_dpt_[side]));
+  second.iterations += out.iterations;
+  return second.rms_residual < out.rms_residual ? second : out;
+}
+
+std::size_t FocusCurveFitter::nearest_plane(double dpt) const {
+  return static_cast<std::size_t>(
+      std::min_element(plane_dpt_.begin(), plane_dpt_.end(),
+                       [&](double a, double b) { return std::abs(a - dpt) < std::abs(b - dpt); }) -
+      plane_dpt_.begin());
+}
+
+FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double mean, double floor,
+                                           double initial_dpt) const {
+  const int n = static_cast<int>(plane_dpt_.size());
+  FocusCurveFit out;
   const double u_span = u_hi_ - u_lo_, w_span = options_.max_width_px - options_.min_width_px;
   const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span};
   // Start: the peak at initial_dpt, as wide as the blur one plane gap away (the curve's half width then falls
   // between samples), at least 1 px.
-  const std::size_t nearest = static_cast<std::size_t>(
-      std::min_element(plane_dpt_.begin(), plane_dpt_.end(),
-                       [&](double a, double b) { return std::abs(a - initial_dpt) < std::abs(b - initial_dpt); }) -
-      plane_dpt_.begin());
+  const std::size_t nearest = nearest_plane(initial_dpt);
   const double gap = std::abs(plane_dpt_[nearest == 0 ? 1 : nearest] - plane_dpt_[nearest == 0 ? 0 : nearest - 1]);
   const double w0 = std::clamp(std::max(1.0, std::sqrt(model_.blur().squared_px(gap))), options_.min_width_px * 1.01,
                                options_.max_width_px * 0.99);
-  Eigen::Vector4d p(logit((initial_dpt - u_lo_) / u_span), logit((w0 - options_.min_width_px) / w_span),
+  // Not at the sweep's ends, where the logistic map is flat and the fit could not move: a quarter of the end gap in.
+  const double first_gap = 0.25 * std::abs(plane_dpt_[1] - plane_dpt_[0]);
+  const double last_gap = 0.25 * std::abs(plane_dpt_[n - 1] - plane_dpt_[n - 2]);
+  const bool first_is_lo = plane_dpt_[0] < plane_dpt_[n - 1];
+  const double u0 = std::clamp(initial_dpt, u_lo_ + (first_is_lo ? first_gap : last_gap),
+                               u_hi_ - (first_is_lo ? last_gap : first_gap));
+  Eigen::Vector4d p(logit((u0 - u_lo_) / u_span), logit((w0 - options_.min_width_px) / w_span),
                     1.0 - floor, floor);
   ws.solver.options.max_num_iterations = options_.max_iterations;
   ws.solver.options.function_tolerance = 1e-10;
@@ -172,19 +199,22 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
 
   // Residuals, variance explained, and the Gauss–Newton covariance of (u, w, a, b) at the optimum.
   double ssr = 0, sst = 0;
+  double sampled_peak = 0;
   Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
   for (int k = 0; k < n; ++k) {
     const auto g = model_.kernel(plane_dpt_[k], out.params.inverse_distance_dpt, out.params.width_px);
+    sampled_peak = std::max(sampled_peak, g.g);
     const double r = p[2] * g.g + p[3] - ws.y[k];
     ssr += r * r;
     sst += (ws.y[k] - mean) * (ws.y[k] - mean);
     const Eigen::Vector4d j(p[2] * g.dg_du, p[2] * g.dg_dw, g.g, 1.0);
     jtj.noalias() += j * j.transpose();
   }
+  out.rms_residual = std::sqrt(ssr / n);
   out.explained = sst > 0 ? std::max(0.0, 1.0 - ssr / sst) : 0.0;
   const Eigen::Matrix4d cov = jtj.ldlt().solve(Eigen::Matrix4d::Identity());
   const double noise = std::sqrt(ssr / (n - kParameters));
-  out.snr = noise > 0 ? p[2] / noise : std::numeric_limits<double>::infinity();
+  out.snr = noise > 0 ? p[2] * sampled_peak / noise : std::numeric_limits<double>::infinity();
   const double var_u = noise * noise * cov(0, 0);
   out.stderr_dpt = var_u >= 0 && std::isfinite(var_u) ? std::sqrt(var_u) : std::numeric_limits<double>::infinity();
 

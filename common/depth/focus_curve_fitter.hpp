@@ -14,7 +14,8 @@
 //   explained = 1 − SSR/SST, the share of the curve's variance the model accounts for (noise curves explain little);
 //   stderr_dpt = sqrt(SSR/(N−4) · [(JᵀJ)⁻¹]_uu), the standard error of u from the curvature of the cost (Gauss-Newton
 //   covariance in the parameters u, w, a, b);
-//   snr = a / sqrt(SSR/(N−4)), the peak's height over the residual noise.
+//   snr = a·max_k g(x_k) / sqrt(SSR/(N−4)), the peak's height AS SAMPLED over the residual noise (a·alone would
+//   credit a tall peak placed between two planes, of which the samples see only a flank).
 // With few planes the focus response (~1 px of blur wide, i.e. a fraction of a plane gap) is often one sample high
 // above a noise floor, and a narrow peak fits any single noise spike as well as a surface: explained variance cannot
 // tell them apart, the peak's height over the noise can (a noise curve's maximum stands ~2–3 residuals high).
@@ -51,6 +52,7 @@ struct FocusCurveFit {
   double explained = 0;
   double stderr_dpt = 0;
   double snr = 0;
+  double rms_residual = 0;  // sqrt(SSR/N) of the curve divided by its maximum
   double confidence = 0;
   int iterations = 0;
   bool at_bound = false;
@@ -91,6 +93,9 @@ class FocusCurveFitter {
  private:
   struct Workspace;
   FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt) const;
+  // One LM run on the normalised curve in ws.y (peak, mean, floor of it known) from initial_dpt.
+  FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt) const;
+  std::size_t nearest_plane(double dpt) const;
 
   FocusCurveModel model_;
   FocusCurveFitOptions options_;

@@ -1,0 +1,127 @@
+// ModelFitAccumulator and LogParabolaAccumulator: the streaming depth estimators for few-frame sweeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "config/config_error.hpp"
+#include "depth/log_parabola_accumulator.hpp"
+#include "depth/model_fit_accumulator.hpp"
+#include "optics/focal_sweep_plan.hpp"
+
+using namespace focusdepth;
+
+namespace {
+
+std::vector<double> ten_frames() {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
+}
+
+// Focus maps of a scene whose left half is at near_m, right half at far_m, following the normal model.
+std::vector<cv::Mat> two_surface_maps(const std::vector<double>& planes, double near_m, double far_m, unsigned seed) {
+  const FocusCurveModel model(BlurProfile::from_optics(TwoLensOptics()), FocusCurveKernel::normal);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<cv::Mat> maps;
+  for (double plane : planes) {
+    cv::Mat m(6, 8, CV_32F);
+    for (int y = 0; y < m.rows; ++y) {
+      for (int x = 0; x < m.cols; ++x) {
+        const double o = x < m.cols / 2 ? near_m : far_m;
+        m.at<float>(y, x) =
+            static_cast<float>(std::max(0.0, model.evaluate(1.0 / plane, {1.0 / o, 3.0, 5.0, 1.0}) + noise(rng)));
+      }
+    }
+    maps.push_back(m);
+  }
+  return maps;
+}
+
+}  // namespace
+
+TEST(ModelFitAccumulator, RecoversBothSurfacesInAnyPlaneOrder) {
+  const auto planes = ten_frames();
+  const auto maps = two_surface_maps(planes, 1.0, 2.7, 1);
+  ModelFitAccumulator forward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics());
+  ModelFitAccumulator backward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics());
+  for (std::size_t k = 0; k < maps.size(); ++k) forward.add(static_cast<int>(k + 1), maps[k]);
+  for (std::size_t k = maps.size(); k-- > 0;) backward.add(static_cast<int>(k + 1), maps[k]);
+  ASSERT_TRUE(forward.complete());
+  const DepthMap a = forward.finish(DepthThreshold{});
+  const DepthMap b = backward.finish(DepthThreshold{});
+  EXPECT_TRUE(a.metric);
+  EXPECT_DOUBLE_EQ(a.coverage, 1.0);
+  for (int y = 0; y < a.depth.rows; ++y) {
+    for (int x = 0; x < a.depth.cols; ++x) {
+      const double truth = x < a.depth.cols / 2 ? 1.0 : 2.7;
+      EXPECT_NEAR(a.depth.at<float>(y, x), truth, 0.01 * truth) << x << "," << y;
+      EXPECT_FLOAT_EQ(a.depth.at<float>(y, x), b.depth.at<float>(y, x));
+      EXPECT_GT(a.confidence.at<float>(y, x), 0.0f);
+      // The fractional plane index lies between the two planes around the surface.
+      const float p = a.peak_index.at<float>(y, x);
+      const int k = static_cast<int>(p);
+      ASSERT_GE(k, 1);
+      ASSERT_LT(k, static_cast<int>(planes.size()));
+      EXPECT_LE(planes[static_cast<std::size_t>(k - 1)], truth * 1.01);
+      EXPECT_GE(planes[static_cast<std::size_t>(k)], truth * 0.99);
+    }
+  }
+}
+
+TEST(ModelFitAccumulator, ThresholdOnSigma2SkipsCellsAndBadSweepsAreInputErrors) {
+  const auto planes = ten_frames();
+  const auto maps = two_surface_maps(planes, 1.0, 2.7, 2);
+  ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics());
+  EXPECT_THROW(acc.finish(DepthThreshold{}), InputError);  // nothing received
+  for (std::size_t k = 0; k < 4; ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+  EXPECT_THROW(acc.finish(DepthThreshold{}), InputError);  // 4 planes < 5
+  for (std::size_t k = 4; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+  EXPECT_THROW(acc.add(3, maps[2]), InputError);  // twice
+  const DepthMap none = acc.finish(DepthThreshold::parse("fixed:0"));  // σ² <= 0 never holds for these curves
+  EXPECT_EQ(none.coverage, 0.0);
+  EXPECT_EQ(cv::countNonZero(acc.last_fits().accepted), 0);
+
+  EXPECT_THROW(ModelFitAccumulator(cv::Size(8, 6), 10, {}, TwoLensOptics()), InputError);  // no distances
+  EXPECT_THROW(ModelFitAccumulator(cv::Size(8, 6), 4, {0.5, 1, 2, 4}, TwoLensOptics()), InputError);
+}
+
+TEST(LogParabolaAccumulator, ExactForGaussianCurvesInDiopters) {
+  const auto planes = ten_frames();
+  const cv::Size size(4, 3);
+  LogParabolaAccumulator acc(size, static_cast<int>(planes.size()), planes);
+  const double mu[2] = {1.0 / 1.3, 1.0 / 4.5};  // diopters
+  for (std::size_t k = planes.size(); k-- > 0;) {  // any order
+    cv::Mat m(size, CV_32F);
+    for (int y = 0; y < size.height; ++y) {
+      for (int x = 0; x < size.width; ++x) {
+        const double d = 1.0 / planes[k] - mu[x % 2];
+        m.at<float>(y, x) = static_cast<float>(7.0 * std::exp(-d * d / (2 * 0.3 * 0.3)));
+      }
+    }
+    acc.add(static_cast<int>(k + 1), m);
+  }
+  const DepthMap map = acc.finish(DepthThreshold{});
+  EXPECT_DOUBLE_EQ(map.coverage, 1.0);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      EXPECT_NEAR(1.0 / map.depth.at<float>(y, x), mu[x % 2], 1e-4) << x;
+    }
+  }
+}
+
+TEST(LogParabolaAccumulator, FlatOrDippingCurvesHaveNoDepthAndBadSweepsAreInputErrors) {
+  const std::vector<double> planes = {0.5, 1, 2, 4, 8};
+  LogParabolaAccumulator acc(cv::Size(2, 1), 5, planes);
+  for (int k = 1; k <= 5; ++k) {
+    cv::Mat m(1, 2, CV_32F);
+    m.at<float>(0, 0) = 3.0f;                                         // flat: c2 = 0
+    m.at<float>(0, 1) = static_cast<float>(1.0 + (k - 3) * (k - 3));  // a dip, not a peak
+    acc.add(k, m);
+  }
+  const DepthMap map = acc.finish(DepthThreshold{});
+  EXPECT_TRUE(std::isnan(map.depth.at<float>(0, 0)));
+  EXPECT_TRUE(std::isnan(map.depth.at<float>(0, 1)));
+  EXPECT_EQ(map.coverage, 0.0);
+  EXPECT_THROW(LogParabolaAccumulator(cv::Size(2, 1), 5, {}), InputError);
+  EXPECT_THROW(LogParabolaAccumulator(cv::Size(2, 1), 2, {1, 2}), InputError);
+}

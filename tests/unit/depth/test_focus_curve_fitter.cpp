@@ -1,0 +1,147 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "config/config_error.hpp"
+#include "config/yaml_section.hpp"
+#include "depth/focus_curve_fitter.hpp"
+#include "optics/focal_sweep_plan.hpp"
+
+using namespace focusdepth;
+
+namespace {
+
+// The 10-frame sweep of the thesis's §3.3.4: the depth-of-field-stepped plan subsampled 40 → 10.
+std::vector<double> ten_frames() {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
+}
+
+std::vector<double> synthetic_curve(const FocusCurveFitter& f, const FocusCurveParams& p, double noise,
+                                    std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, noise);
+  std::vector<double> y;
+  for (double x : f.plane_dpt()) y.push_back(std::max(0.0, f.model().evaluate(x, p) + n(rng)));
+  return y;
+}
+
+}  // namespace
+
+class FitterKernels : public ::testing::TestWithParam<FocusCurveKernel> {};
+
+TEST_P(FitterKernels, RecoversTheDistanceOfModelCurvesBetweenPlanes) {
+  FocusCurveFitOptions o;
+  o.kernel = GetParam();
+  const FocusCurveFitter fitter(TwoLensOptics(), ten_frames(), o);
+  std::mt19937 rng(3);
+  int accepted = 0, total = 0;
+  // Surfaces anywhere inside the sweep, also half-way between two planes, with a kernel wide enough that three
+  // planes see the curve (two samples leave u, w and a undetermined: at 6 m, between the last two planes at 3.4 m
+  // and 10 m, the lognormal's fast tails give exactly that, and the fit may sit anywhere along that family).
+  for (double o_m : {0.62, 0.8, 1.0, 1.5, 2.0, 2.6, 4.0, 5.0}) {
+    const FocusCurveParams truth{1.0 / o_m, 3.0, 10.0, 2.0};
+    const auto y = synthetic_curve(fitter, truth, 0.02, rng);
+    const FocusCurveFit fit = fitter.fit(y);
+    ++total;
+    accepted += fit.accepted;
+    EXPECT_NEAR(fit.params.inverse_distance_dpt, truth.inverse_distance_dpt, 0.01) << o_m;  // < 1/4 depth of field
+    EXPECT_NEAR(fit.params.width_px, truth.width_px, 0.6) << o_m;
+    EXPECT_GT(fit.snr, 50) << o_m;
+    EXPECT_GT(fit.confidence, 0.5) << o_m;
+  }
+  EXPECT_EQ(accepted, total);
+}
+
+TEST_P(FitterKernels, RejectsNoiseCurves) {
+  FocusCurveFitOptions o;
+  o.kernel = GetParam();
+  const FocusCurveFitter fitter(TwoLensOptics(), ten_frames(), o);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(5.0, 0.2);
+  int accepted = 0;
+  for (int i = 0; i < 200; ++i) {
+    std::vector<double> y(fitter.num_planes());
+    for (auto& v : y) v = n(rng);
+    const FocusCurveFit fit = fitter.fit(y);
+    accepted += fit.accepted;
+    if (!fit.accepted) {
+      EXPECT_EQ(fit.confidence, 0.0);
+    }
+  }
+  EXPECT_LE(accepted, 4);  // <= 2 % of flat noise curves pass
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, FitterKernels,
+                         ::testing::Values(FocusCurveKernel::normal, FocusCurveKernel::lognormal),
+                         [](const auto& info) { return focus_curve_kernel_name(info.param); });
+
+TEST(FocusCurveFitter, NeverLeavesTheSweepAndFlagsASurfaceBeyondIt) {
+  const auto planes = ten_frames();
+  const FocusCurveFitter fitter(TwoLensOptics(), planes, {});
+  std::mt19937 rng(5);
+  // A wall at 30 m: the curve rises toward the far end of the sweep and is cut off there.
+  const auto y = synthetic_curve(fitter, {1.0 / 30.0, 3.0, 10.0, 2.0}, 0.01, rng);
+  const FocusCurveFit fit = fitter.fit(y);
+  EXPECT_GE(fit.params.inverse_distance_dpt, 1.0 / planes.back());
+  EXPECT_LE(fit.params.inverse_distance_dpt, 1.0 / planes.front());
+  EXPECT_TRUE(fit.at_bound);
+  EXPECT_FALSE(fit.accepted);
+}
+
+TEST(FocusCurveFitter, MapFitEqualsCurveFits) {
+  const FocusCurveFitter fitter(TwoLensOptics(), ten_frames(), {});
+  std::mt19937 rng(9);
+  const cv::Size size(7, 5);
+  std::vector<cv::Mat> maps(fitter.num_planes());
+  for (auto& m : maps) m.create(size, CV_32F);
+  cv::Mat init(size, CV_32F);
+  std::vector<std::vector<double>> curves;
+  for (int i = 0; i < size.area(); ++i) {
+    const double o = 0.6 + 0.25 * i;
+    auto y = synthetic_curve(fitter, {1.0 / o, 2.5, 4.0, 1.0}, 0.01, rng);
+    for (std::size_t k = 0; k < y.size(); ++k) maps[k].at<float>(i / size.width, i % size.width) = static_cast<float>(y[k]);
+    for (auto& v : y) v = static_cast<float>(v);
+    init.at<float>(i / size.width, i % size.width) = static_cast<float>(fitter.initial_inverse_distance(y));
+    curves.push_back(y);
+  }
+  init.at<float>(0, 0) = std::numeric_limits<float>::quiet_NaN();  // not fitted
+  const FocusCurveFitMap map = fitter.fit_map(maps, init);
+  EXPECT_TRUE(std::isnan(map.inverse_distance_dpt.at<float>(0, 0)));
+  EXPECT_EQ(map.accepted.at<std::uint8_t>(0, 0), 0);
+  for (int i = 1; i < size.area(); ++i) {
+    const FocusCurveFit f = fitter.fit(curves[static_cast<std::size_t>(i)], init.at<float>(i / size.width, i % size.width));
+    EXPECT_FLOAT_EQ(map.inverse_distance_dpt.at<float>(i / size.width, i % size.width),
+                    static_cast<float>(f.params.inverse_distance_dpt));
+    EXPECT_EQ(map.accepted.at<std::uint8_t>(i / size.width, i % size.width), f.accepted ? 1 : 0);
+  }
+}
+
+TEST(FocusCurveFitter, BadSweepsAreInputErrors) {
+  const TwoLensOptics optics;
+  const auto expect_error = [&](std::vector<double> d, const std::string& needle) {
+    try {
+      FocusCurveFitter(optics, d, {});
+      FAIL() << "no exception for " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error({}, "no focus distances");
+  expect_error({0.5, 1, 2, 4}, "at least 5 planes");  // fewer planes than the model's 4 parameters + 1
+  expect_error({0.5, 1, 2, 1.5, 4}, "not strictly monotonic");
+  expect_error({0.5, 1, -2, 3, 4}, "plane 3");
+  const FocusCurveFitter ok(optics, {0.5, 1, 2, 3, 4}, {});
+  EXPECT_THROW(ok.fit(std::vector<double>{1, 2, 3}), InputError);
+}
+
+TEST(FocusCurveFitter, OptionsFromYaml) {
+  auto y = YamlSection::from_string("kernel: lognormal\nmin_snr: 6\nmax_width_px: 8\n", "model.yaml");
+  const auto o = FocusCurveFitOptions::from_yaml(y);
+  EXPECT_EQ(o.kernel, FocusCurveKernel::lognormal);
+  EXPECT_EQ(o.min_snr, 6.0);
+  EXPECT_EQ(o.max_width_px, 8.0);
+  auto bad = YamlSection::from_string("kernel: cauchy\n", "model.yaml");
+  EXPECT_THROW(FocusCurveFitOptions::from_yaml(bad), ConfigError);
+  auto unknown = YamlSection::from_string("kernal: normal\n", "model.yaml");
+  EXPECT_THROW(FocusCurveFitOptions::from_yaml(unknown), ConfigError);
+}
