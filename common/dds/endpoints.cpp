@@ -58,11 +58,9 @@ void ReaderBase::open(dds::TypeSupport type, bool deliver_to_callback) {
   dds::StatusMask mask = dds::StatusMask::subscription_matched() << dds::StatusMask::requested_deadline_missed()
                          << dds::StatusMask::liveliness_changed();
   if (deliver_to_callback) mask << dds::StatusMask::data_available();
-  // Held while reader_ is set, so a callback that fires during creation waits until take_raw can work.
-  std::lock_guard lock(deliver_mutex_);
+  // Every sample, a transient-local history included, arrives after creation and reaches the listener, which
+  // takes from the DataReader it is given (reader_ may not be set yet when the first one fires).
   reader_ = participant_.create_reader(spec_, type, options_.worker_id, &listener_, mask);
-  // Samples that came before the listener could run (a transient-local history) are delivered now.
-  if (deliver_to_callback) deliver();
 }
 
 void ReaderBase::close() {
@@ -77,9 +75,9 @@ void ReaderBase::close() {
   reader_ = nullptr;
 }
 
-bool ReaderBase::take_raw(void* sample) {
+bool ReaderBase::take_from(dds::DataReader* reader, void* sample) {
   dds::SampleInfo info;
-  while (reader_->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+  while (reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) return true;
   }
   return false;
@@ -99,9 +97,9 @@ bool ReaderBase::wait_for_data(std::chrono::milliseconds timeout) {
   return reader_->wait_for_unread_message(to_duration(timeout));
 }
 
-void ReaderBase::Listener::on_data_available(dds::DataReader*) {
+void ReaderBase::Listener::on_data_available(dds::DataReader* reader) {
   std::lock_guard lock(owner_.deliver_mutex_);
-  if (!owner_.closing_) owner_.deliver();
+  if (!owner_.closing_) owner_.deliver(reader);
 }
 
 void ReaderBase::Listener::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) {

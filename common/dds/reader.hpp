@@ -47,8 +47,11 @@ class ReaderBase {
   // Called by the derived destructor first, for the same reason.
   void close();
   // Takes one valid sample into `sample`; false when none is left (invalid samples, e.g. disposals, are skipped).
-  bool take_raw(void* sample);
-  virtual void deliver() = 0;  // drain the reader into the callback
+  bool take_raw(void* sample) { return take_from(reader_, sample); }
+  static bool take_from(eprosima::fastdds::dds::DataReader* reader, void* sample);
+  // Drains `reader` into the callback. Runs only on the listener thread, which Fast DDS calls with the reader's
+  // own lock held: taking from any other thread while holding deliver_mutex_ could deadlock against it.
+  virtual void deliver(eprosima::fastdds::dds::DataReader* reader) = 0;
 
  private:
   class Listener : public eprosima::fastdds::dds::DataReaderListener {
@@ -94,8 +97,8 @@ class Reader : public ReaderBase {
   bool take(Msg& out) { return take_raw(&out); }
 
  private:
-  void deliver() override {
-    while (take_raw(&scratch_)) on_sample_(scratch_);
+  void deliver(eprosima::fastdds::dds::DataReader* reader) override {
+    while (take_from(reader, &scratch_)) on_sample_(scratch_);
   }
 
   Callback on_sample_;
