@@ -64,9 +64,13 @@ void AcquisitionNode::push(Event e) {
 
 int AcquisitionNode::run(const std::atomic<bool>& stop) {
   // Volatile topics lose what is written before the peer is discovered: the first LensCommands would vanish.
-  const auto discovery = std::chrono::seconds(10);
-  if (!lens_writer_->wait_for_matched(1, discovery) || !lens_reader_->wait_for_matched(1, discovery)) {
-    error("no lens_control discovered within 10 s (LensCommand/LensState); sweeping anyway");
+  const auto discovery_until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  const auto step = std::chrono::milliseconds(100);
+  while (!stop && !(lens_writer_->wait_for_matched(1, step) && lens_reader_->wait_for_matched(1, step))) {
+    if (std::chrono::steady_clock::now() >= discovery_until) {
+      error("no lens_control discovered within 10 s (LensCommand/LensState); sweeping anyway");
+      break;
+    }
   }
   camera_.start();
   health_.set_state(msg::HEALTH_OK);
@@ -107,16 +111,20 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
       said_waiting = true;
     }
   }
-  if (!core_.finished()) perform(core_.stop(Clock::now()));
+  if (!core_.finished()) {
+    const bool aborted_before = aborted_any_;
+    perform(core_.stop(Clock::now()));  // reports the interrupted sweep as aborted: stopped
+    aborted_any_ = aborted_before;      // being stopped is not a failure
+  }
   // Reliable frames still in flight to the workers: let them be acknowledged before the writers go away.
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
   camera_.stop();
   const AcquisitionCounters& c = core_.counters();
   const StreamCounters s = camera_.counters();
   std::cerr << "acquisition: " << c.sweeps_completed << " sweeps complete, " << c.sweeps_aborted << " aborted; "
-            << c.frames_published << " frames published, " << c.frames_resent << " resent, " << c.frames_lost
-            << " lost; lens timeouts " << c.lens_timeouts << ", errors " << c.lens_errors << "; camera timeouts "
-            << s.timeouts << ", dropped " << s.dropped << ", incomplete " << s.incomplete << "; workers lost "
+            << c.frames_published << " frames published, " << c.frames_resent << " resent, "
+            << c.frames_lost + c.frames_waiting << " lost; lens timeouts " << c.lens_timeouts << ", errors "
+            << c.lens_errors << "; camera timeouts " << s.timeouts << ", dropped " << s.dropped << ", incomplete " << s.incomplete << "; workers lost "
             << c.workers_lost << std::endl;
   health_.set_state(msg::HEALTH_STOPPING);
   return aborted_any_ ? 1 : 0;

@@ -1,5 +1,5 @@
 // acquisition: acquisition --config DEPLOYMENT.yaml [--sweeps N]. Exit 0 when done or stopped (SIGINT/SIGTERM),
-// 1 when a sweep was aborted, 2 on a bad deployment or a camera that cannot be opened.
+// 1 when a sweep failed (aborted by a lens or camera fault), 2 on a bad deployment or a camera that cannot be opened.
 #include <atomic>
 #include <csignal>
 #include <iostream>

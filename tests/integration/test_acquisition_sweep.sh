@@ -2,7 +2,8 @@
 # The production acquisition against the simulated lens (lens_emulator + lens_control) and camera (fake_camera, which
 # follows the lens's LensState), with two stand-in focus workers: 3 sweeps of 8 planes, every frame of every sweep
 # delivered exactly once, spread over both workers, with the plane's focus distance; and the focus really follows
-# the lens: of each sweep's frames, the one focused nearest 2 m is the sharpest on the 2 m object.
+# the lens: of each sweep's frames, the one focused nearest 2 m is the sharpest on the 2 m object. Then a run
+# without end stops cleanly on SIGTERM.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
@@ -54,7 +55,14 @@ for s in sweeps:
     assert abs(best - nearest) <= 1, "the sharpest frame is not focused near the 2 m object"
 PY
 
+# Run forever, then SIGTERM: a clean exit (0), the interrupted sweep reported as stopped.
+sed -i 's/^  sweeps: 3$/  sweeps: 0/' "$FD_TMP/deploy.yaml"
+fd_start acquisition_forever "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
+fd_wait_line "$FD_TMP/acquisition_forever.out" '^sweep [0-9]+: 8/8 frames' 30 >/dev/null || fd_fail "no sweep"
+fd_stop acquisition_forever || fd_fail "acquisition did not exit 0 on SIGTERM (status $?)"
+grep -q ' sweeps complete, ' "$FD_TMP/acquisition_forever.err" || fd_fail "no summary after SIGTERM"
+
 fd_stop fake_camera || fd_fail "fake_camera did not stop cleanly"
-grep -Eq 'stopping after 24 frames, 2[4-9] lens states applied' "$FD_TMP/fake_camera.err" ||
+grep -Eq 'stopping after [0-9]+ frames, [0-9]+ lens states applied, 0 ignored$' "$FD_TMP/fake_camera.err" ||
   fd_fail "fake_camera: $(tail -n 1 "$FD_TMP/fake_camera.err")"
 fd_log "PASS"
