@@ -72,7 +72,7 @@ struct UsbLensTestbed::Impl {
   std::string serial;
   UMockdevTestbed* testbed = nullptr;
   UMockdevIoctlBase* handler = nullptr;
-  std::string syspath, devnode;
+  std::string syspath, devnode, description;
   bool unplugged = false;
   std::map<int, bool> kernel_driver{{0, true}, {1, true}};  // cdc_acm bound to both interfaces at plug-in
   std::deque<std::uint8_t> outbox;   // lens replies no IN transfer has taken yet
@@ -330,15 +330,20 @@ UsbLensTestbed::UsbLensTestbed(EmulatedLensConfig lens, std::string serial, int 
                                   "A: serial=" + serial + "\n" +
                                   "A: speed=12\n"
                                   "H: descriptors=" + descriptors + "\n";
+  impl_->description = description;
   impl_->testbed = umockdev_testbed_new();
+  impl_->handler = umockdev_ioctl_base_new();
+  g_signal_connect(impl_->handler, "handle-ioctl", G_CALLBACK(on_ioctl), impl_.get());
+  plug();
+}
+
+void UsbLensTestbed::plug() {
   GError* error = nullptr;
-  if (!umockdev_testbed_add_from_string(impl_->testbed, description.c_str(), &error)) {
+  if (!umockdev_testbed_add_from_string(impl_->testbed, impl_->description.c_str(), &error)) {
     const std::string message = error ? error->message : "?";
     g_clear_error(&error);
     throw std::runtime_error("umockdev device description: " + message);
   }
-  impl_->handler = umockdev_ioctl_base_new();
-  g_signal_connect(impl_->handler, "handle-ioctl", G_CALLBACK(on_ioctl), impl_.get());
   if (!umockdev_testbed_attach_ioctl(impl_->testbed, impl_->devnode.c_str(), impl_->handler, &error)) {
     const std::string message = error ? error->message : "?";
     g_clear_error(&error);
@@ -366,7 +371,25 @@ void UsbLensTestbed::unplug() {
     const std::lock_guard lock(impl_->mutex);
     impl_->unplugged = true;
   }
+  // The handler stays attached: a handle the host still holds keeps getting ENODEV, as from a real usbfs node.
   umockdev_testbed_remove_device(impl_->testbed, impl_->syspath.c_str());
+}
+
+void UsbLensTestbed::replug() {
+  {
+    const std::lock_guard lock(impl_->mutex);
+    for (auto* q : {&impl_->pending_in, &impl_->reapable}) {
+      for (auto& u : *q) release(u);
+      q->clear();
+    }
+    impl_->outbox.clear();
+    for (auto& [iface, bound] : impl_->kernel_driver) bound = true;
+    impl_->unplugged = false;
+  }
+  GError* error = nullptr;
+  umockdev_testbed_detach_ioctl(impl_->testbed, impl_->devnode.c_str(), &error);
+  g_clear_error(&error);
+  plug();
 }
 
 void UsbLensTestbed::set_silent(bool silent) {

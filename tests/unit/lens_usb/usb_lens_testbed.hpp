@@ -34,6 +34,9 @@ class UsbLensTestbed {
 
   // The cable is pulled: every usbdevfs call fails with ENODEV from now on and the device leaves sysfs.
   void unplug();
+  // The cable goes back in: the device reappears (cdc_acm bound again, nothing in flight), the lens model keeps its
+  // state like a lens whose driver board was only disconnected from the host.
+  void replug();
   void set_silent(bool silent);  // the lens stops answering (the USB link stays up)
 
   UsbLensTestbedRecord record() const;
@@ -42,6 +45,7 @@ class UsbLensTestbed {
   struct Impl;  // the GObject/umockdev side (usb_lens_testbed.cpp)
 
  private:
+  void plug();  // adds the device description and attaches the ioctl handler
   std::unique_ptr<Impl> impl_;
 };
 
