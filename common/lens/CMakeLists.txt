@@ -7,3 +7,5 @@ if(TARGET PkgConfig::LIBUSB)
   target_sources(focusdepth_lens PRIVATE usb_transport.cpp lens_discovery.cpp)
   target_link_libraries(focusdepth_lens PUBLIC PkgConfig::LIBUSB)
 endif()
+# The continuous (triangle) sweep's waveform model: pure, always built.
+target_sources(focusdepth_lens PRIVATE triangle_sweep.cpp)
