@@ -17,13 +17,27 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
 // --- WriterBase ---------------------------------------------------------------------------------------------------
 
 WriterBase::WriterBase(DdsParticipant& participant, const TopicSpec& spec, dds::TypeSupport type)
-    : participant_(participant), spec_(spec) {
+    : participant_(participant), spec_(spec), type_(type) {
   writer_ = participant_.create_writer(spec_, type, &listener_);
 }
 
 WriterBase::~WriterBase() { participant_.delete_writer(writer_); }
 
-bool WriterBase::write_raw(void* sample) { return writer_->write(sample); }
+bool WriterBase::write_raw(void* sample) {
+  // m_typeSize is the largest sample the IDL's bounds allow; the generated code does not check them itself.
+  const std::uint32_t size = type_->getSerializedSizeProvider(sample)();
+  if (size > type_->m_typeSize) {
+    last_error_ = std::string("DDS topic ") + spec_.name + ": sample of " + std::to_string(size) +
+                  " bytes exceeds the IDL bounds (" + std::to_string(type_->m_typeSize) + " bytes)";
+    return false;
+  }
+  if (!writer_->write(sample)) {
+    last_error_ = std::string("DDS topic ") + spec_.name + ": write refused";
+    return false;
+  }
+  last_error_.clear();
+  return true;
+}
 
 int WriterBase::matched() const {
   std::lock_guard lock(mutex_);

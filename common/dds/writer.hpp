@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -27,6 +28,8 @@ class WriterBase {
   // Reliable topics: blocks until every matched reader acknowledged what was written; true if so in time.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   const TopicSpec& spec() const { return spec_; }
+  // Why the last publish() returned false ("" if it did not).
+  const std::string& last_error() const { return last_error_; }
 
  protected:
   WriterBase(DdsParticipant& participant, const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type);
@@ -46,6 +49,8 @@ class WriterBase {
 
   DdsParticipant& participant_;
   const TopicSpec& spec_;
+  eprosima::fastdds::dds::TypeSupport type_;
+  std::string last_error_;
   Listener listener_{*this};
   mutable std::mutex mutex_;
   mutable std::condition_variable matched_cv_;
@@ -59,7 +64,8 @@ class Writer : public WriterBase {
   explicit Writer(DdsParticipant& participant)
       : WriterBase(participant, TopicTraits<Msg>::spec,
                    eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Msg>::PubSubType())) {}
-  // False when DDS refused the sample (e.g. a reliable writer blocked past its max_blocking_time).
+  // False when the sample is larger than the IDL's bounds allow in total (fastddsgen 2.3 would send it anyway; an
+  // over-long image sequence is caught, a string a few bytes over its bound may hide in padding) or DDS refused it (e.g. a reliable writer blocked past its max_blocking_time); last_error() says which.
   bool publish(const Msg& sample) { return write_raw(const_cast<Msg*>(&sample)); }
 };
 

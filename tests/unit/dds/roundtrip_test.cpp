@@ -184,6 +184,16 @@ TEST_P(RoundTrip, APublishRightAfterMatchIsNotLost) {
   expect_publish_right_after_match_arrives<msg::DepthMap>(GetParam());
 }
 
+TEST(Writer, RefusesSamplesBeyondTheIdlBounds) {
+  DdsParticipant participant(settings_for("local.xml"), "test_bounds");
+  auto writer = participant.make_writer<msg::FocalFrame>();
+  msg::FocalFrame f = frame(1, 1, 1280, 1024);  // exactly the bound: fine
+  EXPECT_TRUE(writer->publish(f)) << writer->last_error();
+  f.pixels().push_back(0);
+  EXPECT_FALSE(writer->publish(f));
+  EXPECT_NE(writer->last_error().find("focusdepth/FocalFrame: sample of"), std::string::npos) << writer->last_error();
+}
+
 INSTANTIATE_TEST_SUITE_P(Profiles, RoundTrip, ::testing::Values("local.xml", "loopback.xml"),
                          [](const auto& info) {
                            const std::string file(info.param);
