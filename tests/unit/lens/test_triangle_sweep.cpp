@@ -27,7 +27,7 @@ TEST(TriangleSweep, MeanOverAnIntervalIsTheExactIntegral) {
   EXPECT_NEAR(w.mean_power(0.0, 0.1), 15.0, 1e-9);   // a rising half
   EXPECT_NEAR(w.mean_power(0.0, 0.2), 15.0, 1e-9);   // a whole cycle
   EXPECT_NEAR(w.mean_power(0.0, 2.0), 15.0, 1e-9);   // ten
-  EXPECT_NEAR(w.mean_power(0.09, 0.02), 19.0, 1e-9);  // across the top: 19..20..19
+  EXPECT_NEAR(w.mean_power(0.09, 0.02), 19.5, 1e-9);  // across the top: 19..20..19
   EXPECT_NEAR(w.mean_power(0.02, 0.01), w.power_at(0.025), 1e-9);  // linear piece: the midpoint value
   // Against a fine Riemann sum over an awkward interval spanning cycles.
   double sum = 0;
