@@ -48,8 +48,8 @@ BrakeVerdict BrakeMonitorCore::record(BrakeVerdict v) {
 
 BrakeVerdict BrakeMonitorCore::on_depth_map(const DepthMapInput& map, Clock::time_point now) {
   const std::string sweep = "sweep " + std::to_string(map.sweep_id) + ": ";
-  if (!map.metric) return record(fault_verdict(sweep + "depth map is not metric (no focus distances)"));
   if (map.frames_used <= 0 || map.depth.empty()) return record(fault_verdict(sweep + "depth map has no frames"));
+  if (!map.metric) return record(fault_verdict(sweep + "depth map is not metric (no focus distances)"));
   if (!speed_mps_ || now - speed_at_ > seconds(config_.vehicle_timeout_s)) {
     return record(fault_verdict(sweep + "no VehicleState within " + std::to_string(config_.vehicle_timeout_s) + " s"));
   }
@@ -61,7 +61,15 @@ BrakeVerdict BrakeMonitorCore::on_depth_map(const DepthMapInput& map, Clock::tim
   }
   watchdog_.on_map(now);
   stale_fault_ = false;
-  return record(decide_brake(obstacle, *speed_mps_, map.complete, config_.brake));
+  BrakeVerdict v = decide_brake(obstacle, *speed_mps_, map.complete, config_.brake);
+  // BRAKE latches while the vehicle moves until the ROI positively shows free space: an obstacle closer than the
+  // near plane, or one without texture, leaves no valid depth at all — which is no reason to release the brake.
+  if (last_.state == BrakeState::brake && v.state != BrakeState::brake && *speed_mps_ > 0 &&
+      obstacle.valid_pixels < config_.brake.obstacle.min_pixels) {
+    v.state = BrakeState::brake;
+    v.reason = "BRAKE held: no evidence of free space (" + std::to_string(obstacle.valid_pixels) + " valid px in ROI)";
+  }
+  return record(v);
 }
 
 std::optional<BrakeVerdict> BrakeMonitorCore::on_timer(Clock::time_point now) {

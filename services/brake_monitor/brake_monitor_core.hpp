@@ -50,7 +50,8 @@ class BrakeMonitorCore {
   void on_vehicle_state(double speed_mps, Clock::time_point now);
 
   // The decision for this map. A map that cannot be judged (not metric, no frames, malformed) gives FAULT and does
-  // not count as fresh depth; neither does a map while the vehicle speed is stale (FAULT, speed unknown).
+  // not count as fresh depth; neither does a map while the vehicle speed is stale (FAULT, speed unknown). A BRAKE
+  // is held while the vehicle moves and the ROI has fewer than min_pixels valid depths (no evidence of free space).
   BrakeVerdict on_depth_map(const DepthMapInput& map, Clock::time_point now);
 
   // FAULT when the depth deadline has passed: returned at the transition and then once per deadline period while

@@ -114,6 +114,23 @@ TEST(BrakeMonitorCore, IncompleteMapNeverClears) {
   EXPECT_EQ(core.on_depth_map(map_at(3.0f, false), t0).state, BrakeState::brake);
 }
 
+TEST(BrakeMonitorCore, BrakeHeldUntilFreeSpaceIsSeen) {
+  const Clock::time_point t0{};
+  BrakeMonitorCore core(config(), t0);
+  core.on_vehicle_state(4.0, t0);
+  DepthMapInput blind = map_at(20.0f);
+  blind.depth.setTo(std::nanf(""));  // e.g. an obstacle nearer than the near plane: no depth anywhere
+  EXPECT_EQ(core.on_depth_map(blind, t0).state, BrakeState::clear);  // nothing seen before: no reason to brake
+  EXPECT_EQ(core.on_depth_map(map_at(3.0f), t0).state, BrakeState::brake);
+  const BrakeVerdict held = core.on_depth_map(blind, t0);
+  EXPECT_EQ(held.state, BrakeState::brake);
+  EXPECT_NE(held.reason.find("held"), std::string::npos) << held.reason;
+  EXPECT_EQ(core.on_depth_map(map_at(20.0f), t0).state, BrakeState::clear);  // free space seen: released
+  EXPECT_EQ(core.on_depth_map(map_at(3.0f), t0).state, BrakeState::brake);
+  core.on_vehicle_state(0.0, t0);
+  EXPECT_EQ(core.on_depth_map(blind, t0).state, BrakeState::clear);  // standing still: nothing to hold
+}
+
 TEST(BrakeMonitorCore, ConfigAndDescription) {
   auto s = YamlSection::from_string("depth_deadline_s: 0.8\nmin_pixels: 20\nmargin_m: 2\n", "l.yaml");
   const BrakeMonitorConfig c = BrakeMonitorConfig::from_yaml(s);
