@@ -42,6 +42,10 @@ FocusMeasureNode::~FocusMeasureNode() {
   }
   queue_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
+  const FocusWorkerCounters& c = core_.counters();
+  std::fprintf(stderr, "focus_measure %u: %llu frames received, %llu processed, %llu rejected\n", worker_id_,
+               static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.processed),
+               static_cast<unsigned long long>(c.errors));
 }
 
 void FocusMeasureNode::on_frame(const msg::FocalFrame& frame) {
