@@ -64,8 +64,9 @@ class Writer : public WriterBase {
   explicit Writer(DdsParticipant& participant)
       : WriterBase(participant, TopicTraits<Msg>::spec,
                    eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<Msg>::PubSubType())) {}
-  // False when the sample is larger than the IDL's bounds allow in total (fastddsgen 2.3 would send it anyway; an
-  // over-long image sequence is caught, a string a few bytes over its bound may hide in padding) or DDS refused it (e.g. a reliable writer blocked past its max_blocking_time); last_error() says which.
+  // False when the sample is larger in total than the IDL's bounds allow (fastddsgen 2.3 would send it anyway:
+  // an over-long image sequence is caught, a string over its bound may hide in the slack of other fields), or
+  // when DDS refused it (e.g. a reliable writer blocked past its max_blocking_time). last_error() says which.
   bool publish(const Msg& sample) { return write_raw(const_cast<Msg*>(&sample)); }
 };
 

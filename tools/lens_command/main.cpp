@@ -1,6 +1,6 @@
 // lens_command: sends one LensCommand to lens_control and prints the LensState that answers it, or waits for
 // lens_control's ServiceHealth. For integrators checking a lens and for the integration tests.
-//   lens_command --config DEPLOYMENT.yaml --power DPT [--sweep N] [--plane N] [--timeout S]
+//   lens_command --config DEPLOYMENT.yaml --power DPT [--sweep N] [--plane N] [--count N] [--timeout S]
 //   lens_command --config DEPLOYMENT.yaml --health [--timeout S]   (the first heartbeat after the call)
 // Exit: 0 answered LENS_OK (or health received), 1 answered with an error status, 2 bad arguments/config,
 // 3 no answer within the timeout.
@@ -50,6 +50,7 @@ struct Args {
   std::optional<double> power;
   bool health = false;
   std::uint32_t sweep = 0, plane = 0;
+  int count = 1;  // commands in a row (planes plane, plane+1, ...), like one sweep at one focal power
   double timeout_s = 10;
 };
 
@@ -80,8 +81,10 @@ Args parse(int argc, char** argv) {
     else if (key == "--sweep") a.sweep = static_cast<std::uint32_t>(number(key, v));
     else if (key == "--plane") a.plane = static_cast<std::uint32_t>(number(key, v));
     else if (key == "--timeout") a.timeout_s = number(key, v);
+    else if (key == "--count") a.count = static_cast<int>(number(key, v));
     else throw InputError("unknown option " + key);
   }
+  if (a.count < 1 || a.count > 100000) throw InputError("--count: 1..100000");
   if (a.config.empty() || a.health == a.power.has_value()) {
     throw InputError("give --config and exactly one of --power DPT or --health");
   }
@@ -129,9 +132,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::optional<msg::LensState> answer;
+    std::uint32_t waiting_for = args.plane;
     auto reader = participant.make_reader<msg::LensState>([&](const msg::LensState& s) {
-      if (s.sweep_id() != args.sweep || s.plane_index() != args.plane) return;
       std::lock_guard lock(mutex);
+      if (s.sweep_id() != args.sweep || s.plane_index() != waiting_for) return;
       answer = s;
       cv.notify_all();
     });
@@ -140,23 +144,37 @@ int main(int argc, char** argv) {
       std::cerr << "lens_command: no lens_control found within " << args.timeout_s << " s\n";
       return 3;
     }
-    msg::LensCommand c;
-    c.stamp_ns(stamp_now_ns());
-    c.sweep_id(args.sweep);
-    c.plane_index(args.plane);
-    c.target_power_dpt(*args.power);
-    writer->publish(c);
-    std::unique_lock lock(mutex);
-    if (!cv.wait_for(lock, timeout, [&] { return answer.has_value(); })) {
-      std::cerr << "lens_command: no LensState for sweep " << args.sweep << " plane " << args.plane << " within "
-                << args.timeout_s << " s\n";
-      return 3;
+    int status = 0;
+    for (int i = 0; i < args.count; ++i) {
+      msg::LensCommand c;
+      c.stamp_ns(stamp_now_ns());
+      c.sweep_id(args.sweep);
+      c.plane_index(args.plane + static_cast<std::uint32_t>(i));
+      c.target_power_dpt(*args.power);
+      {
+        std::lock_guard lock(mutex);
+        answer.reset();
+        waiting_for = c.plane_index();
+      }
+      const auto sent = std::chrono::steady_clock::now();
+      if (!writer->publish(c)) {
+        std::cerr << "lens_command: " << writer->last_error() << "\n";
+        return 1;
+      }
+      std::unique_lock lock(mutex);
+      if (!cv.wait_for(lock, timeout, [&] { return answer.has_value(); })) {
+        std::cerr << "lens_command: no LensState for sweep " << args.sweep << " plane " << c.plane_index()
+                  << " within " << args.timeout_s << " s\n";
+        return 3;
+      }
+      std::cout << "status=" << status_name(answer->status()) << " target_dpt=" << answer->target_power_dpt()
+                << " applied_dpt=" << answer->applied_power_dpt() << " settled=" << answer->settled()
+                << " settle_time_s=" << answer->settle_time_s() << " roundtrip_ms="
+                << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count()
+                << " message=\"" << answer->message() << "\"" << std::endl;
+      if (answer->status() != msg::LENS_OK) status = 1;
     }
-    std::cout << "status=" << status_name(answer->status()) << " target_dpt=" << answer->target_power_dpt()
-              << " applied_dpt=" << answer->applied_power_dpt() << " settled=" << answer->settled()
-              << " settle_time_s=" << answer->settle_time_s() << " message=\"" << answer->message() << "\""
-              << std::endl;
-    return answer->status() == msg::LENS_OK ? 0 : 1;
+    return status;
   } catch (const std::exception& e) {
     std::cerr << "lens_command: " << e.what() << "\n";
     return 1;
