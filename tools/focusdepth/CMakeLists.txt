@@ -9,7 +9,8 @@ target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # The device tools (lens, camera) need the device stack (libusb, Aravis): added below only when it is built.
-set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_camera.cpp)
+set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_camera.cpp
+                       ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sweep_modes.cpp)
 list(REMOVE_ITEM cmd_sources ${device_cmd_sources})
 fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli Threads::Threads)
 # `eval` finds deploy/scenes and ../shared/data/hci14 from the source tree when run from anywhere.
