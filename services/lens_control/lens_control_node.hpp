@@ -29,7 +29,7 @@ class LensControlNode {
   HealthReporter health_;
   std::unique_ptr<Writer<msg::LensState>> state_writer_;
   std::unique_ptr<Reader<msg::LensCommand>> command_reader_;
-  double temperature_c_;
+  std::atomic<double> temperature_c_;  // written by housekeeping, read by command callbacks
 };
 
 }  // namespace focusdepth
