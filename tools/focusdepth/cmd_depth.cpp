@@ -14,7 +14,7 @@ namespace {
 const char* const kUsage =
     "usage: focusdepth depth SWEEP.yaml -o DIR [options]\n"
     "Estimates depth from the focal sweep SWEEP.yaml, loading one frame at a time (focus measure, then the\n"
-    "Heisenberg accumulator). Writes DIR/depth.tiff (float32, metres, NaN = unknown; frame-index units when the\n"
+    "chosen --method: Heisenberg accumulator, per-pixel model fit, or log-parabola). Writes DIR/depth.tiff (float32, metres, NaN = unknown; frame-index units when the\n"
     "sweep has no focus distances), confidence.tiff, sigma2.tiff (normalised sigma^2, flat curve = 1), depth.png (colour with a scale bar), all_in_focus.png and\n"
     "depth.yaml. DIR appears whole or not at all.\n\n"
     "options:\n"
@@ -28,9 +28,11 @@ int run(const std::vector<std::string>& args) {
   const std::string out_dir = cl.required("-o");
   SweepDepthOptions defaults;
   defaults.threshold = DepthThreshold::parse(kDefaultThreshold);
-  const SweepDepthOptions options = depth_options_from(cl, defaults);
+  SweepDepthOptions options = depth_options_from(cl, defaults);
 
   const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
+  options.optics = sweep.optics;  // the model method's camera (absent: only heisenberg and gauss can run)
+  options.method = options.method_for(static_cast<int>(sweep.frames.size()), sweep.has_distances());
   AtomicOutputDir out(out_dir);
   FrameSizeCheck sizes;
   FrameSource source;

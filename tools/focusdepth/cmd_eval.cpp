@@ -37,7 +37,8 @@ const char* const kUsage =
     "Runs the accuracy experiments and prints each table beside the published figures.\n"
     "  thesis part (simulated, deploy/scenes): the 30 cm checkerboard at 1.0-8.0 m (thesis Appendix B, Table B.1:\n"
     "    every 10 cm to 6 m, then every 20 cm) and the three objects at 1, 2, 4 m (Table 3.1); 5 cm sweep 0.5-10 m,\n"
-    "    VWC levels 1+2, Heisenberg rejection.\n"
+    "    VWC levels 1+2, Heisenberg rejection. With --method model|gauss: the board on 40 depth-of-field-stepped\n"
+    "    frames beside Table B.2, and Table 3.1 as Heisenberg on the 5 cm sweep against the method on 10 frames.\n"
     "  HCI14 part: the 7 focal stacks, correlation / RMSE / affine RMSE against gt_index.tiff at full coverage and\n"
     "    with Heisenberg rejection, beside the peers' means.\n"
     "With neither --thesis nor --hci14 both parts run (HCI14 from ../shared/data/hci14 beside the repository, skipped\n"
@@ -73,26 +74,58 @@ FocalSweepPlan thesis_sweep(const Scene& scene) {
                                           kSweepFarM, kSweepStepM);
 }
 
+// The thesis's few-frame sweeps (§3.3.4, fig. 3-26): the depth-of-field-stepped plan (40 planes, 1 px), sub-sampled.
+FocalSweepPlan few_frame_sweep(const Scene& scene, int frames) {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(scene.optics.value_or(OpticsParams{})), kSweepNearM,
+                                                kSweepFarM)
+      .subsampled(frames);
+}
+
+bool few_frame_method(const SweepDepthOptions& o) { return o.method && *o.method != DepthMethod::heisenberg; }
+
 void run_checkerboard(const std::string& scenes, const SweepDepthOptions& options, bool quick, unsigned threads) {
   const Scene scene = Scene::load((fs::path(scenes) / "checkerboard.yaml").string());
   const std::size_t board = scene.layer_index("board");
-  const FocalSweepPlan plan = thesis_sweep(scene);
+  // Appendix B: Heisenberg on the 5 cm sweep (Table B.1), the model on 40 variable-interval frames (Table B.2).
+  const bool few = few_frame_method(options);
+  const FocalSweepPlan plan = few ? few_frame_sweep(scene, 40) : thesis_sweep(scene);
   const std::vector<double> distances = checkerboard_distances(quick);
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
   parallel_indices(distances.size(), threads, [&](std::size_t i) {
     results[i] = run_target_at_distance(scene, board, distances[i], plan, options, kEvalSeed);
   });
-  print_checkerboard_table(stdout, results, {describe(options), plan.size(), seconds_since(t0)});
+  print_checkerboard_table(stdout, results, {describe(options), plan.size(), seconds_since(t0)},
+                           few ? ThesisBoardTable::model_b2 : ThesisBoardTable::heisenberg_b1,
+                           few ? "depth-of-field-stepped sweep" : "5 cm sweep");
 }
 
-void run_three_objects(const std::string& scenes, const SweepDepthOptions& options) {
+void run_three_objects(const std::string& scenes, const SweepDepthOptions& options,
+                       const SweepDepthOptions& dense_options) {
   const Scene scene = Scene::load((fs::path(scenes) / "three_objects.yaml").string());
+  std::vector<double> distances;
+  for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
+  if (few_frame_method(options)) {  // Table 3.1 as the thesis made it: Heisenberg on 200 frames, the model on 10
+    const FocalSweepPlan dense_plan = thesis_sweep(scene), few_plan = few_frame_sweep(scene, 10);
+    SimulatedRun dense_run, few_run;
+    double dense_s = 0, few_s = 0;
+    std::thread dense_job([&] {
+      const auto t = std::chrono::steady_clock::now();
+      dense_run = run_simulated_sweep(scene, dense_plan, dense_options, kEvalSeed);
+      dense_s = seconds_since(t);
+    });
+    const auto t = std::chrono::steady_clock::now();
+    few_run = run_simulated_sweep(scene, few_plan, options, kEvalSeed);
+    few_s = seconds_since(t);
+    dense_job.join();
+    print_model_three_objects_table(stdout, object_stats(dense_run, distances),
+                                    {describe(dense_options), dense_plan.size(), dense_s},
+                                    object_stats(few_run, distances), {describe(options), few_plan.size(), few_s});
+    return;
+  }
   const FocalSweepPlan plan = thesis_sweep(scene);
   const auto t0 = std::chrono::steady_clock::now();
   const SimulatedRun run = run_simulated_sweep(scene, plan, options, kEvalSeed);
-  std::vector<double> distances;
-  for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
   print_three_objects_table(stdout, object_stats(run, distances), run.result.grid.coverage,
                             {describe(options), plan.size(), seconds_since(t0)});
 }
@@ -119,7 +152,11 @@ int run(const std::vector<std::string>& args) {
   cl.expect_positional(0, "");
   SweepDepthOptions defaults;
   defaults.threshold = DepthThreshold::parse(kThesisThreshold);
-  const SweepDepthOptions options = depth_options_from(cl, defaults);
+  SweepDepthOptions options = depth_options_from(cl, defaults);
+  // eval compares like with like: Heisenberg unless --method asks otherwise (its tables are the thesis's Heisenberg
+  // experiments); with --method model|gauss the thesis part runs the few-frame sweeps the thesis used for the model.
+  if (!options.method) options.method = DepthMethod::heisenberg;
+  if (few_frame_method(options) && !cl.value("--threshold")) options.threshold = DepthThreshold{};
   DepthThreshold hci14_rejection;
   try {
     hci14_rejection = DepthThreshold::parse(cl.value_or("--hci14-threshold", kHci14Threshold));
@@ -129,7 +166,9 @@ int run(const std::vector<std::string>& args) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const unsigned threads = static_cast<unsigned>(cl.int_value("--threads", static_cast<int>(hw), 1, 64));
   const bool thesis = cl.flag("--thesis") || !cl.value("--hci14");
-  const bool hci14 = cl.value("--hci14") || !cl.flag("--thesis");
+  // HCI14 has no focus distances: only Heisenberg runs there, so a few-frame method runs the thesis part only
+  // unless --hci14 asks (and then fails with the method's message).
+  const bool hci14 = cl.value("--hci14") || (!cl.flag("--thesis") && !few_frame_method(options));
   const std::string scenes = cl.value_or("--scenes", find_repository_dir("deploy/scenes"));
   const std::string hci14_dir = cl.value_or("--hci14", find_repository_dir("../shared/data/hci14"));
 
@@ -143,7 +182,9 @@ int run(const std::vector<std::string>& args) {
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
     run_checkerboard(scenes, options, cl.flag("--quick"), threads);
-    run_three_objects(scenes, options);
+    SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
+    dense.method = DepthMethod::heisenberg;
+    run_three_objects(scenes, options, dense);
   }
   if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);
   std::fflush(stdout);

@@ -7,7 +7,8 @@ namespace focusdepth {
 std::vector<OptionSpec> depth_option_specs() {
   return {{"--measure", true}, {"--levels", true},    {"--window", true},
           {"--stride", true},  {"--wavelet", true},   {"--threshold", true},
-          {"--no-refine", false}, {"--keep-end-peaks", false}};
+          {"--no-refine", false}, {"--keep-end-peaks", false}, {"--method", true}, {"--kernel", true},
+          {"--level2-weight", true}};
 }
 
 const char* const kDepthOptionsUsage =
@@ -16,8 +17,15 @@ const char* const kDepthOptionsUsage =
     "  --window N                     focus window side in pixels\n"
     "  --stride N                     output grid step in pixels (1 = full resolution)\n"
     "  --wavelet db1..db6             VWC wavelet\n"
+    "  --level2-weight W              VWC weight of the level-2 variance (default 0.25; larger widens the focus\n"
+    "                                 response, which few-frame sweeps need)\n"
     "  --threshold SPEC               Heisenberg rejection on normalised sigma^2 (flat curve = 1):\n"
     "                                 none | fixed:V | variable:A,B (accept sigma^2 <= A*depth + B)\n"
+    "  --method heisenberg|model|gauss  depth estimator (default: model below 60 frames, heisenberg from 60):\n"
+    "                                 heisenberg = argmax + uncertainty (3.2.1); model = per-pixel fit of the focus-\n"
+    "                                 curve model (3.3.4, needs focus distances and the sweep's optics block);\n"
+    "                                 gauss = closed-form weighted log-parabola over all frames (needs distances)\n"
+    "  --kernel normal|lognormal      focus-curve kernel of the model method (default normal)\n"
     "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
     "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
     "                                 default they are rejected: the curve is cut off by the sweep)\n";
@@ -30,6 +38,7 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   o.focus.levels = cl.int_value("--levels", o.focus.levels, 1, 2);
   o.focus.window = cl.int_value("--window", o.focus.window, 1, 4096);
   o.focus.stride = cl.int_value("--stride", o.focus.stride, 1, 64);
+  o.focus.level2_weight = cl.double_value("--level2-weight", o.focus.level2_weight, 0.0, 100.0);
   if (auto w = cl.value("--wavelet")) {
     try {
       o.focus.wavelet = parse_wavelet(*w);
@@ -43,6 +52,12 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
     } catch (const InputError& e) {
       throw UsageError(std::string("--threshold: ") + e.what());
     }
+  }
+  if (auto m = cl.value("--method")) {
+    o.method = parse_depth_method(cl.choice("--method", {"heisenberg", "model", "gauss"}, *m));
+  }
+  if (auto k = cl.value("--kernel")) {
+    o.model.kernel = parse_focus_curve_kernel(cl.choice("--kernel", {"normal", "lognormal"}, *k));
   }
   if (cl.flag("--no-refine")) o.refine = false;
   if (cl.flag("--keep-end-peaks")) o.reject_end_peaks = false;

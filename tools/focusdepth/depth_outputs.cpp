@@ -45,7 +45,9 @@ std::string threshold_text(const DepthThreshold& t) {
 
 std::string describe(const SweepDepthOptions& o) {
   std::ostringstream s;
-  s << focus_measure_kind_name(o.focus.kind);
+  s << (o.method ? depth_method_name(*o.method) : std::string("default method"));
+  if (o.method == DepthMethod::model) s << " (" << focus_curve_kernel_name(o.model.kernel) << ")";
+  s << ", " << focus_measure_kind_name(o.focus.kind);
   if (o.focus.kind == FocusMeasureKind::vwc) s << " levels " << o.focus.levels << " " << wavelet_name(o.focus.wavelet);
   s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << threshold_text(o.threshold)
     << (o.threshold.kind != DepthThreshold::Kind::none && o.reject_end_peaks ? " + end peaks" : "")

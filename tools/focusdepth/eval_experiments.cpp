@@ -24,13 +24,15 @@ constexpr double kLayerTolerance_m = 1e-4;
 SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan, const SweepDepthOptions& options,
                                  std::uint64_t seed) {
   const SweepRenderer renderer(scene);
+  SweepDepthOptions o = options;
+  if (!o.optics) o.optics = renderer.optics().params();  // the simulated camera is known exactly
   FrameSource frames;
   frames.load = [&](int plane) {
     const auto& p = plan.planes.at(static_cast<std::size_t>(plane - 1));
     return renderer.render(p.distance_m, frame_seed(seed, p.index));
   };
   frames.name = [&](int plane) { return scene.path + ": rendered plane " + std::to_string(plane); };
-  SimulatedRun run{estimate_sweep_depth(static_cast<int>(plan.size()), frames, plan.distances_m(), options),
+  SimulatedRun run{estimate_sweep_depth(static_cast<int>(plan.size()), frames, plan.distances_m(), o),
                    renderer.ground_truth_depth(), renderer.optics()};
   return run;
 }

@@ -32,9 +32,11 @@ std::string dof_text(const DepthOfField& d) {
 
 }  // namespace
 
-int print_checkerboard_table(std::FILE* out, const std::vector<TargetDistanceResult>& results, const RunInfo& info) {
-  std::fprintf(out, "\nCheckerboard (thesis Appendix B, Table B.1): 30 cm board, %zu-plane 5 cm sweep %.2f-%.2f m, %s\n",
-               info.planes, kSweepNearM, kSweepFarM, info.method.c_str());
+int print_checkerboard_table(std::FILE* out, const std::vector<TargetDistanceResult>& results, const RunInfo& info,
+                             ThesisBoardTable table, const std::string& sweep) {
+  const bool b2 = table == ThesisBoardTable::model_b2;
+  std::fprintf(out, "\nCheckerboard (thesis Appendix B, Table %s): 30 cm board, %zu-plane %s %.2f-%.2f m, %s\n",
+               b2 ? "B.2, model fit" : "B.1", info.planes, sweep.c_str(), kSweepNearM, kSweepFarM, info.method.c_str());
   std::fprintf(out, "%-7s | %-17s | %-9s %-11s %-10s %-8s | %-9s %-10s %-10s %-8s | %s\n", "object", "DOF (1 px)",
                "coverage", "avg dist", "std dist", "error", "thesis:cov", "avg", "std", "error", "ours<thesis");
   int better = 0, compared = 0;
@@ -43,7 +45,7 @@ int print_checkerboard_table(std::FILE* out, const std::vector<TargetDistanceRes
     std::fprintf(out, "%4.0f cm | %-17s | %s %s %s %s |", 100 * r.distance_m, dof_text(r.depth_of_field).c_str(),
                  pct(r.stats.coverage).c_str(), cm(r.stats.mean).c_str(), cm(r.stats.stddev).c_str(),
                  pct(r.stats.error).c_str());
-    const ThesisDistanceRow* t = thesis_table_b1_at(r.distance_m);
+    const ThesisDistanceRow* t = b2 ? thesis_table_b2_at(r.distance_m) : thesis_table_b1_at(r.distance_m);
     if (!t) {
       std::fprintf(out, " %-40s |\n", "(no thesis row)");
       continue;
@@ -77,6 +79,40 @@ void print_three_objects_table(std::FILE* out, const std::vector<RoiStats>& obje
                  t.coverage_pct, t.avg_cm, t.std_cm, t.error_pct);
   }
   std::fprintf(out, "whole map coverage %s; %.1f s\n", pct(map_coverage).c_str(), info.seconds);
+}
+
+int print_model_three_objects_table(std::FILE* out, const std::vector<RoiStats>& dense, const RunInfo& dense_info,
+                                    const std::vector<RoiStats>& few, const RunInfo& few_info) {
+  std::fprintf(out, "\nThree objects (thesis Table 3.1), ROI = the object's GT pixels\n");
+  std::fprintf(out, "  ours A: %zu planes, %s (%.1f s)\n  ours B: %zu planes, %s (%.1f s)\n", dense_info.planes,
+               dense_info.method.c_str(), dense_info.seconds, few_info.planes, few_info.method.c_str(),
+               few_info.seconds);
+  std::fprintf(out, "%-10s | %-8s %-10s %-10s %-7s | %-8s %-10s %-10s %-7s | %s\n", "", "Coverage", "Avg", "StanDev",
+               "Error", "Coverage", "Avg", "StanDev", "Error", "B beats thesis model?");
+  const auto thesis = thesis_table_3_1();
+  int beats = 0;
+  for (std::size_t i = 0; i < few.size() && i < dense.size() && i < thesis.size(); ++i) {
+    const auto& t = thesis[i];
+    const auto row = [&](const char* name, double c, double avg_cm, double std_cm, double err, const char* tail) {
+      std::fprintf(out, "%-10s | %7.2f%% %7.2f cm %7.2f cm %6.2f%% | %s\n", name, c, avg_cm, std_cm, err, tail);
+    };
+    char name[32];
+    std::snprintf(name, sizeof name, "Object %.0fm", t.distance_m);
+    const auto& a = dense[i];
+    const auto& b = few[i];
+    const bool ok = 100 * b.coverage >= t.lognormal_coverage_pct && 100 * b.stddev <= t.lognormal_std_cm &&
+                    100 * b.error <= t.lognormal_error_pct;  // NaN compares false: nothing kept is not better
+    beats += ok;
+    std::fprintf(out, "%-10s | %s %s %s %s | %s %s %s %s | %s\n", name, pct(a.coverage).c_str(), cm(a.mean).c_str(),
+                 cm(a.stddev).c_str(), pct(a.error).c_str(), pct(b.coverage).c_str(), cm(b.mean).c_str(),
+                 cm(b.stddev).c_str(), pct(b.error).c_str(), ok ? "yes" : "NO");
+    row("  thesis", t.coverage_pct, t.avg_cm, t.std_cm, t.error_pct, "thesis Heisenberg, 200 frames");
+    row("  thesis", t.lognormal_coverage_pct, t.lognormal_avg_cm, t.lognormal_std_cm, t.lognormal_error_pct,
+        "thesis model (LogNormal), 10 frames");
+  }
+  std::fprintf(out, "B at least as good as the thesis's 10-frame model on every column for %d of %zu objects\n", beats,
+               few.size());
+  return beats;
 }
 
 bool print_hci14_table(std::FILE* out, const std::string& root, const std::vector<Hci14Result>& results,

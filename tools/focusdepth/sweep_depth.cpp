@@ -4,8 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include <variant>
+
 #include "config/config_error.hpp"
 #include "depth/heisenberg_accumulator.hpp"
+#include "depth/log_parabola_accumulator.hpp"
+#include "depth/model_fit_accumulator.hpp"
 
 namespace focusdepth {
 namespace {
@@ -31,6 +35,43 @@ cv::Mat upsample_nearest(const cv::Mat& grid, cv::Size size, int stride) {
 }
 
 namespace {
+
+// The three streaming estimators behind one add/finish/all_in_focus.
+class DepthEstimator {
+ public:
+  DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes, const std::vector<double>& distances_m,
+                 const SweepDepthOptions& o)
+      : impl_(make(method, fm_size, num_planes, distances_m, o)), refine_(o.refine) {}
+  void add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
+    std::visit([&](auto& a) { a.add(plane, fm, frame); }, impl_);
+  }
+  DepthMap finish(const DepthThreshold& t) const {
+    if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) return h->finish(t, refine_);
+    if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) return m->finish(t);
+    return std::get<LogParabolaAccumulator>(impl_).finish(t);
+  }
+  cv::Mat all_in_focus() const {
+    return std::visit([](const auto& a) { return a.all_in_focus(); }, impl_);
+  }
+
+ private:
+  using Impl = std::variant<HeisenbergAccumulator, ModelFitAccumulator, LogParabolaAccumulator>;
+  static Impl make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
+                   const SweepDepthOptions& o) {
+    switch (method) {
+      case DepthMethod::model:  // estimate_sweep_depth has checked that the optics are there
+        return Impl(std::in_place_type<ModelFitAccumulator>, fm_size, n, d, TwoLensOptics(*o.optics), o.model);
+      case DepthMethod::gauss:
+        return Impl(std::in_place_type<LogParabolaAccumulator>, fm_size, n, d);
+      case DepthMethod::heisenberg:
+        break;
+    }
+    return Impl(std::in_place_type<HeisenbergAccumulator>, fm_size, n, d);
+  }
+  Impl impl_;
+  bool refine_;
+};
+
 bool is_end_peak(float peak_index, int num_planes) {
   return std::isfinite(peak_index) && (peak_index <= 1.0f || peak_index >= static_cast<float>(num_planes));
 }
@@ -72,7 +113,25 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   if (num_planes < 1) throw std::invalid_argument("estimate_sweep_depth: a sweep needs at least one plane");
   options.focus.validate();
   auto measure = make_focus_measure(options.focus);
-  std::optional<HeisenbergAccumulator> acc;
+  const DepthMethod method = options.method_for(num_planes, !distances_m.empty());
+  // Checked before any frame is loaded: a model fit without distances or optics, or with fewer frames than it has
+  // parameters, is one clear error and no output.
+  if (method != DepthMethod::heisenberg && distances_m.empty()) {
+    throw InputError("the " + depth_method_name(method) + " method needs the focus distance of every frame; this " +
+                     "sweep has none (use --method heisenberg for frame-index depth)");
+  }
+  if (method == DepthMethod::model) {
+    if (!options.optics) {
+      throw InputError("the model method needs the camera's optics (an optics: block in the sweep, or a "
+                       "calibration); this sweep has none");
+    }
+    if (num_planes < FocusCurveFitter::kParameters + 1) {
+      throw InputError("the model method needs at least " + std::to_string(FocusCurveFitter::kParameters + 1) +
+                       " frames (it fits " + std::to_string(FocusCurveFitter::kParameters) + " parameters per " +
+                       "pixel); this sweep has " + std::to_string(num_planes));
+    }
+  }
+  std::optional<DepthEstimator> acc;
   SweepDepth out;
   out.stride = options.focus.stride;
   out.num_planes = num_planes;
@@ -89,7 +148,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
       t0 = Clock::now();
       if (!acc) {
         out.frame_size = frame.size();
-        acc.emplace(fm.size(), num_planes, distances_m);
+        acc.emplace(method, fm.size(), num_planes, distances_m, options);
       }
       acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
       acc_ms += ms_since(t0);
@@ -98,7 +157,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
     }
   }
   auto t0 = Clock::now();
-  out.grid = acc->finish(options.threshold, options.refine);
+  out.grid = acc->finish(options.threshold);
   if (options.reject_end_peaks && options.threshold.kind != DepthThreshold::Kind::none)
     reject_sweep_end_peaks(out.grid, num_planes);
   out.timings.finish = ms_since(t0);

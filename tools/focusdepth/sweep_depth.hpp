@@ -5,12 +5,16 @@
 #include <opencv2/core.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "depth/depth_map.hpp"
+#include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
+#include "depth/focus_curve_fitter.hpp"
 #include "focus/focus_measure.hpp"
+#include "optics/optics_params.hpp"
 
 namespace focusdepth {
 
@@ -23,6 +27,14 @@ struct SweepDepthOptions {
   // so the surface may lie outside it (a wall beyond the far plane), or the "peak" is the defocus spread of an edge
   // into a flat region, which grows toward the sweep's end.
   bool reject_end_peaks = true;
+  // The estimator; empty = default_depth_method(number of planes, distances given, optics given). model and gauss need focus distances, model also
+  // the optics (the sweep's optics block, or the scene's); without them estimate_sweep_depth throws InputError.
+  std::optional<DepthMethod> method;
+  FocusCurveFitOptions model;
+  std::optional<OpticsParams> optics;
+  DepthMethod method_for(int num_planes, bool has_distances) const {
+    return method.value_or(default_depth_method(num_planes, has_distances, optics.has_value()));
+  }
 };
 
 struct SweepDepthTimings {  // milliseconds

@@ -1,7 +1,7 @@
 #pragma once
 // Published figures that `focusdepth eval` prints beside its own, as data.
 // Source: I. (MIT MEng thesis, 2016) in /work/shared/reference/000_67a4d073d807fdd7.txt — Appendix B Table B.1
-// (Heisenberg depth uncertainty, 30 cm checkerboard, 1–8 m) and Table 3.1 (three objects at 1, 2, 4 m). HCI14
+// (Heisenberg depth uncertainty, 30 cm checkerboard, 1–8 m), Table B.2 (the same, model fit) and Table 3.1 (three objects at 1, 2, 4 m). HCI14
 // peers: the project brief's measured means over the 7 HCI14 scenes at full coverage.
 #include <span>
 
@@ -12,6 +12,9 @@ struct ThesisDistanceRow {
 };
 std::span<const ThesisDistanceRow> thesis_table_b1();  // ascending distance
 const ThesisDistanceRow* thesis_table_b1_at(double distance_m);  // nullptr when the thesis has no row there
+// Table B.2: the same board, model fit with the LogNormal kernel on 40 variable-interval frames.
+std::span<const ThesisDistanceRow> thesis_table_b2();
+const ThesisDistanceRow* thesis_table_b2_at(double distance_m);
 
 struct ThesisObjectRow {
   double distance_m;

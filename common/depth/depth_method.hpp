@@ -1,0 +1,42 @@
+#pragma once
+// Which estimator turns a sweep's focus curves into depth:
+//   heisenberg  argmax + Heisenberg uncertainty (§3.2.1), HeisenbergAccumulator: for dense sweeps;
+//   model       per-pixel fit of the focus-curve model (§3.3.4), ModelFitAccumulator: needs distances and optics;
+//   gauss       closed-form weighted log-parabola over all frames, LogParabolaAccumulator: needs distances.
+// The default depends on the frame count: below kModelDefaultBelowPlanes planes the plane spacing is wider than the
+// focus response, so the argmax's quantisation dominates and the model wins (measured with `focusdepth eval
+// --method`, see the issue-4 report); with dense sweeps Heisenberg is as accurate and far cheaper. A sweep without
+// focus distances or optics can only run Heisenberg (in frame-index units), so that is its default; asking for
+// model or gauss explicitly on such a sweep is an error, never a silently different method.
+#include <string>
+
+#include "config/config_error.hpp"
+
+namespace focusdepth {
+
+enum class DepthMethod { heisenberg, model, gauss };
+
+inline constexpr int kModelDefaultBelowPlanes = 60;
+
+inline DepthMethod default_depth_method(int num_planes, bool has_distances, bool has_optics) {
+  const bool model_can_run = has_distances && has_optics && num_planes >= 5;
+  return model_can_run && num_planes < kModelDefaultBelowPlanes ? DepthMethod::model : DepthMethod::heisenberg;
+}
+
+inline DepthMethod parse_depth_method(const std::string& name) {
+  if (name == "heisenberg") return DepthMethod::heisenberg;
+  if (name == "model") return DepthMethod::model;
+  if (name == "gauss") return DepthMethod::gauss;
+  throw InputError("depth method '" + name + "' is not one of heisenberg, model, gauss");
+}
+
+inline std::string depth_method_name(DepthMethod m) {
+  switch (m) {
+    case DepthMethod::heisenberg: return "heisenberg";
+    case DepthMethod::model: return "model";
+    case DepthMethod::gauss: return "gauss";
+  }
+  return "heisenberg";
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,99 @@
+// Speed of the few-frame depth methods (issue 4): one per-pixel model fit on one core, and a 320×240 map from a
+// 10-frame depth-of-field-stepped sweep on 2 threads (goal < 50 ms, to keep pace with a 10-frame sweep at 751 fps
+// once pipelined), against the closed-form log-parabola baseline.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core/utility.hpp>
+
+#include <random>
+
+#include "depth/log_parabola_accumulator.hpp"
+#include "depth/model_fit_accumulator.hpp"
+#include "optics/focal_sweep_plan.hpp"
+
+using namespace focusdepth;
+
+namespace {
+
+std::vector<double> ten_frames() {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
+}
+
+// A 320×240 sweep: 70 % of the cells see a surface at a random depth of the sweep (the normal model plus 2 % noise),
+// 30 % are untextured noise, as a road scene's sky and tarmac.
+std::vector<cv::Mat> synthetic_sweep(const std::vector<double>& planes, FocusCurveKernel kernel) {
+  const FocusCurveModel model(BlurProfile::from_optics(TwoLensOptics()), kernel);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.11, 1.9), w(1.0, 4.0), pick(0, 1);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const cv::Size size(320, 240);
+  std::vector<cv::Mat> maps(planes.size());
+  for (auto& m : maps) m.create(size, CV_32F);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      const bool textured = pick(rng) < 0.7;
+      const FocusCurveParams p{u(rng), w(rng), textured ? 1.0 : 0.0, 0.3};
+      for (std::size_t k = 0; k < planes.size(); ++k) {
+        maps[k].at<float>(y, x) = static_cast<float>(std::max(0.0, model.evaluate(1.0 / planes[k], p) + noise(rng)));
+      }
+    }
+  }
+  return maps;
+}
+
+void BM_FitOneCurve(benchmark::State& state) {
+  const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
+  const auto planes = ten_frames();
+  FocusCurveFitOptions o;
+  o.kernel = kernel;
+  const FocusCurveFitter fitter(TwoLensOptics(), planes, o);
+  const auto maps = synthetic_sweep(planes, kernel);
+  std::vector<std::vector<double>> curves(4096, std::vector<double>(planes.size()));
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    for (std::size_t k = 0; k < planes.size(); ++k) curves[i][k] = maps[k].at<float>(static_cast<int>(i / 320), static_cast<int>(i % 320));
+  }
+  std::size_t i = 0, accepted = 0, iterations = 0;
+  for (auto _ : state) {
+    const FocusCurveFit f = fitter.fit(curves[i++ % curves.size()]);
+    accepted += f.accepted;
+    iterations += static_cast<std::size_t>(f.iterations);
+    benchmark::DoNotOptimize(f);
+  }
+  state.SetLabel(focus_curve_kernel_name(kernel));
+  state.counters["accepted"] = static_cast<double>(accepted) / static_cast<double>(state.iterations());
+  state.counters["lm_iterations"] = static_cast<double>(iterations) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FitOneCurve)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_ModelMap320x240(benchmark::State& state) {
+  const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  const auto planes = ten_frames();
+  const auto maps = synthetic_sweep(planes, kernel);
+  FocusCurveFitOptions o;
+  o.kernel = kernel;
+  ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+  for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+  for (auto _ : state) {
+    const DepthMap m = acc.finish(DepthThreshold{});
+    benchmark::DoNotOptimize(m.coverage);
+    state.counters["coverage"] = m.coverage;
+  }
+  state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads");
+}
+BENCHMARK(BM_ModelMap320x240)->Args({0, 2})->Args({1, 2})->Args({0, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_LogParabolaMap320x240(benchmark::State& state) {
+  const auto planes = ten_frames();
+  const auto maps = synthetic_sweep(planes, FocusCurveKernel::normal);
+  LogParabolaAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes);
+  for (auto _ : state) {
+    acc.reset();
+    for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+    const DepthMap m = acc.finish(DepthThreshold{});
+    benchmark::DoNotOptimize(m.coverage);
+  }
+}
+BENCHMARK(BM_LogParabolaMap320x240)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
