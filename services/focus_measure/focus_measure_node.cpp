@@ -1,5 +1,6 @@
 #include "focus_measure_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -115,11 +116,15 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
   }
   if (measure_writer_->publish(out_)) {
     health_.count_published();
-    // Backpressure: FocusMeasure's writer keeps the last few samples only, so a depth_fit that falls behind would
-    // lose measures. Waiting for its acknowledgment holds this worker (and, through WorkerStatus, the frame source)
-    // back instead; the bound keeps a dead depth_fit from stopping the worker for good.
-    if (!measure_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500))) {
-      health_.error(label + ": FocusMeasure not acknowledged within 500 ms");
+    // Backpressure: FocusMeasure's writer keeps its last history_depth samples only, so a depth_fit that falls that
+    // far behind would lose measures. Every half history this worker waits for the acknowledgments, which holds it
+    // (and, through WorkerStatus, the frame source) back instead; waiting after every sample would cost a heartbeat
+    // period each time. The bound keeps a dead depth_fit from stopping the worker for good.
+    if (++unacknowledged_ >= std::max(1, topic::kFocusMeasure.history_depth / 2)) {
+      unacknowledged_ = 0;
+      if (!measure_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500))) {
+        health_.error(label + ": FocusMeasure not acknowledged within 500 ms");
+      }
     }
   } else {
     health_.error(label + ": FocusMeasure not accepted by DDS");

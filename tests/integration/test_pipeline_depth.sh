@@ -24,7 +24,7 @@ grep -q "depth maps 3 complete, 0 incomplete, 0 missing; frames lost 0" "$FD_TMP
 # both must match the ground truth inside the sweep's range (the backdrop at 12 m is beyond the 10 m far plane).
 THRESHOLD=$(sed -n '/^depth_fit:/,/^[a-z]/s/^  threshold: *\([^ ]*\).*/\1/p' "$CONFIG")
 [[ -n $THRESHOLD ]] || fd_fail "no depth_fit.threshold in $CONFIG"
-"$CLI" depth "$FD_TMP/sweep/sweep.yaml" -o "$FD_TMP/offline" --threshold "$THRESHOLD" --keep-end-peaks >/dev/null \
+"$CLI" depth "$FD_TMP/sweep/sweep.yaml" -o "$FD_TMP/offline" --method heisenberg --threshold "$THRESHOLD" --keep-end-peaks >/dev/null \
   || fd_fail "offline depth failed"
 /usr/bin/python3 - "$FD_TMP/maps/depth_3.tiff" "$FD_TMP/offline/depth.tiff" "$FD_TMP/sweep/gt_depth.tiff" <<'PY' \
   || fd_fail "DDS depth map wrong"
