@@ -23,7 +23,7 @@ struct BlurProfile {
   // s and κ from the eq. 3.25 constants directly: β [dpt], D1, D2 [m], R/d (aperture radius over pixel pitch).
   // Templated so that the calibration can differentiate through it.
   template <typename T>
-  static void constants(const T& beta_dpt, double d1_m, double d2_m, const T& r_over_d, T* scale, T* asymmetry) {
+  static void constants(const T& beta_dpt, double d1_m, const T& d2_m, const T& r_over_d, T* scale, T* asymmetry) {
     const T m = d2_m * beta_dpt - 1.0;  // D2β − 1 (> 0 for a real intermediate image)
     *scale = r_over_d * d1_m / (m * m);
     *asymmetry = d2_m / m;

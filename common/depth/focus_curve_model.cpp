@@ -23,15 +23,8 @@ FocusCurveModel::KernelValue FocusCurveModel::kernel(double plane_dpt, double u,
   // dq/du = −(dσ²/dΔ)/w² (dΔ/du = −1); dq/dw = −2q/w.
   const double dq_du = -blur_.squared_derivative(delta) * inv_w2;
   const double dq_dw = -2.0 * q / w;
-  double g, dg_dq;
-  if (kernel_ == FocusCurveKernel::normal) {
-    g = 1.0 / (1.0 + q);
-    dg_dq = -g * g;
-  } else {
-    const double l = std::log1p(q);
-    g = std::exp(-0.5 * l * l);
-    dg_dq = -g * l / (1.0 + q);
-  }
+  const double g = kernel_of_q(kernel_, q);
+  const double dg_dq = kernel_ == FocusCurveKernel::normal ? -g * g : -g * std::log1p(q) / (1.0 + q);
   return {g, dg_dq * dq_du, dg_dq * dq_dw};
 }
 

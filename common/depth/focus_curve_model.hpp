@@ -16,6 +16,7 @@
 // Both are asymmetric in distance and in diopters through σ (eq. 3.25's 1 + κΔ), not through the kernel.
 // Free parameters per pixel: inverse distance u = 1/o (diopters: blur is nearly symmetric there, so the fit is well
 // conditioned), w, a, b. The optics (s, κ) are fixed by calibration.
+#include <cmath>
 #include <string>
 
 #include "depth/blur_profile.hpp"
@@ -45,6 +46,16 @@ class FocusCurveModel {
     double g, dg_du, dg_dw;
   };
   KernelValue kernel(double plane_dpt, double inverse_distance_dpt, double width_px) const;
+
+  // g as a function of q = σ²/w², templated so that the calibration's automatic derivatives go through it.
+  template <typename T>
+  static T kernel_of_q(FocusCurveKernel kernel, const T& q) {
+    using std::exp;
+    using std::log;
+    if (kernel == FocusCurveKernel::normal) return T(1.0) / (T(1.0) + q);
+    const T l = log(T(1.0) + q);
+    return exp(T(-0.5) * l * l);
+  }
 
   // a·g + b.
   double evaluate(double plane_dpt, const FocusCurveParams& p) const {

@@ -30,7 +30,7 @@ TEST(BlurProfile, ConstantsFromTheOpticsEquationsAgreeWithTheSampledOnes) {
   const TwoLensOptics optics(p);
   const BlurProfile sampled = BlurProfile::from_optics(optics);
   double s = 0, k = 0;
-  BlurProfile::constants(optics.beta_dpt(), p.sensor_distance_mm * 1e-3, p.lens_separation_mm * 1e-3,
+  BlurProfile::constants(optics.beta_dpt(), p.sensor_distance_mm * 1e-3, double{p.lens_separation_mm * 1e-3},
                          p.aperture_radius_mm * 1e-3 / (p.pixel_pitch_um * 1e-6), &s, &k);
   EXPECT_NEAR(s, sampled.scale_px_per_dpt, 1e-9 * s);
   EXPECT_NEAR(k, sampled.asymmetry_m, 1e-9);

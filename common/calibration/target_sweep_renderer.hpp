@@ -1,0 +1,20 @@
+#pragma once
+// Calibration sweeps from the simulator: a scene's target layer moved to each distance, rendered through a list of
+// lens powers (what a lens would be driven to) and scored by the focus measure. What a checkerboard on a rail gives
+// on real hardware (§3.4.1), with known ground truth optics.
+#include <vector>
+
+#include "calibration/target_sweep.hpp"
+#include "focus/focus_measure.hpp"
+#include "sim/scene.hpp"
+
+namespace focusdepth {
+
+// The target mask is where the ground-truth depth is the target (sampled at each focus cell's first pixel).
+// `optics` are the TRUE optics the frames are rendered with. Throws as Scene::set_layer_distance and the renderer.
+std::vector<TargetSweep> render_target_sweeps(const Scene& scene, std::size_t target_layer,
+                                              const std::vector<double>& distances_m,
+                                              const std::vector<double>& lens_power_dpt, const OpticsParams& optics,
+                                              const FocusMeasureParams& focus, std::uint64_t seed);
+
+}  // namespace focusdepth
