@@ -19,6 +19,9 @@ class LensTransport {
   virtual std::size_t read(std::span<std::uint8_t> out, std::chrono::milliseconds timeout) = 0;
   // Drops whatever the device sent that nobody read (a late or corrupt reply), so the next exchange starts clean.
   virtual void discard_input() = 0;
+  // False once the device is known to be gone (a hang-up on the port), without sending anything: lets a service
+  // notice an unplugged lens between commands. Transports that cannot tell without an exchange say true.
+  virtual bool link_up() const { return true; }
   // "serial /dev/ttyACM0" — for messages.
   virtual std::string describe() const = 0;
 };

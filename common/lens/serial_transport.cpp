@@ -90,6 +90,11 @@ std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::mill
   return got;
 }
 
+bool SerialTransport::link_up() const {
+  pollfd p{fd_, 0, 0};  // no events asked: hang-up and error are always reported
+  return ::poll(&p, 1, 0) >= 0 && !(p.revents & (POLLHUP | POLLERR | POLLNVAL));
+}
+
 void SerialTransport::discard_input() {
   ::tcflush(fd_, TCIFLUSH);
   // tcflush drops what the kernel holds; bytes still on their way (a late reply) are drained for a moment too.

@@ -18,6 +18,7 @@ class SerialTransport : public LensTransport {
   void write(std::span<const std::uint8_t> bytes) override;
   std::size_t read(std::span<std::uint8_t> out, std::chrono::milliseconds timeout) override;
   void discard_input() override;
+  bool link_up() const override;  // no POLLHUP/POLLERR on the port (a pulled USB cable or a closed pty hangs up)
   std::string describe() const override { return "serial " + device_; }
 
  private:

@@ -4,7 +4,7 @@
 #include <limits>
 #include <thread>
 
-#include "lens/serial_transport.hpp"
+#include "lens/lens_discovery.hpp"
 
 namespace focusdepth {
 
@@ -43,7 +43,7 @@ LensDriverOptions LensControlConfig::driver_options() const {
 
 LensControlCore::LensControlCore(LensControlConfig config, TransportFactory open, Sleeper sleep)
     : config_(std::move(config)), open_(std::move(open)), sleep_(std::move(sleep)) {
-  if (!open_) open_ = [](const std::string& device) { return std::make_unique<SerialTransport>(device); };
+  if (!open_) open_ = [](const std::string& device) { return open_lens_transport(device); };
   if (!sleep_) sleep_ = [](std::chrono::duration<double> d) { std::this_thread::sleep_for(d); };
 }
 
@@ -110,6 +110,14 @@ LensApplyResult LensControlCore::apply(double target_dpt) {
     drop_session(e);
   }
   return r;
+}
+
+bool LensControlCore::check_link() {
+  if (!connected()) return false;
+  if (transport_->link_up()) return true;
+  drop_session(LensError(LensErrorKind::not_connected,
+                         "lens " + transport_->describe() + ": link lost (device unplugged or port closed)"));
+  return false;
 }
 
 std::optional<double> LensControlCore::read_temperature_c() {

@@ -16,7 +16,7 @@
 namespace focusdepth {
 
 struct LensControlConfig {
-  std::string device;                        // serial device path (e.g. /dev/ttyACM0, or the emulator's pty)
+  std::string device;                        // serial path (/dev/ttyACM0, the emulator's pty), usb[:SERIAL] or auto
   std::optional<LensFirmware> firmware;      // nullopt: "auto", take the device's word
   double temperature_lower_c = 20.0;
   double temperature_upper_c = 60.0;
@@ -45,7 +45,7 @@ class LensControlCore {
   using TransportFactory = std::function<std::unique_ptr<LensTransport>(const std::string& device)>;
   using Sleeper = std::function<void(std::chrono::duration<double>)>;
 
-  // Default factory: SerialTransport; default sleeper: std::this_thread::sleep_for.
+  // Default factory: open_lens_transport (a serial path, usb[:SERIAL] or auto); default sleeper: sleep_for.
   explicit LensControlCore(LensControlConfig config, TransportFactory open = {}, Sleeper sleep = {});
 
   // Opens the device and runs the session start-up; on failure keeps the message in last_error() and returns false.
@@ -59,6 +59,9 @@ class LensControlCore {
   // that answers with bad CRCs is bad_reply, a missing one not_connected). A timeout or lost device drops the session, so
   // the next call (or reconnect()) starts with a fresh handshake.
   LensApplyResult apply(double target_dpt);
+  // Between commands: true while the session is up and its transport sees no hang-up. A lost link drops the
+  // session (last_error() says so, kind not_connected), so the loss is known before the next command fails.
+  bool check_link();
   // Reads the temperature; nullopt on failure (last_error() says why).
   std::optional<double> read_temperature_c();
   const LensControlConfig& config() const { return config_; }

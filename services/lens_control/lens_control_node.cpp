@@ -99,12 +99,24 @@ void LensControlNode::housekeeping() {
   }
 }
 
+bool LensControlNode::link_lost() {
+  std::lock_guard lock(core_mutex_);
+  if (!core_.connected() || core_.check_link()) return false;
+  std::cerr << "lens_control: " << core_.last_error() << std::endl;
+  health_.error(core_.last_error());
+  health_.set_state(msg::HEALTH_FAILED);
+  health_.publish_now();
+  return true;
+}
+
 void LensControlNode::run(const std::atomic<bool>& stop) {
   using clock = std::chrono::steady_clock;
   const auto health_period = std::chrono::duration<double>(core_.config().health_period_s);
   const auto reconnect_period = std::chrono::duration<double>(core_.config().reconnect_period_s);
   auto next = clock::now();
   while (!stop) {
+    // A pulled cable is news at once (the port hangs up), not at the next heartbeat or command.
+    if (link_lost()) next = clock::now() + std::chrono::duration_cast<clock::duration>(reconnect_period);
     if (clock::now() >= next) {
       housekeeping();
       const bool up = [&] {

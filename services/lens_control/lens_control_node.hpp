@@ -16,12 +16,14 @@ msg::LensStatus to_lens_status(const std::optional<LensErrorKind>& error);
 class LensControlNode {
  public:
   LensControlNode(const DdsSettings& dds, LensControlCore& core);
-  // Reconnects and polls temperature every period until `stop` is set; returns then.
+  // Watches the link (every 20 ms), reconnects and polls temperature every period until `stop` is set; returns then.
   void run(const std::atomic<bool>& stop);
 
  private:
   void on_command(const msg::LensCommand& command);
   void housekeeping();
+  // Checks the link between commands; on a loss reports it (ServiceHealth FAILED, published now) and returns true.
+  bool link_lost();
 
   LensControlCore& core_;
   std::mutex core_mutex_;  // commands (listener thread) and housekeeping (run) share the device

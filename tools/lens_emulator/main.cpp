@@ -1,6 +1,8 @@
 // lens_emulator: an Optotune Lens Driver 4 on a pseudo-terminal, for running lens_control and the demo without
 // hardware. Prints the device path (the pty's slave side) as its first stdout line, then serves the protocol
-// (common/lens/emulated_lens.hpp) until SIGINT/SIGTERM. SIGUSR1 toggles silence (a hung device).
+// (common/lens/emulated_lens.hpp) until SIGINT/SIGTERM. SIGUSR1 toggles silence (a hung device); SIGUSR2 pulls
+// and re-plugs the cable (the pty goes away, then a new one appears; --link PATH keeps a stable name for it, as
+// /dev/serial/by-id does for a real Lens Driver).
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
@@ -22,11 +24,13 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 volatile std::sig_atomic_t g_toggle_silence = 0;
+volatile std::sig_atomic_t g_toggle_plug = 0;
 
 const char* kUsage =
     "usage: lens_emulator [--firmware A|B|C|E|F] [--min-dpt D] [--max-dpt D] [--temperature C]\n"
-    "                     [--settle-ms MS] [--serial ID] [--bad-crc-every N] [--silent-after N]\n"
-    "Prints the emulated device's path on the first line of stdout. SIGUSR1 toggles silence.\n";
+    "                     [--settle-ms MS] [--serial ID] [--bad-crc-every N] [--silent-after N] [--link PATH]\n"
+    "Prints the emulated device's path on the first line of stdout (PATH with --link, a symlink to the pty).\n"
+    "SIGUSR1 toggles silence; SIGUSR2 unplugs / re-plugs the device.\n";
 
 double to_double(const std::string& key, const std::string& v) {
   std::size_t used = 0;
@@ -46,9 +50,15 @@ int to_int(const std::string& key, const std::string& v) {
   return static_cast<int>(d);
 }
 
-focusdepth::EmulatedLensConfig parse(int argc, char** argv) {
+struct Options {
+  focusdepth::EmulatedLensConfig lens;
+  std::string link;  // a symlink kept pointing at the current pty ("" = none)
+};
+
+Options parse(int argc, char** argv) {
   using focusdepth::EmulatedLensConfig;
-  EmulatedLensConfig c;
+  Options o;
+  EmulatedLensConfig& c = o.lens;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (key == "--help" || key == "-h") {
@@ -77,6 +87,9 @@ focusdepth::EmulatedLensConfig parse(int argc, char** argv) {
     } else if (key == "--bad-crc-every") {
       c.bad_crc_every = to_int(key, v);
       if (c.bad_crc_every < 0) throw std::invalid_argument("--bad-crc-every: must be >= 0");
+    } else if (key == "--link") {
+      if (v.empty()) throw std::invalid_argument("--link: needs a path");
+      o.link = v;
     } else if (key == "--silent-after") {
       c.silent_after = to_int(key, v);
       if (c.silent_after < 0) throw std::invalid_argument("--silent-after: must be >= 0");
@@ -88,32 +101,59 @@ focusdepth::EmulatedLensConfig parse(int argc, char** argv) {
   // The range must be encodable for the chosen firmware, as the device's replies carry it.
   focusdepth::encode_focal_power(c.min_dpt, c.firmware);
   focusdepth::encode_focal_power(c.max_dpt, c.firmware);
-  return c;
+  return o;
 }
+
+// The device side of one "cable": a raw pty whose slave this process keeps open (with no slave open, reads on the
+// master fail with EIO), named by the --link symlink if there is one (replaced atomically on re-plug).
+struct Pty {
+  int master = -1, slave = -1;
+  std::string name;
+
+  bool open(const std::string& link) {
+    char path[256];
+    if (openpty(&master, &slave, path, nullptr, nullptr) != 0) return false;
+    name = path;
+    termios tio{};
+    tcgetattr(master, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(master, TCSANOW, &tio);
+    if (!link.empty()) {
+      const std::string staged = link + ".new";
+      ::unlink(staged.c_str());
+      if (::symlink(path, staged.c_str()) != 0 || ::rename(staged.c_str(), link.c_str()) != 0) return false;
+    }
+    return true;
+  }
+  // Unplugged: the host's open port sees a hang-up, and the name is gone.
+  void close(const std::string& link) {
+    if (!link.empty()) ::unlink(link.c_str());
+    if (slave >= 0) ::close(slave);
+    if (master >= 0) ::close(master);
+    master = slave = -1;
+  }
+  bool is_open() const { return master >= 0; }
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  focusdepth::EmulatedLensConfig config;
+  Options options;
   try {
-    config = parse(argc, argv);
+    options = parse(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "lens_emulator: " << e.what() << "\n" << kUsage;
     return 2;
   }
+  const focusdepth::EmulatedLensConfig& config = options.lens;
 
-  int master = -1, slave = -1;
-  char name[256];
-  if (openpty(&master, &slave, name, nullptr, nullptr) != 0) {
-    std::cerr << "lens_emulator: openpty failed: " << std::strerror(errno) << "\n";
+  Pty pty;
+  if (!pty.open(options.link)) {
+    std::cerr << "lens_emulator: cannot create the pty" << (options.link.empty() ? "" : " or " + options.link) << ": "
+              << std::strerror(errno) << "\n";
     return 1;
   }
-  termios tio{};
-  tcgetattr(master, &tio);
-  cfmakeraw(&tio);
-  tcsetattr(master, TCSANOW, &tio);
-  // The slave stays open here for the emulator's life: with no slave open, reads on the master fail with EIO.
-  std::printf("%s\n", name);
+  std::printf("%s\n", options.link.empty() ? pty.name.c_str() : options.link.c_str());
   std::fflush(stdout);
 
   struct sigaction sa {};
@@ -122,11 +162,13 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   sa.sa_handler = [](int) { g_toggle_silence = 1; };
   sigaction(SIGUSR1, &sa, nullptr);
+  sa.sa_handler = [](int) { g_toggle_plug = 1; };
+  sigaction(SIGUSR2, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
   focusdepth::EmulatedLens lens(config);
   std::cerr << "lens_emulator: firmware " << focusdepth::to_letter(config.firmware) << ", " << config.min_dpt
-            << ".." << config.max_dpt << " dpt, serving on " << name << std::endl;
+            << ".." << config.max_dpt << " dpt, serving on " << pty.name << std::endl;
   std::uint8_t buf[512];
   while (!g_stop) {
     if (g_toggle_silence) {
@@ -134,22 +176,36 @@ int main(int argc, char** argv) {
       lens.set_silent(!lens.silent());
       std::cerr << "lens_emulator: " << (lens.silent() ? "silent" : "answering") << std::endl;
     }
-    pollfd p{master, POLLIN, 0};
+    if (g_toggle_plug) {
+      g_toggle_plug = 0;
+      if (pty.is_open()) {
+        pty.close(options.link);
+        std::cerr << "lens_emulator: unplugged" << std::endl;
+      } else if (pty.open(options.link)) {
+        std::cerr << "lens_emulator: plugged in on " << pty.name << std::endl;
+      } else {
+        std::cerr << "lens_emulator: re-plug failed: " << std::strerror(errno) << std::endl;
+      }
+    }
+    if (!pty.is_open()) {
+      poll(nullptr, 0, 20);
+      continue;
+    }
+    pollfd p{pty.master, POLLIN, 0};
     const int r = poll(&p, 1, 50);
     if (r <= 0) continue;
-    const ssize_t n = read(master, buf, sizeof buf);
+    const ssize_t n = read(pty.master, buf, sizeof buf);
     if (n <= 0) continue;
     const focusdepth::LensBytes reply = lens.receive(std::span(buf, static_cast<std::size_t>(n)));
     std::size_t done = 0;
     while (done < reply.size()) {
-      const ssize_t w = write(master, reply.data() + done, reply.size() - done);
+      const ssize_t w = write(pty.master, reply.data() + done, reply.size() - done);
       if (w <= 0) break;
       done += static_cast<std::size_t>(w);
     }
   }
   std::cerr << "lens_emulator: " << lens.commands() << " commands, " << lens.bad_crcs() << " bad CRC dropped, "
             << lens.discarded_bytes() << " bytes discarded" << std::endl;
-  close(slave);
-  close(master);
+  pty.close(options.link);
   return 0;
 }
