@@ -12,7 +12,7 @@ file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_camera.cpp
                        ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sweep_modes.cpp)
 list(REMOVE_ITEM cmd_sources ${device_cmd_sources})
-fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli Threads::Threads)
+fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli focusdepth_calibration Threads::Threads)
 # `eval` finds deploy/scenes and ../shared/data/hci14 from the source tree when run from anywhere.
 target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET focusdepth_dds)
