@@ -37,13 +37,14 @@ struct CurveCost {
   const double* y;  // normalised focus values
   int n;
   double u_lo, u_span, w_lo, w_span;
+  double fixed_w;  // > 0: w is this, its parameter inert
 
   int NumResiduals() const { return n; }
 
   bool operator()(const double* p, double* r, double* jacobian) const {
     const double su = sigmoid(p[0]), sw = sigmoid(p[1]);
-    const double u = u_lo + u_span * su, w = w_lo + w_span * sw;
-    const double du_dz = u_span * su * (1.0 - su), dw_dz = w_span * sw * (1.0 - sw);
+    const double u = u_lo + u_span * su, w = fixed_w > 0 ? fixed_w : w_lo + w_span * sw;
+    const double du_dz = u_span * su * (1.0 - su), dw_dz = fixed_w > 0 ? 0.0 : w_span * sw * (1.0 - sw);
     const double a = p[2], b = p[3];
     for (int k = 0; k < n; ++k) {
       const auto g = model->kernel(x[k], u, w);
@@ -65,7 +66,7 @@ struct CurveCost {
 
 struct FocusCurveFitter::Workspace {
   ceres::TinySolver<CurveCost> solver;
-  std::vector<double> y;
+  std::vector<double> y, sorted;
 };
 
 FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
@@ -78,6 +79,7 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
   o.max_iterations = section.get<int>("max_iterations", o.max_iterations, {1, 1000});
   o.min_explained = section.get<double>("min_explained", o.min_explained, {0.0, 1.0});
   o.min_snr = section.get<double>("min_snr", o.min_snr, {0.0, 1e6});
+  o.shared_width = section.get<bool>("shared_width", o.shared_width);
   o.max_stderr_dof = section.get<double>("max_stderr_dof", o.max_stderr_dof, {0.0, 1e6});
   section.finish();
   return o;
@@ -144,6 +146,22 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   mean /= n;
   const double floor = *std::min_element(ws.y.begin(), ws.y.end());
 
+  // Pre-screen: the peak's height over the median, in robust noise units (1.4826·MAD). Most samples of a few-frame
+  // curve are floor, so for a surface this is close to the fit's snr; a noise curve's maximum stands ~1.5 units
+  // high. Curves below half the acceptance snr are rejected without a fit (they are most cells of a road scene).
+  ws.sorted.assign(ws.y.begin(), ws.y.end());
+  const auto mid = ws.sorted.begin() + n / 2;
+  std::nth_element(ws.sorted.begin(), mid, ws.sorted.end());
+  const double median = *mid;
+  for (auto& v : ws.sorted) v = std::abs(v - median);
+  std::nth_element(ws.sorted.begin(), mid, ws.sorted.end());
+  const double mad = 1.4826 * *mid;
+  if (1.0 - median < 0.5 * options_.min_snr * mad) {
+    out.params.inverse_distance_dpt = kNaN;
+    out.snr = mad > 0 ? (1.0 - median) / mad : 0.0;
+    return out;
+  }
+
   out = solve_from(ws, peak, mean, floor, initial_dpt);
   if (out.accepted || (!out.at_bound && out.explained >= options_.min_explained)) return out;
   // A second start, half-way from the plane nearest the first start toward its higher neighbour: the cost has a
@@ -169,7 +187,8 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
   const int n = static_cast<int>(plane_dpt_.size());
   FocusCurveFit out;
   const double u_span = u_hi_ - u_lo_, w_span = options_.max_width_px - options_.min_width_px;
-  const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span};
+  const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span,
+                       options_.fixed_width_px};
   // Start: the peak at initial_dpt, as wide as the blur one plane gap away (the curve's half width then falls
   // between samples), at least 1 px.
   const std::size_t nearest = nearest_plane(initial_dpt);
@@ -185,14 +204,16 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
   Eigen::Vector4d p(logit((u0 - u_lo_) / u_span), logit((w0 - options_.min_width_px) / w_span),
                     1.0 - floor, floor);
   ws.solver.options.max_num_iterations = options_.max_iterations;
-  ws.solver.options.function_tolerance = 1e-10;
-  ws.solver.options.parameter_tolerance = 1e-8;
+  // Absolute tolerances on the normalised curve (peak 1): a cost change of 1e-8 is far below the noise's ~1e-3.
+  ws.solver.options.function_tolerance = 1e-8;
+  ws.solver.options.parameter_tolerance = 1e-6;
   const auto& summary = ws.solver.Solve(cost, &p);
   out.iterations = summary.iterations;
 
   const double tu = sigmoid(p[0]);
   out.params.inverse_distance_dpt = u_lo_ + u_span * tu;
-  out.params.width_px = options_.min_width_px + w_span * sigmoid(p[1]);
+  out.params.width_px =
+      options_.fixed_width_px > 0 ? options_.fixed_width_px : options_.min_width_px + w_span * sigmoid(p[1]);
   out.params.gain = p[2] * peak;
   out.params.offset = p[3] * peak;
   out.at_bound = tu < kBoundMargin || tu > 1.0 - kBoundMargin;
@@ -207,15 +228,17 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
     const double r = p[2] * g.g + p[3] - ws.y[k];
     ssr += r * r;
     sst += (ws.y[k] - mean) * (ws.y[k] - mean);
-    const Eigen::Vector4d j(p[2] * g.dg_du, p[2] * g.dg_dw, g.g, 1.0);
+    const Eigen::Vector4d j(p[2] * g.dg_du, options_.fixed_width_px > 0 ? 0.0 : p[2] * g.dg_dw, g.g, 1.0);
     jtj.noalias() += j * j.transpose();
   }
   out.rms_residual = std::sqrt(ssr / n);
   out.explained = sst > 0 ? std::max(0.0, 1.0 - ssr / sst) : 0.0;
-  const Eigen::Matrix4d cov = jtj.ldlt().solve(Eigen::Matrix4d::Identity());
   const double noise = std::sqrt(ssr / (n - kParameters));
   out.snr = noise > 0 ? p[2] * sampled_peak / noise : std::numeric_limits<double>::infinity();
-  const double var_u = noise * noise * cov(0, 0);
+  // With w fixed its row and column are zero: invert the other three.
+  Eigen::Matrix4d jtj_used = jtj;
+  if (options_.fixed_width_px > 0) jtj_used(1, 1) = 1.0;
+  const double var_u = noise * noise * jtj_used.ldlt().solve(Eigen::Matrix4d::Identity())(0, 0);
   out.stderr_dpt = var_u >= 0 && std::isfinite(var_u) ? std::sqrt(var_u) : std::numeric_limits<double>::infinity();
 
   const double dof_stderr = out.stderr_dpt * model_.blur().scale_px_per_dpt;

@@ -35,14 +35,23 @@ namespace focusdepth {
 class YamlSection;
 
 struct FocusCurveFitOptions {
-  FocusCurveKernel kernel = FocusCurveKernel::normal;
+  // lognormal by default: on the simulated sweeps it leaves less residual than normal (three objects, 10 frames:
+  // mean explained 0.994 vs 0.989; checkerboard calibration: rms 0.0019 vs 0.0149) and snaps less to the planes.
+  FocusCurveKernel kernel = FocusCurveKernel::lognormal;
   double min_width_px = 0.3, max_width_px = 30.0;
   int max_iterations = 20;
   double min_explained = 0.5;
   double min_snr = 10.0;
   double max_stderr_dof = 4.0;
+  // > 0: w is not fitted but fixed to this (ModelFitAccumulator's second pass, see shared_width).
+  double fixed_width_px = 0;
+  // ModelFitAccumulator: after the per-cell fits, refit every cell with w fixed to the median w of the accepted
+  // cells. With few planes u and w trade off against each other (a peak near a plane with a wide kernel, or between
+  // planes with a narrow one, explain the same two or three high samples); w is a property of the optics and the
+  // focus measure, nearly the same over the image, so sharing it removes that freedom.
+  bool shared_width = true;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
-  // max_stderr_dof (all
+  // max_stderr_dof, shared_width (all
   // optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };

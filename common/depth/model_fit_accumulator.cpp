@@ -1,5 +1,6 @@
 #include "depth/model_fit_accumulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -68,6 +69,22 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
     }
   }
   last_fits_ = fitter.fit_map(maps, init);
+  if (options_.shared_width && options_.fixed_width_px <= 0) {
+    std::vector<float> widths;
+    for (int y = 0; y < init.rows; ++y) {
+      const float* w = last_fits_.width_px.ptr<float>(y);
+      const std::uint8_t* ok = last_fits_.accepted.ptr<std::uint8_t>(y);
+      for (int x = 0; x < init.cols; ++x) {
+        if (ok[x]) widths.push_back(w[x]);
+      }
+    }
+    if (!widths.empty()) {
+      std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
+      FocusCurveFitOptions shared = options_;
+      shared.fixed_width_px = widths[widths.size() / 2];
+      last_fits_ = FocusCurveFitter(optics_, distances, shared).fit_map(maps, init);
+    }
+  }
 
   std::size_t known = 0;
   for (int y = 0; y < init.rows; ++y) {

@@ -42,8 +42,10 @@ std::vector<cv::Mat> two_surface_maps(const std::vector<double>& planes, double 
 TEST(ModelFitAccumulator, RecoversBothSurfacesInAnyPlaneOrder) {
   const auto planes = ten_frames();
   const auto maps = two_surface_maps(planes, 1.0, 2.7, 1);
-  ModelFitAccumulator forward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics());
-  ModelFitAccumulator backward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics());
+  FocusCurveFitOptions o;
+  o.kernel = FocusCurveKernel::normal;  // the maps follow the normal model
+  ModelFitAccumulator forward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+  ModelFitAccumulator backward(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
   for (std::size_t k = 0; k < maps.size(); ++k) forward.add(static_cast<int>(k + 1), maps[k]);
   for (std::size_t k = maps.size(); k-- > 0;) backward.add(static_cast<int>(k + 1), maps[k]);
   ASSERT_TRUE(forward.complete());
@@ -66,6 +68,27 @@ TEST(ModelFitAccumulator, RecoversBothSurfacesInAnyPlaneOrder) {
       EXPECT_GE(planes[static_cast<std::size_t>(k)], truth * 0.99);
     }
   }
+}
+
+TEST(ModelFitAccumulator, SharedWidthIsTheMedianOfTheFreeFits) {
+  const auto planes = ten_frames();
+  const auto maps = two_surface_maps(planes, 1.0, 2.7, 3);  // every cell has w = 3 px
+  FocusCurveFitOptions o;
+  o.kernel = FocusCurveKernel::normal;
+  ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+  for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+  acc.finish(DepthThreshold{});
+  const cv::Mat& w = acc.last_fits().width_px;
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(w, &lo, &hi);
+  EXPECT_EQ(lo, hi);  // one width for every cell in the second pass
+  EXPECT_NEAR(lo, 3.0, 0.3);
+  o.shared_width = false;
+  ModelFitAccumulator free_width(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+  for (std::size_t k = 0; k < maps.size(); ++k) free_width.add(static_cast<int>(k + 1), maps[k]);
+  free_width.finish(DepthThreshold{});
+  cv::minMaxLoc(free_width.last_fits().width_px, &lo, &hi);
+  EXPECT_LT(lo, hi);  // noise makes the free fits differ
 }
 
 TEST(ModelFitAccumulator, ThresholdOnSigma2SkipsCellsAndBadSweepsAreInputErrors) {
