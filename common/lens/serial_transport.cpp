@@ -76,7 +76,10 @@ std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::mill
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) fail("poll failed");
     if (r == 0) break;
-    if (p.revents & (POLLERR | POLLNVAL)) fail("device error");
+    if (p.revents & (POLLERR | POLLNVAL)) {
+      errno = EIO;  // poll() succeeded: errno would be stale
+      fail("device error (hang-up)");
+    }
     const ssize_t n = ::read(fd_, out.data() + got, out.size() - got);
     if (n > 0) {
       got += static_cast<std::size_t>(n);

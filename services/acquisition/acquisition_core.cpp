@@ -57,6 +57,10 @@ AcquisitionCore::Actions AcquisitionCore::start(Clock::time_point now) {
 void AcquisitionCore::try_begin_sweep(Clock::time_point now, Actions& out) {
   // min_workers gates the first sweep (the deployment's workers come up); later ones go on with any live worker,
   // so losing one of several workers does not stop depth.
+  if (lens_down_) {
+    phase_ = Phase::paused_for_lens;
+    return;
+  }
   const int needed = counters_.sweeps_started == 0 ? params_.min_workers : std::min(params_.min_workers, 1);
   if (workers_.size() < static_cast<std::size_t>(needed)) {
     phase_ = Phase::waiting_workers;
@@ -254,6 +258,22 @@ AcquisitionCore::Actions AcquisitionCore::on_worker_liveliness_lost(Clock::time_
   for (std::uint32_t id : workers_.expire(now, ms(2 * params_.worker_status_period_ms))) {
     lose_worker(id, "lost its liveliness (silent for over " + std::to_string(2 * params_.worker_status_period_ms) + " ms)",
                 out);
+  }
+  return out;
+}
+
+AcquisitionCore::Actions AcquisitionCore::on_lens_health(bool lens_ok, const std::string& why,
+                                                         Clock::time_point now) {
+  Actions out;
+  if (lens_ok == !lens_down_ || phase_ == Phase::finished) return out;
+  lens_down_ = !lens_ok;
+  if (lens_down_) {
+    ++counters_.lens_pauses;
+    out.push_back(error("lens_control lost the lens (" + why + "); sweeps paused"));
+    if (phase_ == Phase::waiting_lens || phase_ == Phase::grabbing) abort_sweep(now, where() + ": lens lost", out);
+    if (phase_ != Phase::finished) phase_ = Phase::paused_for_lens;
+  } else if (phase_ == Phase::paused_for_lens) {
+    try_begin_sweep(now, out);  // the lens is back: sweeps resume (waiting for workers first if need be)
   }
   return out;
 }

@@ -11,6 +11,9 @@
 // reports an error aborts it at once; a trigger that brings no frame is repeated (grab_retries), then the sweep is
 // aborted. An aborted sweep is reported (sweep_finished with aborted = true, and an error); the frames it did publish
 // stay published, so depth_fit reports that sweep incomplete with the missing planes.
+// When lens_control reports the lens lost (ServiceHealth FAILED), the sweep in progress is aborted and no new one
+// starts (phase paused_for_lens) until it reports the lens back: an unplugged lens pauses sweeps, it does not use
+// them up.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -81,13 +84,14 @@ struct AcquisitionCounters {
   std::uint64_t frames_grabbed = 0, grab_timeouts = 0, camera_dropped = 0;
   std::uint64_t frames_published = 0, frames_resent = 0, frames_lost = 0, frames_waiting = 0;
   std::uint64_t workers_joined = 0, workers_lost = 0;
+  std::uint64_t lens_pauses = 0;  // times sweeps were paused because lens_control lost the lens
 };
 
 class AcquisitionCore {
  public:
   using Clock = std::chrono::steady_clock;
   using Actions = std::vector<AcquisitionAction>;
-  enum class Phase { idle, waiting_workers, waiting_lens, grabbing, between_sweeps, finished };
+  enum class Phase { idle, waiting_workers, waiting_lens, grabbing, between_sweeps, paused_for_lens, finished };
 
   // Throws std::invalid_argument for an empty plan.
   AcquisitionCore(AcquisitionParams params, FocalSweepPlan plan);
@@ -100,6 +104,8 @@ class AcquisitionCore {
   // DDS said a WorkerStatus writer lost its liveliness without saying whose: workers silent for over two status
   // periods are taken as lost now, instead of after worker_timeout_ms.
   Actions on_worker_liveliness_lost(Clock::time_point now);
+  // lens_control's health: lens_ok false (FAILED) pauses sweeps, true resumes them; repeats change nothing.
+  Actions on_lens_health(bool lens_ok, const std::string& why, Clock::time_point now);
   Actions tick(Clock::time_point now);  // timeouts: lens, workers' silence, the next sweep's start
   Actions stop(Clock::time_point now);  // aborts a sweep in progress; no further sweeps
 
@@ -144,6 +150,7 @@ class AcquisitionCore {
   std::uint32_t next_sweep_id_;
   int sweeps_done_ = 0;
   bool stopping_ = false;
+  bool lens_down_ = false;             // lens_control says the lens is gone: no sweep starts
   std::size_t plane_pos_ = 0;          // 0-based into plan_.planes
   int lens_attempts_ = 0, grab_attempts_ = 0, frames_this_sweep_ = 0;
   Clock::time_point lens_deadline_{}, sweep_started_{}, next_sweep_at_{};

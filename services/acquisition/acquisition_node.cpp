@@ -47,9 +47,14 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
       ReaderOptions{.on_liveliness_changed = [this](int alive) {
         if (alive < alive_workers_.exchange(alive)) push(LivelinessLost{});
       }});
+  health_reader_ = participant_.make_reader<msg::ServiceHealth>([this](const msg::ServiceHealth& h) {
+    if (std::string(h.service().c_str()) != "lens_control") return;
+    push(LensHealth{h.state() != msg::HEALTH_FAILED, h.last_error().c_str()});
+  });
 }
 
 AcquisitionNode::~AcquisitionNode() {
+  health_reader_.reset();
   worker_reader_.reset();  // no callback after this
   lens_reader_.reset();
 }
@@ -104,6 +109,13 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
       if (const auto* r = std::get_if<LensReply>(&e)) perform(core_.on_lens_state(*r, now));
       if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core_.on_worker_status(*w, now));
       if (std::holds_alternative<LivelinessLost>(e)) perform(core_.on_worker_liveliness_lost(now));
+      if (const auto* h = std::get_if<LensHealth>(&e)) {
+        const bool was_paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
+        perform(core_.on_lens_health(h->ok, h->why, now));
+        const bool paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
+        if (paused != was_paused)
+          std::cerr << "acquisition: " << (paused ? "lens lost, sweeps paused" : "lens back, sweeps resume") << std::endl;
+      }
     }
     perform(core_.tick(Clock::now()));
     if (core_.phase() == AcquisitionCore::Phase::waiting_workers && !said_waiting) {

@@ -1,6 +1,7 @@
 #pragma once
 // acquisition's node: owns the camera and the DDS entities, and runs AcquisitionCore on one thread. DDS callbacks
-// only queue events (LensState, WorkerStatus, a worker's liveliness lost); the thread feeds them to the core and
+// only queue events (LensState, WorkerStatus, a worker's liveliness lost, lens_control's health); the thread feeds
+// them to the core and
 // performs the core's actions: SweepInfo, LensCommand, trigger + grab, FocalFrame to a worker, ServiceHealth.
 #include <atomic>
 #include <condition_variable>
@@ -33,7 +34,11 @@ class AcquisitionNode {
 
  private:
   struct LivelinessLost {};
-  using Event = std::variant<LensReply, WorkerReport, LivelinessLost>;
+  struct LensHealth {  // lens_control's ServiceHealth: FAILED = the lens is gone
+    bool ok = true;
+    std::string why;
+  };
+  using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth>;
 
   void push(Event e);
   void perform(const AcquisitionCore::Actions& actions);
@@ -54,6 +59,7 @@ class AcquisitionNode {
   std::unique_ptr<Writer<msg::FocalFrame>> frame_writer_;
   std::unique_ptr<Reader<msg::LensState>> lens_reader_;
   std::unique_ptr<Reader<msg::WorkerStatus>> worker_reader_;
+  std::unique_ptr<Reader<msg::ServiceHealth>> health_reader_;  // lens_control's: pause sweeps while it lost the lens
 
   std::mutex mutex_;  // guards events_
   std::condition_variable wake_;

@@ -84,6 +84,7 @@ void LensControlNode::housekeeping() {
     if (core_.connect()) {
       std::cerr << "lens_control: reconnected to " << core_.config().device << std::endl;
       health_.set_state(msg::HEALTH_OK);
+      health_.publish_now();  // the lens is back: whoever paused for it need not wait for the heartbeat
     } else {
       health_.error(core_.last_error());
       health_.set_state(msg::HEALTH_FAILED);
