@@ -42,7 +42,7 @@ struct FocusCurveFitOptions {
   int max_iterations = 20;
   double min_explained = 0.5;
   double min_snr = 10.0;
-  double max_stderr_dof = 4.0;
+  double max_stderr_dof = 1.5;
   // > 0: w is not fitted but fixed to this (ModelFitAccumulator's second pass, see shared_width).
   double fixed_width_px = 0;
   // ModelFitAccumulator: after the per-cell fits, refit every cell with w fixed to the median w of the accepted
