@@ -8,7 +8,7 @@
       <transport_descriptor>
         <transport_id>focusdepth_shm</transport_id>
         <type>SHM</type>
-        <segment_size>16777216</segment_size>
+        <segment_size>33554432</segment_size>
         <port_queue_capacity>1024</port_queue_capacity>
       </transport_descriptor>
     </transport_descriptors>
