@@ -80,6 +80,7 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
   o.min_explained = section.get<double>("min_explained", o.min_explained, {0.0, 1.0});
   o.min_snr = section.get<double>("min_snr", o.min_snr, {0.0, 1e6});
   o.shared_width = section.get<bool>("shared_width", o.shared_width);
+  o.reject_end_peaks = section.get<bool>("reject_end_peaks", o.reject_end_peaks);
   o.max_stderr_dof = section.get<double>("max_stderr_dof", o.max_stderr_dof, {0.0, 1e6});
   section.finish();
   return o;

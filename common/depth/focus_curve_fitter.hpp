@@ -50,8 +50,13 @@ struct FocusCurveFitOptions {
   // planes with a narrow one, explain the same two or three high samples); w is a property of the optics and the
   // focus measure, nearly the same over the image, so sharing it removes that freedom.
   bool shared_width = true;
+  // ModelFitAccumulator: do not fit cells whose sampled maximum is the first or last plane. Their curve is cut off
+  // by the sweep, so the surface may lie beyond it (a wall past the far plane), or the cell mixes a near object's
+  // edge with such a wall — the rule of Heisenberg's end peaks (sweep_depth), applied before the fit.
+  bool reject_end_peaks = true;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
-  // max_stderr_dof, shared_width (all
+  // max_stderr_dof, shared_width,
+  // reject_end_peaks (all
   // optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };

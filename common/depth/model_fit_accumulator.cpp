@@ -60,12 +60,15 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
   std::vector<double> all_dpt;
   for (double d : distance_m_) all_dpt.push_back(1.0 / d);
   cv::Mat init(out.depth.size(), CV_32F);
+  const int last = heisenberg_.num_planes();
   for (int y = 0; y < init.rows; ++y) {
     const float* d = out.depth.ptr<float>(y);
     const float* s2 = out.sigma2.ptr<float>(y);
+    const float* peak = out.peak_index.ptr<float>(y);
     float* i = init.ptr<float>(y);
     for (int x = 0; x < init.cols; ++x) {
-      i[x] = threshold.accepts(s2[x], d[x]) ? static_cast<float>(1.0 / d[x]) : kNaN;
+      const bool end_peak = options_.reject_end_peaks && (peak[x] <= 1.0f || peak[x] >= static_cast<float>(last));
+      i[x] = threshold.accepts(s2[x], d[x]) && !end_peak ? static_cast<float>(1.0 / d[x]) : kNaN;
     }
   }
   last_fits_ = fitter.fit_map(maps, init);

@@ -6,7 +6,8 @@
 // 10–40 maps) and runs a HeisenbergAccumulator beside them, which validates every map, gives each cell's refined
 // argmax (the fit's start), the normalised σ² of eq. 3.13 (DepthMap::sigma2, so a threshold means what it means for
 // Heisenberg) and the all-in-focus image. finish(threshold) fits only the cells whose σ² the threshold accepts
-// (noise curves cost no fit), and keeps those whose fit FocusCurveFitter accepts.
+// (noise curves cost no fit) and, with options.reject_end_peaks, whose sampled maximum is not an end plane; it keeps
+// those whose fit FocusCurveFitter accepts.
 #include <opencv2/core.hpp>
 
 #include <vector>

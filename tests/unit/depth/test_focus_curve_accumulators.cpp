@@ -91,6 +91,45 @@ TEST(ModelFitAccumulator, SharedWidthIsTheMedianOfTheFreeFits) {
   EXPECT_LT(lo, hi);  // noise makes the free fits differ
 }
 
+TEST(ModelFitAccumulator, SurfacesBeyondTheSweepHaveNoDepth) {
+  const auto planes = ten_frames();                          // 0.5 .. 10 m
+  const auto maps = two_surface_maps(planes, 2.0, 14.0, 4);  // right half: a wall beyond the far plane
+  FocusCurveFitOptions o;
+  o.kernel = FocusCurveKernel::normal;
+  ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+  for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+  const DepthMap m = acc.finish(DepthThreshold{});
+  for (int y = 0; y < m.depth.rows; ++y) {
+    for (int x = 0; x < m.depth.cols; ++x) {
+      if (x < m.depth.cols / 2) {
+        EXPECT_NEAR(m.depth.at<float>(y, x), 2.0, 0.02);
+      } else {
+        EXPECT_TRUE(std::isnan(m.depth.at<float>(y, x))) << m.depth.at<float>(y, x);
+      }
+    }
+  }
+  EXPECT_DOUBLE_EQ(m.coverage, 0.5);
+}
+
+TEST(ModelFitAccumulator, EndPeakRuleRejectsCurvesWhoseMaximumIsTheLastPlane) {
+  const auto planes = ten_frames();                         // the last two planes: 3.4 m and 10 m
+  const auto maps = two_surface_maps(planes, 2.0, 9.0, 5);  // 9 m samples highest at the 10 m plane
+  FocusCurveFitOptions o;
+  o.kernel = FocusCurveKernel::normal;
+  for (bool rule : {true, false}) {
+    o.reject_end_peaks = rule;
+    ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+    for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+    const DepthMap m = acc.finish(DepthThreshold{});
+    const float far = m.depth.at<float>(0, m.depth.cols - 1);
+    if (rule) {
+      EXPECT_TRUE(std::isnan(far)) << far;
+    } else {
+      EXPECT_NEAR(far, 9.0, 0.5);  // without the rule the fit finds it
+    }
+  }
+}
+
 TEST(ModelFitAccumulator, ThresholdOnSigma2SkipsCellsAndBadSweepsAreInputErrors) {
   const auto planes = ten_frames();
   const auto maps = two_surface_maps(planes, 1.0, 2.7, 2);
