@@ -13,7 +13,6 @@ namespace focusdepth {
 namespace {
 
 constexpr const char* kService = "focus_measure";
-constexpr int kPublishRetries = 3;  // each up to FocusMeasure's max_blocking_ms
 
 }  // namespace
 
@@ -116,14 +115,8 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
     for (int r = 0; r < fm_.rows; ++r) std::copy(fm_.ptr<float>(r), fm_.ptr<float>(r) + fm_.cols, &values[r * fm_.cols]);
   }
   // FocusMeasure keeps all samples (topics.hpp): a depth_fit that falls behind blocks this write, and through the
-  // queue and WorkerStatus the frame source, instead of losing measures. A write still blocked after the topic's
-  // max_blocking_ms is tried again while depth_fit is matched (measured: under load one in ~600 timed out once);
-  // a dead depth_fit is unmatched and fails it at once.
-  bool sent = measure_writer_->publish(out_);
-  for (int retry = 0; !sent && retry < kPublishRetries && measure_writer_->matched() > 0; ++retry) {
-    sent = measure_writer_->publish(out_);
-  }
-  if (sent) {
+  // queue and WorkerStatus the frame source, instead of losing measures. A dead depth_fit fails it in bounded time.
+  if (measure_writer_->publish(out_)) {
     health_.count_published();
   } else {
     health_.error(label + ": FocusMeasure not accepted by DDS");
