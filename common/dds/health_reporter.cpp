@@ -29,6 +29,8 @@ HealthReporter::~HealthReporter() {
   wake_.notify_all();
   thread_.join();
   publish_now();
+  // The last word of a stopping service must reach its monitors before the writer goes away with it.
+  writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 
 void HealthReporter::error(const std::string& message) {
