@@ -31,9 +31,6 @@ namespace {
 constexpr const char* kThesisThreshold = "fixed:0.05";
 constexpr const char* kHci14Threshold = "fixed:0.2";
 constexpr std::uint64_t kEvalSeed = 1;
-// The focus measure for the few-frame methods unless given (see run()).
-constexpr int kFewFrameWindow = 24;
-constexpr double kFewFrameLevel2Weight = 16.0;
 
 const char* const kUsage =
     "usage: focusdepth eval [--thesis] [--hci14 DIR] [--quick] [options]\n"
@@ -159,13 +156,8 @@ int run(const std::vector<std::string>& args) {
   // eval compares like with like: Heisenberg unless --method asks otherwise (its tables are the thesis's Heisenberg
   // experiments); with --method model|gauss the thesis part runs the few-frame sweeps the thesis used for the model.
   if (!options.method) options.method = DepthMethod::heisenberg;
-  if (few_frame_method(options)) {
-    // Few frames need the focus response wider than the default (tuned for argmax on dense stacks): a 24 px window
-    // with the level-2 band dominating (measured: 10-frame three-object std 2 m 2.7 cm vs 13.5 cm with defaults).
-    if (!cl.value("--threshold")) options.threshold = DepthThreshold{};
-    if (!cl.value("--window")) options.focus.window = kFewFrameWindow;
-    if (!cl.value("--level2-weight")) options.focus.level2_weight = kFewFrameLevel2Weight;
-  }
+  if (few_frame_method(options) && !cl.value("--threshold")) options.threshold = DepthThreshold{};
+  apply_few_frame_focus_defaults(cl, options);
   DepthThreshold hci14_rejection;
   try {
     hci14_rejection = DepthThreshold::parse(cl.value_or("--hci14-threshold", kHci14Threshold));

@@ -69,4 +69,10 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   return o;
 }
 
+void apply_few_frame_focus_defaults(const CommandLine& cl, SweepDepthOptions& options) {
+  if (!options.method || *options.method == DepthMethod::heisenberg) return;
+  if (!cl.value("--window")) options.focus.window = kFewFrameWindow;
+  if (!cl.value("--level2-weight")) options.focus.level2_weight = kFewFrameLevel2Weight;
+}
+
 }  // namespace focusdepth

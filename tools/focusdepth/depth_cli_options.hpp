@@ -18,4 +18,11 @@ extern const char* const kDepthOptionsUsage;  // the usage lines for these optio
 // Reads the options over `defaults`; throws UsageError/ConfigError for bad values.
 SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions defaults);
 
+// Few frames need a wider focus response than the default (tuned for argmax on dense stacks): a 24 px window with
+// the level-2 band dominating (measured: 10-frame three-object std at 2 m 4.7 cm against 13.5 cm with the defaults).
+inline constexpr int kFewFrameWindow = 24;
+inline constexpr double kFewFrameLevel2Weight = 16.0;
+// For the model and gauss methods: those two focus settings unless --window / --level2-weight were given.
+void apply_few_frame_focus_defaults(const CommandLine& cl, SweepDepthOptions& options);
+
 }  // namespace focusdepth
