@@ -80,6 +80,7 @@ void BM_ModelMap320x240(benchmark::State& state) {
     state.counters["coverage"] = m.coverage;
   }
   state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads");
+  cv::setNumThreads(0);  // bench_depth.cpp's benchmarks in this binary run single-threaded
 }
 BENCHMARK(BM_ModelMap320x240)->Args({0, 2})->Args({1, 2})->Args({0, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
