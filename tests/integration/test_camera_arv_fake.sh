@@ -56,10 +56,19 @@ check_gaps clean
 [[ $(counter clean grabbed) -eq 20 && $(counter clean failures) -eq 0 && $(counter clean incomplete) -eq 0 &&
    $(counter clean timeouts) -eq 0 ]] || fd_fail "clean: counters wrong"
 
-run_probe lossy 1
-check_gaps lossy
-(($(counter lossy failures) > 0)) || fd_fail "lossy: no stream failures counted with 0.1% of packets lost"
-[[ $(counter lossy incomplete) -eq $(counter lossy failures) ]] || fd_fail "lossy: skipped buffers != stream failures"
-(($(counter lossy missing_packets) > 0)) || fd_fail "lossy: no missing packets counted"
-(($(counter lossy dropped) >= 1)) || fd_fail "lossy: the skipped frames left no frame-id gap"
+# Loss is random: a broken frame before the first whole one leaves no gap to see, and a run may lose nothing. What
+# must hold in every run is checked in every run; a run that shows the skipped frames as gaps is required within
+# five (the chance of none is below 1e-4).
+seen_gap=
+for attempt in 1 2 3 4 5; do
+  run_probe lossy 1
+  check_gaps lossy
+  [[ $(counter lossy incomplete) -eq $(counter lossy failures) ]] || fd_fail "lossy: skipped buffers != stream failures"
+  if (($(counter lossy failures) > 0 && $(counter lossy missing_packets) > 0 && $(counter lossy dropped) >= 1)); then
+    seen_gap=1
+    break
+  fi
+  fd_log "lossy run $attempt: no skipped frame between whole ones, again"
+done
+[[ -n $seen_gap ]] || fd_fail "lossy: in 5 runs with 0.1% of packets lost, no failed frame was counted as a frame-id gap"
 fd_log "PASS"
