@@ -1,7 +1,5 @@
 #include "dds/qos.hpp"
 
-#include <algorithm>
-
 namespace focusdepth {
 namespace {
 
@@ -12,11 +10,6 @@ using eprosima::fastrtps::Duration_t;
 constexpr int kMaxInstances = 64;
 
 Duration_t from_ms(int ms) { return Duration_t(ms / 1000, static_cast<std::uint32_t>(ms % 1000) * 1000000u); }
-Duration_t from_us(int us) { return Duration_t(us / 1000000, static_cast<std::uint32_t>(us % 1000000) * 1000u); }
-
-// How long either side waits before answering the other (writer: a NACK, reader: a heartbeat): Fast DDS's 5 ms,
-// but never more than half the heartbeat period, or a short heartbeat would not shorten the acknowledgment round.
-Duration_t response_delay(const TopicSpec& spec) { return from_us(std::min(5000, spec.heartbeat_ms * 500)); }
 
 // The parts both endpoint kinds share (DataWriterQos and DataReaderQos have the same member names).
 template <class Qos>
@@ -25,8 +18,8 @@ void apply_common(const TopicSpec& spec, Qos& q) {
                                                                   : dds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = spec.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
                                                                       : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = spec.history == History::keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = spec.history_depth;  // KEEP_ALL ignores it; the resource limits below bound it instead
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = spec.history_depth;
   // Bound the sample pools: the default (5000 samples, 100 preallocated) would reserve gigabytes for 1.3 MB frames.
   const int instances = spec.keyed ? kMaxInstances : 1;
   q.resource_limits().max_instances = instances;
@@ -51,11 +44,8 @@ void apply_common(const TopicSpec& spec, Qos& q) {
 dds::DataWriterQos writer_qos(const TopicSpec& spec, dds::DataWriterQos base) {
   apply_common(spec, base);
   if (spec.reliability == Reliability::reliable) {
-    // Heartbeat often, so a lost fragment of a frame is repaired within the sweep, not after the default 3 s, and
-    // (keep_all) room in a full history is freed soon after the reader took the samples.
-    base.reliable_writer_qos().times.heartbeatPeriod = from_ms(spec.heartbeat_ms);
-    base.reliable_writer_qos().times.nackResponseDelay = response_delay(spec);
-    base.reliability().max_blocking_time = from_ms(spec.max_blocking_ms);
+    // Heartbeat often, so a lost fragment of a frame is repaired within the sweep, not after the default 3 s.
+    base.reliable_writer_qos().times.heartbeatPeriod = from_ms(50);
   }
   return base;
 }
@@ -63,9 +53,6 @@ dds::DataWriterQos writer_qos(const TopicSpec& spec, dds::DataWriterQos base) {
 dds::DataReaderQos reader_qos(const TopicSpec& spec, dds::DataReaderQos base) {
   apply_common(spec, base);
   base.resource_limits().extra_samples = spec.extra_samples;
-  if (spec.reliability == Reliability::reliable) {
-    base.reliable_reader_qos().times.heartbeatResponseDelay = response_delay(spec);
-  }
   return base;
 }
 

@@ -10,9 +10,6 @@ namespace focusdepth {
 enum class Reliability : std::uint8_t { reliable, best_effort };
 // transient_local: a late-joining reader gets the writer's last `history_depth` samples (per instance).
 enum class Durability : std::uint8_t { volatile_local, transient_local };
-// keep_all (reliable topics that must lose nothing): history_depth bounds the samples a writer holds; when they are
-// all unacknowledged, write() waits up to max_blocking_ms for an acknowledgment instead of overwriting the oldest.
-enum class History : std::uint8_t { keep_last, keep_all };
 
 struct TopicSpec {
   const char* name;          // DDS topic name
@@ -24,11 +21,6 @@ struct TopicSpec {
   int deadline_ms;           // 0 = none; else offered (writer) = requested (reader) period
   int liveliness_lease_ms;   // 0 = infinite; else AUTOMATIC liveliness with this lease
   bool keyed;                // the IDL type has @key members
-  History history = History::keep_last;
-  int max_blocking_ms = 100;  // reliable writers: the longest write() waits for room (keep_all) before failing
-  // Reliable writers: the periodic heartbeat, which asks the readers to acknowledge. A keep_all writer with a full
-  // history waits for those acknowledgments, so this bounds how long write() blocks on a reader that keeps up.
-  int heartbeat_ms = 50;
 };
 
 namespace topic {
@@ -48,13 +40,9 @@ inline constexpr TopicSpec kSweepInfo{"focusdepth/SweepInfo", "focusdepth::msg::
 // filtered readers: measured in tests/unit/dds, matches Fast-DDS issue 6017).
 inline constexpr TopicSpec kFocalFrame{"focusdepth/FocalFrame", "focusdepth::msg::FocalFrame",
                                        Reliability::reliable, Durability::volatile_local, 8, 8, 0, 2000, false};
-// depth_fit takes the measures of a sweep as they come from every worker; it accumulates each at once. Keep all:
-// a measure is never overwritten before depth_fit acknowledged it (under KEEP_LAST a worker running ahead of
-// depth_fit lost 105-227 of 600); a full history blocks the worker's write() for up to 500 ms (a dead depth_fit
-// fails it), and the 2 ms heartbeat lets the acknowledgments that free room come within a frame time.
+// depth_fit takes the measures of a sweep as they come from every worker; it accumulates each at once.
 inline constexpr TopicSpec kFocusMeasure{"focusdepth/FocusMeasure", "focusdepth::msg::FocusMeasure",
-                                         Reliability::reliable, Durability::volatile_local, 16, 8, 0, 0, false,
-                                         History::keep_all, 500, 2};
+                                         Reliability::reliable, Durability::volatile_local, 16, 8, 0, 0, false};
 // One instance per worker (@key worker_id); the lease lets acquisition drop a worker that died.
 inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth::msg::WorkerStatus",
                                          Reliability::reliable, Durability::volatile_local, 1, 0, 1000, 1500, true};

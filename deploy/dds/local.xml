@@ -1,15 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Single host: every sample goes over shared memory (bounded types may use data sharing on top), discovery too.
-     No UDP transport at all, so nothing leaves the machine. The 32 MB segment holds a reliable burst of 1.3 MB
-     frames and a full KEEP_ALL FocusMeasure history (16 x 1.2 MB; with 16 MB, writes blocked past their 500 ms and
-     measures were lost); the default 512 KB segment caps 300 KB samples at a few hundred per second (platform notes). -->
+     No UDP transport at all, so nothing leaves the machine. The 16 MB segment holds a reliable burst of 1.3 MB
+     frames; the default 512 KB segment caps 300 KB samples at a few hundred per second (platform notes). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>focusdepth_shm</transport_id>
         <type>SHM</type>
-        <segment_size>33554432</segment_size>
+        <segment_size>16777216</segment_size>
         <port_queue_capacity>1024</port_queue_capacity>
       </transport_descriptor>
     </transport_descriptors>

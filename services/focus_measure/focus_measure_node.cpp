@@ -114,10 +114,18 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
   } else {
     for (int r = 0; r < fm_.rows; ++r) std::copy(fm_.ptr<float>(r), fm_.ptr<float>(r) + fm_.cols, &values[r * fm_.cols]);
   }
-  // FocusMeasure keeps all samples (topics.hpp): a depth_fit that falls behind blocks this write, and through the
-  // queue and WorkerStatus the frame source, instead of losing measures. A dead depth_fit fails it in bounded time.
   if (measure_writer_->publish(out_)) {
     health_.count_published();
+    // Backpressure: FocusMeasure's writer keeps its last history_depth samples only, so a depth_fit that falls that
+    // far behind would lose measures. Every half history this worker waits for the acknowledgments, which holds it
+    // (and, through WorkerStatus, the frame source) back instead; waiting after every sample would cost a heartbeat
+    // period each time. The bound keeps a dead depth_fit from stopping the worker for good.
+    if (++unacknowledged_ >= std::max(1, topic::kFocusMeasure.history_depth / 2)) {
+      unacknowledged_ = 0;
+      if (!measure_writer_->wait_for_acknowledgments(std::chrono::milliseconds(500))) {
+        health_.error(label + ": FocusMeasure not acknowledged within 500 ms");
+      }
+    }
   } else {
     health_.error(label + ": FocusMeasure not accepted by DDS");
     std::fprintf(stderr, "focus_measure %u: %s: FocusMeasure not accepted by DDS\n", worker_id_, label.c_str());

@@ -50,6 +50,7 @@ class FocusMeasureNode {
   std::atomic<bool> busy_{false};  // a frame is being computed (counts in the backlog)
 
   msg::FocusMeasure out_;       // reused: the map is large
+  int unacknowledged_ = 0;      // measures published since the last wait for acknowledgments (operator thread)
   cv::Mat fm_;
   std::thread worker_;
   std::unique_ptr<Reader<msg::FocalFrame>> frame_reader_;  // last: no callback before the rest exists

@@ -184,36 +184,6 @@ TEST_P(RoundTrip, APublishRightAfterMatchIsNotLost) {
   expect_publish_right_after_match_arrives<msg::DepthMap>(GetParam());
 }
 
-// FocusMeasure keeps all: a writer running far ahead of a slow reader waits in publish() instead of overwriting
-// measures not yet acknowledged (under KEEP_LAST such a burst lost most of itself), so every one arrives in order.
-TEST_P(RoundTrip, AFocusMeasureBurstAheadOfASlowReaderIsNotLost) {
-  DdsParticipant reader_side(settings_for(GetParam()), "test_reader");
-  std::mutex mutex;
-  std::vector<std::uint32_t> planes;
-  auto reader = reader_side.make_reader<msg::FocusMeasure>([&](const msg::FocusMeasure& m) {
-    std::this_thread::sleep_for(2ms);  // slower than the writer
-    std::lock_guard lock(mutex);
-    planes.push_back(m.plane_index());
-  });
-  DdsParticipant writer_side(settings_for(GetParam()), "test_writer");
-  auto writer = writer_side.make_writer<msg::FocusMeasure>();
-  ASSERT_TRUE(writer->wait_for_matched(1, 10s));
-  ASSERT_TRUE(reader->wait_for_matched(1, 10s));
-  const std::uint32_t count = 3 * static_cast<std::uint32_t>(topic::kFocusMeasure.history_depth);
-  msg::FocusMeasure m;
-  m.width(640);
-  m.height(480);
-  m.values(std::vector<float>(640 * 480, 1.0f));
-  for (std::uint32_t plane = 1; plane <= count; ++plane) {
-    m.plane_index(plane);
-    ASSERT_TRUE(writer->publish(m)) << "plane " << plane << ": " << writer->last_error();
-  }
-  EXPECT_TRUE(wait_until([&] { std::lock_guard lock(mutex); return planes.size() >= count; }, 20s));
-  std::lock_guard lock(mutex);
-  ASSERT_EQ(planes.size(), count);
-  for (std::uint32_t i = 0; i < count; ++i) EXPECT_EQ(planes[i], i + 1);
-}
-
 TEST(Writer, RefusesSamplesBeyondTheIdlBounds) {
   DdsParticipant participant(settings_for("local.xml"), "test_bounds");
   auto writer = participant.make_writer<msg::FocalFrame>();
