@@ -14,6 +14,14 @@
     </transport_descriptors>
     <participant profile_name="focusdepth_local">
       <rtps>
+        <!-- A killed process's participant must be forgotten within ~2 s, not Fast DDS's default 20 s: until then
+             reliable writers keep retransmitting to its readers and a live focus worker can stall behind it. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>400000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>focusdepth_shm</transport_id>
         </userTransports>

@@ -14,7 +14,7 @@ fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG"
 fd_start fm1 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 1
 fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
 fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 2 --sweeps "$SWEEPS" --rate 80 --print-maps \
-  --worker-timeout 1.5 --wait 8
+  --worker-timeout 3 --wait 8
 fd_wait_line "$FD_TMP/replay.out" '^sweep 3:' 30 >/dev/null || fd_fail "no DepthMap for sweep 3"
 fd_kill9 fm1
 fd_log "worker 1 killed after $(grep -c '^sweep' "$FD_TMP/replay.out") maps"
