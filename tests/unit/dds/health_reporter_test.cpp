@@ -9,17 +9,14 @@
 
 #include "dds/health_reporter.hpp"
 
+#include "local_test_settings.hpp"
+
 namespace focusdepth {
 namespace {
 
 using namespace std::chrono_literals;
 
-DdsSettings local_settings() {
-  DdsSettings s;
-  s.profile_file = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml";
-  s.domain_id = 100 + static_cast<int>(getpid() % 120);
-  return s;
-}
+DdsSettings local_settings() { return local_test_settings(); }
 
 TEST(HealthReporter, HeartbeatsCarryCountersAndState) {
   DdsParticipant participant(local_settings(), "test_health");

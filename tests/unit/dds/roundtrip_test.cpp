@@ -14,6 +14,8 @@
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 
+#include "local_test_settings.hpp"
+
 namespace focusdepth {
 namespace {
 
@@ -30,12 +32,7 @@ const bool kIntraprocessOff = [] {
 
 // A domain of its own per test process: shared memory reaches across network namespaces, and other test runs on
 // this machine must not see our samples.
-DdsSettings settings_for(const std::string& profile) {
-  DdsSettings s;
-  s.profile_file = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/" + profile;
-  s.domain_id = 100 + static_cast<int>(getpid() % 120);
-  return s;
-}
+DdsSettings settings_for(const std::string& profile) { return local_test_settings(profile); }
 
 msg::FocalFrame frame(std::uint32_t worker, std::uint32_t plane, int width, int height) {
   msg::FocalFrame f;

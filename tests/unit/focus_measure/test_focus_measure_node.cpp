@@ -11,17 +11,14 @@
 
 #include "focus_measure_node.hpp"
 
+#include "../dds/local_test_settings.hpp"
+
 namespace focusdepth {
 namespace {
 
 using namespace std::chrono_literals;
 
-DdsSettings local_settings() {
-  DdsSettings s;
-  s.profile_file = std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml";
-  s.domain_id = 100 + static_cast<int>(getpid() % 120);
-  return s;
-}
+DdsSettings local_settings() { return local_test_settings(); }
 
 msg::FocalFrame frame(std::uint32_t worker, std::uint32_t plane, std::uint32_t w, std::uint32_t h,
                       std::size_t bytes, std::uint8_t encoding = static_cast<std::uint8_t>(msg::MONO8)) {
