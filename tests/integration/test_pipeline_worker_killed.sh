@@ -13,7 +13,7 @@ SWEEPS=16
 fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0
 fd_start fm1 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 1
 fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
-fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 2 --sweeps "$SWEEPS" --rate 80 --print-maps \
+fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 2 --window 4 --sweeps "$SWEEPS" --rate 80 --print-maps \
   --worker-timeout 3 --wait 8
 fd_wait_line "$FD_TMP/replay.out" '^sweep 3:' 30 >/dev/null || fd_fail "no DepthMap for sweep 3"
 fd_kill9 fm1
@@ -30,7 +30,8 @@ read -r complete incomplete missing < <(sed -nE 's/.*maps ([0-9]+) complete, ([0
 fd_log "complete $complete, incomplete $incomplete, missing $missing of $SWEEPS"
 ((missing == 0)) || fd_fail "$missing sweeps got no DepthMap"
 ((complete + incomplete == SWEEPS)) || fd_fail "maps do not add up"
-((incomplete <= 3)) || fd_fail "more than the sweeps in flight at the kill were incomplete"
+# The killed worker held at most a window of frames (--window 4), each of which may be in another sweep.
+((incomplete <= 4)) || fd_fail "more sweeps incomplete than the killed worker held frames"
 # Every incomplete map says so with its frame count; the last sweeps are all complete.
 grep -E '^sweep [0-9]+: ' "$FD_TMP/replay.out" | grep INCOMPLETE | grep -vqE '^sweep [0-9]+: ([0-9]+)/20 frames INCOMPLETE' \
   && fd_fail "an incomplete map without its frame count"

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include <focusdepth.h>
@@ -164,6 +165,16 @@ class WorkerWindow {
     return std::nullopt;
   }
 
+  // One line per worker: frames sent to it, frames it reported done, and whether it was dropped.
+  void print_workers() const {
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = 0; i < workers_.size(); ++i) {
+      const Worker& w = workers_[i];
+      std::printf("replay: worker %zu: %llu frames sent, %llu done%s\n", i, static_cast<unsigned long long>(w.sent),
+                  static_cast<unsigned long long>(w.done), w.dropped ? ", dropped" : "");
+    }
+  }
+
   std::uint64_t lost() const {  // frames sent to workers that were dropped and never done
     std::lock_guard lock(mutex_);
     std::uint64_t n = 0;
@@ -196,6 +207,12 @@ struct SweepOutcome {
   double last_frame_to_map_s = 0, first_frame_to_map_s = 0;
   std::uint64_t map_received_ns = 0;
 };
+
+std::string format_ms(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f ms", seconds * 1e3);
+  return text;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
@@ -263,8 +280,10 @@ int run(const std::vector<std::string>& args) {
     o.map_received_ns = now;
     o.complete = m.complete();
     o.frames_used = m.frames_used();
-    o.last_frame_to_map_s = stamp_seconds_between(o.last_frame_ns, now);
-    o.first_frame_to_map_s = stamp_seconds_between(o.first_frame_ns, now);
+    if (o.frames_sent > 0) {  // a sweep cut short before its first frame has no latency to speak of
+      o.last_frame_to_map_s = stamp_seconds_between(o.last_frame_ns, now);
+      o.first_frame_to_map_s = stamp_seconds_between(o.first_frame_ns, now);
+    }
     ++maps_received;
     if (save_depth && m.width() > 0 && m.depth().size() == static_cast<std::size_t>(m.width()) * m.height()) {
       const cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
@@ -276,9 +295,10 @@ int run(const std::vector<std::string>& args) {
       }
     }
     if (print_maps) {
-      std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, last frame -> map %.2f ms\n", m.sweep_id(),
-                  m.frames_used(), m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100,
-                  o.last_frame_to_map_s * 1e3);
+      const std::string latency = o.frames_sent > 0 ? "last frame -> map " + format_ms(o.last_frame_to_map_s)
+                                                    : "no frame sent";
+      std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, %s\n", m.sweep_id(), m.frames_used(),
+                  m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100, latency.c_str());
       std::fflush(stdout);  // scripts follow these lines as they come
     }
     outcome_cv.notify_all();
@@ -388,8 +408,10 @@ int run(const std::vector<std::string>& args) {
     }
     (o.complete ? complete : incomplete) += 1;
     frames_lost += o.frames_expected - std::min(o.frames_used, o.frames_expected);
-    last_to_map.push_back(o.last_frame_to_map_s * 1e3);
-    first_to_map.push_back(o.first_frame_to_map_s * 1e3);
+    if (o.frames_sent > 0) {
+      last_to_map.push_back(o.last_frame_to_map_s * 1e3);
+      first_to_map.push_back(o.first_frame_to_map_s * 1e3);
+    }
     last_map_ns = std::max(last_map_ns, o.map_received_ns);
   }
   const double end_to_end_s = stamp_seconds_between(start_ns, last_map_ns);
@@ -400,6 +422,7 @@ int run(const std::vector<std::string>& args) {
               complete, incomplete, missing, static_cast<unsigned long long>(frames_lost),
               static_cast<unsigned long long>(balance.lost()),
               end_to_end_s > 0 ? static_cast<double>(sent) / end_to_end_s : 0.0);
+  balance.print_workers();
   std::printf("replay: latency last frame -> DepthMap median %.2f ms, p95 %.2f ms, max %.2f ms; first frame -> "
               "DepthMap median %.1f ms\n",
               percentile(last_to_map, 0.5), percentile(last_to_map, 0.95), percentile(last_to_map, 1.0),
