@@ -151,7 +151,30 @@ void UsbTransport::close() {
   }
 }
 
+bool UsbTransport::link_up() const {
+  if (gone_ || handle_ == nullptr) return false;
+  // The kernel drops the device's sysfs entry (named by bus and port chain, e.g. 1-4.2) when it leaves the bus, and
+  // a device plugged into the same port gets another address: read `devnum` there. Sends nothing to the lens.
+  std::uint8_t ports[8];
+  const int depth = libusb_get_port_numbers(libusb_get_device(handle_), ports, sizeof ports);
+  if (depth <= 0) return true;  // a root hub itself, or the chain is unknown: only a failed transfer tells
+  std::string name = std::to_string(id_.bus) + "-";
+  for (int i = 0; i < depth; ++i) {
+    if (i > 0) name += '.';
+    name += std::to_string(ports[i]);
+  }
+  std::FILE* f = std::fopen(("/sys/bus/usb/devices/" + name + "/devnum").c_str(), "r");
+  int devnum = -1;
+  if (f != nullptr) {
+    if (std::fscanf(f, "%d", &devnum) != 1) devnum = -1;
+    std::fclose(f);
+  }
+  if (devnum != id_.address) gone_ = true;
+  return !gone_;
+}
+
 void UsbTransport::fail(const std::string& what, int libusb_error) const {
+  if (libusb_error == LIBUSB_ERROR_NO_DEVICE) gone_ = true;
   const std::string how = libusb_error == LIBUSB_ERROR_NO_DEVICE ? "device unplugged" : libusb_strerror(libusb_error);
   throw LensError(LensErrorKind::not_connected, "lens " + describe() + ": " + what + ": " + how);
 }

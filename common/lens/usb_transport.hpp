@@ -43,6 +43,10 @@ class UsbTransport : public LensTransport {
   void write(std::span<const std::uint8_t> bytes) override;
   std::size_t read(std::span<std::uint8_t> out, std::chrono::milliseconds timeout) override;
   void discard_input() override;
+  // False once a transfer met LIBUSB_ERROR_NO_DEVICE, or once the device left the bus (its sysfs entry is gone or
+  // names another device; libusb's own device list follows hotplug events, which not every host delivers). Sends
+  // nothing to the lens, so it is cheap enough to poll.
+  bool link_up() const override;
   std::string describe() const override { return id_.to_string(); }
 
   const UsbLensId& id() const { return id_; }
@@ -56,6 +60,7 @@ class UsbTransport : public LensTransport {
   libusb_context* context_ = nullptr;
   libusb_device_handle* handle_ = nullptr;
   UsbLensId id_;
+  mutable bool gone_ = false;  // the device was seen unplugged; a replugged one needs a new transport
   int control_interface_ = -1;  // CDC communication interface (class 0x02): takes the line-coding request
   int data_interface_ = -1;     // CDC data interface (class 0x0A): the bulk endpoints
   std::uint8_t in_endpoint_ = 0, out_endpoint_ = 0;

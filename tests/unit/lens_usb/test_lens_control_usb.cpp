@@ -45,5 +45,23 @@ TEST(LensControlOverUsb, PulledCableIsReportedAndTheSessionReturnsWithTheDevice)
   EXPECT_EQ(bed.record().detached, (std::vector<int>{0, 1, 0, 1}));  // cdc_acm was detached again after replug
 }
 
+// Between commands lens_control polls check_link(): over USB an idle lens that is unplugged is noticed that way
+// too, without waiting for the next LensCommand to fail.
+TEST(LensControlOverUsb, IdleLensUnpluggedIsNoticedByTheLinkCheck) {
+  UsbLensTestbed bed;
+  LensControlConfig config;
+  config.device = "usb";
+  config.reply_timeout_s = 0.05;
+  LensControlCore core(config, [](const std::string& device) { return open_lens_transport(device); });
+  ASSERT_TRUE(core.connect()) << core.last_error();
+  const std::size_t written = bed.record().bulk_out.size();
+  EXPECT_TRUE(core.check_link());
+  bed.unplug();
+  EXPECT_FALSE(core.check_link());
+  EXPECT_FALSE(core.connected());
+  EXPECT_NE(core.last_error().find("link lost"), std::string::npos) << core.last_error();
+  EXPECT_EQ(bed.record().bulk_out.size(), written) << "the link check sent bytes to the lens";
+}
+
 }  // namespace
 }  // namespace focusdepth

@@ -158,5 +158,25 @@ TEST(UsbTransport, PulledCableIsNotConnectedNeverSuccess) {
   EXPECT_NE(message.find("write failed"), std::string::npos) << message;
 }
 
+// lens_control polls link_up() between commands; a pulled cable must show there without a command failing first.
+TEST(UsbTransport, PulledCableTakesTheLinkDownWithoutAnExchange) {
+  UsbLensTestbed bed;
+  UsbTransport transport;
+  LensDriver driver(transport);
+  driver.open();
+  EXPECT_TRUE(transport.link_up());
+  const std::size_t written = bed.record().bulk_out.size();
+  bed.unplug();
+  // The removal reaches libusb as a uevent, asynchronously: wait for it (a functional bound, not a speed check).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (transport.link_up() && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_FALSE(transport.link_up());
+  EXPECT_EQ(bed.record().bulk_out.size(), written) << "link_up() sent bytes to the lens";
+  bed.replug();  // a device back on the bus is a new device: this transport stays down, lens_control reopens
+  EXPECT_FALSE(transport.link_up());
+}
+
 }  // namespace
 }  // namespace focusdepth
