@@ -110,12 +110,12 @@ bool LensControlNode::link_lost() {
   return true;
 }
 
-void LensControlNode::run(const std::atomic<bool>& stop) {
+void LensControlNode::run(const volatile std::sig_atomic_t& stop) {
   using clock = std::chrono::steady_clock;
   const auto health_period = std::chrono::duration<double>(core_.config().health_period_s);
   const auto reconnect_period = std::chrono::duration<double>(core_.config().reconnect_period_s);
   auto next = clock::now();
-  while (!stop) {
+  while (stop == 0) {
     // A pulled cable is news at once (the port hangs up), not at the next heartbeat or command.
     if (link_lost()) next = clock::now() + std::chrono::duration_cast<clock::duration>(reconnect_period);
     if (clock::now() >= next) {

@@ -2,6 +2,7 @@
 // lens_control's DDS side: LensCommand in, LensState out (one per command, with the applied value or the error),
 // ServiceHealth heartbeat with the lens temperature. The core does the work; this class only translates.
 #include <atomic>
+#include <csignal>
 #include <memory>
 #include <mutex>
 
@@ -17,7 +18,7 @@ class LensControlNode {
  public:
   LensControlNode(const DdsSettings& dds, LensControlCore& core);
   // Watches the link (every 20 ms), reconnects and polls temperature every period until `stop` is set; returns then.
-  void run(const std::atomic<bool>& stop);
+  void run(const volatile std::sig_atomic_t& stop);
 
  private:
   void on_command(const msg::LensCommand& command);
