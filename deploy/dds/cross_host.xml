@@ -26,6 +26,10 @@
                 </metatrafficUnicastLocatorList>
               </RemoteServer>
             </discoveryServersList>
+            <!-- A process that died is forgotten within ~2 s (Fast DDS's default is 20 s), as in local.xml: until
+                 then reliable writers keep serving its readers and a live focus worker can stall behind it. -->
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>400000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports>

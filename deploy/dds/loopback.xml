@@ -20,6 +20,11 @@
     <participant profile_name="focusdepth_loopback">
       <rtps>
         <builtin>
+          <!-- A dead participant is forgotten within ~2 s, as in local.xml (Fast DDS's default is 20 s). -->
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>400000000</nanosec></leaseAnnouncement>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>
