@@ -46,6 +46,22 @@ void check_frames(const std::vector<SweepFrame>& frames, const std::string& wher
         fail(i, "focus_distance_m", "must be a positive finite distance in metres");
     }
   }
+  const auto with_stamp = static_cast<std::size_t>(
+      std::count_if(frames.begin(), frames.end(), [](const SweepFrame& f) { return f.stamp_ns.has_value(); }));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].stamp_ns && *frames[i].stamp_ns < 0) fail(i, "stamp_ns", "must not be negative");
+    if (with_stamp != 0 && !frames[i].stamp_ns)
+      fail(i, "stamp_ns", "missing, but other frames have one (give it for every frame or for none)");
+  }
+  if (with_stamp != 0) {  // frames are taken in sweep order
+    std::optional<std::size_t> prev;
+    for (const auto& [index, pos] : by_index) {
+      if (prev && *frames[pos].stamp_ns < *frames[*prev].stamp_ns)
+        fail(pos, "stamp_ns", "is earlier than the previous frame's (" + frame_words(*prev, frames[*prev].file) +
+                                  "): stamps must not decrease along the sweep");
+      prev = pos;
+    }
+  }
   if (with_distance != 0 && with_distance != frames.size()) {
     for (std::size_t i = 0; i < frames.size(); ++i)
       if (!frames[i].focus_distance_m)
@@ -94,6 +110,7 @@ SweepManifest SweepManifest::load(const std::string& path) {
       f.file = s.require<std::string>("file");
       f.index = s.require<int>("index", Range<int>{1, std::numeric_limits<int>::max()});
       f.focus_distance_m = s.optional<double>("focus_distance_m", Range<double>{std::numeric_limits<double>::min()});
+      f.stamp_ns = s.optional<std::int64_t>("stamp_ns", Range<std::int64_t>{0});
       s.finish();
     } catch (const ConfigError& e) {
       throw ConfigError(std::string(e.what()) + " [" + frame_words(i, f.file) + "]");
@@ -138,6 +155,7 @@ void SweepManifest::save(const std::string& out_path) const {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "file" << YAML::Value << f.file << YAML::Key << "index"
         << YAML::Value << f.index;
     if (f.focus_distance_m) out << YAML::Key << "focus_distance_m" << YAML::Value << *f.focus_distance_m;
+    if (f.stamp_ns) out << YAML::Key << "stamp_ns" << YAML::Value << *f.stamp_ns;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -169,6 +187,18 @@ std::vector<double> SweepManifest::distances_m() const {
   if (!has_distances()) return d;
   for (const auto& f : frames) d.push_back(*f.focus_distance_m);
   return d;
+}
+
+bool SweepManifest::has_stamps() const {
+  return !frames.empty() &&
+         std::all_of(frames.begin(), frames.end(), [](const SweepFrame& f) { return f.stamp_ns.has_value(); });
+}
+
+std::vector<std::int64_t> SweepManifest::stamps_ns() const {
+  std::vector<std::int64_t> t;
+  if (!has_stamps()) return t;
+  for (const auto& f : frames) t.push_back(*f.stamp_ns);
+  return t;
 }
 
 }  // namespace focusdepth

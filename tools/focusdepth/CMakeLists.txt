@@ -18,8 +18,9 @@ target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_S
 if(TARGET focusdepth_dds)
   file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)
   if(dds_cmd_sources)
-    target_sources(focusdepth PRIVATE ${dds_cmd_sources})
-    target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # replay: FocalFrame pixels
+    # dds_command_settings: the deployment → DdsSettings rule the DDS commands (record, replay) share.
+    target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_command_settings.cpp)
+    target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # record, replay: FocalFrame pixels
   endif()
 endif()
 if(TARGET PkgConfig::ARAVIS AND TARGET PkgConfig::LIBUSB)

@@ -47,6 +47,10 @@ const char* const kUsage =
     "  --workers K          focus workers 0..K-1 to address (default 1)\n"
     "  --sweeps N           sweeps to publish (default: one per SWEEP.yaml)\n"
     "  --rate FPS           frames per second (default 0 = as fast as the workers take them)\n"
+    "  --original-rate      pace the frames as they were taken: the spacing of the manifest's stamp_ns (a\n"
+    "                       `focusdepth record` recording), within a sweep and between consecutive sweeps; where the\n"
+    "                       next sweep does not follow the last in time (the list wraps around, or mixes recordings)\n"
+    "                       the gap is the last sweep's median frame spacing\n"
     "  --window N           frames in flight per worker (default 4)\n"
     "  --first-sweep-id ID  id of the first sweep (default 1)\n"
     "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10)\n"
@@ -59,8 +63,10 @@ const char* const kUsage =
 
 // One recorded sweep, ready to publish: the plan and every frame's sample (pixels included).
 struct ReplaySweep {
+  std::string path;
   msg::SweepInfo info;
   std::vector<msg::FocalFrame> frames;
+  std::vector<std::int64_t> stamps_ns;  // when each frame was taken (manifest stamp_ns); empty when not recorded
 };
 
 constexpr std::size_t kMaxPlanes = 256;  // SweepInfo's bound
@@ -75,6 +81,8 @@ ReplaySweep load_replay_sweep(const std::string& path) {
   if (m.optics) optics.emplace(*m.optics);
   const std::vector<double> distances = m.distances_m();
   ReplaySweep s;
+  s.path = path;
+  s.stamps_ns = m.stamps_ns();
   FrameSizeCheck sizes;
   for (std::size_t i = 0; i < m.frames.size(); ++i) {
     const cv::Mat image = load_frame_gray(m.frame_path(i));
@@ -99,6 +107,37 @@ ReplaySweep load_replay_sweep(const std::string& path) {
   s.info.width(s.frames.front().width());
   s.info.height(s.frames.front().height());
   return s;
+}
+
+// --original-rate: seconds from each frame to the next, in publishing order (sweep n of `sweeps` is
+// recorded[n % size]). Within a sweep, the recorded spacing; between sweeps, the recorded gap when the next sweep was
+// taken after the last (one recording, in order), else the last sweep's median spacing. Throws InputError naming a
+// sweep without stamps.
+std::vector<double> original_intervals_s(const std::vector<ReplaySweep>& recorded, int sweeps) {
+  for (const ReplaySweep& r : recorded) {
+    if (r.stamps_ns.size() != r.frames.size()) {
+      throw InputError(r.path + ": no stamp_ns for its frames, so no original rate (record it with `focusdepth "
+                       "record`, or use --rate)");
+    }
+  }
+  std::vector<double> out;
+  const auto seconds = [](std::int64_t from, std::int64_t to) { return static_cast<double>(to - from) * 1e-9; };
+  for (int n = 0; n < sweeps; ++n) {
+    const ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
+    std::vector<double> spacing;
+    for (std::size_t i = 1; i < s.stamps_ns.size(); ++i) spacing.push_back(seconds(s.stamps_ns[i - 1], s.stamps_ns[i]));
+    out.insert(out.end(), spacing.begin(), spacing.end());
+    if (n + 1 == sweeps) break;
+    const ReplaySweep& next = recorded[static_cast<std::size_t>(n + 1) % recorded.size()];
+    const std::int64_t gap_ns = next.stamps_ns.front() - s.stamps_ns.back();
+    if (gap_ns > 0) {
+      out.push_back(gap_ns * 1e-9);
+    } else {
+      std::nth_element(spacing.begin(), spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2), spacing.end());
+      out.push_back(spacing[spacing.size() / 2]);
+    }
+  }
+  return out;
 }
 
 // Frames in flight per worker: sent minus done (processed + rejected) as its WorkerStatus reports. The counters in
@@ -237,11 +276,13 @@ int run(const std::vector<std::string>& args) {
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
                               {"--vehicle-speed", true}, {"--save-depth", true},
-                              {"--require-complete", false}});
+                              {"--require-complete", false}, {"--original-rate", false}});
   if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
   const int workers = cl.int_value("--workers", 1, 1, 1024);
   const int sweeps = cl.int_value("--sweeps", static_cast<int>(cl.positional().size()), 1, 1'000'000);
   const double rate = cl.double_value("--rate", 0.0, 0.0, 1e6);
+  const bool original_rate = cl.flag("--original-rate");
+  if (original_rate && cl.value("--rate")) throw UsageError("--rate and --original-rate exclude each other");
   const int window = cl.int_value("--window", 4, 1, 64);
   const auto first_id = static_cast<std::uint32_t>(cl.uint64_value("--first-sweep-id", 1));
   const double discovery_s = cl.double_value("--discovery-timeout", 10.0, 0.0, 600.0);
@@ -259,6 +300,15 @@ int run(const std::vector<std::string>& args) {
   for (const std::string& path : cl.positional()) recorded.push_back(load_replay_sweep(path));
   std::size_t total_frames = 0;
   for (int n = 0; n < sweeps; ++n) total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
+  // --original-rate: frame k goes out at start + offsets_s[k] (the recorded spacing, summed).
+  std::vector<double> offsets_s;
+  if (original_rate) {
+    offsets_s.push_back(0.0);
+    for (double dt : original_intervals_s(recorded, sweeps)) offsets_s.push_back(offsets_s.back() + dt);
+    std::printf("replay: original rate: %zu frames over %.3f s as recorded (%.1f frames/s)\n", offsets_s.size(),
+                offsets_s.back(), offsets_s.back() > 0 ? static_cast<double>(offsets_s.size() - 1) / offsets_s.back() : 0.0);
+    std::fflush(stdout);
+  }
 
   DdsParticipant participant(dds_settings(cl), "replay");
   auto info_writer = participant.make_writer<msg::SweepInfo>();
@@ -348,7 +398,7 @@ int run(const std::vector<std::string>& args) {
     }
   } join_vehicle{vehicle_stop, vehicle_thread};
 
-  std::size_t sent = 0;
+  std::size_t sent = 0, scheduled = 0;  // frames published; frames whose turn came (a refused one too)
   bool out_of_workers = false;
   const Clock::time_point start = Clock::now();
   const std::uint64_t start_ns = stamp_now_ns();
@@ -363,10 +413,13 @@ int run(const std::vector<std::string>& args) {
     s.info.sweep_id(id);
     if (!info_writer->publish(s.info)) throw std::runtime_error("sweep " + std::to_string(id) + ": SweepInfo refused");
     for (msg::FocalFrame& f : s.frames) {
-      if (rate > 0) {
+      if (rate > 0 || original_rate) {
+        const double at_s = original_rate ? offsets_s[std::min(scheduled, offsets_s.size() - 1)]
+                                          : static_cast<double>(sent) / rate;
         std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(static_cast<double>(sent) / rate)));
+                                                  std::chrono::duration<double>(at_s)));
       }
+      ++scheduled;
       const std::optional<std::uint32_t> worker = balance.acquire(worker_timeout);
       if (!worker && g_stop != 0) break;
       if (!worker) {

@@ -196,3 +196,45 @@ TEST(SweepManifest, YamlSyntaxErrorAndMissingFile) {
   expect_mentions(load_error(p), {p, "YAML syntax error"});
   expect_mentions(load_error(f.dir / "nope.yaml"), {"nope.yaml", "cannot open"});
 }
+
+TEST(SweepManifest, StampsRoundTripInSweepOrder) {
+  SweepFolder f;
+  const auto p = f.yaml(
+      "frames:\n  - {file: c.png, index: 3, stamp_ns: 1797142200010000000}\n"
+      "  - {file: a.png, index: 1, stamp_ns: 1797142200000000000}\n"
+      "  - {file: b.png, index: 2, stamp_ns: 1797142200005000000}\n");
+  const auto m = SweepManifest::load(p);
+  ASSERT_TRUE(m.has_stamps());
+  EXPECT_EQ(m.stamps_ns(), (std::vector<std::int64_t>{1797142200000000000, 1797142200005000000, 1797142200010000000}));
+  m.save(f.dir / "out.yaml");
+  EXPECT_EQ(SweepManifest::load(f.dir / "out.yaml").stamps_ns(), m.stamps_ns());
+}
+
+TEST(SweepManifest, WithoutStampsHasNone) {
+  SweepFolder f;
+  const auto m = SweepManifest::load(
+      f.yaml("frames:\n  - {file: a.png, index: 1}\n  - {file: b.png, index: 2}\n  - {file: c.png, index: 3}\n"));
+  EXPECT_FALSE(m.has_stamps());
+  EXPECT_TRUE(m.stamps_ns().empty());
+}
+
+TEST(SweepManifest, StampsForSomeFramesOnly) {
+  SweepFolder f;
+  const auto p = f.yaml("frames:\n  - {file: a.png, index: 1, stamp_ns: 10}\n  - {file: b.png, index: 2}\n"
+                        "  - {file: c.png, index: 3, stamp_ns: 30}\n");
+  expect_mentions(load_error(p), {"frames[1]", "stamp_ns", "for every frame or for none", "frame 2 (b.png)"});
+}
+
+TEST(SweepManifest, DecreasingStampNamesTheFrame) {
+  SweepFolder f;
+  const auto p = f.yaml("frames:\n  - {file: a.png, index: 1, stamp_ns: 10}\n  - {file: b.png, index: 2, stamp_ns: 30}\n"
+                        "  - {file: c.png, index: 3, stamp_ns: 20}\n");
+  expect_mentions(load_error(p), {p + ":4", "stamp_ns", "earlier than the previous frame's", "frame 3 (c.png)"});
+}
+
+TEST(SweepManifest, NegativeStamp) {
+  SweepFolder f;
+  const auto p = f.yaml("frames:\n  - {file: a.png, index: 1, stamp_ns: -5}\n  - {file: b.png, index: 2, stamp_ns: 1}\n"
+                        "  - {file: c.png, index: 3, stamp_ns: 2}\n");
+  expect_mentions(load_error(p), {"stamp_ns", "frame 1 (a.png)"});
+}

@@ -1,0 +1,16 @@
+#include "dds_command_settings.hpp"
+
+#include "config/deployment_file.hpp"
+
+namespace focusdepth {
+
+DdsSettings command_dds_settings(const std::optional<std::string>& config) {
+  if (config) {
+    YamlSection root = load_deployment(*config);
+    YamlSection dds = root.section("dds", true);
+    return DdsSettings::from_yaml(dds);
+  }
+  return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,15 @@
+#pragma once
+// The DDS settings every DDS subcommand (record, replay) starts its participant with: the one rule for where they
+// come from, so `focusdepth record --config X` and `focusdepth replay --config X` join the same domain.
+#include <optional>
+#include <string>
+
+#include "dds/dds_settings.hpp"
+
+namespace focusdepth {
+
+// The `dds:` section of the deployment file `config` when given; otherwise deploy/dds/local.xml of the source tree
+// (or FOCUSDEPTH_DDS_PROFILE / FOCUSDEPTH_DDS_DOMAIN). Throws ConfigError naming the file and key.
+DdsSettings command_dds_settings(const std::optional<std::string>& config);
+
+}  // namespace focusdepth
