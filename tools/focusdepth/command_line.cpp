@@ -1,9 +1,11 @@
 #include "command_line.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
+#include "config/number_text.hpp"
 
 namespace focusdepth {
 
@@ -105,14 +107,9 @@ std::uint64_t CommandLine::uint64_value(const std::string& name, std::uint64_t f
 double CommandLine::double_value(const std::string& name, double fallback, double min, double max) const {
   const auto v = value(name);
   if (!v) return fallback;
-  std::size_t pos = 0;
-  double x = 0;
-  try {
-    x = std::stod(*v, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != v->size() || !std::isfinite(x)) throw UsageError(name + ": expected a number, got '" + *v + "'");
+  const std::optional<double> parsed = parse_number(*v);
+  if (!parsed) throw UsageError(name + ": expected a number, got '" + *v + "'");
+  const double x = *parsed;
   if (x < min || x > max) {
     std::ostringstream m;
     m << name << ": " << *v << " is out of range [" << min << ", " << max << "]";

@@ -18,9 +18,9 @@
 #include "camera/focal_frame_codec.hpp"
 #include "command.hpp"
 #include "command_line.hpp"
-#include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
@@ -262,15 +262,6 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
-DdsSettings dds_settings(const CommandLine& cl) {
-  if (const auto config = cl.value("--config")) {
-    YamlSection root = load_deployment(*config);
-    YamlSection dds = root.section("dds", true);
-    return DdsSettings::from_yaml(dds);
-  }
-  return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
-}
-
 int run(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
@@ -310,7 +301,7 @@ int run(const std::vector<std::string>& args) {
     std::fflush(stdout);
   }
 
-  DdsParticipant participant(dds_settings(cl), "replay");
+  DdsParticipant participant(command_dds_settings(cl.value("--config")), "replay");
   auto info_writer = participant.make_writer<msg::SweepInfo>();
   auto frame_writer = participant.make_writer<msg::FocalFrame>();
   WorkerWindow balance(workers, window);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "config/deployment_file.hpp"
+#include "config/number_text.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 
@@ -55,15 +56,9 @@ struct Args {
 };
 
 double number(const std::string& key, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(d)) throw InputError(key + ": '" + v + "' is not a number");
-  return d;
+  const std::optional<double> d = parse_number(v);
+  if (!d) throw InputError(key + ": '" + v + "' is not a number");
+  return *d;
 }
 
 Args parse(int argc, char** argv) {

@@ -1,1 +1,1 @@
-fd_executable(lens_emulator SOURCES main.cpp DEPS focusdepth_lens util)
+fd_executable(lens_emulator SOURCES main.cpp DEPS focusdepth_lens focusdepth_config util)

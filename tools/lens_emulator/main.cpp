@@ -15,9 +15,11 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "config/number_text.hpp"
 #include "lens/emulated_lens.hpp"
 
 namespace {
@@ -33,15 +35,9 @@ const char* kUsage =
     "SIGUSR1 toggles silence; SIGUSR2 unplugs / re-plugs the device.\n";
 
 double to_double(const std::string& key, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty()) throw std::invalid_argument(key + ": '" + v + "' is not a number");
-  return d;
+  const std::optional<double> d = focusdepth::parse_number(v);
+  if (!d) throw std::invalid_argument(key + ": '" + v + "' is not a number");
+  return *d;
 }
 
 int to_int(const std::string& key, const std::string& v) {

@@ -15,6 +15,7 @@
 #include "lens/emulated_lens_transport.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/serial_transport.hpp"
+#include "lens_error_of.hpp"
 
 namespace focusdepth {
 namespace {
@@ -30,16 +31,6 @@ struct FakeClock {
 };
 
 using ModelTransport = EmulatedLensTransport;
-
-std::string error_of(const std::function<void()>& f, LensErrorKind* kind = nullptr) {
-  try {
-    f();
-  } catch (const LensError& e) {
-    if (kind) *kind = e.kind();
-    return e.what();
-  }
-  return "";
-}
 
 class LensSession : public ::testing::TestWithParam<LensFirmware> {};
 

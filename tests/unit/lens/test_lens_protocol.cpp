@@ -7,6 +7,7 @@
 
 #include "lens/crc16.hpp"
 #include "lens/lens_protocol.hpp"
+#include "lens_error_of.hpp"
 
 namespace focusdepth {
 namespace {
@@ -25,16 +26,6 @@ LensBytes device_reply(LensBytes payload) {
   r.push_back('\r');
   r.push_back('\n');
   return r;
-}
-
-std::string error_of(const std::function<void()>& f, LensErrorKind* kind = nullptr) {
-  try {
-    f();
-  } catch (const LensError& e) {
-    if (kind) *kind = e.kind();
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Crc16Arc, ReferenceVectors) {

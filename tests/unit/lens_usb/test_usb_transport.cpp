@@ -14,21 +14,12 @@
 #include "lens/lens_error.hpp"
 #include "lens/usb_transport.hpp"
 #include "usb_lens_testbed.hpp"
+#include "../lens/lens_error_of.hpp"
 
 namespace focusdepth {
 namespace {
 
 using std::chrono::milliseconds;
-
-std::string error_of(const std::function<void()>& f, LensErrorKind* kind = nullptr) {
-  try {
-    f();
-  } catch (const LensError& e) {
-    if (kind) *kind = e.kind();
-    return e.what();
-  }
-  return {};
-}
 
 bool ends_with(const std::vector<std::uint8_t>& all, const std::vector<std::uint8_t>& tail) {
   return all.size() >= tail.size() && std::equal(tail.begin(), tail.end(), all.end() - static_cast<long>(tail.size()));
