@@ -3,7 +3,9 @@
 #include <arv.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
+#include <mutex>
 
 #include "camera/frame_decoder.hpp"
 #include "camera/frame_sequence_monitor.hpp"
@@ -36,6 +38,24 @@ struct AravisCamera::Impl {
   FrameSequenceMonitor sequence{0};
   StreamCounters counted;
   StreamCounters last_stream;  // the stream's statistics when it was last destroyed (stop), so they outlive it
+  bool gige = false;
+  int packet_size = 0;
+  gulong control_lost_handler = 0;
+  int timeouts_in_a_row = 0;
+  std::atomic<bool> is_lost{false};
+  mutable std::mutex lost_mutex;  // guards lost_why (the signal comes from Aravis' heartbeat thread)
+  std::string lost_why;
+
+  void mark_lost(const std::string& why) {
+    std::lock_guard lock(lost_mutex);
+    if (is_lost) return;
+    lost_why = why;
+    is_lost = true;
+  }
+
+  static void on_control_lost(ArvDevice*, gpointer self) {
+    static_cast<Impl*>(self)->mark_lost("control lost (Aravis heartbeat)");
+  }
 
   // The stream's own statistics (zero without a stream).
   StreamCounters stream_statistics() const {
@@ -51,8 +71,13 @@ struct AravisCamera::Impl {
       if (arv_stream_get_info_type(stream, i) != G_TYPE_UINT64) continue;
       c.stream_info[or_empty(arv_stream_get_info_name(stream, i))] = arv_stream_get_info_uint64(stream, i);
     }
-    if (auto it = c.stream_info.find("n_resent_packets"); it != c.stream_info.end()) c.resent_packets = it->second;
-    if (auto it = c.stream_info.find("n_missing_packets"); it != c.stream_info.end()) c.missing_packets = it->second;
+    if (ARV_IS_GV_STREAM(stream)) {
+      guint64 resent = 0, missing = 0;
+      arv_gv_stream_get_statistics(ARV_GV_STREAM(stream), &resent, &missing);
+      c.resent_packets = resent;
+      c.missing_packets = missing;
+      if (auto it = c.stream_info.find("n_resend_requests"); it != c.stream_info.end()) c.resend_requests = it->second;
+    }
     return c;
   }
 
@@ -107,6 +132,7 @@ struct AravisCamera::Impl {
       arv_camera_set_frame_rate(camera, *settings.frame_rate_hz, &e);
       check(e, dev(), "set AcquisitionFrameRate " + std::to_string(*settings.frame_rate_hz));
     }
+    if (gige) configure_gige_stream();
     arv_format = arv_camera_get_pixel_format(camera, &e);
     check(e, dev(), "read PixelFormat back");
     payload = arv_camera_get_payload(camera, &e);
@@ -120,6 +146,26 @@ struct AravisCamera::Impl {
     // USB3 Vision block ids are 64 bit; GigE Vision 1.x ids (and Aravis' fakes, which start at 65000 to catch
     // wrap bugs) are 16 bit.
     if (!arv_camera_is_uv_device(camera)) sequence = FrameSequenceMonitor(65536);
+  }
+
+  // The packet size bounds the datagrams the camera sends: too large for the path and every frame is lost, too small
+  // and the host handles more packets per frame than it needs to. Negotiation tests sizes with the camera's test
+  // packets (GevSCPSFireTestPacket) and keeps the largest that arrives.
+  void configure_gige_stream() {
+    GError* e = nullptr;
+    if (settings.packet_size) {
+      arv_camera_gv_set_packet_size(camera, *settings.packet_size, &e);
+      check(e, dev(), "set GevSCPSPacketSize " + std::to_string(*settings.packet_size));
+    } else {
+      arv_camera_gv_auto_packet_size(camera, &e);
+      check(e, dev(), "negotiate the packet size (GevSCPSPacketSize)");
+    }
+    packet_size = static_cast<int>(arv_camera_gv_get_packet_size(camera, &e));
+    check(e, dev(), "read GevSCPSPacketSize back");
+    if (settings.packet_size && packet_size != *settings.packet_size) {
+      throw CameraError("camera " + dev() + ": asked for packet size " + std::to_string(*settings.packet_size) +
+                        ", camera set " + std::to_string(packet_size));
+    }
   }
 
   // One popped buffer → a frame, or nullopt (counted) when the buffer is not a whole image of the configured format.
@@ -168,9 +214,13 @@ AravisCamera::AravisCamera(const CameraSettings& settings) : impl_(std::make_uni
     if (e == nullptr) throw CameraError("camera " + settings.device + ": not found");
     check(e, settings.device, "open");
   }
+  impl_->gige = arv_camera_is_gv_device(impl_->camera);
+  impl_->control_lost_handler = g_signal_connect(arv_camera_get_device(impl_->camera), "control-lost",
+                                                 G_CALLBACK(Impl::on_control_lost), impl_.get());
   try {
     impl_->configure();
   } catch (...) {
+    g_signal_handler_disconnect(arv_camera_get_device(impl_->camera), impl_->control_lost_handler);
     g_object_unref(impl_->camera);
     throw;
   }
@@ -178,7 +228,10 @@ AravisCamera::AravisCamera(const CameraSettings& settings) : impl_(std::make_uni
 
 AravisCamera::~AravisCamera() {
   stop();
-  if (impl_->camera) g_object_unref(impl_->camera);
+  if (impl_->camera) {
+    g_signal_handler_disconnect(arv_camera_get_device(impl_->camera), impl_->control_lost_handler);
+    g_object_unref(impl_->camera);
+  }
 }
 
 const CameraSettings& AravisCamera::settings() const { return impl_->settings; }
@@ -197,6 +250,9 @@ CameraInfo AravisCamera::info() const {
   if (arv_camera_is_exposure_time_available(c, nullptr)) i.exposure_us = arv_camera_get_exposure_time(c, nullptr);
   if (arv_camera_is_frame_rate_available(c, nullptr)) i.frame_rate_hz = arv_camera_get_frame_rate(c, nullptr);
   i.trigger = std::string(trigger_mode_name(impl_->settings.trigger));
+  i.gige = impl_->gige;
+  i.packet_size = impl_->packet_size;
+  i.packet_resend = impl_->gige && impl_->settings.packet_resend;
   return i;
 }
 
@@ -207,6 +263,11 @@ void AravisCamera::start() {
     impl_->stream = arv_camera_create_stream(impl_->camera, nullptr, nullptr, &e);
     check(e, impl_->dev(), "create stream");
     if (impl_->stream == nullptr) throw CameraError("camera " + impl_->dev() + ": create stream failed");
+    if (ARV_IS_GV_STREAM(impl_->stream)) {
+      g_object_set(impl_->stream, "packet-resend",
+                   impl_->settings.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER,
+                   nullptr);
+    }
     for (int i = 0; i < impl_->settings.buffer_count; ++i) {
       arv_stream_push_buffer(impl_->stream, arv_buffer_new(impl_->payload, nullptr));
     }
@@ -217,12 +278,12 @@ void AravisCamera::start() {
 }
 
 void AravisCamera::stop() {
-  if (impl_->acquiring) {
+  if (impl_->acquiring && !impl_->is_lost) {  // a lost camera would only make the command time out
     GError* e = nullptr;
     arv_camera_stop_acquisition(impl_->camera, &e);
     if (e) g_error_free(e);  // a camera gone away cannot be stopped; nothing left to do about it
-    impl_->acquiring = false;
   }
+  impl_->acquiring = false;
   if (impl_->stream) {
     impl_->last_stream = impl_->stream_statistics();
     g_object_unref(impl_->stream);  // frees the queued buffers
@@ -235,6 +296,7 @@ bool AravisCamera::running() const { return impl_->acquiring; }
 void AravisCamera::software_trigger() {
   GError* e = nullptr;
   arv_camera_software_trigger(impl_->camera, &e);
+  if (e != nullptr) impl_->mark_lost(std::string("software trigger failed: ") + e->message);
   check(e, impl_->dev(), "software trigger");
 }
 
@@ -261,9 +323,15 @@ std::optional<GrabbedFrame> AravisCamera::grab(std::chrono::milliseconds timeout
     if (left.count() <= 0) break;
     ArvBuffer* b = arv_stream_timeout_pop_buffer(impl_->stream, static_cast<guint64>(left.count()));
     if (b == nullptr) break;
-    if (auto frame = impl_->take(b)) return frame;
+    if (auto frame = impl_->take(b)) {
+      impl_->timeouts_in_a_row = 0;
+      return frame;
+    }
   }
   ++impl_->counted.timeouts;
+  if (++impl_->timeouts_in_a_row >= impl_->settings.lost_after_timeouts) {
+    impl_->mark_lost(std::to_string(impl_->timeouts_in_a_row) + " grabs in a row without a frame");
+  }
   return std::nullopt;
 }
 
@@ -276,6 +344,13 @@ StreamCounters AravisCamera::counters() const {
   c.dropped = impl_->sequence.dropped();
   c.out_of_order = impl_->sequence.out_of_order();
   return c;
+}
+
+bool AravisCamera::lost() const { return impl_->is_lost; }
+
+std::string AravisCamera::lost_reason() const {
+  std::lock_guard lock(impl_->lost_mutex);
+  return impl_->lost_why;
 }
 
 }  // namespace focusdepth

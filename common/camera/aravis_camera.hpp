@@ -1,10 +1,12 @@
 #pragma once
 // A GenICam camera (GigE Vision or USB3 Vision) driven through Aravis 0.8: open, configure, stream into a ring of
 // buffers, software trigger, grab with a timeout, and count what went wrong (frame-id gaps, timeouts, incomplete
-// buffers, and the stream's own statistics). Single-threaded: one thread calls everything.
+// buffers, and the stream's own statistics). For GigE Vision, the stream packet size is set or negotiated and
+// packet resend switched on or off. A camera that vanishes is seen (lost()); the owner then destroys this object and
+// opens a new one when the camera is back. Single-threaded: one thread calls everything (Aravis' "control-lost"
+// signal, from its heartbeat thread, only sets a flag).
 #include <chrono>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +16,7 @@
 
 #include "camera/camera_settings.hpp"
 #include "camera/pixel_encoding.hpp"
+#include "camera/stream_counters.hpp"
 #include "config/config_error.hpp"
 
 namespace focusdepth {
@@ -37,23 +40,6 @@ struct GrabbedFrame {
   cv::Mat image() const;  // decode_frame of the pixels: a view for MONO*, luminance for BAYER_*
 };
 
-struct StreamCounters {
-  // arv_stream_get_statistics
-  std::uint64_t completed = 0;
-  std::uint64_t failures = 0;
-  std::uint64_t underruns = 0;
-  // GigE Vision stream information (0 when the stream does not report it)
-  std::uint64_t resent_packets = 0;
-  std::uint64_t missing_packets = 0;
-  // Counted here
-  std::uint64_t grabbed = 0;     // frames returned by grab()
-  std::uint64_t timeouts = 0;    // grab() calls that ended without a frame: late or lost frames
-  std::uint64_t incomplete = 0;  // buffers popped with a status other than success (skipped)
-  std::uint64_t flushed = 0;     // whole frames dropped by flush() (stale: exposed before the last trigger)
-  std::uint64_t dropped = 0;     // frame-id gaps
-  std::uint64_t out_of_order = 0;
-  std::map<std::string, std::uint64_t> stream_info;  // every integer statistic the stream exposes, by Aravis' name
-};
 
 struct CameraInfo {
   std::string vendor, model, serial, device_id;
@@ -62,11 +48,16 @@ struct CameraInfo {
   int width = 0, height = 0;
   double exposure_us = 0, frame_rate_hz = 0;
   std::string trigger;
+  bool gige = false;      // a GigE Vision device (the packet settings below apply)
+  int packet_size = 0;    // GigE: bytes per stream packet in use (configured or negotiated); else 0
+  bool packet_resend = false;  // GigE: missing packets are asked for again
 };
 
 class AravisCamera {
  public:
-  // Opens settings.device and applies pixel format, region, exposure, gain, frame rate and trigger mode.
+  // Opens settings.device and applies pixel format, region, exposure, gain, frame rate, trigger mode and, for a GigE
+  // Vision device, the packet size (arv_camera_gv_set_packet_size, or arv_camera_gv_auto_packet_size when none is
+  // configured).
   // Throws CameraError naming the device and the feature that failed.
   explicit AravisCamera(const CameraSettings& settings);
   ~AravisCamera();
@@ -80,6 +71,7 @@ class AravisCamera {
   void stop();   // idempotent; the destructor calls it
   bool running() const;
 
+  // A failure means the control channel is gone: the camera is then lost() too.
   void software_trigger();
   // Drops frames already waiting (e.g. a late frame of the previous plane), so the next grab is the next exposure.
   // Returns the buffers dropped; whole frames among them count as flushed, not as frame-id gaps.
@@ -90,6 +82,11 @@ class AravisCamera {
 
   // The stream's statistics are those of the current (or last stopped) stream; the rest count since construction.
   StreamCounters counters() const;
+
+  // The camera vanished: Aravis reported the control channel lost, a trigger failed, or settings.lost_after_timeouts
+  // grabs in a row brought no frame. Once lost, always lost: stop() then sends nothing more to it.
+  bool lost() const;
+  std::string lost_reason() const;  // empty while not lost
 
  private:
   struct Impl;

@@ -27,6 +27,15 @@ CameraSettings CameraSettings::from_yaml(YamlSection& section) {
   }
   s.buffer_count = section.get<int>("buffer_count", s.buffer_count, {1, 256});
   s.timeout_ms = section.get<int>("timeout_ms", s.timeout_ms, {1, 60000});
+  // 576 is the smallest datagram every IPv4 path must carry; 16384 is above any jumbo frame a NIC offers.
+  s.packet_size = section.optional<int>("packet_size", {576, 16384});
+  s.packet_resend = section.get<bool>("packet_resend", s.packet_resend);
+  s.lost_after_timeouts = section.get<int>("lost_after_timeouts", s.lost_after_timeouts, {1, 1000});
+  s.reopen_period_ms = section.get<int>("reopen_period_ms", s.reopen_period_ms, {10, 600000});
+  s.reopen_max_period_ms = section.get<int>("reopen_max_period_ms", s.reopen_max_period_ms, {10, 600000});
+  if (s.reopen_max_period_ms < s.reopen_period_ms) {
+    section.fail("reopen_max_period_ms", "must be >= reopen_period_ms (" + std::to_string(s.reopen_period_ms) + ")");
+  }
   section.finish();
   return s;
 }

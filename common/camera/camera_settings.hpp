@@ -27,8 +27,20 @@ struct CameraSettings {
   int buffer_count = 8;                 // stream buffers queued ahead
   int timeout_ms = 1000;                // grab timeout: no frame in this time = a late frame
 
+  // GigE Vision stream (a USB3 Vision device has neither: both are skipped for it).
+  std::optional<int> packet_size;  // bytes per stream packet; absent: negotiated (the largest the path carries)
+  bool packet_resend = true;       // ask the camera again for a packet that did not arrive
+
+  // A camera that vanishes: the control channel lost (Aravis "control-lost"), a failed trigger, or this many grabs
+  // in a row without a frame. It is then reopened every reopen_period_ms, doubling up to reopen_max_period_ms.
+  int lost_after_timeouts = 3;
+  int reopen_period_ms = 200;
+  int reopen_max_period_ms = 5000;
+
   // Keys: device, pixel_format (MONO8 | MONO10 | MONO12 | MONO16 | BAYER_RG8 | ... | BAYER_BG8), width, height, exposure_us, gain_db,
-  // frame_rate_hz, trigger (software | free_run), buffer_count, timeout_ms. Range-checked; calls section.finish().
+  // frame_rate_hz, trigger (software | free_run), buffer_count, timeout_ms, packet_size (576..16384),
+  // packet_resend (bool), lost_after_timeouts, reopen_period_ms, reopen_max_period_ms (>= reopen_period_ms).
+  // Range-checked; calls section.finish().
   static CameraSettings from_yaml(YamlSection& section);
 };
 

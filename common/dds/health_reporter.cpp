@@ -1,6 +1,8 @@
 #include "dds/health_reporter.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "dds/stamp.hpp"
 
@@ -50,9 +52,27 @@ void HealthReporter::set_temperature_c(double celsius) {
   temperature_c_ = celsius;
 }
 
+void HealthReporter::set_counter(const std::string& name, std::uint64_t value) {
+  if (name.empty() || name.size() > kMaxCounterName) {
+    throw std::invalid_argument("health counter name '" + name + "': 1 to " + std::to_string(kMaxCounterName) +
+                                " characters");
+  }
+  std::lock_guard lock(mutex_);
+  auto it = std::find_if(counters_.begin(), counters_.end(), [&](const auto& c) { return c.first == name; });
+  if (it != counters_.end()) {
+    it->second = value;
+    return;
+  }
+  if (counters_.size() >= kMaxCounters) {
+    throw std::invalid_argument("health counter '" + name + "': ServiceHealth carries at most " +
+                                std::to_string(kMaxCounters));
+  }
+  counters_.emplace_back(name, value);
+}
+
 HealthReporter::Snapshot HealthReporter::snapshot() const {
   std::lock_guard lock(mutex_);
-  return Snapshot{state_, received_.load(), published_.load(), errors_.load(), last_error_};
+  return Snapshot{state_, received_.load(), published_.load(), errors_.load(), last_error_, counters_};
 }
 
 void HealthReporter::publish_now() {
@@ -68,6 +88,12 @@ void HealthReporter::publish_now() {
     h.state(state_);
     h.last_error(last_error_);
     h.temperature_c(temperature_c_);
+    for (const auto& [name, value] : counters_) {
+      msg::HealthCounter c;
+      c.name(name);
+      c.value(value);
+      h.counters().push_back(c);
+    }
   }
   writer_->publish(h);
 }

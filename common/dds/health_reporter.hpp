@@ -9,6 +9,8 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "dds/participant.hpp"
 
@@ -20,7 +22,11 @@ class HealthReporter {
     msg::HealthState state;
     std::uint64_t received, published, errors;
     std::string last_error;
+    std::vector<std::pair<std::string, std::uint64_t>> counters;  // set_counter's, in the order first set
   };
+
+  static constexpr std::size_t kMaxCounters = 32;      // ServiceHealth.counters' bound
+  static constexpr std::size_t kMaxCounterName = 32;   // HealthCounter.name's bound
 
   HealthReporter(DdsParticipant& participant, std::string service, std::uint32_t instance,
                  std::chrono::milliseconds period = std::chrono::milliseconds(1000));
@@ -34,6 +40,9 @@ class HealthReporter {
   void error(const std::string& message);
   void set_state(msg::HealthState state);
   void set_temperature_c(double celsius);
+  // A counter of the service's own, carried in every heartbeat from now on (ServiceHealth.counters). Throws
+  // std::invalid_argument for a name longer than kMaxCounterName or a new name beyond kMaxCounters.
+  void set_counter(const std::string& name, std::uint64_t value);
   void publish_now();  // an extra heartbeat, e.g. right after a state change
   Snapshot snapshot() const;
 
@@ -45,11 +54,12 @@ class HealthReporter {
   const std::uint32_t instance_;
   const std::chrono::milliseconds period_;
   std::atomic<std::uint64_t> received_{0}, published_{0}, errors_{0};
-  mutable std::mutex mutex_;  // guards state_, last_error_, temperature_c_, stop_
+  mutable std::mutex mutex_;  // guards state_, last_error_, temperature_c_, counters_, stop_
   std::condition_variable wake_;
   msg::HealthState state_ = msg::HEALTH_STARTING;
   std::string last_error_;
   double temperature_c_;
+  std::vector<std::pair<std::string, std::uint64_t>> counters_;
   bool stop_ = false;
   std::thread thread_;
 };

@@ -63,6 +63,14 @@ camera:                              # the camera acquisition drives through Ara
   trigger: software                  # one frame per plane, after the lens settled (free_run needs frame_rate_hz)
   buffer_count: 8
   timeout_ms: 500                    # no frame this long after the trigger = a late frame (retried, then abort)
+  # GigE Vision only (skipped for a USB3 Vision camera):
+  # packet_size: 1500                # stream packet bytes (576..16384); absent = negotiated with test packets
+  packet_resend: true                # ask the camera again for a missing packet
+  # A camera that vanishes (control lost, a failed trigger, or this many frameless grabs in a row) is reported
+  # (ServiceHealth FAILED), the sweep in progress aborted, and reopened with a doubling delay; then sweeps resume.
+  lost_after_timeouts: 3
+  reopen_period_ms: 200
+  reopen_max_period_ms: 5000
 
 acquisition:
   sweeps: 0                          # 0 = until stopped (acquisition --sweeps N overrides)

@@ -61,6 +61,10 @@ void AcquisitionCore::try_begin_sweep(Clock::time_point now, Actions& out) {
     phase_ = Phase::paused_for_lens;
     return;
   }
+  if (camera_down_) {
+    phase_ = Phase::paused_for_camera;
+    return;
+  }
   const int needed = counters_.sweeps_started == 0 ? params_.min_workers : std::min(params_.min_workers, 1);
   if (workers_.size() < static_cast<std::size_t>(needed)) {
     phase_ = Phase::waiting_workers;
@@ -274,6 +278,23 @@ AcquisitionCore::Actions AcquisitionCore::on_lens_health(bool lens_ok, const std
     if (phase_ != Phase::finished) phase_ = Phase::paused_for_lens;
   } else if (phase_ == Phase::paused_for_lens) {
     try_begin_sweep(now, out);  // the lens is back: sweeps resume (waiting for workers first if need be)
+  }
+  return out;
+}
+
+AcquisitionCore::Actions AcquisitionCore::on_camera_health(bool camera_ok, const std::string& why,
+                                                           Clock::time_point now) {
+  Actions out;
+  if (camera_ok == !camera_down_ || phase_ == Phase::finished) return out;
+  camera_down_ = !camera_ok;
+  if (camera_down_) {
+    ++counters_.camera_pauses;
+    out.push_back(error("camera lost (" + why + "); sweeps paused"));
+    if (phase_ == Phase::waiting_lens || phase_ == Phase::grabbing) abort_sweep(now, where() + ": camera lost", out);
+    // A lens pause already holds the sweeps; the camera is then awaited when the lens is back.
+    if (phase_ != Phase::finished && phase_ != Phase::paused_for_lens) phase_ = Phase::paused_for_camera;
+  } else if (phase_ == Phase::paused_for_camera) {
+    try_begin_sweep(now, out);
   }
   return out;
 }

@@ -13,7 +13,9 @@
 // stay published, so depth_fit reports that sweep incomplete with the missing planes.
 // When lens_control reports the lens lost (ServiceHealth FAILED), the sweep in progress is aborted and no new one
 // starts (phase paused_for_lens) until it reports the lens back: an unplugged lens pauses sweeps, it does not use
-// them up.
+// them up. A camera that vanishes (the node sees it: control lost, a failed trigger, grabs in a row without a
+// frame) is handled the same way (phase paused_for_camera): the sweep in progress is aborted, so never reported
+// complete, and sweeps resume once the node has reopened the camera.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -85,13 +87,16 @@ struct AcquisitionCounters {
   std::uint64_t frames_published = 0, frames_resent = 0, frames_lost = 0, frames_waiting = 0;
   std::uint64_t workers_joined = 0, workers_lost = 0;
   std::uint64_t lens_pauses = 0;  // times sweeps were paused because lens_control lost the lens
+  std::uint64_t camera_pauses = 0;  // times sweeps were paused because the camera vanished
 };
 
 class AcquisitionCore {
  public:
   using Clock = std::chrono::steady_clock;
   using Actions = std::vector<AcquisitionAction>;
-  enum class Phase { idle, waiting_workers, waiting_lens, grabbing, between_sweeps, paused_for_lens, finished };
+  enum class Phase {
+    idle, waiting_workers, waiting_lens, grabbing, between_sweeps, paused_for_lens, paused_for_camera, finished
+  };
 
   // Throws std::invalid_argument for an empty plan.
   AcquisitionCore(AcquisitionParams params, FocalSweepPlan plan);
@@ -106,6 +111,9 @@ class AcquisitionCore {
   Actions on_worker_liveliness_lost(Clock::time_point now);
   // lens_control's health: lens_ok false (FAILED) pauses sweeps, true resumes them; repeats change nothing.
   Actions on_lens_health(bool lens_ok, const std::string& why, Clock::time_point now);
+  // The camera vanished (camera_ok false: the sweep in progress is aborted, none starts) or is open again (sweeps
+  // resume); repeats change nothing. Instead of on_grab when a grab found the camera gone.
+  Actions on_camera_health(bool camera_ok, const std::string& why, Clock::time_point now);
   Actions tick(Clock::time_point now);  // timeouts: lens, workers' silence, the next sweep's start
   Actions stop(Clock::time_point now);  // aborts a sweep in progress; no further sweeps
 
@@ -151,6 +159,7 @@ class AcquisitionCore {
   int sweeps_done_ = 0;
   bool stopping_ = false;
   bool lens_down_ = false;             // lens_control says the lens is gone: no sweep starts
+  bool camera_down_ = false;           // the camera vanished: no sweep starts
   std::size_t plane_pos_ = 0;          // 0-based into plan_.planes
   int lens_attempts_ = 0, grab_attempts_ = 0, frames_this_sweep_ = 0;
   Clock::time_point lens_deadline_{}, sweep_started_{}, next_sweep_at_{};

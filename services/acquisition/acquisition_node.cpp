@@ -28,7 +28,7 @@ LensReply to_reply(const msg::LensState& s) {
 AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
     : config_(config),
       core_(config.params, config.plan),
-      camera_(config.camera),
+      camera_(std::make_unique<AravisCamera>(config.camera)),
       participant_(config.dds, "acquisition"),
       health_(participant_, "acquisition", config.params.instance,
               std::chrono::milliseconds(static_cast<int>(config.params.health_period_s * 1000))) {
@@ -77,7 +77,8 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
       break;
     }
   }
-  camera_.start();
+  camera_->start();
+  publish_camera_counters();
   health_.set_state(msg::HEALTH_OK);
   health_.publish_now();
   using Clock = AcquisitionCore::Clock;
@@ -95,27 +96,28 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
         break;
       }
     }
-    // Wake for an event, a deadline of the core, or every 50 ms to look at `stop`.
+    // Aravis' heartbeat may have found the camera gone between grabs.
+    if (camera_ && camera_->lost()) camera_lost();
+    if (!camera_) try_reopen_camera();
+    publish_camera_counters();
+    // Wake for an event, a deadline of the core, a camera reopen, or every 50 ms to look at `stop`.
     Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
     if (auto d = core_.next_deadline()) wake_at = std::min(wake_at, *d);
+    if (!camera_ && !reopening_.valid()) wake_at = std::min(wake_at, next_reopen_at_);
+    if (reopening_.valid()) wake_at = std::min(wake_at, Clock::now() + std::chrono::milliseconds(10));
     std::deque<Event> events;
     {
       std::unique_lock lock(mutex_);
       wake_.wait_until(lock, wake_at, [this] { return !events_.empty(); });
       events.swap(events_);
     }
-    for (const Event& e : events) {
-      const auto now = Clock::now();
-      if (const auto* r = std::get_if<LensReply>(&e)) perform(core_.on_lens_state(*r, now));
-      if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core_.on_worker_status(*w, now));
-      if (std::holds_alternative<LivelinessLost>(e)) perform(core_.on_worker_liveliness_lost(now));
-      if (const auto* h = std::get_if<LensHealth>(&e)) {
-        const bool was_paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
-        perform(core_.on_lens_health(h->ok, h->why, now));
-        const bool paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
-        if (paused != was_paused)
-          std::cerr << "acquisition: " << (paused ? "lens lost, sweeps paused" : "lens back, sweeps resume") << std::endl;
-      }
+    // A camera call can block for seconds (a vanished camera's trigger): what arrived meanwhile (a worker's status,
+    // above all) is taken in before tick judges anyone silent.
+    while (!events.empty() && !stop) {
+      for (const Event& e : events) handle(e);
+      events.clear();
+      std::lock_guard lock(mutex_);
+      events.swap(events_);
     }
     perform(core_.tick(Clock::now()));
     if (core_.phase() == AcquisitionCore::Phase::waiting_workers && !said_waiting) {
@@ -130,16 +132,33 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
   }
   // Reliable frames still in flight to the workers: let them be acknowledged before the writers go away.
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
-  camera_.stop();
+  if (camera_) camera_->stop();
+  publish_camera_counters();
   const AcquisitionCounters& c = core_.counters();
-  const StreamCounters s = camera_.counters();
+  const StreamCounters s = camera_counters();
   std::cerr << "acquisition: " << c.sweeps_completed << " sweeps complete, " << c.sweeps_aborted << " aborted; "
             << c.frames_published << " frames published, " << c.frames_resent << " resent, "
             << c.frames_lost + c.frames_waiting << " lost; lens timeouts " << c.lens_timeouts << ", errors "
             << c.lens_errors << "; camera timeouts " << s.timeouts << ", dropped " << s.dropped << ", incomplete " << s.incomplete << "; workers lost "
-            << c.workers_lost << std::endl;
+            << c.workers_lost << "; camera losses " << camera_losses_ << ", reopens " << camera_reopens_
+            << "; stream completed " << s.completed << ", failures " << s.failures << ", underruns " << s.underruns
+            << ", resent packets " << s.resent_packets << ", missing packets " << s.missing_packets << std::endl;
   health_.set_state(msg::HEALTH_STOPPING);
   return aborted_any_ ? 1 : 0;
+}
+
+void AcquisitionNode::handle(const Event& e) {
+  const auto now = Clock::now();
+  if (const auto* r = std::get_if<LensReply>(&e)) perform(core_.on_lens_state(*r, now));
+  if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core_.on_worker_status(*w, now));
+  if (std::holds_alternative<LivelinessLost>(e)) perform(core_.on_worker_liveliness_lost(now));
+  if (const auto* h = std::get_if<LensHealth>(&e)) {
+    const bool was_paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
+    perform(core_.on_lens_health(h->ok, h->why, now));
+    const bool paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
+    if (paused != was_paused)
+      std::cerr << "acquisition: " << (paused ? "lens lost, sweeps paused" : "lens back, sweeps resume") << std::endl;
+  }
 }
 
 void AcquisitionNode::perform(const AcquisitionCore::Actions& actions) {
@@ -150,7 +169,11 @@ void AcquisitionNode::perform(const AcquisitionCore::Actions& actions) {
       case Kind::send_lens_command: send_lens_command(a); break;
       case Kind::trigger_and_grab: {
         const GrabResult g = trigger_and_grab(a);
-        perform(core_.on_grab(g, AcquisitionCore::Clock::now()));
+        if (!camera_ || camera_->lost()) {
+          camera_lost();  // instead of the grab's result: the core aborts the sweep rather than retrying it
+        } else {
+          perform(core_.on_grab(g, AcquisitionCore::Clock::now()));
+        }
         break;
       }
       case Kind::publish_frame: publish_frame(a); break;
@@ -203,10 +226,11 @@ void AcquisitionNode::send_lens_command(const AcquisitionAction& a) {
 GrabResult AcquisitionNode::trigger_and_grab(const AcquisitionAction& a) {
   GrabResult result;
   const std::string where = "sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index);
+  if (!camera_) return result;
   try {
-    camera_.flush();  // a stale frame must not pass for this plane's
-    camera_.software_trigger();
-    const auto frame = camera_.grab();
+    camera_->flush();  // a stale frame must not pass for this plane's
+    camera_->software_trigger();
+    const auto frame = camera_->grab();
     if (!frame) return result;
     const FocalPlane& plane = config_.plan.planes[static_cast<std::size_t>(a.plane_index - 1)];
     msg::FocalFrame f;
@@ -224,7 +248,7 @@ GrabResult AcquisitionNode::trigger_and_grab(const AcquisitionAction& a) {
     result.frame_id = frame->frame_id;
     result.dropped_before = frame->dropped_before;
   } catch (const InputError& e) {
-    error(where + ": " + e.what());
+    if (!camera_->lost()) error(where + ": " + e.what());  // a lost camera is reported once, by camera_lost
   }
   return result;
 }
@@ -253,6 +277,82 @@ void AcquisitionNode::report_sweep(const SweepReport& r) {
     aborted_any_ = true;
   }
   std::cout << line.str() << std::endl;
+}
+
+StreamCounters AcquisitionNode::camera_counters() const {
+  StreamCounters total = closed_camera_counters_;
+  if (camera_) total += camera_->counters();
+  return total;
+}
+
+void AcquisitionNode::publish_camera_counters() {
+  const StreamCounters s = camera_counters();
+  health_.set_counter("camera_completed", s.completed);
+  health_.set_counter("camera_failures", s.failures);
+  health_.set_counter("camera_underruns", s.underruns);
+  health_.set_counter("camera_resent_packets", s.resent_packets);
+  health_.set_counter("camera_missing_packets", s.missing_packets);
+  health_.set_counter("camera_resend_requests", s.resend_requests);
+  health_.set_counter("camera_grabbed", s.grabbed);
+  health_.set_counter("camera_timeouts", s.timeouts);
+  health_.set_counter("camera_incomplete", s.incomplete);
+  health_.set_counter("camera_dropped", s.dropped);
+  health_.set_counter("camera_losses", camera_losses_);
+  health_.set_counter("camera_reopens", camera_reopens_);
+  const AcquisitionCounters& c = core_.counters();
+  health_.set_counter("sweeps_completed", c.sweeps_completed);
+  health_.set_counter("sweeps_aborted", c.sweeps_aborted);
+}
+
+void AcquisitionNode::camera_lost() {
+  if (!camera_) return;
+  const std::string why = camera_->lost_reason();
+  ++camera_losses_;
+  closed_camera_counters_ += camera_->counters();
+  camera_.reset();  // sends nothing more to it (AravisCamera::stop skips a lost camera)
+  camera_lost_at_ = Clock::now();
+  reopen_delay_ms_ = config_.camera.reopen_period_ms;
+  reopen_attempts_ = 0;
+  next_reopen_at_ = camera_lost_at_ + std::chrono::milliseconds(reopen_delay_ms_);
+  perform(core_.on_camera_health(false, "camera " + config_.camera.device + ": " + why, Clock::now()));
+  health_.set_state(msg::HEALTH_FAILED);  // after the core's error, which would have made it DEGRADED
+  publish_camera_counters();
+  health_.publish_now();
+  std::cerr << "acquisition: camera lost, sweeps paused; reopening every " << reopen_delay_ms_ << " ms (doubling to "
+            << config_.camera.reopen_max_period_ms << ")" << std::endl;
+}
+
+void AcquisitionNode::try_reopen_camera() {
+  // Opening an absent camera blocks for a discovery timeout: it runs on its own thread, the loop goes on meanwhile.
+  if (!reopening_.valid()) {
+    if (Clock::now() < next_reopen_at_) return;
+    ++reopen_attempts_;
+    reopening_ = std::async(std::launch::async, [settings = config_.camera] {
+      auto camera = std::make_unique<AravisCamera>(settings);
+      camera->start();
+      return camera;
+    });
+    return;
+  }
+  if (reopening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  try {
+    camera_ = reopening_.get();
+  } catch (const InputError& e) {
+    reopen_delay_ms_ = std::min(2 * reopen_delay_ms_, config_.camera.reopen_max_period_ms);
+    next_reopen_at_ = Clock::now() + std::chrono::milliseconds(reopen_delay_ms_);
+    if (reopen_attempts_ == 1) std::cerr << "acquisition: camera not back yet (" << e.what() << ")" << std::endl;
+    return;
+  }
+  ++camera_reopens_;
+  const double away_s = std::chrono::duration<double>(Clock::now() - camera_lost_at_).count();
+  std::ostringstream line;
+  line << "acquisition: camera back after " << std::fixed << std::setprecision(3) << away_s << " s (" << reopen_attempts_
+       << " attempt(s)), sweeps resume";
+  std::cerr << line.str() << std::endl;
+  health_.set_state(msg::HEALTH_OK);
+  publish_camera_counters();
+  health_.publish_now();
+  perform(core_.on_camera_health(true, "", Clock::now()));
 }
 
 void AcquisitionNode::error(const std::string& message) {

@@ -3,9 +3,14 @@
 // only queue events (LensState, WorkerStatus, a worker's liveliness lost, lens_control's health); the thread feeds
 // them to the core and
 // performs the core's actions: SweepInfo, LensCommand, trigger + grab, FocalFrame to a worker, ServiceHealth.
+// A camera that vanishes (AravisCamera::lost) is closed, reported (ServiceHealth FAILED with the reason, a stderr
+// line, camera_losses), the core pauses sweeps, and the node reopens it with a doubling delay
+// (camera reopen_period_ms .. reopen_max_period_ms); once it is open again sweeps resume. The camera's stream
+// counters, summed over every opening, are in each ServiceHealth (HealthReporter::set_counter, "camera_*").
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -31,6 +36,7 @@ class AcquisitionNode {
   int run(const std::atomic<bool>& stop);
 
   const AcquisitionCounters& counters() const { return core_.counters(); }
+  StreamCounters camera_counters() const;  // summed over every opening of the camera
 
  private:
   struct LivelinessLost {};
@@ -41,6 +47,7 @@ class AcquisitionNode {
   using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth>;
 
   void push(Event e);
+  void handle(const Event& e);
   void perform(const AcquisitionCore::Actions& actions);
   void publish_sweep_info(std::uint32_t sweep_id);
   void send_lens_command(const AcquisitionAction& a);
@@ -48,10 +55,13 @@ class AcquisitionNode {
   void publish_frame(const AcquisitionAction& a);
   void report_sweep(const SweepReport& r);
   void error(const std::string& message);
+  void camera_lost();        // close it, pause sweeps, schedule the first reopen
+  void try_reopen_camera();  // starts an attempt when due (on its own thread), or takes its result; then sweeps resume
+  void publish_camera_counters();
 
   AcquisitionConfig config_;
   AcquisitionCore core_;
-  AravisCamera camera_;
+  std::unique_ptr<AravisCamera> camera_;  // null while the camera is lost and not yet reopened
   DdsParticipant participant_;  // before every endpoint: destroyed after them
   HealthReporter health_;
   std::unique_ptr<Writer<msg::SweepInfo>> sweep_writer_;
@@ -68,6 +78,13 @@ class AcquisitionNode {
 
   std::map<std::pair<std::uint32_t, int>, msg::FocalFrame> frames_;  // kept for resending, as the core says
   bool aborted_any_ = false;
+
+  using Clock = AcquisitionCore::Clock;
+  StreamCounters closed_camera_counters_;  // of the cameras closed after a loss
+  std::uint64_t camera_losses_ = 0, camera_reopens_ = 0, reopen_attempts_ = 0;
+  Clock::time_point camera_lost_at_{}, next_reopen_at_{};
+  int reopen_delay_ms_ = 0;
+  std::future<std::unique_ptr<AravisCamera>> reopening_;  // an open in progress
 };
 
 }  // namespace focusdepth

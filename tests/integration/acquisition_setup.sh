@@ -71,3 +71,26 @@ acq_run() {
   cat "$FD_TMP/acquisition.out" >&2
   tail -n 5 "$FD_TMP/acquisition.err" >&2
 }
+
+# acq_start_arv_fake NAME: Aravis' own GigE Vision fake camera (arv-fake-gv-camera-0.8, serial ARV01) on 127.0.0.1,
+# waited for with camera_probe (the tool prints nothing when it is ready).
+acq_start_arv_fake() {
+  local name=$1 probe=$FD_BUILD/tools/fake_camera/camera_probe
+  command -v arv-fake-gv-camera-0.8 >/dev/null || fd_fail "arv-fake-gv-camera-0.8 (aravis-tools) missing"
+  fd_start "$name" arv-fake-gv-camera-0.8 -i 127.0.0.1 -s ARV01
+  for _ in $(seq 100); do
+    if "$probe" --device 127.0.0.1 --trigger software --frames 1 --timeout-ms 3000 >"$FD_TMP/$name.probe" 2>&1 &&
+      grep -q 'serial=ARV01' "$FD_TMP/$name.probe"; then
+      return 0
+    fi
+    sleep 0.2
+  done
+  fd_fail "Aravis' fake camera did not answer: $(cat "$FD_TMP/$name.probe")"
+}
+
+# acq_health_counter FILE NAME: NAME's value in the last health_counters line of FILE (frame_sink --health), or -1.
+acq_health_counter() {
+  local line
+  line=$(grep '^health_counters ' "$1" | tail -n 1) || { echo -1; return; }
+  [[ $line =~ \ $2=([0-9]+) ]] && echo "${BASH_REMATCH[1]}" || echo -1
+}

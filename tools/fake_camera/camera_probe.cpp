@@ -22,7 +22,7 @@ struct ProbeOptions {
 const char* kUsage =
     "usage: camera_probe [--config DEPLOY.yaml] [--device ADDRESS|ID] [--frames N] [--trigger software|free_run]\n"
     "                    [--frame-rate HZ] [--width W --height H] [--pixel-format MONO8|...] [--exposure-us US]\n"
-    "                    [--timeout-ms MS] [--out PREFIX]\n";
+    "                    [--timeout-ms MS] [--packet-size BYTES] [--no-packet-resend] [--out PREFIX]\n";
 
 int to_int(const std::string& option, const std::string& v) {
   try {
@@ -55,6 +55,10 @@ ProbeOptions parse(const std::vector<std::string>& args) {
   }
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (a == "--no-packet-resend") {
+      o.camera.packet_resend = false;
+      continue;
+    }
     auto value = [&]() -> const std::string& {
       if (i + 1 >= args.size()) throw InputError("camera_probe: " + a + " needs a value");
       return args[++i];
@@ -82,6 +86,8 @@ ProbeOptions parse(const std::vector<std::string>& args) {
       o.camera.exposure_us = to_double(a, value());
     } else if (a == "--timeout-ms") {
       o.camera.timeout_ms = to_int(a, value());
+    } else if (a == "--packet-size") {
+      o.camera.packet_size = to_int(a, value());
     } else if (a == "--out") {
       o.out_prefix = value();
     } else {
@@ -109,7 +115,9 @@ int main(int argc, char** argv) {
     std::cout << "camera vendor=" << info.vendor << " model=" << info.model << " serial=" << info.serial
               << " id=" << info.device_id << " sensor=" << info.sensor_width << "x" << info.sensor_height
               << " region=" << info.width << "x" << info.height << " format=" << info.pixel_format
-              << " trigger=" << info.trigger << std::endl;
+              << " trigger=" << info.trigger;
+    if (info.gige) std::cout << " packet_size=" << info.packet_size << " packet_resend=" << info.packet_resend;
+    std::cout << std::endl;
     camera.start();
     int received = 0;
     for (int i = 0; i < o.frames; ++i) {
@@ -131,6 +139,7 @@ int main(int argc, char** argv) {
     const StreamCounters c = camera.counters();
     std::cout << "counters completed=" << c.completed << " failures=" << c.failures << " underruns=" << c.underruns
               << " resent=" << c.resent_packets << " missing_packets=" << c.missing_packets
+              << " resend_requests=" << c.resend_requests
               << " grabbed=" << c.grabbed << " timeouts=" << c.timeouts << " incomplete=" << c.incomplete << " flushed=" << c.flushed
               << " dropped=" << c.dropped << " out_of_order=" << c.out_of_order << std::endl;
     std::cout << "stream_info";

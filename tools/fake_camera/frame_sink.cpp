@@ -1,7 +1,8 @@
 // frame_sink: a stand-in focus worker for testing acquisition. It reports WorkerStatus as worker K, receives the
 // FocalFrames addressed to K, validates them (decode_focal_frame) and prints one line per frame; optionally saves them
 // as PNG, and can die abruptly after N frames (no clean DDS shutdown: its liveliness just stops). With --health
-// SERVICE it also prints that service's ServiceHealth heartbeats ("health service=... errors=... last_error=..."),
+// SERVICE it also prints that service's ServiceHealth heartbeats ("health service=... errors=... last_error=...",
+// then "health_counters service=... state=... NAME=VALUE..." when it carries counters of its own),
 // with --vehicle the VehicleState samples ("vehicle speed_mps=...").
 #include <atomic>
 #include <chrono>
@@ -123,6 +124,10 @@ int main(int argc, char** argv) {
         std::cout << "health service=" << h.service().c_str() << " state=" << static_cast<int>(h.state())
                   << " received=" << h.received() << " published=" << h.published() << " errors=" << h.errors()
                   << " last_error=" << h.last_error().c_str() << std::endl;
+        if (h.counters().empty()) return;
+        std::cout << "health_counters service=" << h.service().c_str() << " state=" << static_cast<int>(h.state());
+        for (const msg::HealthCounter& c : h.counters()) std::cout << " " << c.name().c_str() << "=" << c.value();
+        std::cout << std::endl;
       });
     }
     std::unique_ptr<Reader<msg::VehicleState>> vehicle;

@@ -1,6 +1,6 @@
 # test_camera: the pure parts always; with the device stack also the Aravis driver (against Aravis' in-process fake
 # camera) and the FocalFrame codec.
-set(sources test_frame_decoder.cpp test_frame_sequence_monitor.cpp test_camera_settings.cpp)
+set(sources test_frame_decoder.cpp test_frame_sequence_monitor.cpp test_camera_settings.cpp test_stream_counters.cpp)
 set(libs focusdepth_camera)
 if(FOCUSDEPTH_BUILD_DDS)
   list(APPEND sources test_aravis_camera.cpp test_focal_frame_codec.cpp)

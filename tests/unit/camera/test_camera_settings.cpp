@@ -40,6 +40,27 @@ TEST(CameraSettings, DefaultsAndFullBlock) {
   EXPECT_EQ(s.timeout_ms, 200);
 }
 
+TEST(CameraSettings, GigeStreamAndReopenKeys) {
+  CameraSettings d = parse("{}");
+  EXPECT_FALSE(d.packet_size);  // negotiated
+  EXPECT_TRUE(d.packet_resend);
+  EXPECT_EQ(d.lost_after_timeouts, 3);
+  CameraSettings s = parse(
+      "packet_size: 1400\npacket_resend: false\nlost_after_timeouts: 5\nreopen_period_ms: 100\n"
+      "reopen_max_period_ms: 800\n");
+  ASSERT_TRUE(s.packet_size);
+  EXPECT_EQ(*s.packet_size, 1400);
+  EXPECT_FALSE(s.packet_resend);
+  EXPECT_EQ(s.lost_after_timeouts, 5);
+  EXPECT_EQ(s.reopen_period_ms, 100);
+  EXPECT_EQ(s.reopen_max_period_ms, 800);
+  EXPECT_NE(error_of("packet_size: 100\n").find("packet_size"), std::string::npos);
+  EXPECT_NE(error_of("packet_resend: sometimes\n").find("packet_resend"), std::string::npos);
+  EXPECT_NE(error_of("lost_after_timeouts: 0\n").find("lost_after_timeouts"), std::string::npos);
+  EXPECT_NE(error_of("reopen_period_ms: 500\nreopen_max_period_ms: 200\n").find("must be >= reopen_period_ms"),
+            std::string::npos);
+}
+
 TEST(CameraSettings, ErrorsNameTheKey) {
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("pixel_format"), std::string::npos);
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("RGB8"), std::string::npos);
