@@ -60,6 +60,29 @@ struct CurveCost {
   }
 };
 
+// The median of v and the median absolute deviation from it, with "median" the element of rank n/2 (0-based) as
+// std::nth_element at begin + n/2 gives it. v is sorted in place; one sort and a merge, no second selection: the
+// deviations left of the median rank ascend leftward, those right of it ascend rightward.
+std::pair<double, double> median_and_mad(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size(), m = n / 2;
+  const double median = v[m];
+  std::size_t left = m, right = m;  // next candidates: v[left − 1] and v[right]
+  double dev = 0;
+  for (std::size_t taken = 0; taken <= m; ++taken) {
+    const double dl = left > 0 ? median - v[left - 1] : std::numeric_limits<double>::infinity();
+    const double dr = right < n ? v[right] - median : std::numeric_limits<double>::infinity();
+    if (dr <= dl) {
+      dev = dr;
+      ++right;
+    } else {
+      dev = dl;
+      --left;
+    }
+  }
+  return {median, dev};
+}
+
 [[noreturn]] void fail(const std::string& why) { throw InputError("focus-curve fit: " + why); }
 
 }  // namespace
@@ -67,6 +90,7 @@ struct CurveCost {
 struct FocusCurveFitter::Workspace {
   ceres::TinySolver<CurveCost> solver;
   std::vector<double> y, sorted;
+  std::vector<double> g, dg_du, dg_dw;  // the kernel at the optimum, for assess()
 };
 
 FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
@@ -82,6 +106,11 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
   o.shared_width = section.get<bool>("shared_width", o.shared_width);
   o.reject_end_peaks = section.get<bool>("reject_end_peaks", o.reject_end_peaks);
   o.max_stderr_dof = section.get<double>("max_stderr_dof", o.max_stderr_dof, {0.0, 1e6});
+  o.solver = section.choice("solver", {"projected", "full"}, "projected") == "full" ? FocusCurveSolver::full
+                                                                                   : FocusCurveSolver::projected;
+  o.nodes_per_width = section.get<int>("nodes_per_width", o.nodes_per_width,
+                                       {static_cast<int>(FocusCurveProfile::kSearchStride), 1000});
+  o.width_sample_cells = section.get<int>("width_sample_cells", o.width_sample_cells, {0, 100000000});
   section.finish();
   return o;
 }
@@ -114,6 +143,12 @@ FocusCurveFitter::FocusCurveFitter(BlurProfile blur, std::vector<double> plane_d
   const auto [lo, hi] = std::minmax_element(plane_dpt_.begin(), plane_dpt_.end());
   u_lo_ = *lo;
   u_hi_ = *hi;
+  if (options_.nodes_per_width < static_cast<int>(FocusCurveProfile::kSearchStride)) {
+    fail("nodes_per_width must be at least " + std::to_string(FocusCurveProfile::kSearchStride));
+  }
+  if (options_.fixed_width_px > 0 && options_.solver == FocusCurveSolver::projected) {
+    profile_.emplace(model_, plane_dpt_, options_.fixed_width_px, options_.nodes_per_width);
+  }
 }
 
 double FocusCurveFitter::initial_inverse_distance(std::span<const double> fm) const {
@@ -151,18 +186,15 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   // curve are floor, so for a surface this is close to the fit's snr; a noise curve's maximum stands ~1.5 units
   // high. Curves below half the acceptance snr are rejected without a fit (they are most cells of a road scene).
   ws.sorted.assign(ws.y.begin(), ws.y.end());
-  const auto mid = ws.sorted.begin() + n / 2;
-  std::nth_element(ws.sorted.begin(), mid, ws.sorted.end());
-  const double median = *mid;
-  for (auto& v : ws.sorted) v = std::abs(v - median);
-  std::nth_element(ws.sorted.begin(), mid, ws.sorted.end());
-  const double mad = 1.4826 * *mid;
+  const auto [median, abs_dev] = median_and_mad(ws.sorted);
+  const double mad = 1.4826 * abs_dev;
   if (1.0 - median < 0.5 * options_.min_snr * mad) {
     out.params.inverse_distance_dpt = kNaN;
     out.snr = mad > 0 ? (1.0 - median) / mad : 0.0;
     return out;
   }
 
+  if (profile_) return solve_projected(ws, peak, mean);
   out = solve_from(ws, peak, mean, floor, initial_dpt);
   if (out.accepted || (!out.at_bound && out.explained >= options_.min_explained)) return out;
   // A second start, half-way from the plane nearest the first start toward its higher neighbour: the cost has a
@@ -186,7 +218,6 @@ std::size_t FocusCurveFitter::nearest_plane(double dpt) const {
 FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double mean, double floor,
                                            double initial_dpt) const {
   const int n = static_cast<int>(plane_dpt_.size());
-  FocusCurveFit out;
   const double u_span = u_hi_ - u_lo_, w_span = options_.max_width_px - options_.min_width_px;
   const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span,
                        options_.fixed_width_px};
@@ -209,43 +240,84 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
   ws.solver.options.function_tolerance = 1e-8;
   ws.solver.options.parameter_tolerance = 1e-6;
   const auto& summary = ws.solver.Solve(cost, &p);
-  out.iterations = summary.iterations;
 
   const double tu = sigmoid(p[0]);
-  out.params.inverse_distance_dpt = u_lo_ + u_span * tu;
-  out.params.width_px =
+  const double u = u_lo_ + u_span * tu;
+  const double w =
       options_.fixed_width_px > 0 ? options_.fixed_width_px : options_.min_width_px + w_span * sigmoid(p[1]);
-  out.params.gain = p[2] * peak;
-  out.params.offset = p[3] * peak;
-  out.at_bound = tu < kBoundMargin || tu > 1.0 - kBoundMargin;
+  ws.g.resize(static_cast<std::size_t>(n));
+  ws.dg_du.resize(static_cast<std::size_t>(n));
+  ws.dg_dw.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const auto g = model_.kernel(plane_dpt_[k], u, w);
+    ws.g[k] = g.g;
+    ws.dg_du[k] = g.dg_du;
+    ws.dg_dw[k] = options_.fixed_width_px > 0 ? 0.0 : g.dg_dw;
+  }
+  FocusCurveFit out = assess(ws, peak, mean, u, w, p[2], p[3]);
+  out.iterations = summary.iterations;
+  return out;
+}
+
+FocusCurveFit FocusCurveFitter::solve_projected(Workspace& ws, double peak, double mean) const {
+  const std::size_t n = plane_dpt_.size();
+  const std::size_t k = static_cast<std::size_t>(std::max_element(ws.y.begin(), ws.y.end()) - ws.y.begin());
+  ws.g.resize(n);
+  ws.dg_du.resize(n);
+  ws.dg_dw.assign(n, 0.0);
+  const FocusCurveProfile::Minimum m =
+      profile_->minimise(ws.y.data(), k, options_.max_iterations, ws.g.data(), ws.dg_du.data());
+  if (!m.found) {  // no bump anywhere in the bracket: a dip or a flat curve
+    FocusCurveFit out;
+    out.params.inverse_distance_dpt = kNaN;
+    out.params.width_px = profile_->width_px();
+    return out;
+  }
+  FocusCurveFit out =
+      assess(ws, peak, mean, m.inverse_distance_dpt, profile_->width_px(), m.gain, m.offset, m.schur_uu);
+  out.iterations = m.steps;
+  return out;
+}
+
+FocusCurveFit FocusCurveFitter::assess(const Workspace& ws, double peak, double mean, double u, double w, double a,
+                                       double b, std::optional<double> schur_uu) const {
+  const int n = static_cast<int>(plane_dpt_.size());
+  FocusCurveFit out;
+  out.params.inverse_distance_dpt = u;
+  out.params.width_px = w;
+  out.params.gain = a * peak;
+  out.params.offset = b * peak;
+  const double t = (u - u_lo_) / (u_hi_ - u_lo_);
+  out.at_bound = t < kBoundMargin || t > 1.0 - kBoundMargin;
 
   // Residuals, variance explained, and the Gauss–Newton covariance of (u, w, a, b) at the optimum.
+  const bool fixed_w = options_.fixed_width_px > 0;
   double ssr = 0, sst = 0;
   double sampled_peak = 0;
   Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
   for (int k = 0; k < n; ++k) {
-    const auto g = model_.kernel(plane_dpt_[k], out.params.inverse_distance_dpt, out.params.width_px);
-    sampled_peak = std::max(sampled_peak, g.g);
-    const double r = p[2] * g.g + p[3] - ws.y[k];
+    sampled_peak = std::max(sampled_peak, ws.g[k]);
+    const double r = a * ws.g[k] + b - ws.y[k];
     ssr += r * r;
     sst += (ws.y[k] - mean) * (ws.y[k] - mean);
-    const Eigen::Vector4d j(p[2] * g.dg_du, options_.fixed_width_px > 0 ? 0.0 : p[2] * g.dg_dw, g.g, 1.0);
-    jtj.noalias() += j * j.transpose();
+    if (!schur_uu) {
+      const Eigen::Vector4d j(a * ws.dg_du[k], a * ws.dg_dw[k], ws.g[k], 1.0);
+      jtj.noalias() += j * j.transpose();
+    }
   }
   out.rms_residual = std::sqrt(ssr / n);
   out.explained = sst > 0 ? std::max(0.0, 1.0 - ssr / sst) : 0.0;
   const double noise = std::sqrt(ssr / (n - kParameters));
-  out.snr = noise > 0 ? p[2] * sampled_peak / noise : std::numeric_limits<double>::infinity();
+  out.snr = noise > 0 ? a * sampled_peak / noise : std::numeric_limits<double>::infinity();
   // With w fixed its row and column are zero: invert the other three.
-  Eigen::Matrix4d jtj_used = jtj;
-  if (options_.fixed_width_px > 0) jtj_used(1, 1) = 1.0;
-  const double var_u = noise * noise * jtj_used.ldlt().solve(Eigen::Matrix4d::Identity())(0, 0);
+  if (fixed_w) jtj(1, 1) = 1.0;
+  const double var_u = schur_uu ? (*schur_uu > 0 ? noise * noise / *schur_uu : std::numeric_limits<double>::infinity())
+                                : noise * noise * jtj.ldlt().solve(Eigen::Matrix4d::Identity())(0, 0);
   out.stderr_dpt = var_u >= 0 && std::isfinite(var_u) ? std::sqrt(var_u) : std::numeric_limits<double>::infinity();
 
   const double dof_stderr = out.stderr_dpt * model_.blur().scale_px_per_dpt;
-  out.accepted = p[2] > 0 && !out.at_bound && std::isfinite(out.params.inverse_distance_dpt) &&
-                 out.explained >= options_.min_explained && out.snr >= options_.min_snr &&
-                 dof_stderr <= options_.max_stderr_dof;
+  out.accepted = a > 0 && !out.at_bound && std::isfinite(u) && out.explained >= options_.min_explained &&
+                 out.snr >= options_.min_snr && dof_stderr <= options_.max_stderr_dof;
   const double snr_factor = std::isfinite(out.snr) ? 1.0 - options_.min_snr / std::max(out.snr, 1e-300) : 1.0;
   out.confidence =
       out.accepted ? std::clamp(out.explained * snr_factor / (1.0 + dof_stderr * dof_stderr), 0.0, 1.0) : 0.0;

@@ -25,14 +25,26 @@
 // [0, 1], 0 when rejected.
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "depth/focus_curve_model.hpp"
+#include "depth/focus_curve_profile.hpp"
 
 namespace focusdepth {
 
 class YamlSection;
+
+// How a fit with a known width (FocusCurveFitOptions::fixed_width_px, or the shared width of ModelFitAccumulator's
+// second pass) is solved:
+//   projected  variable projection (focus_curve_profile.hpp): a and b in closed form, a global grid search over u in
+//              the bracket of the sampled peak, then Gauss–Newton steps in u, all on a tabulated kernel. It uses no
+//              Ceres: TinySolver fits the free-width first pass that gives the shared width.
+//   full       TinySolver over (u, w, a, b) from the refined argmax, a second start when poor (the original path;
+//              kept as the reference the projected path is tested and benchmarked against).
+// Fits whose width is free always use full.
+enum class FocusCurveSolver { projected, full };
 
 struct FocusCurveFitOptions {
   // lognormal by default: on the simulated sweeps it leaves less residual than normal (three objects, 10 frames:
@@ -54,10 +66,16 @@ struct FocusCurveFitOptions {
   // by the sweep, so the surface may lie beyond it (a wall past the far plane), or the cell mixes a near object's
   // edge with such a wall — the rule of Heisenberg's end peaks (sweep_depth), applied before the fit.
   bool reject_end_peaks = true;
+  FocusCurveSolver solver = FocusCurveSolver::projected;
+  // projected: table nodes per kernel width w/s (focus_curve_profile.hpp). At 12 the tabulated kernel is within
+  // ~1e-5 of the model's (tested); the search visits every 4th node.
+  int nodes_per_width = 12;
+  // projected with shared_width: the free-width first pass, which only has to give the median width, fits an even
+  // sample of at most this many of the candidate cells instead of all of them (0 = all).
+  int width_sample_cells = 1024;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
-  // max_stderr_dof, shared_width,
-  // reject_end_peaks (all
-  // optional, range-checked). Calls section.finish().
+  // max_stderr_dof, shared_width, reject_end_peaks, solver (projected|full), nodes_per_width, width_sample_cells
+  // (all optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
 
@@ -109,12 +127,21 @@ class FocusCurveFitter {
   FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt) const;
   // One LM run on the normalised curve in ws.y (peak, mean, floor of it known) from initial_dpt.
   FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt) const;
+  // The projected solve for the known width (profile_), on the normalised curve in ws.y.
+  FocusCurveFit solve_projected(Workspace& ws, double peak, double mean) const;
+  // Residuals, explained variance, snr, the standard error of u and acceptance at (u, w, a, b) on ws.y (normalised,
+  // a and b in its units), with the kernel there in ws.g, ws.dg_du, ws.dg_dw; the fields of the fit but iterations.
+  // The parameters are returned scaled back by peak. schur_uu: 1/[(JᵀJ)⁻¹]_uu when known (the projected path), else
+  // JᵀJ over (u, w, a, b) is inverted.
+  FocusCurveFit assess(const Workspace& ws, double peak, double mean, double u, double w, double a, double b,
+                       std::optional<double> schur_uu = std::nullopt) const;
   std::size_t nearest_plane(double dpt) const;
 
   FocusCurveModel model_;
   FocusCurveFitOptions options_;
   std::vector<double> plane_dpt_;
   double u_lo_, u_hi_;
+  std::optional<FocusCurveProfile> profile_;  // when the width is fixed and the solver is projected
 };
 
 }  // namespace focusdepth

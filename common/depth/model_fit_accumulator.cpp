@@ -23,6 +23,28 @@ std::vector<double> checked_distances(std::vector<double> d, int num_planes) {
   return d;
 }
 
+// init with only an even sample of at most `limit` of its finite cells kept (raster order), the others NaN.
+cv::Mat even_sample(const cv::Mat& init, std::size_t limit) {
+  const std::size_t candidates = static_cast<std::size_t>(cv::countNonZero(init == init));  // NaN != NaN
+  if (candidates <= limit) return init;
+  cv::Mat out(init.size(), CV_32F, cv::Scalar(kNaN));
+  std::size_t seen = 0, kept = 0;
+  for (int y = 0; y < init.rows; ++y) {
+    const float* i = init.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < init.cols; ++x) {
+      if (!std::isfinite(i[x])) continue;
+      // Keep the candidate when the running share kept falls behind limit / candidates.
+      if (kept * candidates < (seen + 1) * limit) {
+        o[x] = i[x];
+        ++kept;
+      }
+      ++seen;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ModelFitAccumulator::ModelFitAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m,
@@ -71,12 +93,16 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
       i[x] = threshold.accepts(s2[x], d[x]) && !end_peak ? static_cast<float>(1.0 / d[x]) : kNaN;
     }
   }
-  last_fits_ = fitter.fit_map(maps, init);
+  const bool projected = options_.solver == FocusCurveSolver::projected;
   if (options_.shared_width && options_.fixed_width_px <= 0) {
+    // First pass, free width: only its median over the accepted cells is used, so the projected solver fits an even
+    // sample of the candidates (the full solver, the reference, fits them all).
+    const std::size_t limit = projected ? static_cast<std::size_t>(options_.width_sample_cells) : 0;
+    const FocusCurveFitMap first = fitter.fit_map(maps, limit > 0 ? even_sample(init, limit) : init);
     std::vector<float> widths;
     for (int y = 0; y < init.rows; ++y) {
-      const float* w = last_fits_.width_px.ptr<float>(y);
-      const std::uint8_t* ok = last_fits_.accepted.ptr<std::uint8_t>(y);
+      const float* w = first.width_px.ptr<float>(y);
+      const std::uint8_t* ok = first.accepted.ptr<std::uint8_t>(y);
       for (int x = 0; x < init.cols; ++x) {
         if (ok[x]) widths.push_back(w[x]);
       }
@@ -86,7 +112,12 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
       FocusCurveFitOptions shared = options_;
       shared.fixed_width_px = widths[widths.size() / 2];
       last_fits_ = FocusCurveFitter(optics_, distances, shared).fit_map(maps, init);
+    } else {
+      // No cell of the first pass was accepted: the free-width fits are the result (all cells of them).
+      last_fits_ = limit > 0 ? fitter.fit_map(maps, init) : first;
     }
+  } else {
+    last_fits_ = fitter.fit_map(maps, init);
   }
 
   std::size_t known = 0;

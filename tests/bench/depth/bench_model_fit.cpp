@@ -1,6 +1,8 @@
 // Speed of the few-frame depth methods (issue 4): one per-pixel model fit on one core, and a 320×240 map from a
 // 10-frame depth-of-field-stepped sweep on 2 threads (goal < 50 ms, to keep pace with a 10-frame sweep at 751 fps
-// once pipelined), against the closed-form log-parabola baseline.
+// once pipelined), the projected solver (default) against the full 4-parameter path and the closed-form
+// log-parabola baseline, in the same run:
+//   bench_depth --benchmark_filter='FitOneCurve|Map320' --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
@@ -65,13 +67,45 @@ void BM_FitOneCurve(benchmark::State& state) {
 }
 BENCHMARK(BM_FitOneCurve)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The same curves with the width known (the second pass's shared width; 2.5 px, the middle of the curves' 1–4 px):
+// full = TinySolver over (u, w fixed, a, b) with a second start, projected = variable projection + polish.
+void BM_FitOneCurveFixedWidth(benchmark::State& state) {
+  const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
+  const auto solver = static_cast<FocusCurveSolver>(state.range(1));
+  const auto planes = ten_frames();
+  FocusCurveFitOptions o;
+  o.kernel = kernel;
+  o.solver = solver;
+  o.fixed_width_px = 2.5;
+  const FocusCurveFitter fitter(TwoLensOptics(), planes, o);
+  const auto maps = synthetic_sweep(planes, kernel);
+  std::vector<std::vector<double>> curves(4096, std::vector<double>(planes.size()));
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    for (std::size_t k = 0; k < planes.size(); ++k) curves[i][k] = maps[k].at<float>(static_cast<int>(i / 320), static_cast<int>(i % 320));
+  }
+  std::size_t i = 0, accepted = 0, iterations = 0;
+  for (auto _ : state) {
+    const FocusCurveFit f = fitter.fit(curves[i++ % curves.size()]);
+    accepted += f.accepted;
+    iterations += static_cast<std::size_t>(f.iterations);
+    benchmark::DoNotOptimize(f);
+  }
+  state.SetLabel(focus_curve_kernel_name(kernel) + (solver == FocusCurveSolver::projected ? ", projected" : ", full"));
+  state.counters["accepted"] = static_cast<double>(accepted) / static_cast<double>(state.iterations());
+  state.counters["lm_iterations"] = static_cast<double>(iterations) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FitOneCurveFixedWidth)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
+
 void BM_ModelMap320x240(benchmark::State& state) {
   const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
+  const auto solver = static_cast<FocusCurveSolver>(state.range(2));
   cv::setNumThreads(static_cast<int>(state.range(1)));
   const auto planes = ten_frames();
   const auto maps = synthetic_sweep(planes, kernel);
   FocusCurveFitOptions o;
   o.kernel = kernel;
+  o.solver = solver;
   ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
   for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
   for (auto _ : state) {
@@ -79,10 +113,19 @@ void BM_ModelMap320x240(benchmark::State& state) {
     benchmark::DoNotOptimize(m.coverage);
     state.counters["coverage"] = m.coverage;
   }
-  state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads");
+  state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads, " +
+                 (solver == FocusCurveSolver::projected ? "projected" : "full"));
   cv::setNumThreads(0);  // bench_depth.cpp's benchmarks in this binary run single-threaded
 }
-BENCHMARK(BM_ModelMap320x240)->Args({0, 2})->Args({1, 2})->Args({0, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: kernel (0 normal, 1 lognormal), threads, solver (0 projected = the default, 1 full = the reference path).
+BENCHMARK(BM_ModelMap320x240)
+    ->Args({0, 2, 0})
+    ->Args({1, 2, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 2, 1})
+    ->Args({1, 2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_LogParabolaMap320x240(benchmark::State& state) {
   const auto planes = ten_frames();
