@@ -14,7 +14,11 @@ struct CommandShape {
 };
 
 // Every command the model knows, with its payload length (reference table).
-constexpr std::array<CommandShape, 11> kCommands{{{"H", 1},
+constexpr std::array<CommandShape, 15> kCommands{{{"H", 1},
+                                                  {kTriangleSwingUpper, 8},
+                                                  {kTriangleSwingLower, 8},
+                                                  {kTriangleFrequency, 8},
+                                                  {kTriangleMode, 4},
                                                   {"V", 2},
                                                   {"X", 1},
                                                   {"IR", 10},
@@ -43,8 +47,22 @@ EmulatedLens::EmulatedLens(EmulatedLensConfig config, std::function<Clock::time_
   set_at_ = now_();
 }
 
+double EmulatedLens::seconds(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
 double EmulatedLens::applied_power_dpt() const {
+  if (triangle_) return triangle_->power_at(seconds(now_()));
   return now_() - set_at_ >= config_.settle ? target_dpt_ : previous_dpt_;
+}
+
+bool EmulatedLens::start_triangle() {
+  if (!limits_c_ || !swing_upper_dpt_ || !swing_lower_dpt_ || frequency_mhz_ == 0) return false;
+  const double lo = *swing_lower_dpt_, hi = *swing_upper_dpt_;
+  if (!(lo < hi && lo >= config_.min_dpt && hi <= config_.max_dpt)) return false;
+  triangle_.emplace(lo, hi, 1000.0 / frequency_mhz_, seconds(now_()));
+  focal_power_mode_ = false;
+  return true;
 }
 
 std::uint8_t EmulatedLens::status() const {
@@ -91,16 +109,38 @@ LensBytes EmulatedLens::handle(const LensBytes& c) {
     limits_c_ = {decode_temperature(read_i16_be(c, 6)), decode_temperature(read_i16_be(c, 4))};
     return focal_range_reply("PwTA");
   }
+  if (starts_with(c, kTriangleSwingUpper) || starts_with(c, kTriangleSwingLower)) {
+    const double dpt = decode_focal_power(read_i16_be(c, 4), config_.firmware);
+    (starts_with(c, kTriangleSwingUpper) ? swing_upper_dpt_ : swing_lower_dpt_) = dpt;
+    return {};
+  }
+  if (starts_with(c, kTriangleFrequency)) {
+    frequency_mhz_ = read_u32_be(c, 4);
+    return {};
+  }
+  if (starts_with(c, kTriangleMode)) {
+    start_triangle();
+    return {};
+  }
   if (starts_with(c, "MwCA")) {
+    if (triangle_) {  // hold where the waveform is
+      previous_dpt_ = target_dpt_ = applied_power_dpt();
+      set_at_ = now_();
+      triangle_.reset();
+    }
     const LensBytes r = focal_range_reply("MwCA");
     focal_power_mode_ = limits_c_.has_value();  // the device refuses the mode without limits (status says why)
     return r;
   }
   if (starts_with(c, "MwDA")) {
     focal_power_mode_ = false;
+    triangle_.reset();
     return reply("MwDA", {});
   }
-  if (starts_with(c, "MMA")) return reply("MMA", {static_cast<std::uint8_t>(focal_power_mode_ ? 5 : 1)});
+  if (starts_with(c, "MMA")) {
+    const LensMode mode = triangle_ ? LensMode::triangle : focal_power_mode_ ? LensMode::focal_power : LensMode::current;
+    return reply("MMA", {static_cast<std::uint8_t>(mode)});
+  }
   if (starts_with(c, "PwDA")) {
     const double dpt = decode_focal_power(read_i16_be(c, 4), config_.firmware);
     // Outside focal-power mode or outside the range the device keeps its focal power: a read-back shows it.

@@ -3,6 +3,13 @@
 // keeps the state that matters to a session (temperature limits set, focal-power mode, target and applied focal
 // power with a settle time, temperature) and can misbehave on purpose for tests. tools/lens_emulator serves it
 // on a pseudo-terminal; unit tests drive LensDriver against it directly.
+//
+// The triangle (signal-generator) mode: PwUA / PwLA / PwFA store the swing and frequency (taking effect at the next
+// MwQA); MwQA starts the waveform at the lower swing, rising, at that instant, and PrDA then reads the waveform's
+// power now (the drive, no lens lag). Our choice of the device's behaviour on bad parameters (the reference is
+// silent): MwQA with no temperature limits, a swing not set, lower >= upper, either outside [min_dpt, max_dpt] or
+// frequency 0 is ignored — the device stays in its mode, which MMA shows — and nothing is answered either way.
+// MwCA leaves the triangle for focal-power mode, holding the power the waveform had.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -11,6 +18,7 @@
 #include <string>
 
 #include "lens/lens_protocol.hpp"
+#include "lens/triangle_sweep.hpp"
 
 namespace focusdepth {
 
@@ -42,6 +50,9 @@ class EmulatedLens {
 
   double applied_power_dpt() const;  // what the lens is at now (the old value until the settle time passed)
   bool focal_power_mode() const { return focal_power_mode_; }
+  // The waveform running now (nullopt outside triangle mode); its origin is in seconds of Clock's epoch.
+  const std::optional<TriangleSweep>& triangle() const { return triangle_; }
+  static double seconds(Clock::time_point t);
   int commands() const { return commands_; }       // well-formed commands taken
   int bad_crcs() const { return bad_crcs_; }       // commands dropped for a bad CRC (no reply, like the device)
   int discarded_bytes() const { return discarded_; }  // bytes that started no known command
@@ -62,6 +73,10 @@ class EmulatedLens {
   bool focal_power_mode_ = false;
   double previous_dpt_ = 0, target_dpt_ = 0;
   Clock::time_point set_at_{};
+  std::optional<double> swing_upper_dpt_, swing_lower_dpt_;
+  std::uint32_t frequency_mhz_ = 0;
+  std::optional<TriangleSweep> triangle_;
+  bool start_triangle();  // MwQA: false (and no change) on bad parameters
 };
 
 }  // namespace focusdepth

@@ -88,18 +88,49 @@ FocalPowerRange LensDriver::enter_focal_power_mode() {
 
 LensMode LensDriver::read_mode() { return parse_mode(exchange(query_mode_request())); }
 
-void LensDriver::set_focal_power(double power_dpt) {
+void LensDriver::check_in_range(double power_dpt, const char* what) const {
   if (!range_) {
     throw LensError(LensErrorKind::not_connected,
-                    "lens " + transport_.describe() + ": set focal power before focal-power mode was entered");
+                    "lens " + transport_.describe() + ": " + what + " before focal-power mode was entered");
   }
   if (!(power_dpt >= range_->min_dpt && power_dpt <= range_->max_dpt)) {
-    throw LensError(LensErrorKind::out_of_range, "lens " + transport_.describe() + ": focal power " +
+    throw LensError(LensErrorKind::out_of_range, "lens " + transport_.describe() + ": " + what + " " +
                                                      std::to_string(power_dpt) + " dpt outside the lens's range [" +
                                                      std::to_string(range_->min_dpt) + ", " +
                                                      std::to_string(range_->max_dpt) + "] dpt");
   }
+}
+
+void LensDriver::set_focal_power(double power_dpt) {
+  check_in_range(power_dpt, "focal power");
   exchange(set_focal_power_request(power_dpt, firmware()));
+}
+
+LensDriver::TriangleApplied LensDriver::start_triangle(double low_dpt, double high_dpt, double period_s) {
+  check_in_range(low_dpt, "triangle low");
+  check_in_range(high_dpt, "triangle high");
+  const TriangleRequests t = triangle_requests(low_dpt, high_dpt, period_s, firmware());
+  for (const LensRequest* r : {&t.upper, &t.lower, &t.frequency, &t.mode}) exchange(*r);
+  // MwQA is not answered (assumed); should the device answer after all, MMA's first reply fails its echo check and
+  // the retry starts from a discarded input.
+  const LensMode mode = read_mode();
+  if (mode != LensMode::triangle) {
+    throw LensError(LensErrorKind::device_error, "lens " + transport_.describe() +
+                                                     ": MwQA not taken, the device reports mode " +
+                                                     std::to_string(static_cast<int>(mode)) + " (3 = triangle)");
+  }
+  return TriangleApplied{low_dpt, high_dpt, 1000.0 / t.frequency_mhz, t.frequency_mhz};
+}
+
+FocalPowerRange LensDriver::stop_triangle() {
+  const FocalPowerRange r = enter_focal_power_mode();
+  const LensMode mode = read_mode();
+  if (mode != LensMode::focal_power) {
+    throw LensError(LensErrorKind::device_error, "lens " + transport_.describe() +
+                                                     ": MwCA not taken, the device reports mode " +
+                                                     std::to_string(static_cast<int>(mode)) + " (5 = focal power)");
+  }
+  return r;
 }
 
 double LensDriver::read_focal_power() { return parse_focal_power(exchange(read_focal_power_request()), firmware()); }

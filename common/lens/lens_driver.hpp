@@ -49,6 +49,18 @@ class LensDriver {
   double read_focal_power();
   double read_temperature_c();
 
+  // Continuous sweep: the signal generator runs a triangle low -> high -> low with the given period (PwUA, PwLA,
+  // PwFA, MwQA; see triangle_requests() for what of that is assumed). low and high must lie in the range from
+  // enter_focal_power_mode() (out_of_range, nothing sent otherwise). The mode is confirmed with MMA: a device still
+  // in another mode is device_error. Returns the period actually applied (the frequency is sent in whole mHz).
+  struct TriangleApplied {
+    double low_dpt = 0, high_dpt = 0, period_s = 0;
+    std::uint32_t frequency_mhz = 0;
+  };
+  TriangleApplied start_triangle(double low_dpt, double high_dpt, double period_s);
+  // Back to focal-power mode (MwCA, confirmed with MMA); set_focal_power() works again afterwards.
+  FocalPowerRange stop_triangle();
+
   bool is_open() const { return info_.has_value(); }
   const std::optional<LensInfo>& info() const { return info_; }
   LensFirmware firmware() const;  // throws if unknown yet
@@ -59,6 +71,7 @@ class LensDriver {
 
  private:
   LensBytes exchange(const LensRequest& request);
+  void check_in_range(double power_dpt, const char* what) const;  // throws not_connected / out_of_range
 
   LensTransport& transport_;
   LensDriverOptions options_;

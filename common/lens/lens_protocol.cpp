@@ -174,6 +174,48 @@ LensRequest temperature_limits_request(double lower_c, double upper_c) {
   return r;
 }
 
+namespace {
+
+LensRequest swing_request(std::string_view name, double power_dpt, LensFirmware firmware) {
+  LensBytes payload(name.begin(), name.end());
+  append_i16_be(payload, encode_focal_power(power_dpt, firmware));
+  payload.push_back(0);
+  payload.push_back(0);
+  LensRequest r;
+  r.name = std::string(name);
+  r.wire = with_crc(std::move(payload));
+  return r;
+}
+
+}  // namespace
+
+std::uint32_t read_u32_be(std::span<const std::uint8_t> data, std::size_t at) {
+  return static_cast<std::uint32_t>(data[at]) << 24 | static_cast<std::uint32_t>(data[at + 1]) << 16 |
+         static_cast<std::uint32_t>(data[at + 2]) << 8 | static_cast<std::uint32_t>(data[at + 3]);
+}
+
+TriangleRequests triangle_requests(double low_dpt, double high_dpt, double period_s, LensFirmware firmware) {
+  if (!(std::isfinite(low_dpt) && std::isfinite(high_dpt) && low_dpt < high_dpt)) {
+    throw LensError(LensErrorKind::out_of_range, "triangle: low " + std::to_string(low_dpt) +
+                                                     " dpt must be below high " + std::to_string(high_dpt) + " dpt");
+  }
+  const double mhz = std::isfinite(period_s) && period_s > 0 ? std::round(1000.0 / period_s) : 0.0;
+  if (!(mhz >= 1.0 && mhz <= std::numeric_limits<std::uint32_t>::max())) {
+    throw LensError(LensErrorKind::out_of_range, "triangle: period " + std::to_string(period_s) +
+                                                     " s gives no frequency the protocol can carry (1 mHz .. 4.29 MHz)");
+  }
+  TriangleRequests t;
+  t.upper = swing_request(kTriangleSwingUpper, high_dpt, firmware);
+  t.lower = swing_request(kTriangleSwingLower, low_dpt, firmware);
+  t.frequency_mhz = static_cast<std::uint32_t>(mhz);
+  LensBytes payload(kTriangleFrequency.begin(), kTriangleFrequency.end());
+  for (int shift = 24; shift >= 0; shift -= 8) payload.push_back(static_cast<std::uint8_t>(t.frequency_mhz >> shift));
+  t.frequency.name = std::string(kTriangleFrequency);
+  t.frequency.wire = with_crc(std::move(payload));
+  t.mode = request(std::string(kTriangleMode), kTriangleMode, "", 0);
+  return t;
+}
+
 LensBytes check_reply(const LensRequest& req, std::span<const std::uint8_t> reply) {
   const std::string what = req.name + " reply [" + hex_bytes(reply) + "]";
   if (reply.size() != req.reply_length()) {

@@ -65,6 +65,23 @@ LensRequest read_focal_power_request();                 // PrDA 00 00 00 00
 LensRequest temperature_request();                      // TCA
 LensRequest temperature_limits_request(double lower_c, double upper_c);  // PwTA upper*16 lower*16
 
+// The signal generator's triangle (continuous sweep). ASSUMPTION, not in the reference (which gives only MwQA and
+// MMA answer 3): the swing and frequency commands follow the public Lens Driver 4 drivers —
+//   PwUA + i16 BE upper + 00 00,  PwLA + i16 BE lower + 00 00  (focal power encoded as for PwDA, by firmware type)
+//   PwFA + u32 BE frequency in mHz
+// each + CRC, and neither they nor MwQA are answered (the driver verifies the mode with MMA). All of it is built in
+// triangle_requests() alone, so a correction from hardware is one edit there.
+struct TriangleRequests {
+  LensRequest upper, lower, frequency, mode;  // sent in this order
+  std::uint32_t frequency_mhz = 0;            // what PwFA carries (the period rounded to the protocol's mHz)
+};
+// period_s > 0 and low_dpt < high_dpt, else LensError(out_of_range); a frequency that rounds to 0 mHz or does
+// not fit u32 is refused too.
+TriangleRequests triangle_requests(double low_dpt, double high_dpt, double period_s, LensFirmware firmware);
+inline constexpr std::string_view kTriangleSwingUpper = "PwUA", kTriangleSwingLower = "PwLA",
+                                  kTriangleFrequency = "PwFA", kTriangleMode = "MwQA";
+std::uint32_t read_u32_be(std::span<const std::uint8_t> data, std::size_t at);
+
 // Checks a complete reply against its request (length, echo, CRC, "\r\n") and returns its data bytes.
 // Throws LensError(bad_reply) saying which check failed.
 LensBytes check_reply(const LensRequest& request, std::span<const std::uint8_t> reply);

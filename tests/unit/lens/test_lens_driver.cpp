@@ -170,6 +170,106 @@ TEST(EmulatedLensModel, DropsBadCrcAndResynchronises) {
 }
 
 // The real serial path: termios on the slave side of a pty, the model on the master side in a thread.
+// The continuous sweep: the driver starts the triangle (confirmed by MMA), the model's PrDA follows the waveform,
+// and MwCA brings back focal-power mode holding the power the waveform had.
+TEST_P(LensSession, TriangleRunsAndReadsBackTheWaveform) {
+  FakeClock clock;
+  clock.t += 100s;
+  EmulatedLensConfig cfg;
+  cfg.firmware = GetParam();
+  EmulatedLens lens(cfg, clock.fn());
+  ModelTransport transport(lens);
+  LensDriver driver(transport);
+  driver.open();
+  const LensDriver::TriangleApplied applied = driver.start_triangle(10.0, 18.0, 0.1);
+  EXPECT_EQ(applied.frequency_mhz, 10000u);
+  EXPECT_DOUBLE_EQ(applied.period_s, 0.1);
+  EXPECT_EQ(driver.read_mode(), LensMode::triangle);
+  ASSERT_TRUE(lens.triangle().has_value());
+  EXPECT_NEAR(driver.read_focal_power(), 10.0, LensDriver::kPowerResolutionDpt);  // starts low, rising
+  clock.t += 25ms;
+  EXPECT_NEAR(driver.read_focal_power(), 14.0, LensDriver::kPowerResolutionDpt);
+  clock.t += 25ms;
+  EXPECT_NEAR(driver.read_focal_power(), 18.0, LensDriver::kPowerResolutionDpt);
+  clock.t += 40ms;
+  EXPECT_NEAR(driver.read_focal_power(), 11.6, LensDriver::kPowerResolutionDpt);  // falling
+  driver.stop_triangle();
+  EXPECT_EQ(driver.read_mode(), LensMode::focal_power);
+  clock.t += 50ms;
+  EXPECT_NEAR(driver.read_focal_power(), 11.6, LensDriver::kPowerResolutionDpt) << "holds where it was";
+  driver.set_focal_power(12.0);
+  clock.t += 10ms;
+  EXPECT_NEAR(driver.read_focal_power(), 12.0, LensDriver::kPowerResolutionDpt);
+  EXPECT_EQ(driver.retries_used(), 0);
+}
+
+TEST(LensDriverErrors, TriangleOutsideTheRangeIsRefusedBeforeSending) {
+  FakeClock clock;
+  EmulatedLens lens({}, clock.fn());
+  ModelTransport transport(lens);
+  LensDriver driver(transport);
+  LensErrorKind kind{};
+  EXPECT_NE(error_of([&] { driver.start_triangle(10.0, 18.0, 0.1); }, &kind).find("before focal-power mode"),
+            std::string::npos);
+  EXPECT_EQ(kind, LensErrorKind::not_connected);
+  driver.open();
+  const int writes = transport.writes();
+  EXPECT_NE(error_of([&] { driver.start_triangle(5.0, 18.0, 0.1); }, &kind).find("triangle low 5.0"),
+            std::string::npos);
+  EXPECT_EQ(kind, LensErrorKind::out_of_range);
+  EXPECT_NE(error_of([&] { driver.start_triangle(10.0, 25.0, 0.1); }, &kind).find("triangle high 25.0"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { driver.start_triangle(18.0, 10.0, 0.1); }, &kind).find("must be below"), std::string::npos);
+  EXPECT_NE(error_of([&] { driver.start_triangle(10.0, 18.0, -1.0); }, &kind).find("period"), std::string::npos);
+  EXPECT_EQ(kind, LensErrorKind::out_of_range);
+  EXPECT_EQ(transport.writes(), writes) << "nothing may be sent for refused parameters";
+  EXPECT_EQ(driver.read_mode(), LensMode::focal_power);
+}
+
+// The model's choice for bad parameters reaching the device: MwQA is ignored, MMA shows the old mode, and the
+// driver names it.
+TEST(EmulatedLensModel, TriangleWithBadParametersStaysInItsMode) {
+  FakeClock clock;
+  EmulatedLens lens({}, clock.fn());
+  ModelTransport transport(lens);
+  LensDriver driver(transport);
+  driver.open();
+  const auto send = [&](const LensRequest& r) { transport.write(r.wire); };
+  // Swing beyond the lens (the driver would refuse it; sent by hand here): MwQA ignored.
+  const TriangleRequests t = triangle_requests(4.0, 18.0, 0.1, LensFirmware::A);
+  for (const LensRequest* r : {&t.upper, &t.lower, &t.frequency, &t.mode}) send(*r);
+  EXPECT_FALSE(lens.triangle().has_value());
+  EXPECT_EQ(driver.read_mode(), LensMode::focal_power);
+  // No frequency set on a fresh device: ignored as well.
+  EmulatedLens fresh({}, clock.fn());
+  ModelTransport fresh_transport(fresh);
+  LensDriver fresh_driver(fresh_transport);
+  fresh_driver.open();
+  const TriangleRequests good = triangle_requests(10.0, 18.0, 0.1, LensFirmware::A);
+  for (const LensRequest* r : {&good.upper, &good.lower, &good.mode}) fresh_transport.write(r->wire);
+  EXPECT_EQ(fresh_driver.read_mode(), LensMode::focal_power);
+}
+
+// A device that does not take MwQA (here the command is lost on the way) is reported by start_triangle via MMA.
+TEST(LensDriverErrors, TriangleNotTakenIsADeviceError) {
+  struct DropsMwQA : ModelTransport {
+    using ModelTransport::ModelTransport;
+    void write(std::span<const std::uint8_t> bytes) override {
+      if (bytes.size() >= 4 && std::equal(kTriangleMode.begin(), kTriangleMode.end(), bytes.begin())) return;
+      ModelTransport::write(bytes);
+    }
+  };
+  FakeClock clock;
+  EmulatedLens lens({}, clock.fn());
+  DropsMwQA transport(lens);
+  LensDriver driver(transport);
+  driver.open();
+  LensErrorKind kind{};
+  EXPECT_NE(error_of([&] { driver.start_triangle(10.0, 18.0, 0.1); }, &kind).find("MwQA not taken"),
+            std::string::npos);
+  EXPECT_EQ(kind, LensErrorKind::device_error);
+}
+
 TEST(SerialTransportOnPty, FullSessionThroughTheKernel) {
   int master = -1, slave = -1;
   char name[128];

@@ -77,6 +77,36 @@ TEST(LensEncoders, UnrepresentableValuesAreRefusedNotWrapped) {
   EXPECT_FALSE(error_of([] { encode_temperature(3000.0); }).empty());
 }
 
+// The triangle's swing and frequency commands (an assumption from the public drivers, see triangle_requests()):
+// bytes and CRCs computed independently of crc16.cpp. 10 .. 18 dpt at 10 Hz.
+TEST(LensEncoders, TriangleRequestsAreByteExactOnBothEncodings) {
+  const TriangleRequests a = triangle_requests(10.0, 18.0, 0.1, LensFirmware::A);  // raw (dpt + 5) * 200
+  EXPECT_EQ(a.upper.wire, bytes({0x50, 0x77, 0x55, 0x41, 0x11, 0xF8, 0x00, 0x00, 0xB6, 0xFC}));  // 4600
+  EXPECT_EQ(a.lower.wire, bytes({0x50, 0x77, 0x4C, 0x41, 0x0B, 0xB8, 0x00, 0x00, 0xB2, 0x39}));  // 3000
+  const TriangleRequests b = triangle_requests(10.0, 18.0, 0.1, LensFirmware::B);  // raw dpt * 200
+  EXPECT_EQ(b.upper.wire, bytes({0x50, 0x77, 0x55, 0x41, 0x0E, 0x10, 0x00, 0x00, 0x31, 0x1C}));  // 3600
+  EXPECT_EQ(b.lower.wire, bytes({0x50, 0x77, 0x4C, 0x41, 0x07, 0xD0, 0x00, 0x00, 0x30, 0xB5}));  // 2000
+  for (const TriangleRequests* t : {&a, &b}) {
+    EXPECT_EQ(t->frequency_mhz, 10000u);
+    EXPECT_EQ(t->frequency.wire, bytes({0x50, 0x77, 0x46, 0x41, 0x00, 0x00, 0x27, 0x10, 0x2A, 0xAE}));
+    EXPECT_EQ(t->mode.wire, bytes({0x4D, 0x77, 0x51, 0x41, 0x5A, 0xD6}));
+    for (const LensRequest* r : {&t->upper, &t->lower, &t->frequency, &t->mode}) {
+      EXPECT_TRUE(r->echo.empty()) << r->name << " is not answered";
+    }
+  }
+  EXPECT_EQ(triangle_requests(10.0, 18.0, 3.0, LensFirmware::B).frequency_mhz, 333u);  // rounded to whole mHz
+}
+
+TEST(LensEncoders, BadTriangleParametersAreRefused) {
+  LensErrorKind kind{};
+  EXPECT_NE(error_of([] { triangle_requests(18.0, 10.0, 0.1, LensFirmware::B); }, &kind).find("must be below"),
+            std::string::npos);
+  EXPECT_EQ(kind, LensErrorKind::out_of_range);
+  EXPECT_NE(error_of([] { triangle_requests(10.0, 18.0, 0.0, LensFirmware::B); }).find("period"), std::string::npos);
+  EXPECT_NE(error_of([] { triangle_requests(10.0, 18.0, 1e4, LensFirmware::B); }).find("period"), std::string::npos);
+  EXPECT_FALSE(error_of([] { triangle_requests(10.0, 200.0, 0.1, LensFirmware::B); }).empty());  // no int16
+}
+
 TEST(LensReplies, GoodRepliesParse) {
   EXPECT_EQ(parse_firmware_type(check_reply(firmware_type_request(), device_reply(ascii("HA")))), LensFirmware::A);
   const auto v = parse_firmware_version(
