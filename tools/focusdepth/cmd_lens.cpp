@@ -1,16 +1,20 @@
-// focusdepth lens --device PATH|auto info|set DPT|get|sweep FROM TO STEPS: talk to an Optotune Lens Driver 4 (or
+// focusdepth lens --device PATH|auto info|set DPT|get|sweep FROM TO STEPS|triangle LOW HIGH PERIOD_MS: talk to an Optotune Lens Driver 4 (or
 // lens_emulator) directly, without lens_control: what is connected, and does it go where it is told.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <thread>
 
 #include "command.hpp"
 #include "command_line.hpp"
+#include "config/number_text.hpp"
 #include "lens/lens_discovery.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/lens_error.hpp"
+#include "lens/triangle_sweep.hpp"
 #include "lens_control_core.hpp"
 
 namespace focusdepth {
@@ -18,11 +22,17 @@ namespace {
 
 const char* const kUsage =
     "usage: focusdepth lens [--device PATH|usb[:SERIAL]|auto] [options] info | set DPT | get | sweep FROM TO STEPS\n"
+    "                      | triangle LOW HIGH PERIOD_MS\n"
     "Opens a Lens Driver 4 session (handshake, firmware, serial, temperature limits, focal-power mode), then:\n"
     "  info                 firmware type and version, serial, temperature, mode, focal-power range, limits\n"
     "  set DPT              sets DPT diopters, waits the settle time, reads back; prints the applied value and time\n"
     "  get                  reads the focal power\n"
-    "  sweep FROM TO STEPS  STEPS planes evenly from FROM to TO diopters, each set and read back as `set` does\n\n"
+    "  sweep FROM TO STEPS  STEPS planes evenly from FROM to TO diopters, each set and read back as `set` does\n"
+    "  triangle LOW HIGH PERIOD_MS\n"
+    "                       starts the signal generator's triangle LOW -> HIGH -> LOW diopters every PERIOD_MS\n"
+    "                       (continuous sweep), prints what was applied and --samples read-backs over one period\n"
+    "                       with their times and the waveform's value then; the lens keeps running the triangle\n"
+    "                       (any other action's session returns it to focal-power mode)\n\n"
     "options:\n"
     "  --device D            a serial device (/dev/ttyACM0, /dev/serial/by-id/..., lens_emulator's pty), usb,\n"
     "                        usb:SERIAL (libusb, 03eb:2018), or auto (by-id Optotune, ttyACM*, then USB; default)\n"
@@ -31,7 +41,8 @@ const char* const kUsage =
     "  --temperature-upper C upper temperature limit (default 60)\n"
     "  --settle-ms MS        wait after each set before the read-back (default 5, the thesis's per-plane time)\n"
     "  --timeout-ms MS       reply timeout per exchange (default 100)\n"
-    "  --attempts N          tries per exchange before an error (default 3)\n";
+    "  --attempts N          tries per exchange before an error (default 3)\n"
+    "  --samples N           triangle: read-backs over one period (default 9)\n";
 
 LensControlConfig config_from(const CommandLine& cl) {
   LensControlConfig c;
@@ -126,6 +137,34 @@ int run_apply(const LensControlConfig& c, const std::vector<double>& targets) {
   return 0;
 }
 
+// Starts the triangle and samples it: origin of the waveform = the moment the mode was confirmed (MwQA is not
+// answered), so "waveform" is our estimate of the drive, good to the few ms of the MMA exchange.
+int run_triangle(const LensControlConfig& c, double low, double high, double period_ms, int samples) {
+  const auto transport = open_lens_transport(c.device);
+  LensDriver driver(*transport, c.driver_options());
+  const LensInfo info = driver.open();
+  const auto t0 = std::chrono::steady_clock::now();
+  const LensDriver::TriangleApplied a = driver.start_triangle(low, high, period_ms / 1000.0);
+  const auto origin = std::chrono::steady_clock::now();
+  std::printf("lens %s: firmware %c, serial %s, focal power %.3f..%.3f dpt\n", transport->describe().c_str(),
+              to_letter(info.firmware), info.serial.c_str(), info.range.min_dpt, info.range.max_dpt);
+  std::printf("triangle %.3f..%.3f dpt, period %.3f ms (%u mHz), mode %s (started in %.1f ms)\n", a.low_dpt,
+              a.high_dpt, a.period_s * 1000.0, static_cast<unsigned>(a.frequency_mhz), mode_name(driver.read_mode()),
+              std::chrono::duration<double, std::milli>(origin - t0).count());
+  const TriangleSweep wave(a.low_dpt, a.high_dpt, a.period_s, 0.0);
+  for (int i = 0; i < samples; ++i) {
+    const auto due = origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(a.period_s * i / std::max(1, samples - 1)));
+    std::this_thread::sleep_until(due);
+    const double t_ms = ms_since(origin);
+    const double dpt = driver.read_focal_power();
+    std::printf("sample %d/%d  t %8.2f ms  read %8.3f dpt  waveform %8.3f dpt\n", i + 1, samples, t_ms, dpt,
+                wave.power_at(t_ms / 1000.0));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int run(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"--device", true},
                               {"--firmware", true},
@@ -133,7 +172,8 @@ int run(const std::vector<std::string>& args) {
                               {"--temperature-upper", true},
                               {"--settle-ms", true},
                               {"--timeout-ms", true},
-                              {"--attempts", true}});
+                              {"--attempts", true},
+                              {"--samples", true}});
   const LensControlConfig config = config_from(cl);
   const auto& p = cl.positional();
   if (p.empty()) throw UsageError("missing action: info, set DPT, get or sweep FROM TO STEPS");
@@ -166,11 +206,20 @@ int run(const std::vector<std::string>& args) {
     for (int i = 0; i < steps; ++i) targets.push_back(from + (to - from) * i / (steps - 1));
     return run_apply(config, targets);
   }
-  throw UsageError("unknown action '" + action + "' (info, set, get, sweep)");
+  if (action == "triangle") {
+    cl.expect_positional(4, "triangle LOW HIGH PERIOD_MS");
+    const double low = dpt_argument("triangle LOW", p[1]), high = dpt_argument("triangle HIGH", p[2]);
+    const std::optional<double> period_ms = parse_number(p[3]);
+    if (!period_ms || !(*period_ms >= 1.0 && *period_ms <= 1e6))
+      throw UsageError("triangle PERIOD_MS: '" + p[3] + "' is not a period in 1..1000000 ms");
+    if (!(low < high)) throw UsageError("triangle: LOW " + p[1] + " must be below HIGH " + p[2]);
+    return run_triangle(config, low, high, *period_ms, cl.int_value("--samples", 9, 2, 1000));
+  }
+  throw UsageError("unknown action '" + action + "' (info, set, get, sweep, triangle)");
 }
 
 const RegisterCommand kRegister{
-    {"lens", "talk to an Optotune Lens Driver 4: info, set/get focal power, a stepped sweep", kUsage, run}};
+    {"lens", "talk to an Optotune Lens Driver 4: info, set/get focal power, a stepped sweep, a triangle", kUsage, run}};
 
 }  // namespace
 }  // namespace focusdepth

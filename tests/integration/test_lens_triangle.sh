@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# focusdepth lens ... triangle LOW HIGH PERIOD_MS against tools/lens_emulator on a pty, firmware A and B: the
+# applied swing and period, the mode confirmed as triangle, read-backs that follow the waveform (within the
+# few ms the origin estimate and a read take), a later session back in focal-power mode; a swing outside the lens
+# and a bad period exit 2 with one message.
+source "$(dirname "$0")/lib.sh"
+fd_init "$@"
+
+FD=$FD_BUILD/tools/focusdepth/focusdepth
+EMULATOR=$FD_BUILD/tools/lens_emulator/lens_emulator
+for b in "$FD" "$EMULATOR"; do [[ -x $b ]] || fd_fail "missing $b (build it first)"; done
+"$FD" --help | grep -q '^  lens ' || fd_fail "focusdepth was built without the device tools"
+
+expect_fail() {
+  local name=$1 regex=$2 rc=0; shift 2
+  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" || rc=$?
+  [[ $rc -eq 2 ]] || fd_fail "$name: exit $rc, expected 2: $(cat "$FD_TMP/$name.err")"
+  [[ $(wc -l <"$FD_TMP/$name.err") -eq 1 ]] || fd_fail "$name: not one message: $(cat "$FD_TMP/$name.err")"
+  grep -Eq -- "$regex" "$FD_TMP/$name.err" || fd_fail "$name: message '$(cat "$FD_TMP/$name.err")' !~ $regex"
+  fd_log "$name: $(cat "$FD_TMP/$name.err")"
+}
+
+for firmware in A B; do
+  fd_start "emu_$firmware" "$EMULATOR" --firmware "$firmware" --min-dpt 8.3 --max-dpt 20
+  dev=$(fd_wait_line "$FD_TMP/emu_$firmware.out" '^/dev/' 5) || fd_fail "emulator printed no device"
+
+  "$FD" lens --device "$dev" triangle 10 18 200 --samples 9 >"$FD_TMP/tri_$firmware" || fd_fail "lens triangle failed"
+  cat "$FD_TMP/tri_$firmware" >&2
+  grep -Eq "^triangle 10\.000\.\.18\.000 dpt, period 200\.000 ms \(5000 mHz\), mode triangle" "$FD_TMP/tri_$firmware" \
+    || fd_fail "triangle: applied values or mode"
+  /usr/bin/python3 - "$FD_TMP/tri_$firmware" <<'PY' || fd_fail "triangle: read-backs do not follow the waveform"
+import re, sys
+rows = [re.match(r"sample (\d+)/9 +t +([\d.]+) ms +read +([\d.]+) dpt +waveform +([\d.]+) dpt", l)
+        for l in open(sys.argv[1]) if l.startswith("sample")]
+assert len(rows) == 9 and all(rows), rows
+reads = [float(r.group(3)) for r in rows]
+assert all(9.995 <= v <= 18.005 for v in reads), reads
+# 8 dpt per 100 ms: 0.08 dpt/ms; allow 5 ms of origin and read-time uncertainty.
+for r in rows:
+    assert abs(float(r.group(3)) - float(r.group(4))) <= 0.4, r.group(0)
+assert max(reads) > 17.0 and reads[0] < 11.0 and reads[-1] < 11.0, reads  # up, and down again
+PY
+  out=$("$FD" lens --device "$dev" info) || fd_fail "info after triangle failed"
+  [[ $out == *"mode          focal power"* ]] || fd_fail "a new session did not bring focal-power mode back: $out"
+
+  expect_fail "tri_range_$firmware" "lens serial $dev: triangle high 25\.0+ dpt outside the lens's range" \
+    "$FD" lens --device "$dev" triangle 10 25 100
+  fd_stop "emu_$firmware" 5 || fd_fail "lens_emulator did not exit 0"
+done
+expect_fail tri_period "triangle PERIOD_MS: '0' is not a period" "$FD" lens --device auto triangle 10 18 0
+expect_fail tri_order "triangle: LOW 18 must be below HIGH 10" "$FD" lens --device auto triangle 18 10 100
+fd_log "PASS"
