@@ -104,6 +104,7 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
   o.min_explained = section.get<double>("min_explained", o.min_explained, {0.0, 1.0});
   o.min_snr = section.get<double>("min_snr", o.min_snr, {0.0, 1e6});
   o.shared_width = section.get<bool>("shared_width", o.shared_width);
+  o.cap_unmeasured_width = section.get<bool>("cap_unmeasured_width", o.cap_unmeasured_width);
   o.reject_end_peaks = section.get<bool>("reject_end_peaks", o.reject_end_peaks);
   o.max_stderr_dof = section.get<double>("max_stderr_dof", o.max_stderr_dof, {0.0, 1e6});
   o.solver = section.choice("solver", {"projected", "full"}, "projected") == "full" ? FocusCurveSolver::full
@@ -309,6 +310,7 @@ FocusCurveFit FocusCurveFitter::assess(const Workspace& ws, double peak, double 
   out.explained = sst > 0 ? std::max(0.0, 1.0 - ssr / sst) : 0.0;
   const double noise = std::sqrt(ssr / (n - kParameters));
   out.snr = noise > 0 ? a * sampled_peak / noise : std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) out.bump_samples += a * ws.g[k] >= FocusCurveFit::kBumpNoiseRatio * noise ? 1 : 0;
   // With w fixed its row and column are zero: invert the other three.
   if (fixed_w) jtj(1, 1) = 1.0;
   const double var_u = schur_uu ? (*schur_uu > 0 ? noise * noise / *schur_uu : std::numeric_limits<double>::infinity())
@@ -340,6 +342,7 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
     m->create(size, CV_32F);
   }
   out.accepted = cv::Mat::zeros(size, CV_8U);
+  out.bump_samples = cv::Mat::zeros(size, CV_8U);
   const int n = static_cast<int>(fm.size());
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     Workspace ws;
@@ -354,6 +357,7 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
       float* se = out.stderr_dpt.ptr<float>(y);
       float* conf = out.confidence.ptr<float>(y);
       std::uint8_t* ok = out.accepted.ptr<std::uint8_t>(y);
+      std::uint8_t* bump = out.bump_samples.ptr<std::uint8_t>(y);
       for (int x = 0; x < size.width; ++x) {
         if (!std::isfinite(init[x])) {
           u[x] = w[x] = ex[x] = se[x] = std::numeric_limits<float>::quiet_NaN();
@@ -368,6 +372,7 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
         se[x] = static_cast<float>(f.stderr_dpt);
         conf[x] = static_cast<float>(f.confidence);
         ok[x] = f.accepted ? 1 : 0;
+        bump[x] = static_cast<std::uint8_t>(std::min(f.bump_samples, 255));
       }
     }
   });

@@ -62,6 +62,16 @@ struct FocusCurveFitOptions {
   // planes with a narrow one, explain the same two or three high samples); w is a property of the optics and the
   // focus measure, nearly the same over the image, so sharing it removes that freedom.
   bool shared_width = true;
+  // ModelFitAccumulator with shared_width: when the sweep is too sparse to measure w, the shared width is at most the
+  // optics' blur floor (OpticsParams::blur_floor_px: the blur left in focus, w's meaning in focus_curve_model.hpp).
+  // A free-width fit measures w only when at least three samples stand on the bump (FocusCurveFit::bump_samples: u,
+  // w and a need three); with one or two, any narrower kernel fits as well, and the fit stops at the widest kernel
+  // whose flanks the neighbouring samples still tolerate. So when fewer than half of the accepted free fits have
+  // three such samples, their median is an upper bound, not a measurement, and the smaller of it and the floor is
+  // used. Measured on the three-object scene (natural textures, lognormal, VWC window 24): the response of a dense
+  // sweep is 0.6-0.8 px wide; the free-width median is 0.75 px from 40 depth-of-field-stepped planes (72 % of the
+  // fits measure w), 0.97 from 20 (14 %), 2.38 from 10 (5 %; the 4 m object then came out 12 % near); floor 0.8.
+  bool cap_unmeasured_width = true;
   // ModelFitAccumulator: do not fit cells whose sampled maximum is the first or last plane. Their curve is cut off
   // by the sweep, so the surface may lie beyond it (a wall past the far plane), or the cell mixes a near object's
   // edge with such a wall — the rule of Heisenberg's end peaks (sweep_depth), applied before the fit.
@@ -74,8 +84,8 @@ struct FocusCurveFitOptions {
   // sample of at most this many of the candidate cells instead of all of them (0 = all).
   int width_sample_cells = 1024;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
-  // max_stderr_dof, shared_width, reject_end_peaks, solver (projected|full), nodes_per_width, width_sample_cells
-  // (all optional, range-checked). Calls section.finish().
+  // max_stderr_dof, shared_width, cap_unmeasured_width, reject_end_peaks, solver (projected|full), nodes_per_width,
+  // width_sample_cells (all optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
 
@@ -84,6 +94,9 @@ struct FocusCurveFit {
   double explained = 0;
   double stderr_dpt = 0;
   double snr = 0;
+  // Samples on the fitted bump: a·g(x_k) at least kBumpNoiseRatio times the residual noise sqrt(SSR/(N−4)).
+  int bump_samples = 0;
+  static constexpr double kBumpNoiseRatio = 3.0;
   double rms_residual = 0;  // sqrt(SSR/N) of the curve divided by its maximum
   double confidence = 0;
   int iterations = 0;
@@ -91,10 +104,11 @@ struct FocusCurveFit {
   bool accepted = false;
 };
 
-// The fits of a whole map; every image CV_32F of the focus-measure grid (NaN where not fitted) except accepted (CV_8U).
+// The fits of a whole map; every image CV_32F of the focus-measure grid (NaN where not fitted) except accepted and
+// bump_samples (CV_8U, 0 where not fitted).
 struct FocusCurveFitMap {
   cv::Mat inverse_distance_dpt, width_px, explained, stderr_dpt, confidence;
-  cv::Mat accepted;
+  cv::Mat accepted, bump_samples;
 };
 
 class FocusCurveFitter {

@@ -100,17 +100,25 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
     const std::size_t limit = projected ? static_cast<std::size_t>(options_.width_sample_cells) : 0;
     const FocusCurveFitMap first = fitter.fit_map(maps, limit > 0 ? even_sample(init, limit) : init);
     std::vector<float> widths;
+    std::size_t measured = 0;  // accepted fits with the three samples on the bump that measure w
     for (int y = 0; y < init.rows; ++y) {
       const float* w = first.width_px.ptr<float>(y);
       const std::uint8_t* ok = first.accepted.ptr<std::uint8_t>(y);
+      const std::uint8_t* bump = first.bump_samples.ptr<std::uint8_t>(y);
       for (int x = 0; x < init.cols; ++x) {
-        if (ok[x]) widths.push_back(w[x]);
+        if (!ok[x]) continue;
+        widths.push_back(w[x]);
+        measured += bump[x] >= 3 ? 1 : 0;
       }
     }
     if (!widths.empty()) {
       std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
       FocusCurveFitOptions shared = options_;
       shared.fixed_width_px = widths[widths.size() / 2];
+      // Too sparse a sweep to measure w (FocusCurveFitOptions::cap_unmeasured_width): the median is an upper bound.
+      const double floor_px = optics_.params().blur_floor_px;
+      if (options_.cap_unmeasured_width && 2 * measured < widths.size() && floor_px >= options_.min_width_px)
+        shared.fixed_width_px = std::min(shared.fixed_width_px, floor_px);
       last_fits_ = FocusCurveFitter(optics_, distances, shared).fit_map(maps, init);
     } else {
       // No cell of the first pass was accepted: the free-width fits are the result (all cells of them).

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "config/config_error.hpp"
@@ -17,8 +18,10 @@ std::vector<double> ten_frames() {
   return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
 }
 
-// Focus maps of a scene whose left half is at near_m, right half at far_m, following the normal model.
-std::vector<cv::Mat> two_surface_maps(const std::vector<double>& planes, double near_m, double far_m, unsigned seed) {
+// Focus maps of a scene whose left half is at near_m, right half at far_m, following the normal model with a
+// response width of width_px.
+std::vector<cv::Mat> two_surface_maps(const std::vector<double>& planes, double near_m, double far_m, unsigned seed,
+                                      double width_px = 3.0) {
   const FocusCurveModel model(BlurProfile::from_optics(TwoLensOptics()), FocusCurveKernel::normal);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.01);
@@ -29,7 +32,7 @@ std::vector<cv::Mat> two_surface_maps(const std::vector<double>& planes, double 
       for (int x = 0; x < m.cols; ++x) {
         const double o = x < m.cols / 2 ? near_m : far_m;
         m.at<float>(y, x) =
-            static_cast<float>(std::max(0.0, model.evaluate(1.0 / plane, {1.0 / o, 3.0, 5.0, 1.0}) + noise(rng)));
+            static_cast<float>(std::max(0.0, model.evaluate(1.0 / plane, {1.0 / o, width_px, 5.0, 1.0}) + noise(rng)));
       }
     }
     maps.push_back(m);
@@ -89,6 +92,33 @@ TEST(ModelFitAccumulator, SharedWidthIsTheMedianOfTheFreeFits) {
   free_width.finish(DepthThreshold{});
   cv::minMaxLoc(free_width.last_fits().width_px, &lo, &hi);
   EXPECT_LT(lo, hi);  // noise makes the free fits differ
+}
+
+// A response much narrower than the plane gap (0.5 px against ~8 px of blur between planes): every curve has one
+// sample on its bump, which any kernel up to some width fits as well, so the free fits do not measure w and their
+// median is only that bound. The shared width is then the blur floor at most (cap_unmeasured_width).
+TEST(ModelFitAccumulator, UnmeasuredSharedWidthIsCappedAtTheBlurFloor) {
+  const auto planes = ten_frames();
+  const auto maps = two_surface_maps(planes, 1.0, 2.7, 5, 0.5);
+  const double floor_px = TwoLensOptics().params().blur_floor_px;
+  const auto shared_width = [&](bool cap) {
+    FocusCurveFitOptions o;
+    o.kernel = FocusCurveKernel::normal;
+    o.cap_unmeasured_width = cap;
+    ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+    for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+    acc.finish(DepthThreshold{});
+    double lo = 0, hi = 0;  // over the fitted cells (the pre-screen rejects some without a fit)
+    cv::minMaxLoc(acc.last_fits().width_px, &lo, &hi, nullptr, nullptr, acc.last_fits().accepted);
+    EXPECT_EQ(lo, hi);
+    EXPECT_GT(cv::countNonZero(acc.last_fits().accepted), 0);
+    return lo;
+  };
+  const double uncapped = shared_width(false);
+  std::printf("shared width: %.3f px free-fit median, %.3f px capped (truth 0.5, floor %.2f)\n", uncapped,
+              shared_width(true), floor_px);
+  EXPECT_GT(uncapped, floor_px);  // the bound the free fits stop at
+  EXPECT_FLOAT_EQ(static_cast<float>(shared_width(true)), static_cast<float>(floor_px));  // stored as float
 }
 
 TEST(ModelFitAccumulator, SurfacesBeyondTheSweepHaveNoDepth) {
