@@ -7,6 +7,15 @@
 #include "lens/lens_discovery.hpp"
 
 namespace focusdepth {
+namespace {
+
+std::uint64_t system_now_ns() {  // the stamp convention of the IDL: system clock, ns since the epoch
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+}
+
+}  // namespace
 
 LensControlConfig LensControlConfig::from_yaml(YamlSection& s) {
   LensControlConfig c;
@@ -51,6 +60,7 @@ bool LensControlCore::connect() {
   driver_.reset();
   transport_.reset();
   info_.reset();
+  triangle_running_ = false;
   try {
     transport_ = open_(config_.device);
     auto driver = std::make_unique<LensDriver>(*transport_, config_.driver_options());
@@ -87,6 +97,10 @@ LensApplyResult LensControlCore::apply(double target_dpt) {
   }
   const auto start = std::chrono::steady_clock::now();
   try {
+    if (triangle_running_) {
+      driver_->stop_triangle();
+      triangle_running_ = false;
+    }
     driver_->set_focal_power(target_dpt);
     // The device does not answer PwDA: success is a read-back at the target after the settle time. One more
     // settle period is allowed for a slow lens before it counts as not settled.
@@ -107,6 +121,28 @@ LensApplyResult LensControlCore::apply(double target_dpt) {
     r.settle_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.error = e.kind();
     r.message = e.what();
+    drop_session(e);
+  }
+  return r;
+}
+
+LensTriangleResult LensControlCore::start_triangle(double low_dpt, double high_dpt, double period_s) {
+  LensTriangleResult r;
+  if (!connected() && !connect()) {
+    r.error = last_error_kind_;
+    r.message = last_error_;
+    return r;
+  }
+  try {
+    const std::uint64_t before = system_now_ns();
+    r.applied = driver_->start_triangle(low_dpt, high_dpt, period_s);
+    const std::uint64_t after = system_now_ns();
+    r.origin_stamp_ns = before + (after - before) / 2;
+    triangle_running_ = true;
+  } catch (const LensError& e) {
+    r.error = e.kind();
+    r.message = e.what();
+    last_error_kind_ = e.kind();
     drop_session(e);
   }
   return r;

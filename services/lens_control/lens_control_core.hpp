@@ -4,6 +4,7 @@
 // LensApplyResult: a failed or missing reply is an error with its kind and message, never a silent success.
 // Not thread-safe: the node serialises calls.
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -40,6 +41,16 @@ struct LensApplyResult {
   std::string message;                       // what went wrong, naming device and command
 };
 
+// A triangle started (continuous sweep). origin_stamp_ns: when the device started it (system clock), taken as the
+// middle of the exchange that sent MwQA (the device does not answer it): good to a fraction of a millisecond on a
+// local port; acquisition's configured lag absorbs what is left.
+struct LensTriangleResult {
+  LensDriver::TriangleApplied applied;
+  std::uint64_t origin_stamp_ns = 0;
+  std::optional<LensErrorKind> error;
+  std::string message;
+};
+
 class LensControlCore {
  public:
   using TransportFactory = std::function<std::unique_ptr<LensTransport>(const std::string& device)>;
@@ -58,7 +69,11 @@ class LensControlCore {
   // Applies one target. Not connected: tries to connect first (a failure is reported with its own kind: a lens
   // that answers with bad CRCs is bad_reply, a missing one not_connected). A timeout or lost device drops the session, so
   // the next call (or reconnect()) starts with a fresh handshake.
-  LensApplyResult apply(double target_dpt);
+  LensApplyResult apply(double target_dpt);  // leaves a running triangle first
+  // Starts the triangle (connecting first if needed); errors as for apply(). A reconnect ends it (open() enters
+  // focal-power mode): triangle_running() then says false and the caller asks again.
+  LensTriangleResult start_triangle(double low_dpt, double high_dpt, double period_s);
+  bool triangle_running() const { return connected() && triangle_running_; }
   // Between commands: true while the session is up and its transport sees no hang-up. A lost link drops the
   // session (last_error() says so, kind not_connected), so the loss is known before the next command fails.
   bool check_link();
@@ -77,6 +92,7 @@ class LensControlCore {
   std::optional<LensInfo> info_;
   std::string last_error_;
   LensErrorKind last_error_kind_ = LensErrorKind::not_connected;
+  bool triangle_running_ = false;
 };
 
 }  // namespace focusdepth

@@ -48,6 +48,10 @@ LensControlNode::LensControlNode(const DdsSettings& dds, LensControlCore& core)
 
 void LensControlNode::on_command(const msg::LensCommand& command) {
   health_.count_received();
+  if (command.drive() == msg::LENS_DRIVE_TRIANGLE) {
+    on_triangle(command);
+    return;
+  }
   LensApplyResult r;
   bool connected = false;
   {
@@ -75,6 +79,41 @@ void LensControlNode::on_command(const msg::LensCommand& command) {
   } else {
     const auto snap = health_.snapshot();
     if (snap.state == msg::HEALTH_FAILED || snap.state == msg::HEALTH_STARTING) health_.set_state(msg::HEALTH_OK);
+  }
+}
+
+void LensControlNode::on_triangle(const msg::LensCommand& command) {
+  LensTriangleResult r;
+  bool connected = false;
+  {
+    std::lock_guard lock(core_mutex_);
+    r = core_.start_triangle(command.low_dpt(), command.high_dpt(), command.period_s());
+    connected = core_.connected();
+  }
+  msg::LensState s;
+  s.stamp_ns(stamp_now_ns());
+  s.sweep_id(command.sweep_id());
+  s.plane_index(command.plane_index());
+  s.target_power_dpt(std::numeric_limits<double>::quiet_NaN());
+  s.applied_power_dpt(std::numeric_limits<double>::quiet_NaN());
+  s.settled(!r.error);
+  s.status(to_lens_status(r.error));
+  s.message(r.message.substr(0, 160));
+  s.temperature_c(temperature_c_);
+  s.drive(r.error ? msg::LENS_DRIVE_POWER : msg::LENS_DRIVE_TRIANGLE);
+  s.wave_origin_ns(r.origin_stamp_ns);
+  s.low_dpt(r.applied.low_dpt);
+  s.high_dpt(r.applied.high_dpt);
+  s.period_s(r.applied.period_s);
+  if (state_writer_->publish(s)) health_.count_published();
+  if (r.error) {
+    health_.error("triangle " + std::to_string(command.low_dpt()) + ".." + std::to_string(command.high_dpt()) +
+                  " dpt: " + r.message);
+    if (!connected) health_.set_state(msg::HEALTH_FAILED);
+    health_.publish_now();
+  } else {
+    std::cerr << "lens_control: triangle " << r.applied.low_dpt << ".." << r.applied.high_dpt << " dpt, period "
+              << r.applied.period_s * 1000.0 << " ms (" << r.applied.frequency_mhz << " mHz)" << std::endl;
   }
 }
 

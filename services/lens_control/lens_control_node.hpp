@@ -22,6 +22,7 @@ class LensControlNode {
 
  private:
   void on_command(const msg::LensCommand& command);
+  void on_triangle(const msg::LensCommand& command);  // LENS_DRIVE_TRIANGLE: the LensState carries the waveform
   void housekeeping();
   // Checks the link between commands; on a loss reports it (ServiceHealth FAILED, published now) and returns true.
   bool link_lost();

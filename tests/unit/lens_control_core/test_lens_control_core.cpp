@@ -136,5 +136,30 @@ TEST(LensControlCore, MissingDeviceAndCorruptLensKeepTheirKind) {
   EXPECT_NE(b.message.find("CRC mismatch"), std::string::npos) << b.message;
 }
 
+// The continuous sweep: start_triangle runs the device's triangle and says when it started; a following apply()
+// leaves it for focal-power mode; a refused swing is an error of its kind, the lens left as it was.
+TEST(LensControlCore, TriangleStartsAndApplyLeavesIt) {
+  Rig rig;
+  ASSERT_TRUE(rig.core.connect());
+  const LensTriangleResult t = rig.core.start_triangle(10.0, 18.0, 0.2);
+  ASSERT_FALSE(t.error) << t.message;
+  EXPECT_EQ(t.applied.frequency_mhz, 5000u);
+  EXPECT_GT(t.origin_stamp_ns, 0u);
+  EXPECT_TRUE(rig.core.triangle_running());
+  EXPECT_TRUE(rig.lens.triangle().has_value());
+  const LensApplyResult r = rig.core.apply(12.0);
+  EXPECT_FALSE(r.error) << r.message;
+  EXPECT_NEAR(r.applied_dpt, 12.0, LensDriver::kPowerResolutionDpt);
+  EXPECT_FALSE(rig.core.triangle_running());
+  EXPECT_FALSE(rig.lens.triangle().has_value());
+
+  const LensTriangleResult bad = rig.core.start_triangle(10.0, 30.0, 0.2);
+  ASSERT_TRUE(bad.error);
+  EXPECT_EQ(*bad.error, LensErrorKind::out_of_range);
+  EXPECT_NE(bad.message.find("triangle high"), std::string::npos) << bad.message;
+  EXPECT_FALSE(rig.core.triangle_running());
+  EXPECT_TRUE(rig.core.connected()) << "a refused swing does not drop the session";
+}
+
 }  // namespace
 }  // namespace focusdepth
