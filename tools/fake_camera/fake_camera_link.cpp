@@ -1,6 +1,7 @@
 #include "fake_camera_link.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "dds/stamp.hpp"
 
@@ -22,6 +23,17 @@ FakeCameraLink::~FakeCameraLink() {
 
 void FakeCameraLink::on_lens_state(const msg::LensState& state) {
   // A failed command leaves the lens where it was; the image follows what the lens did, not what was asked.
+  if (state.status() == msg::LENS_OK && state.drive() == msg::LENS_DRIVE_TRIANGLE) {
+    try {
+      camera_.set_waveform(TriangleSweep(state.low_dpt(), state.high_dpt(), state.period_s(),
+                                         static_cast<double>(state.wave_origin_ns()) * 1e-9));
+      ++applied_;
+    } catch (const std::invalid_argument&) {
+      ++ignored_;  // a waveform no lens could run: keep what the lens did before
+    }
+    return;
+  }
+  if (state.status() == msg::LENS_OK) camera_.set_waveform(std::nullopt);  // a stepped command ends the triangle
   if (state.status() != msg::LENS_OK || !std::isfinite(state.applied_power_dpt())) {
     ++ignored_;
     camera_.lens_state(state.sweep_id(), state.plane_index(), std::nullopt);

@@ -2,6 +2,7 @@
 
 #include <arv.h>
 
+#include <chrono>
 #include <cstring>
 #include <iostream>
 
@@ -19,13 +20,20 @@ int significant_bits_of(ArvPixelFormat format) {
 }
 
 // The fill-pattern callback, with the fake camera's fill mutex held.
-void fill_pattern(ArvBuffer* buffer, void* host, guint32, guint32, ArvPixelFormat format) {
+void fill_pattern(ArvBuffer* buffer, void* host, guint32 exposure_us, guint32, ArvPixelFormat format) {
   const int width = arv_buffer_get_image_width(buffer);
   const int height = arv_buffer_get_image_height(buffer);
   std::size_t size = 0;  // not used: the fake sizes the buffer for width × height before calling
   auto* data = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, &size)));
   if (data == nullptr || width <= 0 || height <= 0) return;
-  static_cast<GvCameraHost*>(host)->render_into(data, width, height, significant_bits_of(format));
+  // The exposure starts now: its system-clock stamp goes out as the frame's camera timestamp (a camera whose clock
+  // is synchronised to the host's, as with PTP), the time a continuous sweep takes each frame's focal power from.
+  const std::uint64_t start_ns = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  static_cast<GvCameraHost*>(host)->render_into(data, width, height, significant_bits_of(format), start_ns,
+                                                exposure_us * 1e-6);
+  arv_buffer_set_timestamp(buffer, start_ns);
 }
 
 }  // namespace
@@ -54,9 +62,11 @@ GvCameraHost::~GvCameraHost() {
   g_object_unref(camera_);
 }
 
-void GvCameraHost::render_into(std::uint8_t* data, int width, int height, int bits) noexcept {
+void GvCameraHost::render_into(std::uint8_t* data, int width, int height, int bits, std::uint64_t exposure_start_ns,
+                               double exposure_s) noexcept {
   try {
-    const cv::Mat frame = source_.next_frame(std::chrono::steady_clock::now());
+    const cv::Mat frame =
+        source_.next_frame(std::chrono::steady_clock::now(), static_cast<double>(exposure_start_ns) * 1e-9, exposure_s);
     SceneCamera::write_buffer(frame, width, height, bits, data);
   } catch (const std::exception& e) {
     // The frame goes out black, and the error is said once per hundred frames.

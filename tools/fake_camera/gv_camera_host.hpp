@@ -21,7 +21,9 @@ class GvCameraHost {
   std::uint64_t fill_errors() const { return fill_errors_; }
 
   // Aravis' frame thread: the next frame into a width × height buffer of `bits` per pixel. Never throws.
-  void render_into(std::uint8_t* data, int width, int height, int bits) noexcept;
+  // Renders the frame of an exposure starting at exposure_start_ns (system clock) and lasting exposure_s.
+  void render_into(std::uint8_t* data, int width, int height, int bits, std::uint64_t exposure_start_ns,
+                   double exposure_s) noexcept;
 
  private:
   SceneCamera& source_;

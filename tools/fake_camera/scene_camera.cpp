@@ -54,14 +54,34 @@ double SceneCamera::scene_time_s(std::chrono::steady_clock::time_point now) {
   return std::chrono::duration<double>(now - *origin_).count();
 }
 
+void SceneCamera::set_waveform(std::optional<TriangleSweep> waveform) {
+  {
+    std::lock_guard lock(lens_mutex_);
+    waveform_ = std::move(waveform);
+    moving_.reset();
+  }
+  lens_settled_.notify_all();
+}
+
 cv::Mat SceneCamera::next_frame(std::chrono::steady_clock::time_point now) {
+  const double system_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return next_frame(now, system_s, 0.0);
+}
+
+cv::Mat SceneCamera::next_frame(std::chrono::steady_clock::time_point now, double exposure_start_s,
+                                double exposure_s) {
   const std::uint64_t n = frames_.fetch_add(1);
   const double t = scene_time_s(now);
   double power = 0;
   {
     std::unique_lock lock(lens_mutex_);
-    if (!lens_settled_.wait_for(lock, lens_wait_, [this] { return !moving_; })) ++frames_while_moving_;
-    power = power_dpt_;
+    if (waveform_) {
+      power = waveform_->frame_power(exposure_start_s, exposure_s, 0.0);
+    } else {
+      if (!lens_settled_.wait_for(lock, lens_wait_, [this] { return !moving_; })) ++frames_while_moving_;
+      power = power_dpt_;
+    }
   }
   return renderer_.render(plane_for_power_m(power), fixed_seed_.value_or(n), t);
 }

@@ -7,6 +7,10 @@
 // over the same DDS at about the same moment; a real camera sees the lens itself. So a LensCommand marks the lens
 // as moving, and a frame exposed while it moves waits (at most lens_wait) for the matching LensState, as the
 // real frame would show the lens where it settled.
+//
+// Continuous sweep: while lens_control runs the triangle (its LensState carries the waveform), each frame is
+// rendered at the waveform's mean power over its own exposure (TriangleSweep::frame_power, times in system-clock
+// seconds), and no frame waits for the lens. The lens model has no lag of its own.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -17,6 +21,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "lens/triangle_sweep.hpp"
 #include "sim/sweep_renderer.hpp"
 
 namespace focusdepth {
@@ -41,6 +46,8 @@ class SceneCamera {
   // The LensState of (sweep, plane): the applied power (nullopt: the lens did not move, e.g. an error).
   void lens_state(std::uint32_t sweep_id, std::uint32_t plane_index, std::optional<double> applied_power_dpt);
   void set_lens_wait(std::chrono::milliseconds wait) { lens_wait_ = wait; }
+  // The triangle the lens runs now (origin in system-clock seconds), or nullopt: back to following lens_state.
+  void set_waveform(std::optional<TriangleSweep> waveform);
   std::uint64_t frames_while_moving() const { return frames_while_moving_.load(); }
   // The focal plane of a focal power. At or below β (focus at or past infinity) the plane is kFarPlane_m: the
   // renderer needs a finite plane, and beyond that distance nothing in a scene changes.
@@ -55,6 +62,9 @@ class SceneCamera {
 
   // The next frame at the current focal power (after waiting for a moving lens) and scene time: CV_8U.
   cv::Mat next_frame(std::chrono::steady_clock::time_point now);
+  // The same, for an exposure of exposure_s starting at exposure_start_s (system clock, seconds since the epoch):
+  // the time a running waveform is evaluated at.
+  cv::Mat next_frame(std::chrono::steady_clock::time_point now, double exposure_start_s, double exposure_s);
 
   // Writes `frame` into a width × height camera buffer of `bits_per_pixel` (8, 10, 12 or 16; wider samples are
   // little-endian 16-bit containers, scaled to their bit depth). Resized when the client asked for another size.
@@ -69,7 +79,8 @@ class SceneCamera {
   mutable std::mutex lens_mutex_;  // guards power_dpt_, moving_
   std::condition_variable lens_settled_;
   double power_dpt_;
-  std::optional<std::pair<std::uint32_t, std::uint32_t>> moving_;  // the command whose LensState is awaited
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> moving_;
+  std::optional<TriangleSweep> waveform_;  // guarded by lens_mutex_  // the command whose LensState is awaited
   std::chrono::milliseconds lens_wait_{100};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> frames_while_moving_{0};  // exposed after the wait, with the lens still moving

@@ -95,6 +95,33 @@ TEST(SceneCamera, AFrameExposedWhileTheLensMovesWaitsForItsLensState) {
   EXPECT_DOUBLE_EQ(cam.focal_power(), target);
 }
 
+// Continuous sweep: with the lens's triangle known, a frame is rendered at the waveform's mean power over its own
+// exposure (the same frame as with that power set by hand), never waiting for a LensState; clearing the waveform
+// goes back to the stepped lens.
+TEST(SceneCamera, AWaveformSetsEachFramesPowerFromItsExposureTime) {
+  SceneCamera cam(SweepRenderer(checker_scene()), SceneClock::since_start, 7);
+  const TwoLensOptics& optics = cam.renderer().optics();
+  const double low = optics.focal_power_dpt(6.0), high = optics.focal_power_dpt(0.6);
+  const TriangleSweep wave(low, high, 0.2, 5000.0);
+  cam.set_lens_wait(std::chrono::milliseconds(5000));
+  cam.lens_commanded(0, 0);  // the triangle's command: no frame waits for it once the waveform is known
+  cam.set_waveform(wave);
+  const auto now = std::chrono::steady_clock::now();
+  for (double t : {5000.01, 5000.05, 5000.13}) {
+    const cv::Mat frame = cam.next_frame(now, t, 0.002);
+    SceneCamera by_hand(SweepRenderer(checker_scene()), SceneClock::since_start, 7);
+    by_hand.set_focal_power(wave.frame_power(t, 0.002, 0.0));
+    EXPECT_EQ(cv::norm(frame, by_hand.next_frame(now), cv::NORM_INF), 0.0) << "t " << t;
+  }
+  EXPECT_EQ(cam.frames_while_moving(), 0u);
+  // Focused on the 2 m layer exactly when the waveform passes its power: sharper than a quarter period later.
+  const double t_at_layer = 5000.0 + 0.1 * (optics.focal_power_dpt(2.0) - low) / (high - low);
+  EXPECT_GT(sharpness(cam.next_frame(now, t_at_layer, 0.0)), 2 * sharpness(cam.next_frame(now, t_at_layer + 0.05, 0.0)));
+  cam.set_waveform(std::nullopt);
+  cam.set_focal_power(optics.focal_power_dpt(2.0));
+  EXPECT_DOUBLE_EQ(cam.focal_power(), optics.focal_power_dpt(2.0));
+}
+
 TEST(SceneCamera, SceneClockStartsAtTheFirstFrameAndSpeedIsTheFastestApproach) {
   SceneCamera cam(SweepRenderer(checker_scene(10.0)), SceneClock::since_first_frame);
   const auto t0 = std::chrono::steady_clock::now();
