@@ -73,6 +73,14 @@ camera:                              # the camera acquisition drives through Ara
   reopen_max_period_ms: 5000
 
 acquisition:
+  mode: stepped                      # stepped: set, settle, trigger per plane | continuous: the lens runs its triangle
+                                     # over the sweep's focal-power range, the camera free (camera.trigger: free_run,
+                                     # frame_rate_hz), each rising ramp one sweep of the frames' own focal powers
+  period_ms: 400                     # continuous: the triangle's full cycle (one sweep per cycle)
+  lag_ms: 0.0                        # continuous: the lens behind its drive signal (+ any frame-stamp offset)
+  frame_stamp: camera                # continuous: exposure start from the camera's stamp (host-synchronised clock,
+                                     # as fake_camera's) | system (arrival at the host minus the exposure)
+  min_ramp_frames: 5                 # continuous: a ramp with fewer frames is no sweep
   sweeps: 0                          # 0 = until stopped (acquisition --sweeps N overrides)
   sweep_interval_ms: 0               # start-to-start; 0 = back to back
   lens_timeout_ms: 200               # LensCommand → settled LensState, else the command again …

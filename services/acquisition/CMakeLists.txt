@@ -1,7 +1,7 @@
 # acquisition: the pure sweep state machine (focusdepth_acquisition, unit-tested with plain data), and the service
 # that runs it against the camera and DDS.
-fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp
-           DEPS focusdepth_optics focusdepth_config)
+fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp
+           DEPS focusdepth_optics focusdepth_config focusdepth_lens)
 target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-fd_executable(acquisition SOURCES main.cpp acquisition_config.cpp acquisition_node.cpp
+fd_executable(acquisition SOURCES main.cpp acquisition_config.cpp acquisition_node.cpp acquisition_continuous.cpp
               DEPS focusdepth_acquisition focusdepth_camera focusdepth_camera_msg focusdepth_dds)

@@ -26,6 +26,14 @@ AcquisitionConfig AcquisitionConfig::load(const std::string& deployment_path) {
     root.fail("sweep", "the plan has " + std::to_string(c.plan.planes.size()) +
                            " planes; SweepInfo carries at most 256 (use subsample)");
   }
+  if (c.params.mode == AcquisitionMode::continuous) {
+    if (c.camera.trigger != TriggerMode::free_run || !c.camera.frame_rate_hz) {
+      root.fail("camera", "acquisition.mode: continuous needs trigger: free_run and a frame_rate_hz");
+    }
+    if (*c.camera.frame_rate_hz * c.params.period_s / 2.0 > 256.0) {
+      root.fail("acquisition", "period_ms: a rising ramp would hold more than the 256 frames SweepInfo carries");
+    }
+  }
   return c;
 }
 

@@ -37,7 +37,12 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
   frame_writer_ = participant_.make_writer<msg::FocalFrame>();
   lens_reader_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) {
     health_.count_received();
-    push(to_reply(s));
+    if (config_.params.mode == AcquisitionMode::continuous) {
+      push(LensWave{s.status() == msg::LENS_OK && s.drive() == msg::LENS_DRIVE_TRIANGLE, s.message().c_str(),
+                    s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
+    } else {
+      push(to_reply(s));
+    }
   });
   worker_reader_ = participant_.make_reader<msg::WorkerStatus>(
       [this](const msg::WorkerStatus& w) {
@@ -68,15 +73,8 @@ void AcquisitionNode::push(Event e) {
 }
 
 int AcquisitionNode::run(const std::atomic<bool>& stop) {
-  // Volatile topics lose what is written before the peer is discovered: the first LensCommands would vanish.
-  const auto discovery_until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  const auto step = std::chrono::milliseconds(100);
-  while (!stop && !(lens_writer_->wait_for_matched(1, step) && lens_reader_->wait_for_matched(1, step))) {
-    if (std::chrono::steady_clock::now() >= discovery_until) {
-      error("no lens_control discovered within 10 s (LensCommand/LensState); sweeping anyway");
-      break;
-    }
-  }
+  if (config_.params.mode == AcquisitionMode::continuous) return run_continuous(stop);
+  wait_for_lens_control(stop);
   camera_->start();
   publish_camera_counters();
   health_.set_state(msg::HEALTH_OK);

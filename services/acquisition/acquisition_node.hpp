@@ -7,6 +7,7 @@
 // line, camera_losses), the core pauses sweeps, and the node reopens it with a doubling delay
 // (camera reopen_period_ms .. reopen_max_period_ms); once it is open again sweeps resume. The camera's stream
 // counters, summed over every opening, are in each ServiceHealth (HealthReporter::set_counter, "camera_*").
+// acquisition.mode: continuous runs run_continuous() instead of the core (acquisition_continuous.cpp).
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -44,7 +45,16 @@ class AcquisitionNode {
     bool ok = true;
     std::string why;
   };
-  using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth>;
+  struct LensWave {  // continuous mode: a LensState of the triangle (or its refusal)
+    bool ok = false;
+    std::string message;
+    std::uint64_t origin_ns = 0;
+    double low_dpt = 0, high_dpt = 0, period_s = 0;
+  };
+  using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth, LensWave>;
+
+  void wait_for_lens_control(const std::atomic<bool>& stop);
+  int run_continuous(const std::atomic<bool>& stop);  // acquisition_continuous.cpp
 
   void push(Event e);
   void handle(const Event& e);

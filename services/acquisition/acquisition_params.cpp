@@ -5,6 +5,12 @@ namespace focusdepth {
 AcquisitionParams AcquisitionParams::from_yaml(YamlSection& section) {
   AcquisitionParams p;
   p.sweeps = section.get<int>("sweeps", p.sweeps, {0, 1000000000});
+  p.mode = section.choice("mode", {"stepped", "continuous"}, "stepped") == "continuous" ? AcquisitionMode::continuous
+                                                                                         : AcquisitionMode::stepped;
+  p.period_s = section.get<double>("period_ms", p.period_s * 1000.0, {10.0, 600000.0}) / 1000.0;
+  p.lag_s = section.get<double>("lag_ms", p.lag_s * 1000.0, {-1000.0, 1000.0}) / 1000.0;
+  p.camera_stamp = section.choice("frame_stamp", {"camera", "system"}, "camera") == "camera";
+  p.min_ramp_frames = section.get<int>("min_ramp_frames", p.min_ramp_frames, {2, 256});
   p.sweep_interval_ms = section.get<int>("sweep_interval_ms", p.sweep_interval_ms, {0, 3600000});
   p.lens_timeout_ms = section.get<int>("lens_timeout_ms", p.lens_timeout_ms, {1, 60000});
   p.lens_retries = section.get<int>("lens_retries", p.lens_retries, {0, 100});

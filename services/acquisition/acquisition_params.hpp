@@ -7,7 +7,19 @@
 
 namespace focusdepth {
 
+// stepped: one LensCommand, settle and software trigger per plane (the thesis's sweep). continuous: the lens runs
+// its triangle over the plan's focal-power range, the camera runs free, and each rising ramp is one sweep
+// (ramp_sweeper.hpp); the camera must then be free_run with a frame_rate_hz.
+enum class AcquisitionMode { stepped, continuous };
+
 struct AcquisitionParams {
+  AcquisitionMode mode = AcquisitionMode::stepped;
+  // continuous only:
+  double period_s = 0.4;            // the triangle's full cycle (`period_ms`): a sweep every period
+  double lag_s = 0.0;               // the lens behind the drive, plus any offset of the frame stamps (`lag_ms`)
+  bool camera_stamp = true;         // `frame_stamp: camera` (exposure start, clock synchronised to the host's) or
+                                    // `system` (the host's arrival stamp minus the exposure)
+  int min_ramp_frames = 5;          // a ramp with fewer frames is no sweep
   int sweeps = 0;                   // sweeps to run, 0 = until stopped
   int sweep_interval_ms = 0;        // start-to-start period; 0 = the next sweep starts when one ends
   int lens_timeout_ms = 200;        // LensCommand → settled LensState; then resend the command …

@@ -1,0 +1,84 @@
+// focusdepth depth-maps: listens to depth_fit's DepthMap topic, prints one line per map and can save each as a
+// float TIFF — the output end of a live pipeline (acquisition → focus_measure → depth_fit) for scripts and tests.
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include <focusdepth.h>
+
+#include "command.hpp"
+#include "command_line.hpp"
+#include "config/config_error.hpp"
+#include "dds/participant.hpp"
+#include "dds/topics.hpp"
+#include "dds_command_settings.hpp"
+#include "io/float_tiff.hpp"
+
+namespace focusdepth {
+namespace {
+
+const char* const kUsage =
+    "usage: focusdepth depth-maps [--config DEPLOYMENT.yaml] [--save DIR] [--maps N] [--timeout S]\n"
+    "Prints a line per DepthMap depth_fit publishes: sweep, frames used/expected, complete, coverage, latency;\n"
+    "with --save also writes DIR/depth_<sweep id>.tiff (float metres, NaN unknown). Ends after N maps (exit 0),\n"
+    "after S seconds without them all (exit 1), or on SIGINT/SIGTERM (exit 0).\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+int run(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {{"--config", true}, {"--save", true}, {"--maps", true}, {"--timeout", true}});
+  cl.expect_positional(0, "");
+  const std::optional<std::string> save = cl.value("--save");
+  const int target = cl.int_value("--maps", 0, 0, 1'000'000);
+  const double timeout_s = cl.double_value("--timeout", 0, 0, 1e6);  // 0: none
+  DdsParticipant participant(command_dds_settings(cl.value("--config")), "depth_maps");
+  std::mutex mutex;
+  std::condition_variable cv;
+  int received = 0;
+  auto reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) {
+    std::string saved;
+    if (save && m.width() > 0 && m.depth().size() == static_cast<std::size_t>(m.width()) * m.height()) {
+      const cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
+                          const_cast<float*>(m.depth().data()));
+      try {
+        saved = *save + "/depth_" + std::to_string(m.sweep_id()) + ".tiff";
+        write_float_tiff(saved, depth);
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "focusdepth depth-maps: %s\n", e.what());  // a listener must not throw into DDS
+        saved.clear();
+      }
+    }
+    std::lock_guard lock(mutex);
+    std::printf("map sweep=%u frames=%u/%u complete=%d coverage=%.3f latency_s=%.3f%s%s\n", m.sweep_id(),
+                m.frames_used(), m.frames_expected(), m.complete() ? 1 : 0, m.coverage(), m.latency_s(),
+                saved.empty() ? "" : " saved=", saved.c_str());
+    std::fflush(stdout);
+    ++received;
+    cv.notify_all();
+  });
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "focusdepth depth-maps: listening\n");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::unique_lock lock(mutex);
+  while (g_stop == 0 && (target == 0 || received < target)) {
+    cv.wait_for(lock, std::chrono::milliseconds(50));
+    if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
+      std::fprintf(stderr, "focusdepth depth-maps: %d of %d maps within %.1f s\n", received, target, timeout_s);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+const RegisterCommand kRegister{{"depth-maps", "print (and save) the DepthMaps a live pipeline publishes", kUsage, run}};
+
+}  // namespace
+}  // namespace focusdepth
