@@ -81,6 +81,7 @@ acquisition:
   frame_stamp: camera                # continuous: exposure start from the camera's stamp (host-synchronised clock,
                                      # as fake_camera's) | system (arrival at the host minus the exposure)
   min_ramp_frames: 5                 # continuous: a ramp with fewer frames is no sweep
+  ramps: rising                      # continuous: rising (a sweep per cycle) | both (falling ramps too: two)
   sweeps: 0                          # 0 = until stopped (acquisition --sweeps N overrides)
   sweep_interval_ms: 0               # start-to-start; 0 = back to back
   lens_timeout_ms: 200               # LensCommand → settled LensState, else the command again …

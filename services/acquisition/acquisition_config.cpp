@@ -30,7 +30,7 @@ AcquisitionConfig AcquisitionConfig::load(const std::string& deployment_path) {
     if (c.camera.trigger != TriggerMode::free_run || !c.camera.frame_rate_hz) {
       root.fail("camera", "acquisition.mode: continuous needs trigger: free_run and a frame_rate_hz");
     }
-    if (*c.camera.frame_rate_hz * c.params.period_s / 2.0 > 256.0) {
+    if (*c.camera.frame_rate_hz * c.params.period_s / 2.0 > 256.0) {  // a ramp is half a cycle
       root.fail("acquisition", "period_ms: a rising ramp would hold more than the 256 frames SweepInfo carries");
     }
   }

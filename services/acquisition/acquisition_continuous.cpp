@@ -1,5 +1,5 @@
 // AcquisitionNode's continuous mode (acquisition.mode: continuous): the lens runs its triangle over the plan's
-// focal-power range, the camera runs free, and RampSweeper turns each rising ramp into one sweep — SweepInfo with
+// focal-power range, the camera runs free, and RampSweeper turns each rising ramp (or each ramp) into one sweep — SweepInfo with
 // the frames' own focus distances, then the frames to the least loaded workers. Not in this mode (yet): resending a
 // lost worker's frames, pausing for a lost lens or camera (either ends the run with status 1).
 #include <algorithm>
@@ -114,13 +114,13 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
   const TriangleSweep wave(wave_state->low_dpt, wave_state->high_dpt, wave_state->period_s,
                            static_cast<double>(wave_state->origin_ns) * 1e-9);
   const double exposure_s = config_.camera.exposure_us * 1e-6;
-  RampSweeper sweeper(wave, exposure_s, p.lag_s, p.min_ramp_frames);
+  RampSweeper sweeper(wave, exposure_s, p.lag_s, p.min_ramp_frames, p.both_ramps);
   const TwoLensOptics optics(config_.optics);
   {
     std::ostringstream line;
     line << "acquisition: continuous sweep, triangle " << wave.low_dpt() << ".." << wave.high_dpt() << " dpt every "
          << wave.period_s() * 1000.0 << " ms, camera free-running at " << config_.camera.frame_rate_hz.value_or(0)
-         << " Hz, lag " << p.lag_s * 1000.0 << " ms, frame stamp " << (p.camera_stamp ? "camera" : "system");
+         << " Hz, " << (p.both_ramps ? "both ramps" : "rising ramps") << ", lag " << p.lag_s * 1000.0 << " ms, frame stamp " << (p.camera_stamp ? "camera" : "system");
     std::cerr << line.str() << std::endl;
   }
 
@@ -132,7 +132,10 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
   const auto started = Clock::now();
   Clock::time_point last_sweep_end = started;
 
-  const auto publish_ramp = [&](const RampSweep& ramp) {
+  const auto publish_ramp = [&](RampSweep ramp) {
+    // Planes near to far whichever way the lens went, as a stepped plan lists them (plane 1 the nearest): a rising
+    // ramp's frames go out in reverse.
+    if (ramp.rising) std::reverse(ramp.frames.begin(), ramp.frames.end());
     const std::uint32_t sweep_id = next_sweep_id++;
     msg::SweepInfo info;
     info.stamp_ns(stamp_now_ns());
@@ -173,8 +176,8 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     }
     const auto now = Clock::now();
     std::ostringstream line;
-    line << "sweep " << sweep_id << ": " << sent << "/" << ramp.frames.size() << " frames (ramp " << ramp.ramp
-         << ", " << std::fixed << std::setprecision(3) << ramp.frames.front().power_dpt << ".."
+    line << "sweep " << sweep_id << ": " << sent << "/" << ramp.frames.size() << " frames ("
+         << (ramp.rising ? "rising" : "falling") << " ramp " << ramp.half << ", " << std::fixed << std::setprecision(3) << ramp.frames.front().power_dpt << ".."
          << ramp.frames.back().power_dpt << " dpt) in " << std::chrono::duration<double>(now - last_sweep_end).count()
          << " s";
     std::cout << line.str() << std::endl;

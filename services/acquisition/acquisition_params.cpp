@@ -11,6 +11,7 @@ AcquisitionParams AcquisitionParams::from_yaml(YamlSection& section) {
   p.lag_s = section.get<double>("lag_ms", p.lag_s * 1000.0, {-1000.0, 1000.0}) / 1000.0;
   p.camera_stamp = section.choice("frame_stamp", {"camera", "system"}, "camera") == "camera";
   p.min_ramp_frames = section.get<int>("min_ramp_frames", p.min_ramp_frames, {2, 256});
+  p.both_ramps = section.choice("ramps", {"rising", "both"}, "rising") == "both";
   p.sweep_interval_ms = section.get<int>("sweep_interval_ms", p.sweep_interval_ms, {0, 3600000});
   p.lens_timeout_ms = section.get<int>("lens_timeout_ms", p.lens_timeout_ms, {1, 60000});
   p.lens_retries = section.get<int>("lens_retries", p.lens_retries, {0, 100});

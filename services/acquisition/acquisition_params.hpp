@@ -20,6 +20,7 @@ struct AcquisitionParams {
   bool camera_stamp = true;         // `frame_stamp: camera` (exposure start, clock synchronised to the host's) or
                                     // `system` (the host's arrival stamp minus the exposure)
   int min_ramp_frames = 5;          // a ramp with fewer frames is no sweep
+  bool both_ramps = false;          // `ramps: rising` (one sweep a cycle) | `both` (the falling ramp too: two)
   int sweeps = 0;                   // sweeps to run, 0 = until stopped
   int sweep_interval_ms = 0;        // start-to-start period; 0 = the next sweep starts when one ends
   int lens_timeout_ms = 200;        // LensCommand → settled LensState; then resend the command …

@@ -1,11 +1,11 @@
 #pragma once
 // Continuous sweep, acquisition's side: the lens runs a triangle (TriangleSweep) and the camera runs free; each
-// rising ramp (low -> high) becomes one sweep. A frame's focal power is TriangleSweep::frame_power of its exposure
+// rising ramp (low -> high) becomes one sweep, or each ramp (both_ramps: the falling ones too, in descending power). A frame's focal power is TriangleSweep::frame_power of its exposure
 // start, its exposure and the configured lag (the lens following the drive late, and whatever offset the frame
 // stamp has). A frame whose lagged exposure lies wholly on a rising ramp joins that ramp's sweep; one on a falling
-// ramp is not used; one that straddles a turn (its exposure spans the top or the bottom of the triangle) is
+// ramp is not used unless both_ramps; one that straddles a turn (its exposure spans the top or the bottom of the triangle) is
 // dropped: its focal power is not one plane. A ramp's sweep is complete once a frame of a later half-cycle arrives
-// (or flush()); a ramp with fewer than min_frames frames is dropped whole. Sweeps start with the first cycle after
+// (or flush()); a ramp with fewer than min_frames frames is dropped whole. Sweeps start with the half-cycle after
 // the first frame's, so none is cut short by the camera starting mid-ramp.
 #include <cstdint>
 #include <optional>
@@ -21,12 +21,14 @@ struct RampFrame {
 };
 
 struct RampSweep {
-  std::int64_t ramp = 0;            // the cycle index since the waveform's origin
-  std::vector<RampFrame> frames;    // in exposure order: ascending focal power
+  std::int64_t half = 0;            // the half-cycle index since the waveform's origin (even: rising)
+  bool rising = true;
+  std::vector<RampFrame> frames;    // in exposure order: ascending focal power on a rising ramp
 };
 
 struct RampCounters {
-  std::uint64_t frames_in_ramps = 0, frames_falling = 0, frames_straddling = 0, frames_late = 0;
+  std::uint64_t frames_in_ramps = 0, frames_straddling = 0, frames_late = 0;
+  std::uint64_t frames_falling = 0;  // on a falling ramp, not used (rising ramps only)
   std::uint64_t frames_before_first_ramp = 0;  // of the ramp in progress when the camera started
   std::uint64_t sweeps = 0, short_ramps = 0, frames_in_short_ramps = 0;
 };
@@ -36,12 +38,13 @@ class RampSweeper {
   enum class Where { rising, falling, straddles };
   struct Placement {
     Where where = Where::straddles;
-    std::int64_t cycle = 0;
+    std::int64_t cycle = 0;         // full cycles since the origin
+    std::int64_t half = 0;          // half-cycles since the origin (of the lagged exposure's start)
     double power_dpt = 0;
   };
 
   // exposure_s >= 0, min_frames >= 1; throws std::invalid_argument otherwise.
-  RampSweeper(TriangleSweep wave, double exposure_s, double lag_s, int min_frames);
+  RampSweeper(TriangleSweep wave, double exposure_s, double lag_s, int min_frames, bool both_ramps = false);
 
   // Where a frame exposed from exposure_start_s (seconds, the waveform's clock) falls, and the power it saw.
   Placement place(double exposure_start_s) const;
@@ -61,9 +64,10 @@ class RampSweeper {
   TriangleSweep wave_;
   double exposure_s_, lag_s_;
   int min_frames_;
+  bool both_ramps_;
   std::optional<RampSweep> open_;
   std::optional<std::int64_t> last_closed_;
-  std::optional<std::int64_t> first_cycle_;  // the first cycle whose rising ramp may become a sweep
+  std::optional<std::int64_t> first_half_;  // the first half-cycle that may become a sweep
   RampCounters counters_;
 };
 

@@ -47,7 +47,8 @@ TEST(RampSweeper, OneSweepPerRisingRamp) {
   if (auto last = s.flush()) sweeps.push_back(*last);
   ASSERT_EQ(sweeps.size(), 3u);
   for (std::size_t k = 0; k < sweeps.size(); ++k) {
-    EXPECT_EQ(sweeps[k].ramp, static_cast<std::int64_t>(k));
+    EXPECT_EQ(sweeps[k].half, static_cast<std::int64_t>(2 * k));
+    EXPECT_TRUE(sweeps[k].rising);
     ASSERT_EQ(sweeps[k].frames.size(), 10u);  // 0.2 .. 45.2 ms of each cycle
     for (std::size_t i = 1; i < sweeps[k].frames.size(); ++i) {
       EXPECT_GT(sweeps[k].frames[i].power_dpt, sweeps[k].frames[i - 1].power_dpt);
@@ -60,11 +61,33 @@ TEST(RampSweeper, OneSweepPerRisingRamp) {
   EXPECT_EQ(s.counters().sweeps, 3u);
 }
 
+TEST(RampSweeper, BothRampsGiveTwoSweepsACycle) {
+  RampSweeper s(wave(), 0.001, 0.0, 3, true);
+  std::vector<RampSweep> sweeps;
+  for (int i = 0; i < 70; ++i) {
+    if (auto done = s.add(static_cast<std::uint64_t>(i), 999.95 + 0.0002 + i * 0.005)) sweeps.push_back(*done);
+  }
+  if (auto last = s.flush()) sweeps.push_back(*last);
+  ASSERT_EQ(sweeps.size(), 6u);  // rise and fall of cycles 0, 1, 2 (the fall of cycle -1: the camera started in it)
+  for (std::size_t k = 0; k < sweeps.size(); ++k) {
+    EXPECT_EQ(sweeps[k].half, static_cast<std::int64_t>(k));
+    EXPECT_EQ(sweeps[k].rising, k % 2 == 0);
+    ASSERT_EQ(sweeps[k].frames.size(), 10u);
+    for (std::size_t i = 1; i < sweeps[k].frames.size(); ++i) {
+      EXPECT_EQ(sweeps[k].frames[i].power_dpt > sweeps[k].frames[i - 1].power_dpt, sweeps[k].rising);
+    }
+  }
+  EXPECT_EQ(s.counters().frames_falling, 0u);
+  EXPECT_EQ(s.counters().frames_in_ramps, 60u);
+}
+
 TEST(RampSweeper, ShortRampsAndLateFramesAreDropped) {
   RampSweeper s(wave(), 0.001, 0.0, 3);
   EXPECT_FALSE(s.add(0, 1000.030));  // the camera starts in ramp 0: not used
   EXPECT_FALSE(s.add(9, 1000.040));
+  EXPECT_FALSE(s.add(8, 1000.060));  // the fall after it: not used (rising only)
   EXPECT_EQ(s.counters().frames_before_first_ramp, 2u);
+  EXPECT_EQ(s.counters().frames_falling, 1u);
   EXPECT_FALSE(s.add(1, 1000.145));  // two frames at the end of ramp 1
   EXPECT_FALSE(s.add(2, 1000.147));
   EXPECT_FALSE(s.add(3, 1000.170));  // falling: closes ramp 1, too short
