@@ -134,7 +134,8 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
 
   const auto publish_ramp = [&](RampSweep ramp) {
     // Planes near to far whichever way the lens went, as a stepped plan lists them (plane 1 the nearest): a rising
-    // ramp's frames go out in reverse.
+    // ramp's frames go out in reverse. (The depth computation does not need it: one order for every sweep is
+    // simply easier to read in records and logs.)
     if (ramp.rising) std::reverse(ramp.frames.begin(), ramp.frames.end());
     const std::uint32_t sweep_id = next_sweep_id++;
     msg::SweepInfo info;

@@ -1,8 +1,8 @@
 // lens_emulator: an Optotune Lens Driver 4 on a pseudo-terminal, for running lens_control and the demo without
 // hardware. Prints the device path (the pty's slave side) as its first stdout line, then serves the protocol
 // (common/lens/emulated_lens.hpp, the triangle mode included) until SIGINT/SIGTERM. SIGUSR1 toggles silence (a
-// hung device); SIGUSR2 pulls and re-plugs the cable (the pty goes away, then a new one appears; --link PATH keeps a stable name for it, as
-// /dev/serial/by-id does for a real Lens Driver).
+// hung device); SIGUSR2 pulls and re-plugs the cable (the pty goes away, then a new one appears; --link PATH keeps
+// a stable name for it, as /dev/serial/by-id does for a real Lens Driver).
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
