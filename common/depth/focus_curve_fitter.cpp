@@ -3,6 +3,7 @@
 #include <ceres/tiny_solver.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -196,7 +197,15 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   }
 
   if (profile_) return solve_projected(ws, peak, mean);
-  out = solve_from(ws, peak, mean, floor, initial_dpt);
+  // With the width known, start at the best of a grid over the sampled peak's bracket (a and b in closed form at
+  // each node, as the projected solver searches): a kernel narrow against the plane gap is flat in u at a start on
+  // the plane (the argmax's vertex of a one-sample curve), where Levenberg–Marquardt cannot move.
+  if (options_.fixed_width_px > 0) {
+    const auto [u, a, b] = bracket_grid_start(ws);
+    out = solve_from(ws, peak, mean, floor, u, std::array<double, 2>{a, b});
+  } else {
+    out = solve_from(ws, peak, mean, floor, initial_dpt);
+  }
   if (out.accepted || (!out.at_bound && out.explained >= options_.min_explained)) return out;
   // A second start, half-way from the plane nearest the first start toward its higher neighbour: the cost has a
   // second minimum on the other side of a sampled peak (the kernels are nearly even in Δ), and the logistic bound
@@ -209,6 +218,41 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   return second.rms_residual < out.rms_residual ? second : out;
 }
 
+std::array<double, 3> FocusCurveFitter::bracket_grid_start(const Workspace& ws) const {
+  const std::size_t n = plane_dpt_.size();
+  const std::size_t k = static_cast<std::size_t>(std::max_element(ws.y.begin(), ws.y.end()) - ws.y.begin());
+  const double lo = plane_dpt_[k == 0 ? 0 : k - 1], hi = plane_dpt_[k + 1 == n ? k : k + 1];
+  // Nodes a third of the kernel's width w/s apart, as the projected search's (focus_curve_profile.hpp), at most 256.
+  const double spacing = options_.fixed_width_px / (3.0 * model_.blur().scale_px_per_dpt);
+  const int kNodes = static_cast<int>(std::clamp(std::ceil(std::abs(hi - lo) / spacing), 2.0, 256.0));
+  double y_mean = 0;
+  for (double v : ws.y) y_mean += v;
+  y_mean /= static_cast<double>(n);
+  double best_u = plane_dpt_[k], best_gain = -std::numeric_limits<double>::infinity();
+  double best_a = 1.0, best_b = 0.0;
+  std::vector<double> g(n);
+  for (int j = 1; j < kNodes; ++j) {
+    const double u = lo + (hi - lo) * j / kNodes;
+    double g_mean = 0;
+    for (std::size_t i = 0; i < n; ++i) g_mean += (g[i] = model_.kernel(plane_dpt_[i], u, options_.fixed_width_px).g);
+    g_mean /= static_cast<double>(n);
+    double cgg = 0, cgy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      cgg += (g[i] - g_mean) * (g[i] - g_mean);
+      cgy += (g[i] - g_mean) * (ws.y[i] - y_mean);
+    }
+    // SSR(u) = Cyy − Cgy²/Cgg (focus_curve_profile.hpp): the largest Cgy²/Cgg with a = Cgy/Cgg > 0 is the best node.
+    const double gain = cgg > 0 && cgy > 0 ? cgy * cgy / cgg : -std::numeric_limits<double>::infinity();
+    if (gain > best_gain) {
+      best_gain = gain;
+      best_u = u;
+      best_a = cgy / cgg;
+      best_b = y_mean - best_a * g_mean;
+    }
+  }
+  return {best_u, best_a, best_b};
+}
+
 std::size_t FocusCurveFitter::nearest_plane(double dpt) const {
   return static_cast<std::size_t>(
       std::min_element(plane_dpt_.begin(), plane_dpt_.end(),
@@ -216,8 +260,8 @@ std::size_t FocusCurveFitter::nearest_plane(double dpt) const {
       plane_dpt_.begin());
 }
 
-FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double mean, double floor,
-                                           double initial_dpt) const {
+FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt,
+                                           std::optional<std::array<double, 2>> gain_offset) const {
   const int n = static_cast<int>(plane_dpt_.size());
   const double u_span = u_hi_ - u_lo_, w_span = options_.max_width_px - options_.min_width_px;
   const CurveCost cost{&model_, plane_dpt_.data(), ws.y.data(), n, u_lo_, u_span, options_.min_width_px, w_span,
@@ -235,7 +279,7 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
   const double u0 = std::clamp(initial_dpt, u_lo_ + (first_is_lo ? first_gap : last_gap),
                                u_hi_ - (first_is_lo ? last_gap : first_gap));
   Eigen::Vector4d p(logit((u0 - u_lo_) / u_span), logit((w0 - options_.min_width_px) / w_span),
-                    1.0 - floor, floor);
+                    gain_offset ? (*gain_offset)[0] : 1.0 - floor, gain_offset ? (*gain_offset)[1] : floor);
   ws.solver.options.max_num_iterations = options_.max_iterations;
   // Absolute tolerances on the normalised curve (peak 1): a cost change of 1e-8 is far below the noise's ~1e-3.
   ws.solver.options.function_tolerance = 1e-8;

@@ -140,7 +140,9 @@ class FocusCurveFitter {
   struct Workspace;
   FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt) const;
   // One LM run on the normalised curve in ws.y (peak, mean, floor of it known) from initial_dpt.
-  FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt) const;
+  // gain_offset: the start's a and b (normalised), else 1 − floor and floor.
+  FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt,
+                           std::optional<std::array<double, 2>> gain_offset = std::nullopt) const;
   // The projected solve for the known width (profile_), on the normalised curve in ws.y.
   FocusCurveFit solve_projected(Workspace& ws, double peak, double mean) const;
   // Residuals, explained variance, snr, the standard error of u and acceptance at (u, w, a, b) on ws.y (normalised,
@@ -150,6 +152,9 @@ class FocusCurveFitter {
   FocusCurveFit assess(const Workspace& ws, double peak, double mean, double u, double w, double a, double b,
                        std::optional<double> schur_uu = std::nullopt) const;
   std::size_t nearest_plane(double dpt) const;
+  // The full solver's start with the width known: the best u of a grid over the bracket of ws.y's highest sample,
+  // and a, b there (closed form).
+  std::array<double, 3> bracket_grid_start(const Workspace& ws) const;
 
   FocusCurveModel model_;
   FocusCurveFitOptions options_;
