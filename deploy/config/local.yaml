@@ -99,3 +99,4 @@ scene:                               # fake_camera: the simulated world it rende
   clock: first-frame                 # scene time from the first frame (start = from fake_camera's start)
   trigger_frequency_hz: 1000         # how often the fake camera polls its software trigger
   vehicle_rate_hz: 20                # VehicleState (speed = the scene's approach speed)
+  lens_lag_ms: 0                     # continuous sweep: the simulated lens follows its triangle this late

@@ -5,7 +5,9 @@
 #   stepped:    15 depth-of-field planes, a software trigger per plane (the thesis's set / settle / trigger);
 #   continuous: the lens's triangle over the same focal-power range, the camera free-running, one sweep per rising
 #               ramp, each frame's power from its exposure stamp and the waveform's phase;
-#   both:       the same with a sweep per ramp (the falling ones too).
+#   both:       the same with a sweep per ramp (the falling ones too), the simulated lens 20 ms behind its drive
+#               and acquisition's lag_ms 20 (nolag: lag_ms 0, printed only: the depths shift, the rising ramps' one
+#               way and the falling ramps' the other).
 # Both must give complete depth maps where the three-object scene (1, 2, 4 m; the 12 m wall is beyond the 10 m far
 # plane) is at its distance; the frames per second each reaches and the depth errors are printed.
 source "$(dirname "$0")/lib.sh"
@@ -23,15 +25,17 @@ RATE_HZ=${FD_CONTINUOUS_RATE_HZ:-45}
 "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/truth" --frames 3 >/dev/null ||
   fd_fail "render (ground truth) failed"
 
-# deploy NAME MODE [RAMPS]: $FD_TMP/NAME.yaml, the single-host deployment with the three-object scene and this
-# acquisition mode (continuous: ramps rising or both).
+# deploy NAME MODE [RAMPS [LENS_LAG_MS [LAG_MS]]]: $FD_TMP/NAME.yaml, the single-host deployment with the
+# three-object scene and this acquisition mode (continuous: ramps rising or both; the simulated lens's lag behind
+# its triangle, and the lag acquisition assumes).
 deploy() {
-  local mode=$2 ramps=${3:-rising} f=$FD_TMP/$1.yaml
+  local mode=$2 ramps=${3:-rising} lens_lag=${4:-0} lag=${5:-0} f=$FD_TMP/$1.yaml
   sed -e "s|profile_file: \.\./dds/local.xml|profile_file: $FD_SOURCE/deploy/dds/local.xml|" \
       -e "s|file: \.\./scenes/approaching_obstacle.yaml|file: $FD_SOURCE/deploy/scenes/three_objects.yaml|" \
       -e "s|^  mode: stepped .*|  mode: $mode|" -e "s|^  period_ms: .*|  period_ms: $PERIOD_MS|" \
       -e "s|^  sweeps: 0 .*|  sweeps: $SWEEPS|" -e "s|^  png_dir: .*|  png_dir: \"\"|" \
       -e "s|^  min_workers: 1 .*|  min_workers: 2|" -e "s|^  ramps: rising .*|  ramps: $ramps|" \
+      -e "s|^  lens_lag_ms: 0 .*|  lens_lag_ms: $lens_lag|" -e "s|^  lag_ms: 0.0 .*|  lag_ms: $lag|" \
       "$FD_SOURCE/deploy/config/local.yaml" >"$f"
   if [[ $mode == continuous ]]; then
     sed -i -e "s|^  trigger: software .*|  trigger: free_run\n  frame_rate_hz: $RATE_HZ|" "$f"
@@ -80,7 +84,9 @@ run() {
 
 run stepped stepped
 run continuous continuous rising
-run both continuous both
+# Both ramps, with a lens 20 ms behind its drive: compensated by lag_ms (and, for the figures, not compensated).
+run both continuous both 20 20
+run nolag continuous both 20 0
 grep -Eq "lens_control: triangle [0-9.]+\.\.[0-9.]+ dpt, period $PERIOD_MS ms" "$FD_TMP/lens_continuous.err" ||
   fd_fail "lens_control did not start the triangle"
 for name in continuous both; do
@@ -121,7 +127,8 @@ for name in ("continuous", "both"):
 # dpt between frames, a run whose frames straddle an object's focus keeps fewer of its cells (seen: 4 % to 20 % of
 # the map from run to run, about the same in every sweep of a run; rising and falling ramps differ in "both").
 ok_all = True
-for mode in ("stepped", "continuous", "both"):
+summary_error = {}
+for mode in ("stepped", "continuous", "both", "nolag"):
     medians = []
     for s in range(1, sweeps + 1):
         dm = cv2.imread(f"{d}/{mode}/depth_{s}.tiff", cv2.IMREAD_UNCHANGED)
@@ -134,13 +141,18 @@ for mode in ("stepped", "continuous", "both"):
             sel = ok & np.isclose(gt, z)
             per_object.append(f"{z:.0f} m: {np.median(dm[sel]):.3f} m" if sel.sum() else f"{z:.0f} m: none")
         good = ok.sum() > 0.02 * dm.size and np.mean(rel < 0.10) > 0.6
-        ok_all &= bool(good)
+        if mode != "nolag":
+            ok_all &= bool(good)
         medians.append(float(np.median(rel)))
         print(f"DEPTH {mode} sweep {s}: {ok.sum()} of {dm.size} cells with depth in range, median relative error "
               f"{np.median(rel):.3f}, within 10 % {np.mean(rel < 0.10):.2f}; median depth {', '.join(per_object)}"
               f"{'' if good else '  <-- BAD'}", file=sys.stderr)
     print(f"DEPTH {mode}: median of the sweeps' median relative errors {np.median(medians):.3f}", file=sys.stderr)
-    ok_all &= bool(np.median(medians) < 0.05)
+    summary_error[mode] = float(np.median(medians))
+    if mode != "nolag":
+        ok_all &= bool(np.median(medians) < 0.05)
+# The lag is real: not compensated, the same lens gives clearly worse depth.
+ok_all &= summary_error["nolag"] > 2 * summary_error["both"]
 sys.exit(0 if ok_all else 1)
 PY
 fd_log "PASS"

@@ -47,6 +47,7 @@ void apply_config(FakeCameraOptions& o) {
                                                                                  : SceneClock::since_first_frame;
   o.trigger_frequency_hz = s.get<double>("trigger_frequency_hz", o.trigger_frequency_hz, {1.0, 100000.0});
   o.vehicle_rate_hz = s.get<double>("vehicle_rate_hz", o.vehicle_rate_hz, {0.1, 1000.0});
+  o.lens_lag_s = s.get<double>("lens_lag_ms", o.lens_lag_s * 1000.0, {0.0, 1000.0}) / 1000.0;
   if (auto seed = s.optional<std::int64_t>("fixed_seed", {0, std::numeric_limits<std::int64_t>::max()})) {
     o.fixed_seed = static_cast<std::uint64_t>(*seed);
   }

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   try {
     const FakeCameraOptions o = FakeCameraOptions::parse(std::vector<std::string>(argv + 1, argv + argc));
     SceneCamera camera(make_renderer(o), o.clock, o.fixed_seed);
+    camera.set_lens_lag(o.lens_lag_s);
     if (o.focal_power_dpt) camera.set_focal_power(*o.focal_power_dpt);
     if (o.focus_m) camera.set_focal_power(camera.renderer().optics().focal_power_dpt(*o.focus_m));
     if (!o.render_only.empty()) {

@@ -77,7 +77,7 @@ cv::Mat SceneCamera::next_frame(std::chrono::steady_clock::time_point now, doubl
   {
     std::unique_lock lock(lens_mutex_);
     if (waveform_) {
-      power = waveform_->frame_power(exposure_start_s, exposure_s, 0.0);
+      power = waveform_->frame_power(exposure_start_s, exposure_s, lens_lag_s_);
     } else {
       if (!lens_settled_.wait_for(lock, lens_wait_, [this] { return !moving_; })) ++frames_while_moving_;
       power = power_dpt_;

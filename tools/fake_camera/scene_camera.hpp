@@ -10,7 +10,7 @@
 //
 // Continuous sweep: while lens_control runs the triangle (its LensState carries the waveform), each frame is
 // rendered at the waveform's mean power over its own exposure (TriangleSweep::frame_power, times in system-clock
-// seconds), and no frame waits for the lens. The lens model has no lag of its own.
+// seconds), and no frame waits for the lens. The lens follows the drive set_lens_lag() seconds late (default 0).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -48,6 +48,7 @@ class SceneCamera {
   void set_lens_wait(std::chrono::milliseconds wait) { lens_wait_ = wait; }
   // The triangle the lens runs now (origin in system-clock seconds), or nullopt: back to following lens_state.
   void set_waveform(std::optional<TriangleSweep> waveform);
+  void set_lens_lag(double lag_s) { lens_lag_s_ = lag_s; }
   std::uint64_t frames_while_moving() const { return frames_while_moving_.load(); }
   // The focal plane of a focal power. At or below β (focus at or past infinity) the plane is kFarPlane_m: the
   // renderer needs a finite plane, and beyond that distance nothing in a scene changes.
@@ -80,7 +81,8 @@ class SceneCamera {
   std::condition_variable lens_settled_;
   double power_dpt_;
   std::optional<std::pair<std::uint32_t, std::uint32_t>> moving_;
-  std::optional<TriangleSweep> waveform_;  // guarded by lens_mutex_  // the command whose LensState is awaited
+  std::optional<TriangleSweep> waveform_;  // guarded by lens_mutex_
+  double lens_lag_s_ = 0.0;  // the command whose LensState is awaited
   std::chrono::milliseconds lens_wait_{100};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> frames_while_moving_{0};  // exposed after the wait, with the lens still moving
