@@ -1,6 +1,6 @@
 # acquisition: the pure sweep state machine (focusdepth_acquisition, unit-tested with plain data), and the service
 # that runs it against the camera and DDS.
-fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp
+fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp continuous_link.cpp
            DEPS focusdepth_optics focusdepth_config focusdepth_lens)
 target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 fd_executable(acquisition SOURCES main.cpp acquisition_config.cpp acquisition_node.cpp acquisition_continuous.cpp
