@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
+#include "depth/end_peaks.hpp"
 #include "depth/plane_position.hpp"
 
 namespace focusdepth {
@@ -89,7 +90,7 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
     const float* peak = out.peak_index.ptr<float>(y);
     float* i = init.ptr<float>(y);
     for (int x = 0; x < init.cols; ++x) {
-      const bool end_peak = options_.reject_end_peaks && (peak[x] <= 1.0f || peak[x] >= static_cast<float>(last));
+      const bool end_peak = options_.reject_end_peaks && is_end_peak(peak[x], last);
       i[x] = threshold.accepts(s2[x], d[x]) && !end_peak ? static_cast<float>(1.0 / d[x]) : kNaN;
     }
   }

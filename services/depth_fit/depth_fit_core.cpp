@@ -14,10 +14,15 @@ std::string sweep_name(std::uint32_t id) { return "sweep " + std::to_string(id);
 
 }  // namespace
 
-DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s) {
+DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsParams> optics) {
   DepthFitConfig c;
-  s.choice("method", {"heisenberg"}, "heisenberg");
-  c.method = DepthMethod::heisenberg;
+  const std::string method = s.choice("method", {"auto", "heisenberg", "model", "gauss"}, "auto");
+  if (method != "auto") c.method = parse_depth_method(method);
+  if (s.has("model")) {
+    YamlSection model = s.section("model");
+    c.model = FocusCurveFitOptions::from_yaml(model);
+  }
+  c.optics = std::move(optics);
   const std::string threshold = s.get<std::string>("threshold", "none");
   try {
     c.threshold = DepthThreshold::parse(threshold);
@@ -45,6 +50,10 @@ bool DepthFitCore::recently_finished(std::uint32_t id) const {
   return std::find(finished_.begin(), finished_.end(), id) != finished_.end();
 }
 
+bool DepthFitCore::refused(std::uint32_t id) const {
+  return std::find(refused_.begin(), refused_.end(), id) != refused_.end();
+}
+
 void DepthFitCore::evict_if_full(std::vector<SweepResult>& out) {
   while (static_cast<int>(sweeps_.size()) >= config_.max_sweeps_in_flight) {
     auto oldest = std::min_element(sweeps_.begin(), sweeps_.end(),
@@ -62,7 +71,9 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
     reject(where + ": " + std::to_string(info.distance_m.size()) + " distances for " +
            std::to_string(info.plane_count) + " planes");
   }
-  if (recently_finished(info.sweep_id)) reject(where + ": arrived after the sweep was finished");
+  if (recently_finished(info.sweep_id) || refused(info.sweep_id)) {
+    reject(where + ": arrived after the sweep was finished");
+  }
   try {
     HeisenbergAccumulator probe(cv::Size(1, 1), info.plane_count, info.distance_m);  // the accumulator's own checks
   } catch (const InputError& e) {
@@ -71,6 +82,21 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   std::vector<SweepResult> out;
   auto it = sweeps_.find(info.sweep_id);
   if (it != sweeps_.end() && it->second.plan) reject(where + ": repeated for a sweep in flight");
+  // Optics are the deployment's, so only the distances and the plane count vary per sweep.
+  const DepthMethod method =
+      choose_depth_method(config_.method, info.plane_count, !info.distance_m.empty(), config_.optics.has_value());
+  if (auto why = depth_method_unusable(method, info.plane_count, !info.distance_m.empty(),
+                                       config_.optics.has_value())) {
+    if (it != sweeps_.end()) {
+      counters_.measures_dropped += it->second.pending.size();
+      pending_total_ -= it->second.pending.size();
+      sweeps_.erase(it);
+    }
+    refused_.push_back(info.sweep_id);
+    if (refused_.size() > kFinishedMemory) refused_.erase(refused_.begin());
+    ++counters_.sweeps_refused;
+    reject(where + ": refused, depth_fit.method " + depth_method_name(method) + ": " + *why);
+  }
   if (it == sweeps_.end()) {
     evict_if_full(out);
     it = sweeps_.emplace(info.sweep_id, Sweep{}).first;
@@ -79,6 +105,7 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   }
   Sweep& s = it->second;
   s.plan = info;
+  s.method = method;
   s.received.assign(static_cast<std::size_t>(info.plane_count), false);
   std::vector<PlaneMeasure> pending = std::move(s.pending);
   s.pending.clear();
@@ -102,7 +129,12 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   if (s.received[static_cast<std::size_t>(m.plane_index - 1)]) reject(where + ": received twice");
   if (!s.acc) {
     s.fm_size = m.fm.size();
-    s.acc = std::make_unique<HeisenbergAccumulator>(s.fm_size, s.plan->plane_count, s.plan->distance_m);
+    try {
+      s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, s.plan->distance_m,
+                                               config_.optics, config_.model, config_.refine);
+    } catch (const InputError& e) {
+      reject(where + ": " + e.what());
+    }
   } else if (m.fm.size() != s.fm_size) {
     reject(where + ": focus measure " + std::to_string(m.fm.cols) + "x" + std::to_string(m.fm.rows) +
            " differs from the sweep's " + std::to_string(s.fm_size.width) + "x" + std::to_string(s.fm_size.height));
@@ -122,8 +154,12 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
 std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::time_point now) {
   const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
   if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(where + ": focus measure must be a non-empty CV_32F map");
-  if (recently_finished(m.sweep_id)) reject(where + ": arrived after the sweep was finished");
   std::vector<SweepResult> out;
+  if (refused(m.sweep_id)) {
+    ++counters_.measures_dropped;  // its SweepInfo was reported; one error per sweep, not per plane
+    return out;
+  }
+  if (recently_finished(m.sweep_id)) reject(where + ": arrived after the sweep was finished");
   auto it = sweeps_.find(m.sweep_id);
   if (it == sweeps_.end()) {
     evict_if_full(out);
@@ -186,7 +222,18 @@ SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reas
     pending_total_ -= s.pending.size();
   }
   r.complete = s.plan && r.missing_planes.empty();
-  if (s.acc && s.plan) r.map = s.acc->finish(config_.threshold, config_.refine);
+  r.method = s.method;
+  if (s.acc && s.plan) {
+    try {
+      r.map = s.acc->finish(config_.threshold);
+      ++counters_.sweeps_by_method[static_cast<int>(s.method)];
+    } catch (const InputError& e) {
+      // An incomplete sweep with too few planes for its fit: reported, the map left empty (never another method's).
+      r.error = sweep_name(id) + ": " + depth_method_name(s.method) + " with " + std::to_string(s.frames) + " of " +
+                std::to_string(s.plan->plane_count) + " planes: " + e.what();
+      ++counters_.finish_errors;
+    }
+  }
   if (r.complete) {
     ++counters_.sweeps_complete;
   } else {

@@ -1,5 +1,5 @@
 #pragma once
-// depth_fit's pure core: sweep bookkeeping around the streaming HeisenbergAccumulator. Sweeps are kept apart by id
+// depth_fit's pure core: sweep bookkeeping around the depth estimator chosen per sweep (depth_method.hpp). Sweeps are kept apart by id
 // (several can be in flight), measures may arrive in any order and even before their SweepInfo, and a sweep that
 // does not complete within its timeout is finished as incomplete with its missing planes — never passed off as
 // complete. The clock is injected, so timeouts are tested without sleeping.
@@ -14,18 +14,22 @@
 #include <opencv2/core.hpp>
 
 #include "config/yaml_section.hpp"
+#include "depth/depth_estimator.hpp"
 #include "depth/depth_map.hpp"
+#include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/focus_curve_fitter.hpp"
+#include "optics/optics_params.hpp"
 
 namespace focusdepth {
 
-// How a sweep becomes depth. Only the streaming argmax + Heisenberg method exists; model fitting (thesis ch. 3.2.2)
-// needs the whole per-pixel curve and would finish in `finish_sweep` instead of streaming.
-enum class DepthMethod { heisenberg };
-
 struct DepthFitConfig {
-  DepthMethod method = DepthMethod::heisenberg;
+  // The estimator: empty = auto, choose_depth_method per sweep (model below 60 planes when the SweepInfo has
+  // distances, else heisenberg). An explicit model or gauss on a sweep it cannot run on (no distances, too few
+  // planes) is not replaced by another method: that sweep is refused (counted, reported, no DepthMap).
+  std::optional<DepthMethod> method;
+  FocusCurveFitOptions model;               // the `model:` block of the section (model method only)
+  std::optional<OpticsParams> optics;       // the deployment's optics (acquisition's); model needs them
   DepthThreshold threshold;                 // Heisenberg rejection
   bool refine = true;                       // sub-plane peak refinement
   double sweep_timeout_s = 2.0;             // from the sweep's first sign of life to giving up on missing planes
@@ -33,8 +37,10 @@ struct DepthFitConfig {
   int max_pending_measures = 256;           // measures held while their SweepInfo has not arrived
   std::string png_dir;                      // colour depth maps written here when not empty
   double health_period_s = 1.0;
-  // The `depth_fit:` section; calls finish().
-  static DepthFitConfig from_yaml(YamlSection& section);
+  // The `depth_fit:` section (method auto|heisenberg|model|gauss, threshold, ..., an optional `model:` block as
+  // FocusCurveFitOptions::from_yaml reads it); calls finish(). optics: the deployment's `optics:` block, as the
+  // acquisition that computed the sweeps' distances read it.
+  static DepthFitConfig from_yaml(YamlSection& section, std::optional<OpticsParams> optics = std::nullopt);
 };
 
 // What depth_fit needs of a SweepInfo.
@@ -62,6 +68,9 @@ struct SweepResult {
   std::uint64_t first_frame_stamp_ns = 0;  // earliest frame stamp seen (system clock), for latency
   std::uint64_t last_frame_stamp_ns = 0;   // latest frame stamp seen
   std::string reason;                      // why it ended: "complete", "timeout", "evicted"
+  DepthMethod method = DepthMethod::heisenberg;  // the estimator that made `map`
+  std::string error;                       // not empty: the estimator could not finish (map empty), e.g. a model
+                                           // fit of an incomplete sweep with fewer than 5 planes
 };
 
 struct DepthFitCounters {
@@ -69,6 +78,10 @@ struct DepthFitCounters {
   std::uint64_t sweeps_complete = 0;
   std::uint64_t sweeps_incomplete = 0;
   std::uint64_t errors = 0;       // rejected samples (each also throws InputError from its call)
+  std::uint64_t sweeps_refused = 0;   // SweepInfo the configured method cannot run on (also counted in errors)
+  std::uint64_t measures_dropped = 0; // measures of refused sweeps
+  std::uint64_t finish_errors = 0;    // sweeps whose estimator could not finish (SweepResult::error)
+  std::uint64_t sweeps_by_method[3] = {0, 0, 0};  // finished with a map, by DepthMethod
 };
 
 class DepthFitCore {
@@ -76,8 +89,10 @@ class DepthFitCore {
   using Clock = std::chrono::steady_clock;
   explicit DepthFitCore(DepthFitConfig config);
 
-  // Starts (or completes the plan of) a sweep. May finish it at once if all its measures were pending. Throws
-  // InputError for a bad plan (zero or too many planes, distance count mismatch, repeated id of a live sweep).
+  // Starts (or completes the plan of) a sweep and chooses its method. May finish it at once if all its measures were
+  // pending. Throws InputError for a bad plan (zero or too many planes, distance count mismatch, repeated id of a live
+  // sweep), and for a plan the configured method cannot run on: that sweep is then refused — its held measures and
+  // any later ones are dropped (measures_dropped), it is never published.
   std::vector<SweepResult> on_sweep_info(const SweepPlanInfo& info, Clock::time_point now);
 
   // Adds one plane's measure; returns the sweep's result when this measure completes it. Throws InputError (and
@@ -99,7 +114,8 @@ class DepthFitCore {
   struct Sweep {
     std::optional<SweepPlanInfo> plan;
     std::vector<PlaneMeasure> pending;               // held until the plan (and so the accumulator) exists
-    std::unique_ptr<HeisenbergAccumulator> acc;
+    DepthMethod method = DepthMethod::heisenberg;    // chosen when the plan arrives
+    std::unique_ptr<DepthEstimator> acc;
     cv::Size fm_size;
     std::vector<bool> received;
     Clock::time_point deadline;
@@ -112,10 +128,12 @@ class DepthFitCore {
   SweepResult finish_sweep(std::uint32_t id, const std::string& reason);
   void evict_if_full(std::vector<SweepResult>& out);
   bool recently_finished(std::uint32_t id) const;
+  bool refused(std::uint32_t id) const;
 
   DepthFitConfig config_;
   std::map<std::uint32_t, Sweep> sweeps_;
   std::vector<std::uint32_t> finished_;               // ring of recent ids, to reject late measures
+  std::vector<std::uint32_t> refused_;                // ring of refused sweeps' ids, whose measures are dropped
   std::size_t pending_total_ = 0;
   DepthFitCounters counters_;
 };

@@ -4,12 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <variant>
-
 #include "config/config_error.hpp"
-#include "depth/heisenberg_accumulator.hpp"
-#include "depth/log_parabola_accumulator.hpp"
-#include "depth/model_fit_accumulator.hpp"
+#include "depth/depth_estimator.hpp"
 
 namespace focusdepth {
 namespace {
@@ -34,66 +30,6 @@ cv::Mat upsample_nearest(const cv::Mat& grid, cv::Size size, int stride) {
   return out;
 }
 
-namespace {
-
-// The three streaming estimators behind one add/finish/all_in_focus.
-class DepthEstimator {
- public:
-  DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes, const std::vector<double>& distances_m,
-                 const SweepDepthOptions& o)
-      : impl_(make(method, fm_size, num_planes, distances_m, o)), refine_(o.refine) {}
-  void add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
-    std::visit([&](auto& a) { a.add(plane, fm, frame); }, impl_);
-  }
-  DepthMap finish(const DepthThreshold& t) const {
-    if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) return h->finish(t, refine_);
-    if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) return m->finish(t);
-    return std::get<LogParabolaAccumulator>(impl_).finish(t);
-  }
-  cv::Mat all_in_focus() const {
-    return std::visit([](const auto& a) { return a.all_in_focus(); }, impl_);
-  }
-
- private:
-  using Impl = std::variant<HeisenbergAccumulator, ModelFitAccumulator, LogParabolaAccumulator>;
-  static Impl make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
-                   const SweepDepthOptions& o) {
-    switch (method) {
-      case DepthMethod::model:  // estimate_sweep_depth has checked that the optics are there
-        return Impl(std::in_place_type<ModelFitAccumulator>, fm_size, n, d, TwoLensOptics(*o.optics), o.model);
-      case DepthMethod::gauss:
-        return Impl(std::in_place_type<LogParabolaAccumulator>, fm_size, n, d);
-      case DepthMethod::heisenberg:
-        break;
-    }
-    return Impl(std::in_place_type<HeisenbergAccumulator>, fm_size, n, d);
-  }
-  Impl impl_;
-  bool refine_;
-};
-
-bool is_end_peak(float peak_index, int num_planes) {
-  return std::isfinite(peak_index) && (peak_index <= 1.0f || peak_index >= static_cast<float>(num_planes));
-}
-}  // namespace
-
-void reject_sweep_end_peaks(DepthMap& map, int num_planes) {
-  std::size_t known = 0;
-  for (int r = 0; r < map.depth.rows; ++r) {
-    float* d = map.depth.ptr<float>(r);
-    float* c = map.confidence.ptr<float>(r);
-    const float* p = map.peak_index.ptr<float>(r);
-    for (int x = 0; x < map.depth.cols; ++x) {
-      if (is_end_peak(p[x], num_planes)) {
-        d[x] = std::numeric_limits<float>::quiet_NaN();
-        c[x] = 0.0f;
-      }
-      known += std::isfinite(d[x]) ? 1 : 0;
-    }
-  }
-  map.coverage = map.depth.empty() ? 0.0 : static_cast<double>(known) / static_cast<double>(map.depth.total());
-}
-
 cv::Mat rejected_depth(const DepthMap& full, const DepthThreshold& threshold, int num_planes, bool reject_end_peaks) {
   cv::Mat out = full.depth.clone();
   for (int r = 0; r < out.rows; ++r) {
@@ -116,20 +52,12 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   const DepthMethod method = options.method_for(num_planes, !distances_m.empty());
   // Checked before any frame is loaded: a model fit without distances or optics, or with fewer frames than it has
   // parameters, is one clear error and no output.
-  if (method != DepthMethod::heisenberg && distances_m.empty()) {
-    throw InputError("the " + depth_method_name(method) + " method needs the focus distance of every frame; this " +
-                     "sweep has none (use --method heisenberg for frame-index depth)");
-  }
-  if (method == DepthMethod::model) {
-    if (!options.optics) {
-      throw InputError("the model method needs the camera's optics (an optics: block in the sweep, or a "
-                       "calibration); this sweep has none");
-    }
-    if (num_planes < FocusCurveFitter::kParameters + 1) {
-      throw InputError("the model method needs at least " + std::to_string(FocusCurveFitter::kParameters + 1) +
-                       " frames (it fits " + std::to_string(FocusCurveFitter::kParameters) + " parameters per " +
-                       "pixel); this sweep has " + std::to_string(num_planes));
-    }
+  if (auto why = depth_method_unusable(method, num_planes, !distances_m.empty(), options.optics.has_value())) {
+    const char* hint = distances_m.empty() ? " (use --method heisenberg for frame-index depth)"
+                       : method == DepthMethod::model && !options.optics
+                           ? " (an optics: block in the sweep, or a calibration)"
+                           : "";
+    throw InputError(*why + hint);
   }
   std::optional<DepthEstimator> acc;
   SweepDepth out;
@@ -148,7 +76,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
       t0 = Clock::now();
       if (!acc) {
         out.frame_size = frame.size();
-        acc.emplace(method, fm.size(), num_planes, distances_m, options);
+        acc.emplace(method, fm.size(), num_planes, distances_m, options.optics, options.model, options.refine);
       }
       acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
       acc_ms += ms_since(t0);

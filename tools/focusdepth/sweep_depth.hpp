@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "depth/depth_map.hpp"
+#include "depth/end_peaks.hpp"
 #include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
 #include "depth/focus_curve_fitter.hpp"
@@ -27,13 +28,13 @@ struct SweepDepthOptions {
   // so the surface may lie outside it (a wall beyond the far plane), or the "peak" is the defocus spread of an edge
   // into a flat region, which grows toward the sweep's end.
   bool reject_end_peaks = true;
-  // The estimator; empty = default_depth_method(number of planes, distances given, optics given). model and gauss need focus distances, model also
+  // The estimator; empty = choose_depth_method's default (number of planes, distances given, optics given). model and gauss need focus distances, model also
   // the optics (the sweep's optics block, or the scene's); without them estimate_sweep_depth throws InputError.
   std::optional<DepthMethod> method;
   FocusCurveFitOptions model;
   std::optional<OpticsParams> optics;
   DepthMethod method_for(int num_planes, bool has_distances) const {
-    return method.value_or(default_depth_method(num_planes, has_distances, optics.has_value()));
+    return choose_depth_method(method, num_planes, has_distances, optics.has_value());
   }
 };
 
@@ -62,9 +63,6 @@ struct FrameSource {
 // distances_m: one per plane in plane order, or empty for frame-index units.
 SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const std::vector<double>& distances_m,
                                 const SweepDepthOptions& options);
-
-// Sets depth NaN and confidence 0 where the peak is plane 1 or plane num_planes; updates coverage.
-void reject_sweep_end_peaks(DepthMap& map, int num_planes);
 
 // The depth grid of `map` as `threshold` (and, if asked, the end-peak rule) would leave it: for trying several
 // rejections on one full-coverage result without another pass over the frames.

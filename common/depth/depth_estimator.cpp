@@ -1,0 +1,42 @@
+#include "depth/depth_estimator.hpp"
+
+#include "config/config_error.hpp"
+#include "optics/two_lens_optics.hpp"
+
+namespace focusdepth {
+
+DepthEstimator::DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes,
+                               const std::vector<double>& distances_m, const std::optional<OpticsParams>& optics,
+                               const FocusCurveFitOptions& model, bool refine)
+    : method_(method), impl_(make(method, fm_size, num_planes, distances_m, optics, model)), refine_(refine) {}
+
+DepthEstimator::Impl DepthEstimator::make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
+                                          const std::optional<OpticsParams>& optics,
+                                          const FocusCurveFitOptions& model) {
+  if (auto why = depth_method_unusable(method, n, !d.empty(), optics.has_value())) throw InputError(*why);
+  switch (method) {
+    case DepthMethod::model:
+      return Impl(std::in_place_type<ModelFitAccumulator>, fm_size, n, d, TwoLensOptics(*optics), model);
+    case DepthMethod::gauss:
+      return Impl(std::in_place_type<LogParabolaAccumulator>, fm_size, n, d);
+    case DepthMethod::heisenberg:
+      break;
+  }
+  return Impl(std::in_place_type<HeisenbergAccumulator>, fm_size, n, d);
+}
+
+void DepthEstimator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
+  std::visit([&](auto& a) { a.add(plane, fm, frame); }, impl_);
+}
+
+DepthMap DepthEstimator::finish(const DepthThreshold& t) const {
+  if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) return h->finish(t, refine_);
+  if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) return m->finish(t);
+  return std::get<LogParabolaAccumulator>(impl_).finish(t);
+}
+
+cv::Mat DepthEstimator::all_in_focus() const {
+  return std::visit([](const auto& a) { return a.all_in_focus(); }, impl_);
+}
+
+}  // namespace focusdepth
