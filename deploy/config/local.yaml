@@ -23,7 +23,12 @@ focus_measure:                       # each worker (focus_measure --worker-id K)
   health_period_s: 1.0
 
 depth_fit:
-  method: heisenberg                 # argmax + Heisenberg σ² (thesis §3.2.1), streaming; the only method so far
+  method: auto                       # auto | heisenberg | model | gauss. auto (common/depth/depth_method.hpp):
+                                     # model (focus-curve fit, §3.3.4) below 60 planes when the SweepInfo has
+                                     # distances (the optics are the `optics:` block, defaults when absent), else
+                                     # heisenberg (argmax + σ², §3.2.1). An explicit model/gauss on a sweep without
+                                     # distances refuses that sweep (counted, last_error, no DepthMap)
+  # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
   threshold: fixed:0.3               # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1); any
                                      # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
   refine: true                       # sub-plane Gaussian peak in diopters

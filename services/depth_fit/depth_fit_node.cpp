@@ -133,11 +133,16 @@ void DepthFitNode::publish(std::vector<SweepResult> results) {
     out_.frames_expected(static_cast<std::uint32_t>(r.frames_expected));
     out_.complete(r.complete);
     out_.missing_planes().assign(r.missing_planes.begin(), r.missing_planes.end());
+    out_.method(depth_method_name(r.method));
     out_.latency_s(r.first_frame_stamp_ns == 0 ? 0.0 : stamp_seconds_between(r.first_frame_stamp_ns, stamp));
     if (map_writer_->publish(out_)) {
       health_.count_published();
     } else {
       health_.error("sweep " + std::to_string(r.sweep_id) + ": DepthMap not accepted by DDS");
+    }
+    if (!r.error.empty()) {
+      health_.error(r.error);
+      std::fprintf(stderr, "depth_fit: %s\n", r.error.c_str());
     }
     if (!r.complete) {
       std::fprintf(stderr, "depth_fit: sweep %u incomplete (%s): %d of %d frames\n", r.sweep_id, r.reason.c_str(),

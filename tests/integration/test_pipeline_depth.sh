@@ -19,13 +19,22 @@ mkdir -p "$FD_TMP/maps"
 cat "$FD_TMP/replay.out" >&2
 grep -q "depth maps 3 complete, 0 incomplete, 0 missing; frames lost 0" "$FD_TMP/replay.out" || fd_fail "maps lost"
 
-# The same sweep offline (focusdepth depth: same focus measure, accumulator and threshold, no DDS; depth_fit does not
-# apply the CLI's end-peak rule) must give the same map, and
+# The same sweep offline (focusdepth depth: same focus measure, method, accumulator and threshold, no DDS; depth_fit
+# does not apply the CLI's end-peak rule) must give the same map, and
 # both must match the ground truth inside the sweep's range (the backdrop at 12 m is beyond the 10 m far plane).
+# depth_fit.method auto lets the CLI choose by the same rule (depth_method.hpp: the sweep has distances and optics);
+# the focus window and level-2 weight are the workers' (local.yaml has no focus: block: the defaults), not the
+# CLI's wider few-frame ones.
 THRESHOLD=$(sed -n '/^depth_fit:/,/^[a-z]/s/^  threshold: *\([^ ]*\).*/\1/p' "$CONFIG")
 [[ -n $THRESHOLD ]] || fd_fail "no depth_fit.threshold in $CONFIG"
-"$CLI" depth "$FD_TMP/sweep/sweep.yaml" -o "$FD_TMP/offline" --method heisenberg --threshold "$THRESHOLD" --keep-end-peaks >/dev/null \
-  || fd_fail "offline depth failed"
+METHOD=$(sed -n '/^depth_fit:/,/^[a-z]/s/^  method: *\([^ ]*\).*/\1/p' "$CONFIG")
+[[ -n $METHOD ]] || fd_fail "no depth_fit.method in $CONFIG"
+grep -q '^focus:' "$CONFIG" && fd_fail "$CONFIG has a focus: block: pass its window/level2_weight to the offline run"
+method_args=()
+[[ $METHOD == auto ]] || method_args=(--method "$METHOD")
+"$CLI" depth "$FD_TMP/sweep/sweep.yaml" -o "$FD_TMP/offline" "${method_args[@]}" --window 12 --level2-weight 0.25 \
+  --threshold "$THRESHOLD" --keep-end-peaks >"$FD_TMP/offline.out" || fd_fail "offline depth failed"
+grep -m1 -i "method" "$FD_TMP/offline.out" >&2 || true
 /usr/bin/python3 - "$FD_TMP/maps/depth_3.tiff" "$FD_TMP/offline/depth.tiff" "$FD_TMP/sweep/gt_depth.tiff" <<'PY' \
   || fd_fail "DDS depth map wrong"
 import sys, cv2, numpy as np

@@ -56,9 +56,9 @@ int run(const std::vector<std::string>& args) {
       }
     }
     std::lock_guard lock(mutex);
-    std::printf("map sweep=%u frames=%u/%u complete=%d coverage=%.3f latency_s=%.3f%s%s\n", m.sweep_id(),
+    std::printf("map sweep=%u frames=%u/%u complete=%d coverage=%.3f latency_s=%.3f method=%s%s%s\n", m.sweep_id(),
                 m.frames_used(), m.frames_expected(), m.complete() ? 1 : 0, m.coverage(), m.latency_s(),
-                saved.empty() ? "" : " saved=", saved.c_str());
+                m.method().size() == 0 ? "?" : m.method().c_str(), saved.empty() ? "" : " saved=", saved.c_str());
     std::fflush(stdout);
     ++received;
     cv.notify_all();
