@@ -1,7 +1,9 @@
 // AcquisitionNode's continuous mode (acquisition.mode: continuous): the lens runs its triangle over the plan's
 // focal-power range, the camera runs free, and RampSweeper turns each rising ramp (or each ramp) into one sweep — SweepInfo with
-// the frames' own focus distances, then the frames to the least loaded workers. Not in this mode (yet): resending a
-// lost worker's frames, pausing for a lost lens or camera (either ends the run with status 1).
+// the frames' own focus distances, then the frames to the least loaded workers. ContinuousLink keeps it running: a
+// lens lost under lens_control or a vanished camera aborts the ramp being collected (printed ABORTED, never a
+// sweep) and pauses; the lens back, the triangle is asked for again (a new origin); the camera is reopened with the
+// doubling delay and free-runs again. Not in this mode (yet): resending a lost worker's frames.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -47,9 +49,73 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     high = std::max(high, plane.power_dpt);
   }
   WorkerPool pool;
-  std::optional<LensWave> wave_state;
-  bool lens_lost = false;
-  std::string lens_lost_why;
+  ContinuousLink link(p.lens_timeout_ms, p.lens_retries);
+  const double exposure_s = config_.camera.exposure_us * 1e-6;
+  const TwoLensOptics optics(config_.optics);
+  std::optional<RampSweeper> sweeper;  // on the confirmed waveform, while sweeping
+  RampCounters ramp_totals;            // of the sweepers before this one
+  std::map<std::uint64_t, msg::FocalFrame> pending;  // frames of the ramp being collected, by grab number
+  std::uint32_t next_sweep_id = p.first_sweep_id;
+  int sweeps_done = 0, status = 0;
+  bool failed = false;
+  std::uint64_t grabbed = 0, published = 0, no_worker = 0, timeouts = 0, unused_paused = 0, ramps_aborted = 0;
+  std::optional<double> first_frame_s, last_frame_s;
+  Clock::time_point last_sweep_end = Clock::now();
+
+  const auto drop_sweeper = [&] {
+    if (sweeper) ramp_totals += sweeper->counters();
+    sweeper.reset();
+    pending.clear();
+  };
+  const auto perform_link = [&](const ContinuousLink::Actions& actions) {
+    using Kind = ContinuousAction::Kind;
+    for (const ContinuousAction& a : actions) {
+      switch (a.kind) {
+        case Kind::request_triangle: {
+          msg::LensCommand c;
+          c.stamp_ns(stamp_now_ns());
+          c.sweep_id(a.request);  // echoed in the LensState: which request it answers
+          c.drive(msg::LENS_DRIVE_TRIANGLE);
+          c.low_dpt(low);
+          c.high_dpt(high);
+          c.period_s(p.period_s);
+          c.target_power_dpt(std::numeric_limits<double>::quiet_NaN());
+          if (lens_writer_->publish(c)) health_.count_published();
+          break;
+        }
+        case Kind::start_ramps: {
+          drop_sweeper();
+          const TriangleSweep& wave = *link.wave();
+          sweeper.emplace(wave, exposure_s, p.lag_s, p.min_ramp_frames, p.both_ramps);
+          std::ostringstream line;
+          line << "acquisition: continuous sweep, triangle " << wave.low_dpt() << ".." << wave.high_dpt() << " dpt every "
+               << wave.period_s() * 1000.0 << " ms (origin " << std::fixed << std::setprecision(3) << wave.origin_s()
+               << " s), camera free-running at " << config_.camera.frame_rate_hz.value_or(0) << " Hz, "
+               << (p.both_ramps ? "both ramps" : "rising ramps") << ", lag " << p.lag_s * 1000.0 << " ms, frame stamp "
+               << (p.camera_stamp ? "camera" : "system");
+          std::cerr << line.str() << std::endl;
+          break;
+        }
+        case Kind::abort_ramp: {
+          if (sweeper && sweeper->collecting()) {
+            const RampSweep& open = *sweeper->collecting();
+            ++ramps_aborted;
+            std::cout << "ramp " << open.half << " (" << (open.rising ? "rising" : "falling") << "): "
+                      << open.frames.size() << " frames collected, ABORTED: " << a.message << std::endl;
+          }
+          drop_sweeper();
+          break;
+        }
+        case Kind::paused:
+        case Kind::resumed: std::cerr << "acquisition: continuous: " << a.message << std::endl; break;
+        case Kind::error: error(a.message); break;
+        case Kind::fail:
+          error(a.message);
+          failed = true;
+          break;
+      }
+    }
+  };
   // Takes in what the DDS callbacks queued, waiting until `until` for the first event.
   const auto take_events = [&](Clock::time_point until) {
     std::deque<Event> events;
@@ -65,15 +131,13 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
       } else if (std::holds_alternative<LivelinessLost>(e)) {
         for (auto id : pool.expire(now, 2 * std::chrono::milliseconds(p.worker_status_period_ms)))
           error("worker " + std::to_string(id) + " lost (liveliness)");
-      } else if (const auto* l = std::get_if<LensWave>(&e)) {
-        wave_state = *l;
+      } else if (const auto* l = std::get_if<TriangleState>(&e)) {
+        perform_link(link.on_lens_state(*l, now));
       } else if (const auto* h = std::get_if<LensHealth>(&e)) {
-        if (!h->ok) {
-          lens_lost = true;
-          lens_lost_why = h->why;
-        }
+        perform_link(link.on_lens_health(h->ok, "lens_control lost the lens: " + h->why, now));
       }
     }
+    perform_link(link.tick(now));
     for (auto id : pool.expire(now, std::chrono::milliseconds(p.worker_timeout_ms)))
       error("worker " + std::to_string(id) + " silent for " + std::to_string(p.worker_timeout_ms) + " ms, dropped");
   };
@@ -87,50 +151,12 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     take_events(Clock::now() + std::chrono::milliseconds(50));
   }
 
-  // The triangle: asked for, and confirmed by lens_control's LensState with the waveform.
-  for (int attempt = 0; !stop && attempt <= p.lens_retries && !(wave_state && wave_state->ok); ++attempt) {
-    msg::LensCommand c;
-    c.stamp_ns(stamp_now_ns());
-    c.drive(msg::LENS_DRIVE_TRIANGLE);
-    c.low_dpt(low);
-    c.high_dpt(high);
-    c.period_s(p.period_s);
-    c.target_power_dpt(std::numeric_limits<double>::quiet_NaN());
-    if (lens_writer_->publish(c)) health_.count_published();
-    const auto until = Clock::now() + std::chrono::milliseconds(p.lens_timeout_ms);
-    while (!stop && Clock::now() < until && !wave_state) take_events(until);
-    if (wave_state && !wave_state->ok) {
-      error("lens: triangle " + std::to_string(low) + ".." + std::to_string(high) + " dpt refused: " +
-            wave_state->message);
-      return 1;
-    }
-  }
+  // The triangle: asked for, and confirmed by lens_control's LensState with the waveform, before the camera runs.
+  perform_link(link.start(Clock::now()));
+  while (!stop && !failed && !link.wave() && link.phase() == ContinuousLink::Phase::requesting)
+    take_events(link.next_deadline().value_or(Clock::now() + std::chrono::milliseconds(50)));
   if (stop) return 0;
-  if (!wave_state) {
-    error("lens: no LensState for the triangle within " + std::to_string(p.lens_retries + 1) + " x " +
-          std::to_string(p.lens_timeout_ms) + " ms");
-    return 1;
-  }
-  const TriangleSweep wave(wave_state->low_dpt, wave_state->high_dpt, wave_state->period_s,
-                           static_cast<double>(wave_state->origin_ns) * 1e-9);
-  const double exposure_s = config_.camera.exposure_us * 1e-6;
-  RampSweeper sweeper(wave, exposure_s, p.lag_s, p.min_ramp_frames, p.both_ramps);
-  const TwoLensOptics optics(config_.optics);
-  {
-    std::ostringstream line;
-    line << "acquisition: continuous sweep, triangle " << wave.low_dpt() << ".." << wave.high_dpt() << " dpt every "
-         << wave.period_s() * 1000.0 << " ms, camera free-running at " << config_.camera.frame_rate_hz.value_or(0)
-         << " Hz, " << (p.both_ramps ? "both ramps" : "rising ramps") << ", lag " << p.lag_s * 1000.0 << " ms, frame stamp " << (p.camera_stamp ? "camera" : "system");
-    std::cerr << line.str() << std::endl;
-  }
-
-  std::map<std::uint64_t, msg::FocalFrame> pending;  // frames of the ramp being collected, by grab number
-  std::uint32_t next_sweep_id = p.first_sweep_id;
-  int sweeps_done = 0;
-  std::uint64_t grabbed = 0, published = 0, no_worker = 0, timeouts = 0;
-  std::optional<double> first_frame_s, last_frame_s;
-  const auto started = Clock::now();
-  Clock::time_point last_sweep_end = started;
+  if (failed) return 1;
 
   const auto publish_ramp = [&](RampSweep ramp) {
     // Planes near to far whichever way the lens went, as a stepped plan lists them (plane 1 the nearest): a rising
@@ -186,32 +212,36 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     ++sweeps_done;
   };
   const auto prune = [&] {
-    const auto& open = sweeper.collecting();
+    const auto& open = sweeper ? sweeper->collecting() : std::optional<RampSweep>{};
     const std::uint64_t keep_from = open && !open->frames.empty() ? open->frames.front().key : UINT64_MAX;
     pending.erase(pending.begin(), pending.lower_bound(keep_from));
   };
 
   camera_->start();
   publish_camera_counters();
-  int status = 0;
   std::uint64_t key = 0;
-  while (!stop && (p.sweeps == 0 || sweeps_done < p.sweeps)) {
+  while (!stop && !failed && (p.sweeps == 0 || sweeps_done < p.sweeps)) {
     take_events(Clock::now());
-    if (lens_lost) {
-      error("lens lost (" + lens_lost_why + "): continuous sweep stopped");
-      status = 1;
-      break;
+    // Aravis' heartbeat may have found the camera gone between grabs; a lost one is reopened, then free-runs again.
+    if (camera_ && camera_->lost()) {
+      const std::string why = "camera " + config_.camera.device + ": " + camera_->lost_reason();
+      camera_lost();
+      perform_link(link.on_camera_health(false, why, Clock::now()));
     }
-    if (camera_->lost()) {
-      error("camera " + config_.camera.device + " lost (" + camera_->lost_reason() + "): continuous sweep stopped");
-      status = 1;
-      break;
+    if (!camera_) {
+      if (try_reopen_camera()) perform_link(link.on_camera_health(true, "", Clock::now()));
+      publish_camera_counters();
+      Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
+      if (!reopening_.valid()) wake_at = std::min(wake_at, next_reopen_at_);
+      if (reopening_.valid()) wake_at = std::min(wake_at, Clock::now() + std::chrono::milliseconds(10));
+      take_events(wake_at);
+      continue;
     }
     std::optional<GrabbedFrame> frame;
     try {
-      frame = camera_->grab();
+      frame = camera_->grab();  // free-running: drained while paused too, so no stale frame is taken on resume
     } catch (const InputError& e) {
-      error(std::string("grab: ") + e.what());
+      if (!camera_->lost()) error(std::string("grab: ") + e.what());  // a lost camera is reported by camera_lost
       continue;
     }
     if (!frame) {
@@ -223,11 +253,17 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
                                           : static_cast<double>(frame->system_timestamp_ns) * 1e-9 - exposure_s;
     if (!first_frame_s) first_frame_s = start_s;
     last_frame_s = start_s;
+    // Events that came during the grab (the lens lost meanwhile) count before this frame is placed.
+    take_events(Clock::now());
+    if (!link.sweeping() || !sweeper) {
+      ++unused_paused;
+      continue;
+    }
     const std::uint64_t k = key++;
-    const RampCounters before = sweeper.counters();
-    const std::optional<RampSweep> done = sweeper.add(k, start_s);
+    const RampCounters before = sweeper->counters();
+    const std::optional<RampSweep> done = sweeper->add(k, start_s);
     if (done) publish_ramp(*done);
-    if (sweeper.counters().frames_in_ramps > before.frames_in_ramps) {
+    if (sweeper->counters().frames_in_ramps > before.frames_in_ramps) {
       msg::FocalFrame f;
       f.stamp_ns(stamp_now_ns());
       f.frame_id(frame->frame_id);
@@ -242,24 +278,30 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     prune();
     publish_camera_counters();
   }
-  if (!stop && status == 0 && (p.sweeps == 0 || sweeps_done < p.sweeps)) {
-    if (auto last = sweeper.flush()) publish_ramp(*last);
+  if (failed) status = 1;
+  if (!stop && !failed && (p.sweeps == 0 || sweeps_done < p.sweeps) && sweeper) {
+    if (auto last = sweeper->flush()) publish_ramp(*last);
   }
+  drop_sweeper();
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
-  camera_->stop();
+  if (camera_) camera_->stop();
   publish_camera_counters();
-  const RampCounters& rc = sweeper.counters();
+  const RampCounters& rc = ramp_totals;
+  const ContinuousCounters& lc = link.counters();
   const double span_s = first_frame_s && last_frame_s && *last_frame_s > *first_frame_s ? *last_frame_s - *first_frame_s : 0;
   std::ostringstream line;
-  line << "acquisition: continuous: " << sweeps_done << " sweeps, " << published << " frames published, " << no_worker
-       << " with no worker; camera " << grabbed << " frames, " << timeouts << " timeouts";
+  line << "acquisition: continuous: " << sweeps_done << " sweeps, " << ramps_aborted << " ramps aborted, " << published
+       << " frames published, " << no_worker << " with no worker; camera " << grabbed << " frames, " << timeouts
+       << " timeouts";
   line << std::fixed << std::setprecision(1) << ", " << (span_s > 0 ? (grabbed - 1) / span_s : 0.0) << " fps";
   line << "; before the first whole ramp " << rc.frames_before_first_ramp << ", in ramps " << rc.frames_in_ramps << ", falling " << rc.frames_falling << ", across a turn "
        << rc.frames_straddling << ", short ramps " << rc.short_ramps << " (" << rc.frames_in_short_ramps
-       << " frames), late " << rc.frames_late;
+       << " frames), late " << rc.frames_late << ", while paused " << unused_paused << "; lens pauses "
+       << lc.lens_pauses << ", camera pauses " << lc.camera_pauses << " (losses " << camera_losses_ << ", reopens "
+       << camera_reopens_ << "), triangle requests " << lc.triangle_requests << ", triangle ended " << lc.triangle_ended;
   std::cerr << line.str() << std::endl;
   health_.set_state(msg::HEALTH_STOPPING);
-  return status;
+  return status != 0 || ramps_aborted > 0 ? 1 : status;
 }
 
 }  // namespace focusdepth

@@ -38,8 +38,8 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
   lens_reader_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) {
     health_.count_received();
     if (config_.params.mode == AcquisitionMode::continuous) {
-      push(LensWave{s.status() == msg::LENS_OK && s.drive() == msg::LENS_DRIVE_TRIANGLE, s.message().c_str(),
-                    s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
+      push(TriangleState{s.sweep_id(), s.status() == msg::LENS_OK, s.drive() == msg::LENS_DRIVE_TRIANGLE,
+                         s.message().c_str(), s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
     } else {
       push(to_reply(s));
     }
@@ -312,7 +312,10 @@ void AcquisitionNode::camera_lost() {
   reopen_delay_ms_ = config_.camera.reopen_period_ms;
   reopen_attempts_ = 0;
   next_reopen_at_ = camera_lost_at_ + std::chrono::milliseconds(reopen_delay_ms_);
-  perform(core_.on_camera_health(false, "camera " + config_.camera.device + ": " + why, Clock::now()));
+  if (config_.params.mode == AcquisitionMode::stepped)
+    perform(core_.on_camera_health(false, "camera " + config_.camera.device + ": " + why, Clock::now()));
+  else
+    error("camera " + config_.camera.device + ": " + why);
   health_.set_state(msg::HEALTH_FAILED);  // after the core's error, which would have made it DEGRADED
   publish_camera_counters();
   health_.publish_now();
@@ -320,26 +323,26 @@ void AcquisitionNode::camera_lost() {
             << config_.camera.reopen_max_period_ms << ")" << std::endl;
 }
 
-void AcquisitionNode::try_reopen_camera() {
+bool AcquisitionNode::try_reopen_camera() {
   // Opening an absent camera blocks for a discovery timeout: it runs on its own thread, the loop goes on meanwhile.
   if (!reopening_.valid()) {
-    if (Clock::now() < next_reopen_at_) return;
+    if (Clock::now() < next_reopen_at_) return false;
     ++reopen_attempts_;
     reopening_ = std::async(std::launch::async, [settings = config_.camera] {
       auto camera = std::make_unique<AravisCamera>(settings);
       camera->start();
       return camera;
     });
-    return;
+    return false;
   }
-  if (reopening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  if (reopening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
   try {
     camera_ = reopening_.get();
   } catch (const InputError& e) {
     reopen_delay_ms_ = std::min(2 * reopen_delay_ms_, config_.camera.reopen_max_period_ms);
     next_reopen_at_ = Clock::now() + std::chrono::milliseconds(reopen_delay_ms_);
     if (reopen_attempts_ == 1) std::cerr << "acquisition: camera not back yet (" << e.what() << ")" << std::endl;
-    return;
+    return false;
   }
   ++camera_reopens_;
   const double away_s = std::chrono::duration<double>(Clock::now() - camera_lost_at_).count();
@@ -350,7 +353,8 @@ void AcquisitionNode::try_reopen_camera() {
   health_.set_state(msg::HEALTH_OK);
   publish_camera_counters();
   health_.publish_now();
-  perform(core_.on_camera_health(true, "", Clock::now()));
+  if (config_.params.mode == AcquisitionMode::stepped) perform(core_.on_camera_health(true, "", Clock::now()));
+  return true;
 }
 
 void AcquisitionNode::error(const std::string& message) {

@@ -7,7 +7,8 @@
 // line, camera_losses), the core pauses sweeps, and the node reopens it with a doubling delay
 // (camera reopen_period_ms .. reopen_max_period_ms); once it is open again sweeps resume. The camera's stream
 // counters, summed over every opening, are in each ServiceHealth (HealthReporter::set_counter, "camera_*").
-// acquisition.mode: continuous runs run_continuous() instead of the core (acquisition_continuous.cpp).
+// acquisition.mode: continuous runs run_continuous() instead of the core (acquisition_continuous.cpp), with the
+// same pause and reopen, driven by ContinuousLink.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -21,6 +22,7 @@
 #include "acquisition_config.hpp"
 #include "acquisition_core.hpp"
 #include "camera/aravis_camera.hpp"
+#include "continuous_link.hpp"
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 
@@ -45,13 +47,7 @@ class AcquisitionNode {
     bool ok = true;
     std::string why;
   };
-  struct LensWave {  // continuous mode: a LensState of the triangle (or its refusal)
-    bool ok = false;
-    std::string message;
-    std::uint64_t origin_ns = 0;
-    double low_dpt = 0, high_dpt = 0, period_s = 0;
-  };
-  using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth, LensWave>;
+  using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth, TriangleState>;  // the last: continuous mode
 
   void wait_for_lens_control(const std::atomic<bool>& stop);
   int run_continuous(const std::atomic<bool>& stop);  // acquisition_continuous.cpp
@@ -65,8 +61,12 @@ class AcquisitionNode {
   void publish_frame(const AcquisitionAction& a);
   void report_sweep(const SweepReport& r);
   void error(const std::string& message);
-  void camera_lost();        // close it, pause sweeps, schedule the first reopen
-  void try_reopen_camera();  // starts an attempt when due (on its own thread), or takes its result; then sweeps resume
+  // close it, pause sweeps (stepped: the core; continuous: the caller tells its ContinuousLink), schedule the first
+  // reopen
+  void camera_lost();
+  // starts an attempt when due (on its own thread), or takes its result; true when the camera is open again (then
+  // sweeps resume: stepped, the core is told; continuous, the caller's link)
+  bool try_reopen_camera();
   void publish_camera_counters();
 
   AcquisitionConfig config_;

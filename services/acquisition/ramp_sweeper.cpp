@@ -6,6 +6,18 @@
 
 namespace focusdepth {
 
+RampCounters& RampCounters::operator+=(const RampCounters& o) {
+  frames_in_ramps += o.frames_in_ramps;
+  frames_straddling += o.frames_straddling;
+  frames_late += o.frames_late;
+  frames_falling += o.frames_falling;
+  frames_before_first_ramp += o.frames_before_first_ramp;
+  sweeps += o.sweeps;
+  short_ramps += o.short_ramps;
+  frames_in_short_ramps += o.frames_in_short_ramps;
+  return *this;
+}
+
 RampSweeper::RampSweeper(TriangleSweep wave, double exposure_s, double lag_s, int min_frames, bool both_ramps)
     : wave_(std::move(wave)), exposure_s_(exposure_s), lag_s_(lag_s), min_frames_(min_frames), both_ramps_(both_ramps) {
   if (!(std::isfinite(exposure_s_) && exposure_s_ >= 0.0)) throw std::invalid_argument("RampSweeper: exposure_s >= 0");

@@ -31,6 +31,7 @@ struct RampCounters {
   std::uint64_t frames_falling = 0;  // on a falling ramp, not used (rising ramps only)
   std::uint64_t frames_before_first_ramp = 0;  // of the ramp in progress when the camera started
   std::uint64_t sweeps = 0, short_ramps = 0, frames_in_short_ramps = 0;
+  RampCounters& operator+=(const RampCounters& o);  // over the sweepers of one run (one per waveform)
 };
 
 class RampSweeper {

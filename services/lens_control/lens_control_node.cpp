@@ -58,6 +58,7 @@ void LensControlNode::on_command(const msg::LensCommand& command) {
     std::lock_guard lock(core_mutex_);
     r = core_.apply(command.target_power_dpt());
     connected = core_.connected();
+    triangle_asked_ = false;
   }
   msg::LensState s;
   s.stamp_ns(stamp_now_ns());
@@ -89,6 +90,7 @@ void LensControlNode::on_triangle(const msg::LensCommand& command) {
     std::lock_guard lock(core_mutex_);
     r = core_.start_triangle(command.low_dpt(), command.high_dpt(), command.period_s());
     connected = core_.connected();
+    triangle_asked_ = !r.error;
   }
   msg::LensState s;
   s.stamp_ns(stamp_now_ns());
@@ -124,6 +126,7 @@ void LensControlNode::housekeeping() {
       std::cerr << "lens_control: reconnected to " << core_.config().device << std::endl;
       health_.set_state(msg::HEALTH_OK);
       health_.publish_now();  // the lens is back: whoever paused for it need not wait for the heartbeat
+      if (triangle_asked_) announce_triangle_ended();
     } else {
       health_.error(core_.last_error());
       health_.set_state(msg::HEALTH_FAILED);
@@ -137,6 +140,20 @@ void LensControlNode::housekeeping() {
     health_.error(core_.last_error());
     if (!core_.connected()) health_.set_state(msg::HEALTH_FAILED);
   }
+}
+
+void LensControlNode::announce_triangle_ended() {
+  triangle_asked_ = false;
+  msg::LensState s;
+  s.stamp_ns(stamp_now_ns());
+  s.target_power_dpt(std::numeric_limits<double>::quiet_NaN());
+  s.applied_power_dpt(std::numeric_limits<double>::quiet_NaN());
+  s.status(msg::LENS_OK);
+  s.message("reconnected: the triangle ended (focal-power mode)");
+  s.temperature_c(temperature_c_);
+  s.drive(msg::LENS_DRIVE_POWER);
+  if (state_writer_->publish(s)) health_.count_published();
+  std::cerr << "lens_control: the triangle ended with the reconnect (announced)" << std::endl;
 }
 
 bool LensControlNode::link_lost() {

@@ -34,6 +34,11 @@ class LensControlNode {
   std::unique_ptr<Writer<msg::LensState>> state_writer_;
   std::unique_ptr<Reader<msg::LensCommand>> command_reader_;
   std::atomic<double> temperature_c_;  // written by housekeeping, read by command callbacks
+  // A triangle was started and not left by a power command (guarded by core_mutex_). A reconnect ends it (the
+  // driver reopens in focal-power mode): then a LensState (sweep_id 0, drive POWER) says so, and whoever asked for
+  // it (acquisition, continuous mode) asks again rather than reading powers off a waveform that is not running.
+  bool triangle_asked_ = false;
+  void announce_triangle_ended();  // with core_mutex_ held
 };
 
 }  // namespace focusdepth

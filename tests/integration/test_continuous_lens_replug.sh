@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Continuous sweep, the lens unplugged and plugged back during a run (lens_emulator --link, SIGUSR2): lens_control
+# reports the loss, acquisition aborts the ramp being collected (ABORTED, never a sweep) and takes no sweeps while
+# the lens is away; when lens_control has the lens back (in focal-power mode: the triangle ended with the link)
+# acquisition asks for the triangle again, on a new waveform origin, and whole sweeps resume. Times are measured.
+source "$(dirname "$0")/lib.sh"
+fd_init "$@"
+source "$FD_LIB_DIR/acquisition_setup.sh"
+
+SWEEPS=14
+acq_deployment 4 "mode: continuous" "period_ms: 500" "sweeps: $SWEEPS"
+sed -i -e '/^  sweeps: 3$/d' -e 's/^  settle_time_s: 0.002$/  settle_time_s: 0.002\n  reconnect_period_s: 0.2/' \
+  -e 's/^  timeout_ms: 500$/  timeout_ms: 500\n  trigger: free_run\n  frame_rate_hz: 40/' "$FD_TMP/deploy.yaml"
+grep -q 'reconnect_period_s: 0.2' "$FD_TMP/deploy.yaml" && grep -q 'trigger: free_run' "$FD_TMP/deploy.yaml" &&
+  [[ $(grep -c '^  sweeps: ' "$FD_TMP/deploy.yaml") -eq 1 ]] || fd_fail "deployment edit failed"
+
+LINK=$FD_TMP/ttyLens
+fd_start lens_emulator "$FD_BUILD/tools/lens_emulator/lens_emulator" --settle-ms 1 --link "$LINK"
+fd_wait_line "$FD_TMP/lens_emulator.out" "^$LINK\$" 10 >/dev/null || fd_fail "lens_emulator gave no device"
+fd_start lens_control "$FD_BUILD/services/lens_control/lens_control" --config "$FD_TMP/deploy.yaml" --device "$LINK"
+fd_wait_line "$FD_TMP/lens_control.err" 'lens_control: lens ' 15 >/dev/null || fd_fail "lens_control did not connect"
+acq_start_camera
+acq_start_sink sink1 1
+fd_start acquisition timeout 90 "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
+fd_wait_line "$FD_TMP/acquisition.out" '^sweep [0-9]+: [0-9]+/[0-9]+ frames \(rising ramp' 30 >/dev/null ||
+  fd_fail "no sweep completed"
+
+# Unplug, hold it out for 1.5 s (three triangle periods), plug it back: the watcher times pause and resume.
+/usr/bin/python3 - "$(fd_pid lens_emulator)" "$FD_TMP" >"$FD_TMP/times" <<'PY' || fd_fail "pause/resume: $(cat "$FD_TMP/times")"
+import os, re, signal, sys, time
+pid, tmp = int(sys.argv[1]), sys.argv[2]
+def lines(name):
+    with open(f"{tmp}/{name}") as f:
+        return f.read().splitlines()
+def sweeps():
+    return sum(bool(re.match(r"sweep \d+: \d+/\d+ frames \(", l)) for l in lines("acquisition.out"))
+def wait(name, text, limit_s):
+    t0 = time.monotonic()
+    while not any(text in l for l in lines(name)):
+        if time.monotonic() - t0 > limit_s:
+            sys.exit(f"no '{text}' in {name} within {limit_s} s")
+        time.sleep(0.001)
+    return time.monotonic()
+t0 = time.monotonic(); os.kill(pid, signal.SIGUSR2)
+t_paused = wait("acquisition.err", "continuous: lens lost (", 5)
+at_pause = sweeps()
+time.sleep(1.5)
+during = sweeps() - at_pause
+t1 = time.monotonic(); os.kill(pid, signal.SIGUSR2)
+t_back = wait("lens_control.err", "reconnected to", 10)
+t_resumed = wait("acquisition.err", "continuous: sweeps resume", 10)
+at_resume = sweeps()
+t_sweep = time.monotonic()
+while sweeps() == at_resume:
+    if time.monotonic() - t_sweep > 10:
+        sys.exit("no whole sweep after the resume")
+    time.sleep(0.001)
+t_sweep = time.monotonic()
+print(f"paused_ms={(t_paused - t0) * 1e3:.0f} sweeps_during_pause={during} "
+      f"lens_back_ms={(t_back - t1) * 1e3:.0f} resumed_ms={(t_resumed - t1) * 1e3:.0f} "
+      f"first_sweep_after_ms={(t_sweep - t1) * 1e3:.0f}")
+PY
+fd_log "$(cat "$FD_TMP/times")"
+grep -q ' sweeps_during_pause=0 ' "$FD_TMP/times" || fd_fail "sweeps went on while the lens was away"
+paused_ms=$(sed -E 's/^paused_ms=([0-9]+) .*/\1/' "$FD_TMP/times")
+((paused_ms <= 300)) || fd_fail "pause took $paused_ms ms"
+fd_wait_line "$FD_TMP/acquisition.err" 'acquisition: continuous: [0-9]+ sweeps' 60 >/dev/null ||
+  fd_fail "acquisition did not finish"
+status=0
+fd_stop acquisition 10 || status=$?
+[[ $status -eq 0 || $status -eq 1 ]] || fd_fail "acquisition exited $status"
+summary=$(grep 'acquisition: continuous: [0-9]* sweeps' "$FD_TMP/acquisition.err")
+fd_log "$summary"
+grep -E '^ramp -?[0-9]+ \(rising\): [0-9]+ frames collected, ABORTED: lens lost' "$FD_TMP/acquisition.out" >&2 ||
+  fd_log "(the lens was lost between ramps: no ramp to abort)"
+[[ $summary =~ ([0-9]+)\ sweeps,\ ([0-9]+)\ ramps\ aborted ]] || fd_fail "no summary"
+((BASH_REMATCH[1] == SWEEPS && BASH_REMATCH[2] <= 1)) || fd_fail "expected $SWEEPS sweeps, at most 1 ramp aborted"
+[[ $summary == *"lens pauses 1,"* ]] || fd_fail "not one lens pause"
+grep -q 'lens_control lost the lens' "$FD_TMP/acquisition.err" || fd_fail "the pause is not said with its reason"
+# The triangle was asked for again after the replug: two triangles started, on two waveform origins, and every
+# sweep's frames are whole (no frame of the old waveform once the lens was back).
+[[ $(grep -c '^lens_control: triangle ' "$FD_TMP/lens_control.err") -ge 2 ]] || fd_fail "the triangle was not restarted"
+origins=$(grep -oE 'origin [0-9.]+ s' "$FD_TMP/acquisition.err" | sort -u | wc -l)
+((origins >= 2)) || fd_fail "one waveform origin only"
+if grep -E '^sweep [0-9]+: ([0-9]+)/([0-9]+) frames' "$FD_TMP/acquisition.out" | grep -vE '^sweep [0-9]+: ([0-9]+)/\1 frames'; then
+  fd_fail "a sweep went out with frames missing"
+fi
+fd_log "PASS"
