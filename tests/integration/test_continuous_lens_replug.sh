@@ -26,40 +26,26 @@ fd_wait_line "$FD_TMP/acquisition.out" '^sweep [0-9]+: [0-9]+/[0-9]+ frames \(ri
   fd_fail "no sweep completed"
 
 # Unplug, hold it out for 1.5 s (three triangle periods), plug it back: the watcher times pause and resume.
-/usr/bin/python3 - "$(fd_pid lens_emulator)" "$FD_TMP" >"$FD_TMP/times" <<'PY' || fd_fail "pause/resume: $(cat "$FD_TMP/times")"
-import os, re, signal, sys, time
-pid, tmp = int(sys.argv[1]), sys.argv[2]
-def lines(name):
-    with open(f"{tmp}/{name}") as f:
-        return f.read().splitlines()
-def sweeps():
-    return sum(bool(re.match(r"sweep \d+: \d+/\d+ frames \(", l)) for l in lines("acquisition.out"))
-def wait(name, text, limit_s):
-    t0 = time.monotonic()
-    while not any(text in l for l in lines(name)):
-        if time.monotonic() - t0 > limit_s:
-            sys.exit(f"no '{text}' in {name} within {limit_s} s")
-        time.sleep(0.001)
-    return time.monotonic()
+/usr/bin/python3 - "$(fd_pid lens_emulator)" "$FD_TMP" "$FD_LIB_DIR" >"$FD_TMP/times" <<'PY' ||
+import os, signal, sys, time
+sys.path.insert(0, sys.argv[3])
+from watch_lib import Logs
+pid, logs = int(sys.argv[1]), Logs(sys.argv[2])
+SWEEP = r"sweep \d+: \d+/\d+ frames \("
 t0 = time.monotonic(); os.kill(pid, signal.SIGUSR2)
-t_paused = wait("acquisition.err", "continuous: lens lost (", 5)
-at_pause = sweeps()
+t_paused = logs.wait("acquisition.err", r"continuous: lens lost \(", 5)
+at_pause = logs.count("acquisition.out", SWEEP)
 time.sleep(1.5)
-during = sweeps() - at_pause
+during = logs.count("acquisition.out", SWEEP) - at_pause
 t1 = time.monotonic(); os.kill(pid, signal.SIGUSR2)
-t_back = wait("lens_control.err", "reconnected to", 10)
-t_resumed = wait("acquisition.err", "continuous: sweeps resume", 10)
-at_resume = sweeps()
-t_sweep = time.monotonic()
-while sweeps() == at_resume:
-    if time.monotonic() - t_sweep > 10:
-        sys.exit("no whole sweep after the resume")
-    time.sleep(0.001)
-t_sweep = time.monotonic()
+t_back = logs.wait("lens_control.err", "reconnected to", 10)
+t_resumed = logs.wait("acquisition.err", "continuous: sweeps resume", 10)
+t_sweep = logs.wait("acquisition.out", SWEEP, 10, after=len(logs.lines("acquisition.out")))
 print(f"paused_ms={(t_paused - t0) * 1e3:.0f} sweeps_during_pause={during} "
       f"lens_back_ms={(t_back - t1) * 1e3:.0f} resumed_ms={(t_resumed - t1) * 1e3:.0f} "
       f"first_sweep_after_ms={(t_sweep - t1) * 1e3:.0f}")
 PY
+  fd_fail "pause/resume: $(cat "$FD_TMP/times")"
 fd_log "$(cat "$FD_TMP/times")"
 grep -q ' sweeps_during_pause=0 ' "$FD_TMP/times" || fd_fail "sweeps went on while the lens was away"
 paused_ms=$(sed -E 's/^paused_ms=([0-9]+) .*/\1/' "$FD_TMP/times")
@@ -80,6 +66,7 @@ grep -q 'lens_control lost the lens' "$FD_TMP/acquisition.err" || fd_fail "the p
 # The triangle was asked for again after the replug: two triangles started, on two waveform origins, and every
 # sweep's frames are whole (no frame of the old waveform once the lens was back).
 [[ $(grep -c '^lens_control: triangle ' "$FD_TMP/lens_control.err") -ge 2 ]] || fd_fail "the triangle was not restarted"
+grep -q "the triangle ended with the reconnect (announced)" "$FD_TMP/lens_control.err" || fd_fail "lens_control did not announce the end of the triangle"
 origins=$(grep -oE 'origin [0-9.]+ s' "$FD_TMP/acquisition.err" | sort -u | wc -l)
 ((origins >= 2)) || fd_fail "one waveform origin only"
 if grep -E '^sweep [0-9]+: ([0-9]+)/([0-9]+) frames' "$FD_TMP/acquisition.out" | grep -vE '^sweep [0-9]+: ([0-9]+)/\1 frames'; then
