@@ -134,7 +134,9 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
       } else if (const auto* l = std::get_if<TriangleState>(&e)) {
         perform_link(link.on_lens_state(*l, now));
       } else if (const auto* h = std::get_if<LensHealth>(&e)) {
-        perform_link(link.on_lens_health(h->ok, "lens_control lost the lens: " + h->why, now));
+        // lens_control's ServiceHealth says why it lost the lens; the liveliness event names lens_control itself.
+        const bool of_process = h->why.rfind("lens_control", 0) == 0;
+        perform_link(link.on_lens_health(h->ok, of_process ? h->why : "lens_control lost the lens: " + h->why, now));
       }
     }
     perform_link(link.tick(now));

@@ -35,15 +35,32 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
   sweep_writer_ = participant_.make_writer<msg::SweepInfo>();
   lens_writer_ = participant_.make_writer<msg::LensCommand>();
   frame_writer_ = participant_.make_writer<msg::FocalFrame>();
-  lens_reader_ = participant_.make_reader<msg::LensState>([this](const msg::LensState& s) {
-    health_.count_received();
-    if (config_.params.mode == AcquisitionMode::continuous) {
-      push(TriangleState{s.sweep_id(), s.status() == msg::LENS_OK, s.drive() == msg::LENS_DRIVE_TRIANGLE,
-                         s.message().c_str(), s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
-    } else {
-      push(to_reply(s));
-    }
-  });
+  const bool continuous = config.params.mode == AcquisitionMode::continuous;
+  ReaderOptions lens_options;
+  // Continuous mode: lens_control gone (its LensState writer's lease ran out) is a lens lost — the triangle it ran
+  // is not to be trusted — and a lens_control alive again (restarted: focal-power mode) means asking again.
+  if (continuous) {
+    lens_options.on_liveliness_changed = [this](int alive) {
+      const int before = lens_writers_alive_.exchange(alive);
+      if (alive == 0 && before > 0) push(LensHealth{false, "lens_control gone (LensState liveliness lost)"});
+      if (alive > 0 && before == 0) push(LensHealth{true, ""});
+    };
+  }
+  const std::uint64_t created_ns = stamp_now_ns();
+  lens_reader_ = participant_.make_reader<msg::LensState>(
+      [this, continuous, created_ns](const msg::LensState& s) {
+        health_.count_received();
+        if (continuous) {
+          // LensState is transient local: an earlier run's answers (its request numbers, its waveforms) arrive
+          // on discovery and must not pass for this run's.
+          if (s.stamp_ns() < created_ns) return;
+          push(TriangleState{s.sweep_id(), s.status() == msg::LENS_OK, s.drive() == msg::LENS_DRIVE_TRIANGLE,
+                             s.message().c_str(), s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
+        } else {
+          push(to_reply(s));
+        }
+      },
+      std::move(lens_options));
   worker_reader_ = participant_.make_reader<msg::WorkerStatus>(
       [this](const msg::WorkerStatus& w) {
         health_.count_received();

@@ -85,6 +85,7 @@ class AcquisitionNode {
   std::condition_variable wake_;
   std::deque<Event> events_;
   std::atomic<int> alive_workers_{0};
+  std::atomic<int> lens_writers_alive_{0};  // continuous mode: lens_control's LensState writer
 
   std::map<std::pair<std::uint32_t, int>, msg::FocalFrame> frames_;  // kept for resending, as the core says
   bool aborted_any_ = false;

@@ -2,12 +2,14 @@
 # Continuous sweep, the lens unplugged and plugged back during a run (lens_emulator --link, SIGUSR2): lens_control
 # reports the loss, acquisition aborts the ramp being collected (ABORTED, never a sweep) and takes no sweeps while
 # the lens is away; when lens_control has the lens back (in focal-power mode: the triangle ended with the link)
-# acquisition asks for the triangle again, on a new waveform origin, and whole sweeps resume. Times are measured.
+# acquisition asks for the triangle again, on a new waveform origin, and whole sweeps resume. Then lens_control is
+# killed and started again: its LensState lease runs out (a pause), the new one is asked for the triangle (a resume).
+# Times are measured.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
 
-SWEEPS=14
+SWEEPS=30
 acq_deployment 4 "mode: continuous" "period_ms: 500" "sweeps: $SWEEPS"
 sed -i -e '/^  sweeps: 3$/d' -e 's/^  settle_time_s: 0.002$/  settle_time_s: 0.002\n  reconnect_period_s: 0.2/' \
   -e 's/^  timeout_ms: 500$/  timeout_ms: 500\n  trigger: free_run\n  frame_rate_hz: 40/' "$FD_TMP/deploy.yaml"
@@ -48,6 +50,23 @@ PY
   fd_fail "pause/resume: $(cat "$FD_TMP/times")"
 fd_log "$(cat "$FD_TMP/times")"
 grep -q ' sweeps_during_pause=0 ' "$FD_TMP/times" || fd_fail "sweeps went on while the lens was away"
+
+# lens_control itself killed and started again: its LensState writer's lease (2 s) runs out, acquisition pauses,
+# and the new lens_control (the lens in focal-power mode) is asked for the triangle.
+count_resumes() { grep -c 'continuous: sweeps resume' "$FD_TMP/acquisition.err"; }
+resumes=$(count_resumes)
+t0=$(date +%s%N)
+kill -KILL "$(fd_pid lens_control)"
+fd_wait_line "$FD_TMP/acquisition.err" 'continuous: lens lost \(lens_control gone' 10 >/dev/null ||
+  fd_fail "lens_control's death not seen"
+t_lost=$(date +%s%N)
+fd_start lens_control2 "$FD_BUILD/services/lens_control/lens_control" --config "$FD_TMP/deploy.yaml" --device "$LINK"
+t1=$(date +%s%N)
+for _ in $(seq 1000); do (($(count_resumes) > resumes)) && break; sleep 0.01; done
+(($(count_resumes) > resumes)) || fd_fail "no resume after lens_control's restart"
+t_resumed=$(date +%s%N)
+grep -q '^lens_control: triangle ' "$FD_TMP/lens_control2.err" || fd_fail "the new lens_control was not asked for the triangle"
+fd_log "lens_control killed: pause after $(((t_lost - t0) / 1000000)) ms (the lease), restarted: resumed after $(((t_resumed - t1) / 1000000)) ms"
 paused_ms=$(sed -E 's/^paused_ms=([0-9]+) .*/\1/' "$FD_TMP/times")
 ((paused_ms <= 300)) || fd_fail "pause took $paused_ms ms"
 fd_wait_line "$FD_TMP/acquisition.err" 'acquisition: continuous: [0-9]+ sweeps' 60 >/dev/null ||
@@ -60,15 +79,15 @@ fd_log "$summary"
 grep -E '^ramp -?[0-9]+ \(rising\): [0-9]+ frames collected, ABORTED: lens lost' "$FD_TMP/acquisition.out" >&2 ||
   fd_log "(the lens was lost between ramps: no ramp to abort)"
 [[ $summary =~ ([0-9]+)\ sweeps,\ ([0-9]+)\ ramps\ aborted ]] || fd_fail "no summary"
-((BASH_REMATCH[1] == SWEEPS && BASH_REMATCH[2] <= 1)) || fd_fail "expected $SWEEPS sweeps, at most 1 ramp aborted"
-[[ $summary == *"lens pauses 1,"* ]] || fd_fail "not one lens pause"
+((BASH_REMATCH[1] == SWEEPS && BASH_REMATCH[2] <= 2)) || fd_fail "expected $SWEEPS sweeps, at most 2 ramps aborted"
+[[ $summary == *"lens pauses 2,"* ]] || fd_fail "not two lens pauses"
 grep -q 'lens_control lost the lens' "$FD_TMP/acquisition.err" || fd_fail "the pause is not said with its reason"
 # The triangle was asked for again after the replug: two triangles started, on two waveform origins, and every
 # sweep's frames are whole (no frame of the old waveform once the lens was back).
-[[ $(grep -c '^lens_control: triangle ' "$FD_TMP/lens_control.err") -ge 2 ]] || fd_fail "the triangle was not restarted"
+[[ $(cat "$FD_TMP/lens_control.err" "$FD_TMP/lens_control2.err" | grep -c '^lens_control: triangle ') -ge 3 ]] || fd_fail "the triangle was not restarted"
 grep -q "the triangle ended with the reconnect (announced)" "$FD_TMP/lens_control.err" || fd_fail "lens_control did not announce the end of the triangle"
 origins=$(grep -oE 'origin [0-9.]+ s' "$FD_TMP/acquisition.err" | sort -u | wc -l)
-((origins >= 2)) || fd_fail "one waveform origin only"
+((origins >= 3)) || fd_fail "not three waveform origins ($origins)"
 if grep -E '^sweep [0-9]+: ([0-9]+)/([0-9]+) frames' "$FD_TMP/acquisition.out" | grep -vE '^sweep [0-9]+: ([0-9]+)/\1 frames'; then
   fd_fail "a sweep went out with frames missing"
 fi
