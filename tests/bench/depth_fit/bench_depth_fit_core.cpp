@@ -54,9 +54,12 @@ void BM_DepthFitSweep(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthFitSweep)->Unit(benchmark::kMillisecond);
 
-// Only the last plane and the finish: what stands between the last FocusMeasure and the DepthMap.
+// Only the last plane and the finish: what stands between the last FocusMeasure and the DepthMap. Arg: the
+// DepthMethod (0 heisenberg, 1 model, 2 gauss); no threshold, so every cell is fitted (model's worst case).
 void BM_DepthFitLastPlane(benchmark::State& state) {
   DepthFitConfig c;
+  c.method = static_cast<DepthMethod>(state.range(0));
+  c.optics = OpticsParams{};
   DepthFitCore core(c);
   const auto base = sweep_measures(0, {320, 240});
   std::uint32_t id = 1;
@@ -77,7 +80,7 @@ void BM_DepthFitLastPlane(benchmark::State& state) {
     ++id;
   }
 }
-BENCHMARK(BM_DepthFitLastPlane)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthFitLastPlane)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace focusdepth
