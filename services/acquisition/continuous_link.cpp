@@ -15,6 +15,14 @@ ContinuousLink::ContinuousLink(int lens_timeout_ms, int lens_retries)
 ContinuousLink::Actions ContinuousLink::start(Clock::time_point now) {
   Actions out;
   started_ = true;
+  if (!lens_ok_) {  // lens_control had lost the lens before the run: wait for it rather than be refused
+    ++counters_.lens_pauses;
+    paused_ = true;
+    paused_at_ = now;
+    phase_ = Phase::paused_for_lens;
+    out.push_back({ContinuousAction::Kind::paused, "lens lost (" + lens_why_ + "), sweeps paused"});
+    return out;
+  }
   request(now, out);
   return out;
 }
@@ -95,8 +103,10 @@ ContinuousLink::Actions ContinuousLink::on_lens_state(const TriangleState& s, Cl
 
 ContinuousLink::Actions ContinuousLink::on_lens_health(bool ok, const std::string& why, Clock::time_point now) {
   Actions out;
-  if (!started_ || ok == lens_ok_) return out;
+  if (ok == lens_ok_) return out;
   lens_ok_ = ok;
+  lens_why_ = why;
+  if (!started_) return out;  // start() pauses at once if the lens is still away
   if (!ok) {
     ++counters_.lens_pauses;
     leave_sweeping("lens lost: " + why, out);

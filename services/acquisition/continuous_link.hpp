@@ -56,7 +56,8 @@ class ContinuousLink {
   // (then fail); after a pause requests go on every lens_timeout_ms until one is confirmed.
   ContinuousLink(int lens_timeout_ms, int lens_retries);
 
-  Actions start(Clock::time_point now);  // the first request
+  // The first request; none while the lens is lost (health told before the start): paused_for_lens then.
+  Actions start(Clock::time_point now);
   Actions on_lens_state(const TriangleState& s, Clock::time_point now);
   Actions on_lens_health(bool ok, const std::string& why, Clock::time_point now);
   Actions on_camera_health(bool ok, const std::string& why, Clock::time_point now);
@@ -77,6 +78,7 @@ class ContinuousLink {
   Phase phase_ = Phase::requesting;
   bool started_ = false, ever_confirmed_ = false;
   bool lens_ok_ = true, camera_ok_ = true;
+  std::string lens_why_;
   bool paused_ = false;
   Clock::time_point paused_at_{};
   std::uint32_t request_ = 0;

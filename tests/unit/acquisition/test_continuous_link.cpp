@@ -157,5 +157,20 @@ TEST(ContinuousLink, AtTheStartARefusalOrSilenceFailsAfterThePauseTheyAreRetried
   }
 }
 
+TEST(ContinuousLink, LensAlreadyLostAtTheStartIsWaitedFor) {
+  ContinuousLink link(100, 1);
+  auto t = Clock::time_point{} + milliseconds(1000);
+  EXPECT_TRUE(link.on_lens_health(false, "no device", t).empty());
+  auto a = link.start(t);
+  EXPECT_EQ(find(a, Kind::request_triangle), nullptr);
+  ASSERT_NE(find(a, Kind::paused), nullptr);
+  EXPECT_NE(find(a, Kind::paused)->message.find("no device"), std::string::npos);
+  EXPECT_EQ(link.phase(), Phase::paused_for_lens);
+  EXPECT_TRUE(link.tick(t + milliseconds(1000)).empty());  // no fail while waiting
+  a = link.on_lens_health(true, "", t + milliseconds(2000));
+  EXPECT_EQ(find(a, Kind::request_triangle)->request, 1u);
+  EXPECT_NE(find(link.on_lens_state(running(1, 3'000'000'000), t + milliseconds(2010)), Kind::resumed), nullptr);
+}
+
 }  // namespace
 }  // namespace focusdepth
