@@ -116,6 +116,18 @@ void DepthFitNode::handle(const InboxItem& item) {
     std::fprintf(stderr, "depth_fit: rejected %s: %s\n",
                  std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
   }
+  update_counters();
+}
+
+void DepthFitNode::update_counters() {
+  // The methods' share of the maps and the refusals, in every heartbeat (ServiceHealth.counters).
+  const DepthFitCounters& c = core_.counters();
+  for (DepthMethod m : {DepthMethod::heisenberg, DepthMethod::model, DepthMethod::gauss}) {
+    health_.set_counter("maps_" + depth_method_name(m), c.sweeps_by_method[static_cast<int>(m)]);
+  }
+  health_.set_counter("sweeps_refused", c.sweeps_refused);
+  health_.set_counter("measures_dropped", c.measures_dropped);
+  health_.set_counter("finish_errors", c.finish_errors);
 }
 
 void DepthFitNode::publish(std::vector<SweepResult> results) {
@@ -189,6 +201,7 @@ void DepthFitNode::spin(const volatile std::sig_atomic_t& stop) {
     if (idle) {
       std::lock_guard lock(mutex_);
       publish(core_.on_timer(Clock::now()));
+      update_counters();
     }
     write_pngs();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -38,6 +38,7 @@ class DepthFitNode {
   void fold();                                     // the inbox's consumer thread
   void handle(const InboxItem& item);
   void publish(std::vector<SweepResult> results);  // called with mutex_ held
+  void update_counters();                          // called with mutex_ held
   void write_pngs();
 
   DepthFitConfig config_;
