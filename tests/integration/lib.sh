@@ -88,6 +88,14 @@ fd_stop() {
 # fd_alive NAME: true while the process runs.
 fd_alive() { local pid; pid=$(fd_pid "$1") && kill -0 "$pid" 2>/dev/null; }
 
+# fd_local_deployment OUT [SED_ARGS…]: deploy/config/local.yaml copied to OUT with its DDS profile path made
+# absolute (it is relative to deploy/config/), then edited by sed -E with SED_ARGS (e.g. -e 's/…/…/').
+fd_local_deployment() {
+  local out=$1; shift
+  sed -E -e "s|^(  profile_file:) \.\./dds/|\1 $FD_SOURCE/deploy/dds/|" "$@" "$FD_SOURCE/deploy/config/local.yaml" >"$out"
+  grep -q "profile_file: $FD_SOURCE/deploy/dds/" "$out" || fd_fail "fd_local_deployment: no profile_file in local.yaml"
+}
+
 fd_cleanup() {
   local status=$? i
   for i in "${!FD_PIDS[@]}"; do

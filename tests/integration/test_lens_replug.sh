@@ -12,8 +12,7 @@ COMMAND=$FD_BUILD/tools/lens_command/lens_command
 SINK=$FD_BUILD/tools/fake_camera/frame_sink
 for b in "$EMULATOR" "$CONTROL" "$COMMAND" "$SINK"; do [[ -x $b ]] || fd_fail "missing $b (build it first)"; done
 CONFIG=$FD_TMP/deploy.yaml
-sed -E -e 's/^(  reconnect_period_s:) [0-9.]+/\1 0.2/' \
-  -e "s|^(  profile_file:) \.\./dds/local\.xml|\1 $FD_SOURCE/deploy/dds/local.xml|" "$FD_SOURCE/deploy/config/local.yaml" >"$CONFIG"
+fd_local_deployment "$CONFIG" -e 's/^(  reconnect_period_s:) [0-9.]+/\1 0.2/'
 grep -q 'reconnect_period_s: 0.2' "$CONFIG" || fd_fail "could not set reconnect_period_s"
 
 LINK=$FD_TMP/ttyLens

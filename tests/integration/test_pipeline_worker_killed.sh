@@ -5,15 +5,21 @@ source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/pipeline_lib.sh"
 fd_init "$@"
 CLI=$FD_BUILD/tools/focusdepth/focusdepth
-CONFIG=$FD_SOURCE/deploy/config/local.yaml
 SWEEPS=16
+# The deployment with depth_fit on the streaming Heisenberg method: this test is about losing a worker, and the
+# model fit's CPU (auto picks it for 20 frames) on a busy 2-core machine delayed the maps the kill waits for until
+# replay had sent everything (then no frame is pending at the killed worker and it is never dropped). 60 fps:
+# 16 sweeps take 5.3 s to send, time enough for the kill after sweep 3's map.
+CONFIG=$FD_TMP/deploy.yaml
+fd_local_deployment "$CONFIG" -e '/^depth_fit:/,/^[a-z]/s/^(  method:) *[a-z]+/\1 heisenberg/'
+grep -qE '^  method: heisenberg' "$CONFIG" || fd_fail "could not set depth_fit.method in the test's deployment"
 
 "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/sweep" --plan depth_of_field --frames 20 \
   >/dev/null || fd_fail "render failed"
 fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0
 fd_start fm1 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 1
 fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
-fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 2 --window 4 --sweeps "$SWEEPS" --rate 80 --print-maps \
+fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 2 --window 4 --sweeps "$SWEEPS" --rate 60 --print-maps \
   --worker-timeout 3 --wait 8
 fd_wait_line "$FD_TMP/replay.out" '^sweep 3:' 30 >/dev/null || fd_fail "no DepthMap for sweep 3"
 fd_kill9 fm1
