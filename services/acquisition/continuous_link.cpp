@@ -15,6 +15,7 @@ ContinuousLink::ContinuousLink(int lens_timeout_ms, int lens_retries)
 ContinuousLink::Actions ContinuousLink::start(Clock::time_point now) {
   Actions out;
   started_ = true;
+  started_at_ = now;
   if (!lens_ok_) {  // lens_control had lost the lens before the run: wait for it rather than be refused
     ++counters_.lens_pauses;
     paused_ = true;
@@ -146,7 +147,9 @@ ContinuousLink::Actions ContinuousLink::tick(Clock::time_point now) {
   Actions out;
   if (phase_ != Phase::requesting || now < request_deadline_) return out;
   const std::string what = "no LensState for the triangle within " + std::to_string(timeout_ms_) + " ms";
-  if (!ever_confirmed_ && counters_.lens_pauses == 0 && attempts_ > retries_) {
+  // At the start, silence is retried for kStartPatience too: a LensCommand (volatile) sent before lens_control's
+  // reader has matched acquisition's writer is lost, and discovery can take that long on a loaded machine.
+  if (!ever_confirmed_ && counters_.lens_pauses == 0 && attempts_ > retries_ && now - started_at_ >= kStartPatience) {
     out.push_back({ContinuousAction::Kind::fail,
                    "lens: " + what + " (" + std::to_string(attempts_) + " request(s))"});
     return out;

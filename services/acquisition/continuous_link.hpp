@@ -52,8 +52,10 @@ class ContinuousLink {
   using Actions = std::vector<ContinuousAction>;
   enum class Phase { requesting, sweeping, paused_for_lens, paused_for_camera };
 
-  // lens_timeout_ms > 0: how long a request waits for its LensState; lens_retries: resent that often at the start
-  // (then fail); after a pause requests go on every lens_timeout_ms until one is confirmed.
+  // lens_timeout_ms > 0: how long a request waits for its LensState; at the start unanswered requests are resent
+  // (at least lens_retries times, and for kStartPatience), then fail; after a pause requests go on every
+  // lens_timeout_ms until one is confirmed.
+  static constexpr std::chrono::seconds kStartPatience{10};
   ContinuousLink(int lens_timeout_ms, int lens_retries);
 
   // The first request; none while the lens is lost (health told before the start): paused_for_lens then.
@@ -80,7 +82,7 @@ class ContinuousLink {
   bool lens_ok_ = true, camera_ok_ = true;
   std::string lens_why_;
   bool paused_ = false;
-  Clock::time_point paused_at_{};
+  Clock::time_point paused_at_{}, started_at_{};
   std::uint32_t request_ = 0;
   int attempts_ = 0;
   Clock::time_point request_deadline_{};

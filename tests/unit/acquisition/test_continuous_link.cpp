@@ -144,8 +144,16 @@ TEST(ContinuousLink, AtTheStartARefusalOrSilenceFailsAfterThePauseTheyAreRetried
     ContinuousLink link(100, 1);
     auto t = Clock::time_point{} + milliseconds(1000);
     link.start(t);
-    EXPECT_NE(find(link.tick(t + milliseconds(100)), Kind::request_triangle), nullptr);  // the one retry
-    EXPECT_NE(find(link.tick(t + milliseconds(200)), Kind::fail), nullptr);
+    // Asked again every timeout for the start's patience (discovery), then the run fails.
+    int requests = 0;
+    auto now = t;
+    for (; now < t + ContinuousLink::kStartPatience; now += milliseconds(100)) {
+      const auto a = link.tick(now);
+      EXPECT_EQ(find(a, Kind::fail), nullptr);
+      requests += find(a, Kind::request_triangle) != nullptr;
+    }
+    EXPECT_EQ(requests, 99);
+    EXPECT_NE(find(link.tick(now), Kind::fail), nullptr);
   }
   Started s;
   s.link.on_lens_health(false, "unplugged", s.t);
