@@ -46,6 +46,16 @@ acq_start_lens() {
   fd_wait_line "$FD_TMP/lens_control.err" 'lens_control: lens ' 15 >/dev/null || fd_fail "lens_control did not connect"
 }
 
+# acq_start_lens_link: lens_emulator behind the symlink $FD_TMP/ttyLens (LINK; SIGUSR2 to the emulator unplugs and
+# plugs it back), lens_control on it.
+acq_start_lens_link() {
+  LINK=$FD_TMP/ttyLens
+  fd_start lens_emulator "$FD_BUILD/tools/lens_emulator/lens_emulator" --settle-ms 1 --link "$LINK"
+  fd_wait_line "$FD_TMP/lens_emulator.out" "^$LINK\$" 10 >/dev/null || fd_fail "lens_emulator gave no device"
+  fd_start lens_control "$FD_BUILD/services/lens_control/lens_control" --config "$FD_TMP/deploy.yaml" --device "$LINK"
+  fd_wait_line "$FD_TMP/lens_control.err" 'lens_control: lens ' 15 >/dev/null || fd_fail "lens_control did not connect"
+}
+
 # acq_start_camera: fake_camera following the lens over DDS.
 acq_start_camera() {
   fd_start fake_camera "$FD_BUILD/tools/fake_camera/fake_camera" --config "$FD_TMP/deploy.yaml"

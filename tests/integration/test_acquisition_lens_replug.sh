@@ -11,11 +11,7 @@ sed -i 's/^  sweeps: 3$/  sweeps: 12/; s/^  settle_time_s: 0.002$/  settle_time_
   "$FD_TMP/deploy.yaml"
 grep -q 'reconnect_period_s: 0.2' "$FD_TMP/deploy.yaml" || fd_fail "deployment edit failed"
 
-LINK=$FD_TMP/ttyLens
-fd_start lens_emulator "$FD_BUILD/tools/lens_emulator/lens_emulator" --settle-ms 1 --link "$LINK"
-fd_wait_line "$FD_TMP/lens_emulator.out" "^$LINK\$" 10 >/dev/null || fd_fail "lens_emulator gave no device"
-fd_start lens_control "$FD_BUILD/services/lens_control/lens_control" --config "$FD_TMP/deploy.yaml" --device "$LINK"
-fd_wait_line "$FD_TMP/lens_control.err" 'lens_control: lens ' 15 >/dev/null || fd_fail "lens_control did not connect"
+acq_start_lens_link
 acq_start_camera
 acq_start_sink sink1 1
 fd_start acquisition timeout 120 "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
