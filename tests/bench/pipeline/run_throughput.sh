@@ -11,7 +11,6 @@ BUILD=$(cd "$1" && pwd)
 SOURCE=$(cd "$2" && pwd)
 SWEEPS=${3:-20}
 CLI=$BUILD/tools/focusdepth/focusdepth
-CONFIG=$SOURCE/deploy/config/local.yaml
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/fd_bench_pipeline.XXXXXX")
 export FOCUSDEPTH_DDS_DOMAIN=$((100 + RANDOM % 120))
 PIDS=()
@@ -26,6 +25,12 @@ trap cleanup EXIT
 "$CLI" render "$SOURCE/deploy/scenes/three_objects.yaml" -o "$TMP/sweep" --plan depth_of_field --frames 30 >/dev/null
 echo "pipeline throughput: $SWEEPS sweeps of 30 frames 640x480 MONO8 (three_objects.yaml), replayed from memory"
 echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+# depth_fit's method: the deployment's (auto: the model fit for 30 frames) and the streaming Heisenberg argmax, each
+# with 1 and 2 workers (METHODS="auto" to run one). The deployment is copied with its DDS profile path made absolute.
+for method in ${METHODS:-auto heisenberg}; do
+sed -E -e "s|^(  profile_file:) \.\./dds/|\1 $SOURCE/deploy/dds/|" \
+  -e "/^depth_fit:/,/^[a-z]/s/^(  method:) *[a-z]+/\1 $method/" "$SOURCE/deploy/config/local.yaml" >"$TMP/deploy.yaml"
+CONFIG=$TMP/deploy.yaml
 for workers in 1 2; do
   PIDS=()
   for ((k = 0; k < workers; ++k)); do
@@ -34,13 +39,14 @@ for workers in 1 2; do
   done
   "$BUILD/services/depth_fit/depth_fit" --config "$CONFIG" >/dev/null 2>"$TMP/df.err" &
   PIDS+=("$!")
-  echo "--- $workers worker(s)"
+  echo "--- depth_fit method $method, $workers worker(s)"
   "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 \
     | sed 's/^replay: /  /'
   for p in "${PIDS[@]}"; do kill -TERM "$p"; done
   for p in "${PIDS[@]}"; do wait "$p" || true; done
   PIDS=()
   export FOCUSDEPTH_DDS_DOMAIN=$(((FOCUSDEPTH_DDS_DOMAIN - 99) % 120 + 100))  # a fresh domain per run
+done
 done
 echo "--- where the time goes (each stage alone, one core)"
 if [[ -x $BUILD/tests/bench/bench_focus ]]; then
