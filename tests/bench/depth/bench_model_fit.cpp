@@ -8,6 +8,8 @@
 #include <opencv2/core/utility.hpp>
 
 #include <random>
+#include <string>
+#include <vector>
 
 #include "depth/log_parabola_accumulator.hpp"
 #include "depth/model_fit_accumulator.hpp"
@@ -43,13 +45,12 @@ std::vector<cv::Mat> synthetic_sweep(const std::vector<double>& planes, FocusCur
   return maps;
 }
 
-void BM_FitOneCurve(benchmark::State& state) {
-  const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
+// Fits 4096 cells' curves of the synthetic sweep one at a time with `o` and reports the share accepted and the
+// mean solver iterations; `label` names the variant.
+void fit_curves(benchmark::State& state, const FocusCurveFitOptions& o, const std::string& label) {
   const auto planes = ten_frames();
-  FocusCurveFitOptions o;
-  o.kernel = kernel;
   const FocusCurveFitter fitter(TwoLensOptics(), planes, o);
-  const auto maps = synthetic_sweep(planes, kernel);
+  const auto maps = synthetic_sweep(planes, o.kernel);
   std::vector<std::vector<double>> curves(4096, std::vector<double>(planes.size()));
   for (std::size_t i = 0; i < curves.size(); ++i) {
     for (std::size_t k = 0; k < planes.size(); ++k) curves[i][k] = maps[k].at<float>(static_cast<int>(i / 320), static_cast<int>(i % 320));
@@ -61,38 +62,26 @@ void BM_FitOneCurve(benchmark::State& state) {
     iterations += static_cast<std::size_t>(f.iterations);
     benchmark::DoNotOptimize(f);
   }
-  state.SetLabel(focus_curve_kernel_name(kernel));
+  state.SetLabel(label);
   state.counters["accepted"] = static_cast<double>(accepted) / static_cast<double>(state.iterations());
   state.counters["lm_iterations"] = static_cast<double>(iterations) / static_cast<double>(state.iterations());
+}
+
+void BM_FitOneCurve(benchmark::State& state) {
+  FocusCurveFitOptions o;
+  o.kernel = static_cast<FocusCurveKernel>(state.range(0));
+  fit_curves(state, o, focus_curve_kernel_name(o.kernel));
 }
 BENCHMARK(BM_FitOneCurve)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The same curves with the width known (the second pass's shared width; 2.5 px, the middle of the curves' 1–4 px):
 // full = TinySolver over (u, w fixed, a, b) with a second start, projected = variable projection + polish.
 void BM_FitOneCurveFixedWidth(benchmark::State& state) {
-  const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
-  const auto solver = static_cast<FocusCurveSolver>(state.range(1));
-  const auto planes = ten_frames();
   FocusCurveFitOptions o;
-  o.kernel = kernel;
-  o.solver = solver;
+  o.kernel = static_cast<FocusCurveKernel>(state.range(0));
+  o.solver = static_cast<FocusCurveSolver>(state.range(1));
   o.fixed_width_px = 2.5;
-  const FocusCurveFitter fitter(TwoLensOptics(), planes, o);
-  const auto maps = synthetic_sweep(planes, kernel);
-  std::vector<std::vector<double>> curves(4096, std::vector<double>(planes.size()));
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    for (std::size_t k = 0; k < planes.size(); ++k) curves[i][k] = maps[k].at<float>(static_cast<int>(i / 320), static_cast<int>(i % 320));
-  }
-  std::size_t i = 0, accepted = 0, iterations = 0;
-  for (auto _ : state) {
-    const FocusCurveFit f = fitter.fit(curves[i++ % curves.size()]);
-    accepted += f.accepted;
-    iterations += static_cast<std::size_t>(f.iterations);
-    benchmark::DoNotOptimize(f);
-  }
-  state.SetLabel(focus_curve_kernel_name(kernel) + (solver == FocusCurveSolver::projected ? ", projected" : ", full"));
-  state.counters["accepted"] = static_cast<double>(accepted) / static_cast<double>(state.iterations());
-  state.counters["lm_iterations"] = static_cast<double>(iterations) / static_cast<double>(state.iterations());
+  fit_curves(state, o, focus_curve_kernel_name(o.kernel) + (o.solver == FocusCurveSolver::projected ? ", projected" : ", full"));
 }
 BENCHMARK(BM_FitOneCurveFixedWidth)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
     ->Unit(benchmark::kMicrosecond);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "core_actions.hpp"
+
 namespace focusdepth {
 namespace {
 
@@ -38,10 +40,7 @@ std::vector<Kind> kinds(const Actions& a) {
   return k;
 }
 
-const AcquisitionAction* find(const Actions& a, Kind k) {
-  auto it = std::find_if(a.begin(), a.end(), [k](const AcquisitionAction& x) { return x.kind == k; });
-  return it == a.end() ? nullptr : &*it;
-}
+using testing::find;
 
 std::vector<const AcquisitionAction*> all(const Actions& a, Kind k) {
   std::vector<const AcquisitionAction*> v;

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "acquisition_core.hpp"
+#include "core_actions.hpp"
 
 namespace focusdepth {
 namespace {
@@ -14,14 +15,8 @@ using Clock = AcquisitionCore::Clock;
 using Kind = AcquisitionAction::Kind;
 using std::chrono::milliseconds;
 
-bool has(const AcquisitionCore::Actions& a, Kind k) {
-  return std::any_of(a.begin(), a.end(), [k](const AcquisitionAction& x) { return x.kind == k; });
-}
-
-const AcquisitionAction* find(const AcquisitionCore::Actions& a, Kind k) {
-  auto it = std::find_if(a.begin(), a.end(), [k](const AcquisitionAction& x) { return x.kind == k; });
-  return it == a.end() ? nullptr : &*it;
-}
+using testing::find;
+using testing::has;
 
 AcquisitionParams params() {
   AcquisitionParams p;

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "acquisition_core.hpp"
+#include "core_actions.hpp"
 
 namespace focusdepth {
 namespace {
@@ -13,9 +14,7 @@ using Clock = AcquisitionCore::Clock;
 using Kind = AcquisitionAction::Kind;
 using std::chrono::milliseconds;
 
-bool has(const AcquisitionCore::Actions& a, Kind k) {
-  return std::any_of(a.begin(), a.end(), [k](const AcquisitionAction& x) { return x.kind == k; });
-}
+using testing::has;
 
 TEST(AcquisitionLensPause, LostLensPausesSweepsAndTheyResumeWhenItIsBack) {
   AcquisitionParams p;
