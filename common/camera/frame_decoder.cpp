@@ -48,6 +48,42 @@ void check_finite(const cv::Mat& image) {
   }
 }
 
+// PFNC MonoNp: pixel i is bits [i·N, i·N + N) of the little-endian bit stream. For N = 10 or 12 a pixel starts at
+// bit 0, 2, 4 or 6 of a byte and so always spans exactly two bytes, both inside a frame of ceil(n·N/8) bytes.
+void unpack_lsb_first(const std::uint8_t* data, int bits, std::uint16_t* out, std::size_t pixels) {
+  const unsigned mask = (1u << bits) - 1u;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const std::size_t bit = i * static_cast<std::size_t>(bits);
+    const std::uint8_t* b = data + bit / 8;
+    out[i] = static_cast<std::uint16_t>(((b[0] | (b[1] << 8)) >> (bit % 8)) & mask);
+  }
+}
+
+// GigE Vision MonoNPacked: per 3 bytes, b0 and b2 hold the high 8 bits of p0 and p1, b1 their low N-8 bits in its low
+// and high nibble. An odd last pixel has its b0 and b1 only.
+void unpack_gige_packed(const std::uint8_t* data, int bits, std::uint16_t* out, std::size_t pixels) {
+  const int low = bits - 8;
+  const unsigned mask = (1u << low) - 1u;
+  for (std::size_t i = 0; i < pixels; i += 2) {
+    const std::uint8_t* b = data + i / 2 * 3;
+    out[i] = static_cast<std::uint16_t>((b[0] << low) | (b[1] & mask));
+    if (i + 1 < pixels) out[i + 1] = static_cast<std::uint16_t>((b[2] << low) | ((b[1] >> 4) & mask));
+  }
+}
+
+cv::Mat unpack(PixelEncoding e, int rows, int cols, const std::uint8_t* data) {
+  cv::Mat image(rows, cols, CV_16UC1);  // continuous: the frame's pixels are one bit stream, rows not padded
+  const std::size_t pixels = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  auto* out = image.ptr<std::uint16_t>();
+  const int bits = significant_bits(e);
+  if (e == PixelEncoding::mono10p || e == PixelEncoding::mono12p) {
+    unpack_lsb_first(data, bits, out, pixels);
+  } else {
+    unpack_gige_packed(data, bits, out, pixels);
+  }
+  return image;
+}
+
 }  // namespace
 
 PixelEncoding encoding_of_image(const cv::Mat& image) {
@@ -62,7 +98,7 @@ PixelEncoding encoding_of_image(const cv::Mat& image) {
 }
 
 std::size_t frame_size_bytes(PixelEncoding encoding, std::uint32_t width, std::uint32_t height) {
-  const std::size_t bpp = bytes_per_pixel(encoding);  // throws on a value outside the enum
+  const int wire_bits = wire_bits_per_pixel(encoding);  // throws on a value outside the enum
   if (width == 0 || height == 0) {
     throw InputError("frame: zero dimension " + std::to_string(width) + "x" + std::to_string(height));
   }
@@ -70,7 +106,8 @@ std::size_t frame_size_bytes(PixelEncoding encoding, std::uint32_t width, std::u
     throw InputError("frame: dimension " + std::to_string(width) + "x" + std::to_string(height) + " exceeds " +
                      std::to_string(kMaxFrameSide) + " pixels a side");
   }
-  return static_cast<std::size_t>(width) * height * bpp;
+  const std::size_t bits = static_cast<std::size_t>(width) * height * static_cast<std::size_t>(wire_bits);
+  return (bits + 7) / 8;  // a packed frame's last byte may be partly padding
 }
 
 cv::Mat decode_frame(PixelEncoding encoding, std::uint32_t width, std::uint32_t height, const std::uint8_t* data,
@@ -97,6 +134,7 @@ cv::Mat decode_frame(PixelEncoding encoding, std::uint32_t width, std::uint32_t 
     cv::cvtColor(cv::Mat(rows, cols, CV_8UC1, pixels), gray, opencv_bayer_to_gray(encoding));
     return gray;
   }
+  if (is_packed(encoding)) return unpack(encoding, rows, cols, data);  // a sample cannot exceed its bits
   const std::size_t bpp = bytes_per_pixel(encoding);
   if (bpp == 1) return cv::Mat(rows, cols, CV_8UC1, pixels);
   // Wider samples are little-endian on the wire (GenICam PFNC, CDR octets) and in this host's memory.

@@ -60,7 +60,7 @@ brake_monitor:
 
 camera:                              # the camera acquisition drives through Aravis; here fake_camera serves it
   device: 127.0.0.1                  # an IP address is opened directly (no discovery broadcast); or an Aravis id
-  pixel_format: MONO8                # MONO8 | MONO10 | MONO12 | MONO16 | BAYER_RG8 | BAYER_GR8 | BAYER_GB8 | BAYER_BG8
+  pixel_format: MONO8                # MONO8 | MONO10 | MONO12 | MONO16 | MONO10P | MONO12P | MONO10_PACKED | MONO12_PACKED | BAYER_RG8 | BAYER_GR8 | BAYER_GB8 | BAYER_BG8
   width: 640
   height: 480
   exposure_us: 1000

@@ -33,6 +33,8 @@ void BM_DecodeFrame(benchmark::State& state, PixelEncoding e) {
 BENCHMARK_CAPTURE(BM_DecodeFrame, mono8_view, PixelEncoding::mono8);
 BENCHMARK_CAPTURE(BM_DecodeFrame, mono12_bit_check, PixelEncoding::mono12);
 BENCHMARK_CAPTURE(BM_DecodeFrame, mono16_view, PixelEncoding::mono16);
+BENCHMARK_CAPTURE(BM_DecodeFrame, mono10p_unpack, PixelEncoding::mono10p);
+BENCHMARK_CAPTURE(BM_DecodeFrame, mono12_packed_unpack, PixelEncoding::mono12_packed);
 BENCHMARK_CAPTURE(BM_DecodeFrame, bayer_rg8_luminance, PixelEncoding::bayer_rg8);
 
 }  // namespace

@@ -180,5 +180,97 @@ TEST(FrameDecoder, FrameSizeBytes) {
   EXPECT_THROW(frame_size_bytes(PixelEncoding::mono8, 0, 480), InputError);
 }
 
+// Packed formats, from byte fixtures packed by hand after the layouts in pixel_encoding.hpp (PFNC; GigE Vision).
+std::vector<std::uint16_t> decoded(PixelEncoding e, std::uint32_t w, std::uint32_t h, const std::vector<std::uint8_t>& b) {
+  const cv::Mat m = decode_frame(e, w, h, b.data(), b.size());
+  EXPECT_EQ(m.type(), CV_16UC1);
+  EXPECT_EQ(m.size(), cv::Size(static_cast<int>(w), static_cast<int>(h)));
+  return {m.begin<std::uint16_t>(), m.end<std::uint16_t>()};
+}
+
+TEST(PixelEncoding, PackedFormatsAreNamedAndSized) {
+  EXPECT_EQ(parse_pixel_encoding("MONO10P"), PixelEncoding::mono10p);
+  EXPECT_EQ(parse_pixel_encoding("Mono12p"), PixelEncoding::mono12p);
+  EXPECT_EQ(parse_pixel_encoding("MONO10_PACKED"), PixelEncoding::mono10_packed);
+  EXPECT_EQ(parse_pixel_encoding("Mono12Packed"), PixelEncoding::mono12_packed);
+  EXPECT_EQ(genicam_pixel_format(PixelEncoding::mono10_packed), "Mono10Packed");
+  EXPECT_TRUE(is_packed(PixelEncoding::mono10_packed));
+  EXPECT_FALSE(is_packed(PixelEncoding::mono10));
+  EXPECT_EQ(wire_bits_per_pixel(PixelEncoding::mono10p), 10);
+  EXPECT_EQ(wire_bits_per_pixel(PixelEncoding::mono10_packed), 12);  // 2 pixels in 3 bytes
+  EXPECT_EQ(significant_bits(PixelEncoding::mono10_packed), 10);
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono10p, 640, 480), 384000u);
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono12p, 640, 480), 460800u);
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono10p, 5, 1), 7u);        // 50 bits
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono12_packed, 3, 1), 5u);  // a pair and a lone pixel's 2 bytes
+  EXPECT_EQ(frame_size_bytes(PixelEncoding::mono12p, 3, 2), 9u);        // no row padding: 6 pixels, 72 bits
+}
+
+TEST(FrameDecoder, Mono10pUnpacksFourPixelsFromFiveBytes) {
+  // 0, 1023, 0x155, 0x2aa | 0x301: one whole 5-byte group and a lone pixel in 2 more bytes (width 5).
+  const std::vector<std::uint8_t> bytes = {0x00, 0xfc, 0x5f, 0x95, 0xaa, 0x01, 0x03};
+  EXPECT_EQ(decoded(PixelEncoding::mono10p, 5, 1, bytes), (std::vector<std::uint16_t>{0, 1023, 0x155, 0x2aa, 0x301}));
+}
+
+TEST(FrameDecoder, Mono12pUnpacksTwoPixelsFromThreeBytes) {
+  // 0, 4095 | 0xabc (width 3: the lone pixel's 12 bits in 2 bytes).
+  const std::vector<std::uint8_t> bytes = {0x00, 0xf0, 0xff, 0xbc, 0x0a};
+  EXPECT_EQ(decoded(PixelEncoding::mono12p, 3, 1, bytes), (std::vector<std::uint16_t>{0, 4095, 0xabc}));
+}
+
+TEST(FrameDecoder, GigEMono12PackedHasTheHighBitsInTheOuterBytes) {
+  // 0, 4095 | 0xabc: b0 = p0[11:4], b1 = p1[3:0] p0[3:0], b2 = p1[11:4]; the lone pixel is b0, b1.
+  const std::vector<std::uint8_t> bytes = {0x00, 0xf0, 0xff, 0xab, 0x0c};
+  EXPECT_EQ(decoded(PixelEncoding::mono12_packed, 3, 1, bytes), (std::vector<std::uint16_t>{0, 4095, 0xabc}));
+  // The same bytes read as PFNC Mono12p are other values: the two layouts are not confused.
+  EXPECT_NE(decoded(PixelEncoding::mono12p, 3, 1, bytes), (std::vector<std::uint16_t>{0, 4095, 0xabc}));
+}
+
+TEST(FrameDecoder, GigEMono10PackedHasTheLowBitsInBits1to0And5to4) {
+  // 0, 1023 | 0x2a5; b1's bits 3..2 and 7..6 are unused and ignored.
+  const std::vector<std::uint8_t> bytes = {0x00, 0xfc, 0xff, 0xa9, 0x0d};
+  EXPECT_EQ(decoded(PixelEncoding::mono10_packed, 3, 1, bytes), (std::vector<std::uint16_t>{0, 1023, 0x2a5}));
+}
+
+// Rows are not padded: in a 3x2 Mono12p frame the second 3-byte group holds the last pixel of row 0 and the first
+// of row 1; in a 3x3 Mono10p frame the 5-byte groups straddle rows likewise.
+TEST(FrameDecoder, PackedGroupsStraddleRows) {
+  const std::vector<std::uint8_t> p12 = {0x01, 0x20, 0x00, 0x03, 0x40, 0x00, 0x05, 0x60, 0x00};  // 1..6
+  const cv::Mat m12 = decode_frame(PixelEncoding::mono12p, 3, 2, p12.data(), p12.size());
+  EXPECT_EQ(m12.at<std::uint16_t>(0, 2), 3);
+  EXPECT_EQ(m12.at<std::uint16_t>(1, 0), 4);
+  EXPECT_EQ(m12.at<std::uint16_t>(1, 2), 6);
+  // Mono10p 3x3 = 9 pixels, 90 bits, 12 bytes; all 1023 but pixel (x=0, y=1), the 4th, which is 0 (bits 30..39).
+  std::vector<std::uint8_t> p10(12, 0xff);
+  p10[3] = 0x3f;  // bits 30, 31 clear
+  p10[4] = 0x00;  // bits 32..39 clear
+  p10[11] = 0x03; // bits 88, 89 are the last pixel's; the rest of the byte is padding
+  const cv::Mat m10 = decode_frame(PixelEncoding::mono10p, 3, 3, p10.data(), p10.size());
+  EXPECT_EQ(m10.at<std::uint16_t>(0, 2), 1023);
+  EXPECT_EQ(m10.at<std::uint16_t>(1, 0), 0);
+  EXPECT_EQ(m10.at<std::uint16_t>(1, 1), 1023);
+  EXPECT_EQ(m10.at<std::uint16_t>(2, 2), 1023);
+}
+
+TEST(FrameDecoder, PackedFrameOfWrongSizeNamesFormatAndSizes) {
+  const std::vector<std::uint8_t> bytes(8, 0);
+  EXPECT_EQ(error_of(PixelEncoding::mono12p, 3, 1, bytes.data(), 4),
+            "frame: 4 bytes of pixels, but 3x1 MONO12P needs 5");
+  EXPECT_EQ(error_of(PixelEncoding::mono12p, 3, 1, bytes.data(), 6),
+            "frame: 6 bytes of pixels, but 3x1 MONO12P needs 5");
+  EXPECT_EQ(error_of(PixelEncoding::mono10p, 5, 1, bytes.data(), 8),
+            "frame: 8 bytes of pixels, but 5x1 MONO10P needs 7");
+  // An unpacked-sized buffer (2 bytes a pixel) is not mistaken for a packed frame.
+  EXPECT_EQ(error_of(PixelEncoding::mono10_packed, 2, 2, bytes.data(), 8),
+            "frame: 8 bytes of pixels, but 2x2 MONO10_PACKED needs 6");
+  EXPECT_EQ(error_of(PixelEncoding::mono12_packed, 2, 1, bytes.data(), 2),
+            "frame: 2 bytes of pixels, but 2x1 MONO12_PACKED needs 3");
+}
+
+TEST(FrameDecoder, PackedFrameIsCarriedOnAsItsSixteenBitContainer) {
+  const std::vector<std::uint8_t> bytes = {0x00, 0xf0, 0xff};
+  EXPECT_EQ(encoding_of_image(decode_frame(PixelEncoding::mono12p, 2, 1, bytes.data(), 3)), PixelEncoding::mono16);
+}
+
 }  // namespace
 }  // namespace focusdepth
