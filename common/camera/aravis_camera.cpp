@@ -23,6 +23,22 @@ void check(GError* error, const std::string& device, const std::string& what) {
 
 std::string or_empty(const char* s) { return s ? s : ""; }
 
+// "serial:XXXX" → the Aravis id of the discovered camera with that serial; any other device string as it is.
+std::string aravis_device_id(const std::string& device) {
+  const std::string serial = device_serial(device);
+  if (serial.empty()) return device;
+  arv_update_device_list();
+  std::string seen;
+  for (unsigned int i = 0; i < arv_get_n_devices(); ++i) {
+    const std::string id = or_empty(arv_get_device_id(i));
+    const std::string nbr = or_empty(arv_get_device_serial_nbr(i));
+    if (nbr == serial) return id;
+    seen += (seen.empty() ? "" : ", ") + id + " (serial " + nbr + ", " + or_empty(arv_get_device_address(i)) + ")";
+  }
+  throw CameraError("camera " + device + ": no camera with serial " + serial + " found; discovery saw " +
+                    (seen.empty() ? std::string("none") : seen));
+}
+
 }  // namespace
 
 cv::Mat GrabbedFrame::image() const { return decode_frame(encoding, width, height, pixels.data(), pixels.size()); }
@@ -94,15 +110,7 @@ struct AravisCamera::Impl {
     const char* format = genicam_pixel_format(settings.pixel_format).data();
     arv_camera_set_pixel_format_from_string(camera, format, &e);
     check(e, dev(), std::string("set PixelFormat ") + format);
-    arv_camera_set_region(camera, 0, 0, settings.width, settings.height, &e);
-    check(e, dev(), "set region " + std::to_string(settings.width) + "x" + std::to_string(settings.height));
-    int x = 0, y = 0, w = 0, h = 0;
-    arv_camera_get_region(camera, &x, &y, &w, &h, &e);
-    check(e, dev(), "read region back");
-    if (w != settings.width || h != settings.height) {
-      throw CameraError("camera " + dev() + ": asked for " + std::to_string(settings.width) + "x" +
-                        std::to_string(settings.height) + ", camera set " + std::to_string(w) + "x" + std::to_string(h));
-    }
+    configure_binning_and_region();
     if (arv_camera_is_exposure_time_available(camera, nullptr)) {
       arv_camera_set_exposure_time(camera, settings.exposure_us, &e);
       check(e, dev(), "set ExposureTime " + std::to_string(settings.exposure_us) + " us");
@@ -121,6 +129,15 @@ struct AravisCamera::Impl {
       }
       arv_camera_set_trigger(camera, "Software", &e);
       check(e, dev(), "set TriggerSource Software");
+    } else if (settings.trigger == TriggerMode::hardware) {
+      // TriggerSelector FrameStart, TriggerMode On, TriggerSource = the line.
+      arv_camera_set_trigger(camera, settings.trigger_source.c_str(), &e);
+      check(e, dev(), "set TriggerSource " + settings.trigger_source);
+      if (settings.trigger_rising_edge) {
+        const char* edge = *settings.trigger_rising_edge ? "RisingEdge" : "FallingEdge";
+        arv_camera_set_string(camera, "TriggerActivation", edge, &e);
+        check(e, dev(), std::string("set TriggerActivation ") + edge);
+      }
     } else {
       arv_camera_clear_triggers(camera, &e);
       check(e, dev(), "clear triggers (free run)");
@@ -146,6 +163,39 @@ struct AravisCamera::Impl {
     // USB3 Vision block ids are 64 bit; GigE Vision 1.x ids (and Aravis' fakes, which start at 65000 to catch
     // wrap bugs) are 16 bit.
     if (!arv_camera_is_uv_device(camera)) sequence = FrameSequenceMonitor(65536);
+  }
+
+  // Binning first: the region's bounds are in binned pixels, so a region valid at binning 1 may not be at binning 2.
+  void configure_binning_and_region() {
+    GError* e = nullptr;
+    const int bx = settings.binning_x, by = settings.binning_y;
+    const std::string binning = std::to_string(bx) + "x" + std::to_string(by);
+    if (arv_camera_is_binning_available(camera, nullptr)) {
+      arv_camera_set_binning(camera, bx, by, &e);
+      check(e, dev(), "set binning " + binning);
+    } else if (bx != 1 || by != 1) {
+      throw CameraError("camera " + dev() + ": binning " + binning + " asked, camera has no binning");
+    }
+    int sensor_w = 0, sensor_h = 0;
+    arv_camera_get_sensor_size(camera, &sensor_w, &sensor_h, &e);
+    check(e, dev(), "read the sensor size");
+    const int max_w = sensor_w / bx, max_h = sensor_h / by;
+    const std::string region = std::to_string(settings.width) + "x" + std::to_string(settings.height) + " at (" +
+                               std::to_string(settings.offset_x) + "," + std::to_string(settings.offset_y) + ")";
+    if (settings.offset_x + settings.width > max_w || settings.offset_y + settings.height > max_h) {
+      throw CameraError("camera " + dev() + ": region " + region + " does not fit the sensor " +
+                        std::to_string(sensor_w) + "x" + std::to_string(sensor_h) + " (" + std::to_string(max_w) +
+                        "x" + std::to_string(max_h) + " at binning " + binning + ")");
+    }
+    arv_camera_set_region(camera, settings.offset_x, settings.offset_y, settings.width, settings.height, &e);
+    check(e, dev(), "set region " + region);
+    int x = 0, y = 0, w = 0, h = 0;
+    arv_camera_get_region(camera, &x, &y, &w, &h, &e);
+    check(e, dev(), "read region back");
+    if (x != settings.offset_x || y != settings.offset_y || w != settings.width || h != settings.height) {
+      throw CameraError("camera " + dev() + ": asked for region " + region + ", camera set " + std::to_string(w) +
+                        "x" + std::to_string(h) + " at (" + std::to_string(x) + "," + std::to_string(y) + ")");
+    }
   }
 
   // The packet size bounds the datagrams the camera sends: too large for the path and every frame is lost, too small
@@ -207,7 +257,8 @@ struct AravisCamera::Impl {
 AravisCamera::AravisCamera(const CameraSettings& settings) : impl_(std::make_unique<Impl>()) {
   impl_->settings = settings;
   GError* e = nullptr;
-  impl_->camera = arv_camera_new(settings.device.c_str(), &e);
+  const std::string id = aravis_device_id(settings.device);
+  impl_->camera = arv_camera_new(id.c_str(), &e);
   if (e != nullptr || impl_->camera == nullptr) {
     if (impl_->camera) g_object_unref(impl_->camera);
     impl_->camera = nullptr;
@@ -245,11 +296,17 @@ CameraInfo AravisCamera::info() const {
   i.device_id = or_empty(arv_camera_get_device_id(c, nullptr));
   arv_camera_get_sensor_size(c, &i.sensor_width, &i.sensor_height, nullptr);
   i.pixel_format = or_empty(arv_camera_get_pixel_format_as_string(c, nullptr));
-  int x = 0, y = 0;
-  arv_camera_get_region(c, &x, &y, &i.width, &i.height, nullptr);
+  arv_camera_get_region(c, &i.offset_x, &i.offset_y, &i.width, &i.height, nullptr);
+  if (arv_camera_is_binning_available(c, nullptr)) arv_camera_get_binning(c, &i.binning_x, &i.binning_y, nullptr);
   if (arv_camera_is_exposure_time_available(c, nullptr)) i.exposure_us = arv_camera_get_exposure_time(c, nullptr);
   if (arv_camera_is_frame_rate_available(c, nullptr)) i.frame_rate_hz = arv_camera_get_frame_rate(c, nullptr);
   i.trigger = std::string(trigger_mode_name(impl_->settings.trigger));
+  if (impl_->settings.trigger != TriggerMode::free_run) {
+    i.trigger_source = or_empty(arv_camera_get_string(c, "TriggerSource", nullptr));
+  }
+  if (impl_->settings.trigger == TriggerMode::hardware) {
+    i.trigger_activation = or_empty(arv_camera_get_string(c, "TriggerActivation", nullptr));
+  }
   i.gige = impl_->gige;
   i.packet_size = impl_->packet_size;
   i.packet_resend = impl_->gige && impl_->settings.packet_resend;

@@ -46,8 +46,12 @@ struct CameraInfo {
   int sensor_width = 0, sensor_height = 0;
   std::string pixel_format;  // as the camera reports it (GenICam name)
   int width = 0, height = 0;
+  int offset_x = 0, offset_y = 0;
+  int binning_x = 1, binning_y = 1;  // 1x1 also for a camera without binning
   double exposure_us = 0, frame_rate_hz = 0;
-  std::string trigger;
+  std::string trigger;             // trigger_mode_name
+  std::string trigger_source;      // the camera's TriggerSource (software, hardware); empty for free_run
+  std::string trigger_activation;  // the camera's TriggerActivation (hardware); else empty
   bool gige = false;      // a GigE Vision device (the packet settings below apply)
   int packet_size = 0;    // GigE: bytes per stream packet in use (configured or negotiated); else 0
   bool packet_resend = false;  // GigE: missing packets are asked for again
@@ -55,7 +59,8 @@ struct CameraInfo {
 
 class AravisCamera {
  public:
-  // Opens settings.device and applies pixel format, region, exposure, gain, frame rate, trigger mode and, for a GigE
+  // Opens settings.device ("serial:XXXX" by discovery) and applies pixel format, binning, region (offset and size),
+  // exposure, gain, frame rate, trigger (software, free run, or a hardware line) and, for a GigE
   // Vision device, the packet size (arv_camera_gv_set_packet_size, or arv_camera_gv_auto_packet_size when none is
   // configured).
   // Throws CameraError naming the device and the feature that failed.

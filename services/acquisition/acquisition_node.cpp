@@ -244,7 +244,8 @@ GrabResult AcquisitionNode::trigger_and_grab(const AcquisitionAction& a) {
   if (!camera_) return result;
   try {
     camera_->flush();  // a stale frame must not pass for this plane's
-    camera_->software_trigger();
+    // A hardware trigger: the external line fires; the first frame after the flush is the settled lens's.
+    if (config_.camera.trigger == TriggerMode::software) camera_->software_trigger();
     const auto frame = camera_->grab();
     if (!frame) return result;
     const FocalPlane& plane = config_.plan.planes[static_cast<std::size_t>(a.plane_index - 1)];

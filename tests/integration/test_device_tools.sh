@@ -5,7 +5,9 @@
 #                     → exit 2 with one message naming the device;
 #   focusdepth camera against Aravis' fake GigE Vision camera (arv-fake-gv-camera-0.8 -i 127.0.0.1): info, grab of
 #                     software-triggered and free-running frames into frames + sweep.yaml that `focusdepth depth`
-#                     reads; too few frames and an absent camera → exit 2 and no output folder.
+#                     reads; ROI offset + binning 2, open by serial:ARV01, hardware trigger on Line0 (and the
+#                     fake's refusal of Line1 / FallingEdge); too few frames and an absent camera → exit 2 and no
+#                     output folder.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 
@@ -112,6 +114,42 @@ PY
 expect_fail few_frames "grab N: '2' is not a number of frames in 3\.\.100000" \
   "$FD" camera --id 127.0.0.1 grab 2 -o "$FD_TMP/few"
 [[ ! -e $FD_TMP/few ]] || fd_fail "few_frames left an output folder"
+
+# Region offset and binning (the fake has BinningHorizontal/Vertical 1..16 and a 2048x2048 sensor), read back by info.
+roi=(--offset-x 100 --offset-y 50 --binning-x 2 --binning-y 2 --width 256 --height 128)
+"$FD" camera --id 127.0.0.1 "${roi[@]}" info >"$FD_TMP/roi_info" 2>&1 || fd_fail "info with ROI: $(cat "$FD_TMP/roi_info")"
+grep -Eq "region +256x128 at \(100,50\)" "$FD_TMP/roi_info" || fd_fail "info: ROI offset: $(cat "$FD_TMP/roi_info")"
+grep -Eq "binning +2x2" "$FD_TMP/roi_info" || fd_fail "info: binning: $(cat "$FD_TMP/roi_info")"
+grep -Eq "trigger +software \(source Software\)" "$FD_TMP/roi_info" || fd_fail "info: trigger source"
+"$FD" camera --id 127.0.0.1 "${roi[@]}" grab 3 -o "$FD_TMP/grab_roi" >"$FD_TMP/grab_roi.log" 2>&1 ||
+  fd_fail "grab with ROI and binning 2: $(cat "$FD_TMP/grab_roi.log")"
+/usr/bin/python3 - "$FD_TMP/grab_roi" <<'PY' || fd_fail "ROI frames wrong"
+import sys, cv2
+for i in (1, 2, 3):
+    img = cv2.imread(f"{sys.argv[1]}/frame_{i:03d}.png", cv2.IMREAD_UNCHANGED)
+    assert img is not None and img.shape == (128, 256), None if img is None else img.shape
+PY
+expect_fail roi_outside "region 600x480 at \(1500,0\) does not fit the sensor 2048x2048 \(1024x1024 at binning 2x2\)" \
+  "$FD" camera --id 127.0.0.1 --binning-x 2 --binning-y 2 --offset-x 1500 --width 600 info
+# Open by serial: discovery (broadcast; only loopback here) finds the fake's id; an unknown serial lists what was seen.
+"$FD" camera --id serial:ARV01 info >"$FD_TMP/serial_info" 2>&1 || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
+grep -Eq "serial +ARV01" "$FD_TMP/serial_info" || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
+expect_fail no_serial "no camera with serial NOPE found; discovery saw .*serial ARV01, 127\.0\.0\.1" \
+  "$FD" camera --id serial:NOPE info
+# Hardware trigger: the fake's TriggerSource offers Software and Line0 only, TriggerActivation RisingEdge only.
+"$FD" camera --id 127.0.0.1 --trigger hardware --trigger-activation rising info >"$FD_TMP/hw_info" 2>&1 ||
+  fd_fail "hardware trigger Line0: $(cat "$FD_TMP/hw_info")"
+grep -Eq "trigger +hardware \(source Line0\) \(activation RisingEdge\)" "$FD_TMP/hw_info" ||
+  fd_fail "info: hardware trigger: $(cat "$FD_TMP/hw_info")"
+# No line fires on the fake: TriggerMode On took effect when no frame comes (a free-running camera would send some).
+expect_fail hw_no_edge "frame 1 of 3 did not come within 500 ms" \
+  "$FD" camera --id 127.0.0.1 --trigger hardware --timeout-ms 500 grab 3 -o "$FD_TMP/hw_none"
+expect_fail hw_line1 "set TriggerSource Line1: .*'Line1' not an entry" \
+  "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-source Line1 info
+expect_fail hw_falling "set TriggerActivation FallingEdge" \
+  "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-activation falling info
+expect_fail source_without_hw "--trigger-source and --trigger-activation need --trigger hardware" \
+  "$FD" camera --id 127.0.0.1 --trigger-source Line0 info
 fd_stop arv || true  # Aravis' tool has no SIGTERM handler: 143 is its normal end
 expect_fail no_camera "camera 127\.0\.0\.1: " "$FD" camera --id 127.0.0.1 --timeout-ms 500 grab 3 -o "$FD_TMP/none"
 [[ ! -e $FD_TMP/none ]] || fd_fail "an absent camera left an output folder"

@@ -25,14 +25,19 @@ const char* const kUsage =
     "              (8-bit, or 16-bit for MONO10/12/16) with DIR/sweep.yaml (no focus distances: no lens moved);\n"
     "              prints each frame's id and timestamps and the stream counters. DIR appears whole or not at all.\n\n"
     "options:\n"
-    "  --id ID                  an IP address (opened directly, no discovery broadcast) or an Aravis device id\n"
+    "  --id ID                  an IP address (opened directly, no discovery broadcast), an Aravis device id or\n"
+    "                           serial:XXXX (discovery, the camera with that serial number)\n"
     "  -o DIR                   output folder for grab\n"
     "  --pixel-format F         MONO8 (default) | MONO10 | MONO12 | MONO16 | ..._PACKED | BAYER_RG8 | ...\n"
-    "  --width W --height H     region from the sensor's top-left corner (default 640x480)\n"
+    "  --width W --height H     region size (default 640x480), in binned pixels\n"
+    "  --offset-x X --offset-y Y  region origin on the sensor (default 0,0)\n"
+    "  --binning-x B --binning-y B  sensor pixels per image pixel, 1..16 (default 1)\n"
     "  --exposure-us US         exposure time (default 1000)\n"
     "  --gain-db DB             gain (default 0)\n"
     "  --frame-rate HZ          acquisition frame rate (needed for free_run)\n"
-    "  --trigger T              software (default) | free_run\n"
+    "  --trigger T              software (default) | free_run | hardware (an input line fires each frame)\n"
+    "  --trigger-source LINE    hardware: the GenICam TriggerSource (default Line0)\n"
+    "  --trigger-activation E   hardware: rising | falling (default: the camera's)\n"
     "  --timeout-ms MS          a frame not here in this time is an error (default 1000)\n";
 
 CameraSettings settings_from(const CommandLine& cl) {
@@ -41,11 +46,24 @@ CameraSettings settings_from(const CommandLine& cl) {
   if (const auto f = cl.value("--pixel-format")) s.pixel_format = parse_pixel_encoding(*f);
   s.width = cl.int_value("--width", s.width, 1, 65535);
   s.height = cl.int_value("--height", s.height, 1, 65535);
+  s.offset_x = cl.int_value("--offset-x", s.offset_x, 0, 65535);
+  s.offset_y = cl.int_value("--offset-y", s.offset_y, 0, 65535);
+  s.binning_x = cl.int_value("--binning-x", s.binning_x, 1, 16);
+  s.binning_y = cl.int_value("--binning-y", s.binning_y, 1, 16);
   s.exposure_us = cl.double_value("--exposure-us", s.exposure_us, 1.0, 1e7);
   s.gain_db = cl.double_value("--gain-db", s.gain_db, -100.0, 100.0);
   if (cl.value("--frame-rate")) s.frame_rate_hz = cl.double_value("--frame-rate", 0.0, 0.01, 1e6);
-  s.trigger = cl.choice("--trigger", {"software", "free_run"}, "software") == "software" ? TriggerMode::software
-                                                                                         : TriggerMode::free_run;
+  const std::string trigger = cl.choice("--trigger", {"software", "free_run", "hardware"}, "software");
+  s.trigger = trigger == "software" ? TriggerMode::software
+              : trigger == "free_run" ? TriggerMode::free_run
+                                      : TriggerMode::hardware;
+  if (s.trigger != TriggerMode::hardware && (cl.value("--trigger-source") || cl.value("--trigger-activation"))) {
+    throw UsageError("--trigger-source and --trigger-activation need --trigger hardware");
+  }
+  if (const auto src = cl.value("--trigger-source")) s.trigger_source = *src;
+  if (cl.value("--trigger-activation")) {
+    s.trigger_rising_edge = cl.choice("--trigger-activation", {"rising", "falling"}, "rising") == "rising";
+  }
   if (s.trigger == TriggerMode::free_run && !s.frame_rate_hz) throw UsageError("--trigger free_run needs --frame-rate");
   s.timeout_ms = cl.int_value("--timeout-ms", s.timeout_ms, 1, 600000);
   return s;
@@ -91,11 +109,15 @@ int run_info(const CameraSettings& s) {
   std::printf("camera %s\n", s.device.c_str());
   std::printf("  vendor        %s\n  model         %s\n  serial        %s\n  device id     %s\n", i.vendor.c_str(),
               i.model.c_str(), i.serial.c_str(), i.device_id.c_str());
-  std::printf("  sensor        %dx%d\n  region        %dx%d\n  pixel format  %s\n", i.sensor_width, i.sensor_height,
-              i.width, i.height, i.pixel_format.c_str());
+  std::printf("  sensor        %dx%d\n  region        %dx%d at (%d,%d)\n  binning       %dx%d\n  pixel format  %s\n",
+              i.sensor_width, i.sensor_height, i.width, i.height, i.offset_x, i.offset_y, i.binning_x, i.binning_y,
+              i.pixel_format.c_str());
   std::printf("  exposure      %.1f us\n  gain          %.1f dB (requested)\n  frame rate    %.2f Hz\n", i.exposure_us,
               s.gain_db, i.frame_rate_hz);
-  std::printf("  trigger       %s\n  formats      ", i.trigger.c_str());
+  std::printf("  trigger       %s", i.trigger.c_str());
+  if (!i.trigger_source.empty()) std::printf(" (source %s)", i.trigger_source.c_str());
+  if (!i.trigger_activation.empty()) std::printf(" (activation %s)", i.trigger_activation.c_str());
+  std::printf("\n  formats      ");
   for (const auto& f : formats) std::printf(" %s%s", f.c_str(), decodable(f) ? "*" : "");
   std::printf("%s\n", formats.empty() ? " (the camera lists none)" : "");
   return 0;
@@ -141,10 +163,16 @@ int run(const std::vector<std::string>& args) {
                               {"--pixel-format", true},
                               {"--width", true},
                               {"--height", true},
+                              {"--offset-x", true},
+                              {"--offset-y", true},
+                              {"--binning-x", true},
+                              {"--binning-y", true},
                               {"--exposure-us", true},
                               {"--gain-db", true},
                               {"--frame-rate", true},
                               {"--trigger", true},
+                              {"--trigger-source", true},
+                              {"--trigger-activation", true},
                               {"--timeout-ms", true}});
   const auto& p = cl.positional();
   if (p.empty()) throw UsageError("missing action: info or grab N");

@@ -61,12 +61,56 @@ TEST(CameraSettings, GigeStreamAndReopenKeys) {
             std::string::npos);
 }
 
+TEST(CameraSettings, RegionOffsetAndBinning) {
+  CameraSettings d = parse("{}");
+  EXPECT_EQ(d.offset_x, 0);
+  EXPECT_EQ(d.offset_y, 0);
+  EXPECT_EQ(d.binning_x, 1);
+  EXPECT_EQ(d.binning_y, 1);
+  CameraSettings s = parse("offset_x: 16\noffset_y: 8\nbinning_x: 2\nbinning_y: 4\n");
+  EXPECT_EQ(s.offset_x, 16);
+  EXPECT_EQ(s.offset_y, 8);
+  EXPECT_EQ(s.binning_x, 2);
+  EXPECT_EQ(s.binning_y, 4);
+  EXPECT_NE(error_of("offset_x: -1\n").find("offset_x"), std::string::npos);
+  EXPECT_NE(error_of("offset_y: 16384\n").find("offset_y"), std::string::npos);
+  EXPECT_NE(error_of("binning_x: 0\n").find("binning_x"), std::string::npos);
+  EXPECT_NE(error_of("binning_y: 17\n").find("binning_y"), std::string::npos);
+  EXPECT_NE(error_of("binning: 2\n").find("binning"), std::string::npos);  // unknown key
+}
+
+TEST(CameraSettings, HardwareTrigger) {
+  CameraSettings d = parse("trigger: hardware\n");
+  EXPECT_EQ(d.trigger, TriggerMode::hardware);
+  EXPECT_EQ(d.trigger_source, "Line0");
+  EXPECT_FALSE(d.trigger_rising_edge);  // the camera's own activation
+  CameraSettings s = parse("trigger: hardware\ntrigger_source: Line1\ntrigger_activation: falling\n");
+  EXPECT_EQ(s.trigger_source, "Line1");
+  ASSERT_TRUE(s.trigger_rising_edge);
+  EXPECT_FALSE(*s.trigger_rising_edge);
+  EXPECT_TRUE(*parse("trigger: hardware\ntrigger_activation: rising\n").trigger_rising_edge);
+  EXPECT_EQ(trigger_mode_name(TriggerMode::hardware), "hardware");
+  EXPECT_NE(error_of("trigger: hardware\ntrigger_activation: both\n").find("trigger_activation"), std::string::npos);
+  EXPECT_NE(error_of("trigger: hardware\ntrigger_source: 'Line 1'\n").find("trigger_source"), std::string::npos);
+  EXPECT_NE(error_of("trigger: hardware\ntrigger_source: ''\n").find("trigger_source"), std::string::npos);
+  EXPECT_NE(error_of("trigger_source: Line1\n").find("only with trigger: hardware"), std::string::npos);
+  EXPECT_NE(error_of("trigger_activation: rising\n").find("trigger_activation"), std::string::npos);
+}
+
+TEST(CameraSettings, DeviceBySerial) {
+  EXPECT_EQ(parse("device: serial:ARV01\n").device, "serial:ARV01");
+  EXPECT_EQ(device_serial("serial:ARV01"), "ARV01");
+  EXPECT_EQ(device_serial("127.0.0.1"), "");
+  EXPECT_EQ(device_serial("Aravis-Fake-GV01"), "");
+  EXPECT_NE(error_of("device: 'serial:'\n").find("serial number"), std::string::npos);
+}
+
 TEST(CameraSettings, ErrorsNameTheKey) {
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("pixel_format"), std::string::npos);
   EXPECT_NE(error_of("pixel_format: RGB8\n").find("RGB8"), std::string::npos);
   EXPECT_NE(error_of("pixel_format: MONO32F\n").find("not a camera pixel format"), std::string::npos);
   EXPECT_NE(error_of("width: 0\n").find("width"), std::string::npos);
-  EXPECT_NE(error_of("trigger: hardware\n").find("trigger"), std::string::npos);
+  EXPECT_NE(error_of("trigger: external\n").find("trigger"), std::string::npos);
   EXPECT_NE(error_of("trigger: free_run\n").find("free_run needs frame_rate_hz"), std::string::npos);
   EXPECT_NE(error_of("exposure: 5\n").find("exposure"), std::string::npos);  // unknown key
   EXPECT_NE(error_of("device: ''\n").find("device"), std::string::npos);
