@@ -88,6 +88,16 @@ fd_stop() {
 # fd_alive NAME: true while the process runs.
 fd_alive() { local pid; pid=$(fd_pid "$1") && kill -0 "$pid" 2>/dev/null; }
 
+# fd_expect_fail NAME REGEX CMD...: CMD exits 2 and its stderr is one line matching REGEX (a tool's bad-input contract).
+fd_expect_fail() {
+  local name=$1 regex=$2 rc=0; shift 2
+  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" || rc=$?
+  [[ $rc -eq 2 ]] || fd_fail "$name: exit $rc, expected 2: $(cat "$FD_TMP/$name.err")"
+  [[ $(wc -l <"$FD_TMP/$name.err") -eq 1 ]] || fd_fail "$name: not one message: $(cat "$FD_TMP/$name.err")"
+  grep -Eq -- "$regex" "$FD_TMP/$name.err" || fd_fail "$name: message '$(cat "$FD_TMP/$name.err")' !~ $regex"
+  fd_log "$name: $(cat "$FD_TMP/$name.err")"
+}
+
 # fd_local_deployment OUT [SED_ARGS…]: deploy/config/local.yaml copied to OUT with its DDS profile path made
 # absolute (it is relative to deploy/config/), then edited by sed -E with SED_ARGS (e.g. -e 's/…/…/').
 fd_local_deployment() {

@@ -17,16 +17,6 @@ for b in "$FD" "$EMULATOR"; do [[ -x $b ]] || fd_fail "missing $b (build it firs
 command -v arv-fake-gv-camera-0.8 >/dev/null || fd_fail "arv-fake-gv-camera-0.8 (aravis-tools) missing"
 "$FD" --help | grep -q '^  lens ' || fd_fail "focusdepth was built without the device tools"
 
-# expect_fail NAME REGEX CMD...: CMD exits 2 and its stderr is one line matching REGEX.
-expect_fail() {
-  local name=$1 regex=$2 rc=0; shift 2
-  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" || rc=$?
-  [[ $rc -eq 2 ]] || fd_fail "$name: exit $rc, expected 2: $(cat "$FD_TMP/$name.err")"
-  [[ $(wc -l <"$FD_TMP/$name.err") -eq 1 ]] || fd_fail "$name: not one message: $(cat "$FD_TMP/$name.err")"
-  grep -Eq -- "$regex" "$FD_TMP/$name.err" || fd_fail "$name: message '$(cat "$FD_TMP/$name.err")' !~ $regex"
-  fd_log "$name: $(cat "$FD_TMP/$name.err")"
-}
-
 # ---- lens ----
 for firmware in A B; do
   fd_start "emu_$firmware" "$EMULATOR" --firmware "$firmware" --min-dpt 8.3 --max-dpt 20 --serial "EMU0000$firmware"
@@ -58,20 +48,20 @@ for r, w in zip(rows, want):
     assert float(r.group(4)) >= 5.0, r.group(0)  # never faster than the 5 ms settle wait
 PY
 
-  expect_fail "range_$firmware" "^focusdepth lens: lens serial $dev: focal power 25\.0+ dpt outside the lens's range" \
+  fd_expect_fail "range_$firmware" "^focusdepth lens: lens serial $dev: focal power 25\.0+ dpt outside the lens's range" \
     "$FD" lens --device "$dev" set 25
   other=$([[ $firmware == A ]] && echo B || echo A)
-  expect_fail "firmware_$firmware" "lens serial $dev: firmware type $firmware, configured $other" \
+  fd_expect_fail "firmware_$firmware" "lens serial $dev: firmware type $firmware, configured $other" \
     "$FD" lens --device "$dev" --firmware "$other" info
   kill -USR1 "$(fd_pid "emu_$firmware")"  # the device hangs
   sleep 0.2
-  expect_fail "hung_$firmware" "lens serial $dev: handshake 'Start' not answered" \
+  fd_expect_fail "hung_$firmware" "lens serial $dev: handshake 'Start' not answered" \
     "$FD" lens --device "$dev" --timeout-ms 30 get
   fd_stop "emu_$firmware" 5 || fd_fail "lens_emulator did not exit 0"
 done
-expect_fail no_device "lens serial /nonexistent/ttyACM9: cannot open: No such file" \
+fd_expect_fail no_device "lens serial /nonexistent/ttyACM9: cannot open: No such file" \
   "$FD" lens --device /nonexistent/ttyACM9 info
-expect_fail bad_steps "sweep STEPS: '1' is not a whole number of planes" "$FD" lens --device auto sweep 9 10 1
+fd_expect_fail bad_steps "sweep STEPS: '1' is not a whole number of planes" "$FD" lens --device auto sweep 9 10 1
 
 # ---- camera ----
 fd_start arv arv-fake-gv-camera-0.8 -i 127.0.0.1 -s ARV01
@@ -111,7 +101,7 @@ PY
   fd_fail "focusdepth depth on the grabbed sweep: $(cat "$FD_TMP/depth.log")"
 [[ -f $FD_TMP/grab8_depth/depth.tiff ]] || fd_fail "no depth.tiff from the grabbed sweep"
 
-expect_fail few_frames "grab N: '2' is not a number of frames in 3\.\.100000" \
+fd_expect_fail few_frames "grab N: '2' is not a number of frames in 3\.\.100000" \
   "$FD" camera --id 127.0.0.1 grab 2 -o "$FD_TMP/few"
 [[ ! -e $FD_TMP/few ]] || fd_fail "few_frames left an output folder"
 
@@ -129,12 +119,12 @@ for i in (1, 2, 3):
     img = cv2.imread(f"{sys.argv[1]}/frame_{i:03d}.png", cv2.IMREAD_UNCHANGED)
     assert img is not None and img.shape == (128, 256), None if img is None else img.shape
 PY
-expect_fail roi_outside "region 600x480 at \(1500,0\) does not fit the sensor 2048x2048 \(1024x1024 at binning 2x2\)" \
+fd_expect_fail roi_outside "region 600x480 at \(1500,0\) does not fit the sensor 2048x2048 \(1024x1024 at binning 2x2\)" \
   "$FD" camera --id 127.0.0.1 --binning-x 2 --binning-y 2 --offset-x 1500 --width 600 info
 # Open by serial: discovery (broadcast; only loopback here) finds the fake's id; an unknown serial lists what was seen.
 "$FD" camera --id serial:ARV01 info >"$FD_TMP/serial_info" 2>&1 || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
 grep -Eq "serial +ARV01" "$FD_TMP/serial_info" || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
-expect_fail no_serial "no camera with serial NOPE found; discovery saw .*serial ARV01, 127\.0\.0\.1" \
+fd_expect_fail no_serial "no camera with serial NOPE found; discovery saw .*serial ARV01, 127\.0\.0\.1" \
   "$FD" camera --id serial:NOPE info
 # Hardware trigger: the fake's TriggerSource offers Software and Line0 only, TriggerActivation RisingEdge only.
 "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-activation rising info >"$FD_TMP/hw_info" 2>&1 ||
@@ -142,15 +132,15 @@ expect_fail no_serial "no camera with serial NOPE found; discovery saw .*serial 
 grep -Eq "trigger +hardware \(source Line0\) \(activation RisingEdge\)" "$FD_TMP/hw_info" ||
   fd_fail "info: hardware trigger: $(cat "$FD_TMP/hw_info")"
 # No line fires on the fake: TriggerMode On took effect when no frame comes (a free-running camera would send some).
-expect_fail hw_no_edge "frame 1 of 3 did not come within 500 ms" \
+fd_expect_fail hw_no_edge "frame 1 of 3 did not come within 500 ms" \
   "$FD" camera --id 127.0.0.1 --trigger hardware --timeout-ms 500 grab 3 -o "$FD_TMP/hw_none"
-expect_fail hw_line1 "set TriggerSource Line1: .*'Line1' not an entry" \
+fd_expect_fail hw_line1 "set TriggerSource Line1: .*'Line1' not an entry" \
   "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-source Line1 info
-expect_fail hw_falling "set TriggerActivation FallingEdge" \
+fd_expect_fail hw_falling "set TriggerActivation FallingEdge" \
   "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-activation falling info
-expect_fail source_without_hw "--trigger-source and --trigger-activation need --trigger hardware" \
+fd_expect_fail source_without_hw "--trigger-source and --trigger-activation need --trigger hardware" \
   "$FD" camera --id 127.0.0.1 --trigger-source Line0 info
 fd_stop arv || true  # Aravis' tool has no SIGTERM handler: 143 is its normal end
-expect_fail no_camera "camera 127\.0\.0\.1: " "$FD" camera --id 127.0.0.1 --timeout-ms 500 grab 3 -o "$FD_TMP/none"
+fd_expect_fail no_camera "camera 127\.0\.0\.1: " "$FD" camera --id 127.0.0.1 --timeout-ms 500 grab 3 -o "$FD_TMP/none"
 [[ ! -e $FD_TMP/none ]] || fd_fail "an absent camera left an output folder"
 fd_log "PASS"

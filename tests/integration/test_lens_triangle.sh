@@ -11,15 +11,6 @@ EMULATOR=$FD_BUILD/tools/lens_emulator/lens_emulator
 for b in "$FD" "$EMULATOR"; do [[ -x $b ]] || fd_fail "missing $b (build it first)"; done
 "$FD" --help | grep -q '^  lens ' || fd_fail "focusdepth was built without the device tools"
 
-expect_fail() {
-  local name=$1 regex=$2 rc=0; shift 2
-  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" || rc=$?
-  [[ $rc -eq 2 ]] || fd_fail "$name: exit $rc, expected 2: $(cat "$FD_TMP/$name.err")"
-  [[ $(wc -l <"$FD_TMP/$name.err") -eq 1 ]] || fd_fail "$name: not one message: $(cat "$FD_TMP/$name.err")"
-  grep -Eq -- "$regex" "$FD_TMP/$name.err" || fd_fail "$name: message '$(cat "$FD_TMP/$name.err")' !~ $regex"
-  fd_log "$name: $(cat "$FD_TMP/$name.err")"
-}
-
 for firmware in A B; do
   fd_start "emu_$firmware" "$EMULATOR" --firmware "$firmware" --min-dpt 8.3 --max-dpt 20
   dev=$(fd_wait_line "$FD_TMP/emu_$firmware.out" '^/dev/' 5) || fd_fail "emulator printed no device"
@@ -43,10 +34,10 @@ PY
   out=$("$FD" lens --device "$dev" info) || fd_fail "info after triangle failed"
   [[ $out == *"mode          focal power"* ]] || fd_fail "a new session did not bring focal-power mode back: $out"
 
-  expect_fail "tri_range_$firmware" "lens serial $dev: triangle high 25\.0+ dpt outside the lens's range" \
+  fd_expect_fail "tri_range_$firmware" "lens serial $dev: triangle high 25\.0+ dpt outside the lens's range" \
     "$FD" lens --device "$dev" triangle 10 25 100
   fd_stop "emu_$firmware" 5 || fd_fail "lens_emulator did not exit 0"
 done
-expect_fail tri_period "triangle PERIOD_MS: '0' is not a period" "$FD" lens --device auto triangle 10 18 0
-expect_fail tri_order "triangle: LOW 18 must be below HIGH 10" "$FD" lens --device auto triangle 18 10 100
+fd_expect_fail tri_period "triangle PERIOD_MS: '0' is not a period" "$FD" lens --device auto triangle 10 18 0
+fd_expect_fail tri_order "triangle: LOW 18 must be below HIGH 10" "$FD" lens --device auto triangle 18 10 100
 fd_log "PASS"
