@@ -13,13 +13,18 @@ namespace {
 // The first thing wrong with p, as (key, message), or nothing.
 std::optional<std::pair<std::string, std::string>> problem(const FocusMeasureParams& p) {
   if (p.levels < 1 || p.levels > 2) return std::pair{"levels", "must be 1 or 2"};
+  if (p.first_level < 1 || p.first_level > FocusMeasureParams::kMaxFirstLevel)
+    return std::pair{"first_level", "must be 1 to " + std::to_string(FocusMeasureParams::kMaxFirstLevel)};
   if (p.stride < 1) return std::pair{"stride", "must be at least 1"};
   if (p.window < 1) return std::pair{"window", "must be at least 1"};
+  if (p.kind != FocusMeasureKind::vwc && p.first_level != 1)
+    return std::pair{"first_level", "only vwc has wavelet levels (" + focus_measure_kind_name(p.kind) + " does not)"};
   if (p.kind == FocusMeasureKind::vwc) {
     // The deepest level's window must hold at least 2x2 band samples: a one-sample window has zero variance.
-    const int needed = p.levels == 2 ? 8 : 4;
+    const int deepest = p.first_level + p.levels - 1;
+    const int needed = 2 << deepest;
     if (p.window < needed)
-      return std::pair{"window", "vwc with " + std::to_string(p.levels) + " level(s) needs a window of at least " +
+      return std::pair{"window", "vwc down to level " + std::to_string(deepest) + " needs a window of at least " +
                                      std::to_string(needed) + " pixels, got " + std::to_string(p.window)};
   }
   if (!std::isfinite(p.level2_weight) || p.level2_weight < 0)
@@ -53,6 +58,7 @@ FocusMeasureParams FocusMeasureParams::from_yaml(YamlSection& section) {
   p.kind = parse_focus_measure_kind(
       section.choice("measure", {"vwc", "lapm", "teng", "glva"}, focus_measure_kind_name(defaults.kind)));
   p.levels = section.get<int>("levels", defaults.levels, Range<int>{1, 2});
+  p.first_level = section.get<int>("first_level", defaults.first_level, Range<int>{1, FocusMeasureParams::kMaxFirstLevel});
   p.window = section.get<int>("window", defaults.window, Range<int>{1, 1024});
   p.stride = section.get<int>("stride", defaults.stride, Range<int>{1, 64});
   p.wavelet = parse_wavelet(section.choice("wavelet", {"db1", "db2", "db3", "db4", "db5", "db6", "haar"},

@@ -23,8 +23,15 @@ std::string focus_measure_kind_name(FocusMeasureKind kind);
 struct FocusMeasureParams {
   FocusMeasureKind kind = FocusMeasureKind::vwc;
   int levels = 2;  // VWC: 1 or 2 decomposition levels
-  // Sliding window side in full-resolution pixels. VWC uses window/2 on the level-1 bands and window/4 on level 2,
-  // each at least 2 (so window >= 4 for one level, >= 8 for two).
+  // VWC: the wavelet level the measure starts at (1..4); its `levels` are first_level .. first_level + levels − 1.
+  // Each level up halves the frequencies the measure sees and so doubles the blur at which the focus response
+  // falls: levels 1–2 fall to half at ~1 px of blur, levels 3–4 at ~3 px. A sweep whose planes are several pixels
+  // of blur apart (the model's 10-frame sweeps: ~8 px) needs the wider response, so that more than one plane sees
+  // each surface's peak (thesis §3.3.4: the fit needs the curve's shape, not one sample of it).
+  int first_level = 1;
+  static constexpr int kMaxFirstLevel = 4;
+  // Sliding window side in full-resolution pixels. VWC uses window/2^L band samples on level L (window/2 on level 1,
+  // window/4 on level 2), each at least 2 (so window >= 2^(L+1) for the deepest level L).
   int window = 12;
   // Output grid step in full-resolution pixels. Output cell (r, c) covers pixels [r*stride, (r+1)*stride) and the
   // measure is taken at its centre; size = ceil(H/stride) x ceil(W/stride). 2 is VWC's own grid (the level-1 bands:
@@ -37,7 +44,8 @@ struct FocusMeasureParams {
   // ground truth: mean correlation 0.879, RMSE 4.52 frames; a 9x9 sum-modified-Laplacian gets 0.864 and 4.85). The
   // neighbours (db2..db6, window 8..14, weight 0.125..0.5) are within 0.005 in correlation: a plateau, not a spike.
 
-  // The `focus:` block: keys measure, levels, window, stride, wavelet (and level2_weight); range-checked; finish().
+  // The `focus:` block: keys measure, levels, first_level, window, stride, wavelet (and level2_weight);
+  // range-checked; finish().
   static FocusMeasureParams from_yaml(YamlSection& section);
   // Throws ConfigError if the fields do not make a valid operator (e.g. a window smaller than VWC's levels need).
   void validate() const;

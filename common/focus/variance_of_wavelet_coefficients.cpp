@@ -9,6 +9,12 @@ namespace focusdepth {
 VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
     : params_(p), dwt1_(p.wavelet), dwt2_(p.wavelet) {
   params_.validate();
+  coarse_.assign(static_cast<std::size_t>(params_.first_level - 1), Dwt2(params_.wavelet));
+}
+
+NativeGrid VarianceOfWaveletCoefficients::native_grid() const {
+  const double step = static_cast<double>(1 << params_.first_level);
+  return {step, (step - 1.0) / 2.0};
 }
 
 cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
@@ -51,12 +57,18 @@ void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, Clip
 
 void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {
   detail::check_focus_frame(frame, params_.window);
-  dwt1_.compute_aligned(frame, level1_);
-  box1_.configure(level1_.horizontal.size(), params_.window / 2);
+  cv::Mat input = frame;  // the approximation the first measured level is taken of
+  for (Dwt2& t : coarse_) {
+    t.compute_aligned(input, coarse_bands_);
+    input = coarse_bands_.approx;
+  }
+  const int first = params_.window >> params_.first_level;  // window in band samples of the first measured level
+  dwt1_.compute_aligned(input, level1_);
+  box1_.configure(level1_.horizontal.size(), first);
   detail_variance(level1_, box1_, fm);
   if (params_.levels >= 2) {
     dwt2_.compute_aligned(level1_.approx, level2_);
-    box2_.configure(level2_.horizontal.size(), params_.window / 4);
+    box2_.configure(level2_.horizontal.size(), first / 2);
     detail_variance(level2_, box2_, variance2_);
     // Level-2 sample c covers level-1 samples 2c and 2c+1: centred at 2c + 0.5 in level-1 units, a stride-1 output.
     level2_up_.configure(variance2_.size(), NativeGrid{2.0, 0.5}, fm.size(), 1);
@@ -68,8 +80,9 @@ void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::
 
 void VarianceOfWaveletCoefficients::compute(const cv::Mat& frame, cv::Mat& fm) {
   detail::check_focus_frame(frame, params_.window);
-  const cv::Size native(aligned_length(frame.cols), aligned_length(frame.rows));
-  output_.configure(native, NativeGrid{2.0, 0.5}, output_size(frame.size()), params_.stride);
+  cv::Size native = frame.size();
+  for (int l = 0; l < params_.first_level; ++l) native = {aligned_length(native.width), aligned_length(native.height)};
+  output_.configure(native, native_grid(), output_size(frame.size()), params_.stride);
   if (output_.identity()) {
     compute_band_grid(frame, fm);
     return;

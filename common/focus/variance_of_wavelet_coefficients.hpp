@@ -11,7 +11,13 @@
 //
 // The native grid is the level-1 band grid (one sample per 2x2 pixels, every band aligned on it: aligned_offsets in
 // dwt2.hpp): the window variance has no finer detail, so stride 2 is exact and stride 1 is bilinear interpolation.
+//
+// With first_level L > 1 (FocusMeasureParams::first_level: a wider focus response for sparse sweeps) the same runs
+// on the approximation of L − 1 levels of dwt2 instead of the frame: its "level 1" is the frame's level L, its
+// native grid one sample per 2^L x 2^L pixels, resampled bilinearly to the stride.
 #include <opencv2/core.hpp>
+
+#include <vector>
 
 #include "focus/clipped_box_sum.hpp"
 #include "focus/dwt2.hpp"
@@ -25,14 +31,19 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   explicit VarianceOfWaveletCoefficients(const FocusMeasureParams& p);
   cv::Size output_size(cv::Size frame) const override;
   void compute(const cv::Mat& frame, cv::Mat& fm) override;
-  // The measure on its native grid, aligned_length(H) x aligned_length(W), before resampling to the stride.
+  // The measure on its native grid (aligned_length applied first_level times to H and W), before resampling to the
+  // stride.
   void compute_band_grid(const cv::Mat& frame, cv::Mat& fm);
+  // Where that grid's samples sit in the frame: step 2^L, centred on the 2^L pixels each stands for.
+  NativeGrid native_grid() const;
 
  private:
   // dst = sum over the three detail bands of their window variances (eqs. 2.11–2.13 on one level).
   void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst);
 
   FocusMeasureParams params_;
+  std::vector<Dwt2> coarse_;  // first_level − 1 transforms down to the first measured level's input
+  Dwt2Bands coarse_bands_;
   Dwt2 dwt1_, dwt2_;  // one per level: compute_aligned returns views into its transform's scratch
   Dwt2Bands level1_, level2_;
   ClippedBoxSum box1_, box2_;

@@ -83,12 +83,22 @@ FocalSweepPlan few_frame_sweep(const Scene& scene, int frames) {
 
 bool few_frame_method(const SweepDepthOptions& o) { return o.method && *o.method != DepthMethod::heisenberg; }
 
-void run_checkerboard(const std::string& scenes, const SweepDepthOptions& options, bool quick, unsigned threads) {
+// The options `plan` runs with: a few-frame method's focus defaults follow the plan's spacing (sweep_focus_level.hpp).
+SweepDepthOptions options_for_plan(SweepDepthOptions o, const GivenFocusOptions& given, const Scene& scene,
+                                   const FocalSweepPlan& plan) {
+  if (!o.optics) o.optics = scene.optics.value_or(OpticsParams{});  // what run_simulated_sweep renders with
+  apply_few_frame_focus_defaults(given, plan.distances_m(), o);
+  return o;
+}
+
+void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_options, const GivenFocusOptions& given,
+                      bool quick, unsigned threads) {
   const Scene scene = Scene::load((fs::path(scenes) / "checkerboard.yaml").string());
   const std::size_t board = scene.layer_index("board");
   // Appendix B: Heisenberg on the 5 cm sweep (Table B.1), the model on 40 variable-interval frames (Table B.2).
-  const bool few = few_frame_method(options);
+  const bool few = few_frame_method(given_options);
   const FocalSweepPlan plan = few ? few_frame_sweep(scene, 40) : thesis_sweep(scene);
+  const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   const std::vector<double> distances = checkerboard_distances(quick);
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
@@ -100,13 +110,14 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& option
                            few ? "depth-of-field-stepped sweep" : "5 cm sweep");
 }
 
-void run_three_objects(const std::string& scenes, const SweepDepthOptions& options,
-                       const SweepDepthOptions& dense_options) {
+void run_three_objects(const std::string& scenes, const SweepDepthOptions& given_options,
+                       const GivenFocusOptions& given, const SweepDepthOptions& dense_options) {
   const Scene scene = Scene::load((fs::path(scenes) / "three_objects.yaml").string());
   std::vector<double> distances;
   for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
-  if (few_frame_method(options)) {  // Table 3.1 as the thesis made it: Heisenberg on 200 frames, the model on 10
+  if (few_frame_method(given_options)) {  // Table 3.1 as the thesis made it: Heisenberg on 200 frames, the model on 10
     const FocalSweepPlan dense_plan = thesis_sweep(scene), few_plan = few_frame_sweep(scene, 10);
+    const SweepDepthOptions options = options_for_plan(given_options, given, scene, few_plan);
     SimulatedRun dense_run, few_run;
     double dense_s = 0, few_s = 0;
     std::thread dense_job([&] {
@@ -124,6 +135,7 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& optio
     return;
   }
   const FocalSweepPlan plan = thesis_sweep(scene);
+  const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   const auto t0 = std::chrono::steady_clock::now();
   const SimulatedRun run = run_simulated_sweep(scene, plan, options, kEvalSeed);
   print_three_objects_table(stdout, object_stats(run, distances), run.result.grid.coverage,
@@ -157,7 +169,7 @@ int run(const std::vector<std::string>& args) {
   // experiments); with --method model|gauss the thesis part runs the few-frame sweeps the thesis used for the model.
   if (!options.method) options.method = DepthMethod::heisenberg;
   if (few_frame_method(options) && !cl.value("--threshold")) options.threshold = DepthThreshold{};
-  apply_few_frame_focus_defaults(cl, options);
+  const GivenFocusOptions given = given_focus_options(cl);  // the thesis part applies the few-frame defaults per plan
   DepthThreshold hci14_rejection;
   try {
     hci14_rejection = DepthThreshold::parse(cl.value_or("--hci14-threshold", kHci14Threshold));
@@ -182,11 +194,12 @@ int run(const std::vector<std::string>& args) {
   }
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
-    run_checkerboard(scenes, options, cl.flag("--quick"), threads);
+    run_checkerboard(scenes, options, given, cl.flag("--quick"), threads);
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
-    run_three_objects(scenes, options, dense);
+    run_three_objects(scenes, options, given, dense);
   }
+  apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
   if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);
   std::fflush(stdout);
   return 0;

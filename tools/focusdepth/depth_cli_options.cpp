@@ -1,6 +1,9 @@
 #include "depth_cli_options.hpp"
 
+#include <algorithm>
+
 #include "command.hpp"
+#include "depth/sweep_focus_level.hpp"
 
 namespace focusdepth {
 
@@ -8,12 +11,14 @@ std::vector<OptionSpec> depth_option_specs() {
   return {{"--measure", true}, {"--levels", true},    {"--window", true},
           {"--stride", true},  {"--wavelet", true},   {"--threshold", true},
           {"--no-refine", false}, {"--keep-end-peaks", false}, {"--method", true}, {"--kernel", true},
-          {"--level2-weight", true}};
+          {"--level2-weight", true}, {"--first-level", true}};
 }
 
 const char* const kDepthOptionsUsage =
     "  --measure vwc|lapm|teng|glva   focus measure (default vwc: variance of wavelet coefficients, eqs. 2.11-2.13)\n"
     "  --levels 1|2                   VWC wavelet levels (default 2: levels 1 and 2, section 3.2.2)\n"
+    "  --first-level L                VWC: the first of those levels, 1-4 (default 1; each level up doubles the\n"
+    "                                 blur the focus response spans, for sweeps whose planes are far apart)\n"
     "  --window N                     focus window side in pixels\n"
     "  --stride N                     output grid step in pixels (1 = full resolution)\n"
     "  --wavelet db1..db6             VWC wavelet\n"
@@ -25,7 +30,7 @@ const char* const kDepthOptionsUsage =
     "                                 heisenberg = argmax + uncertainty (3.2.1); model = per-pixel fit of the focus-\n"
     "                                 curve model (3.3.4, needs focus distances and the sweep's optics block);\n"
     "                                 gauss = closed-form weighted log-parabola over all frames (needs distances)\n"
-    "  --kernel normal|lognormal      focus-curve kernel of the model method (default normal)\n"
+    "  --kernel normal|lognormal      focus-curve kernel of the model method (default lognormal)\n"
     "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
     "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
     "                                 default they are rejected: the curve is cut off by the sweep)\n";
@@ -36,6 +41,7 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
     o.focus.kind = parse_focus_measure_kind(*m);
   }
   o.focus.levels = cl.int_value("--levels", o.focus.levels, 1, 2);
+  o.focus.first_level = cl.int_value("--first-level", o.focus.first_level, 1, FocusMeasureParams::kMaxFirstLevel);
   o.focus.window = cl.int_value("--window", o.focus.window, 1, 4096);
   o.focus.stride = cl.int_value("--stride", o.focus.stride, 1, 64);
   o.focus.level2_weight = cl.double_value("--level2-weight", o.focus.level2_weight, 0.0, 100.0);
@@ -69,10 +75,27 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   return o;
 }
 
-void apply_few_frame_focus_defaults(const CommandLine& cl, SweepDepthOptions& options) {
+GivenFocusOptions given_focus_options(const CommandLine& cl) {
+  return {cl.value("--window").has_value(), cl.value("--level2-weight").has_value(),
+          cl.value("--first-level").has_value()};
+}
+
+void apply_few_frame_focus_defaults(const GivenFocusOptions& given, const std::vector<double>& distances_m,
+                                    SweepDepthOptions& options) {
   if (!options.method || *options.method == DepthMethod::heisenberg) return;
-  if (!cl.value("--window")) options.focus.window = kFewFrameWindow;
-  if (!cl.value("--level2-weight")) options.focus.level2_weight = kFewFrameLevel2Weight;
+  if (!given.window) options.focus.window = kFewFrameWindow;
+  if (!given.level2_weight) options.focus.level2_weight = kFewFrameLevel2Weight;
+  if (!given.first_level && options.focus.kind == FocusMeasureKind::vwc && options.optics) {
+    options.focus.first_level =
+        focus_first_level_for_sweep(BlurProfile::from_optics(TwoLensOptics(*options.optics)), distances_m);
+    const int deepest = options.focus.first_level + options.focus.levels - 1;
+    if (!given.window) options.focus.window = std::max(options.focus.window, 2 << deepest);
+  }
+  try {
+    options.focus.validate();
+  } catch (const ConfigError& e) {
+    throw UsageError(std::string("focus measure options: ") + e.what());
+  }
 }
 
 }  // namespace focusdepth

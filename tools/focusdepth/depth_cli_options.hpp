@@ -19,10 +19,19 @@ extern const char* const kDepthOptionsUsage;  // the usage lines for these optio
 SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions defaults);
 
 // Few frames need a wider focus response than the default (tuned for argmax on dense stacks): a 24 px window with
-// the level-2 band dominating (measured: 10-frame three-object std at 2 m 4.7 cm against 13.5 cm with the defaults).
+// the level-2 band dominating (measured: 10-frame three-object std at 2 m 4.7 cm against 13.5 cm with the defaults),
+// and on a sparse sweep the measure starting at a coarser wavelet level (sweep_focus_level.hpp) with the window the
+// deeper levels need (32 px for levels 3-4).
 inline constexpr int kFewFrameWindow = 24;
 inline constexpr double kFewFrameLevel2Weight = 16.0;
-// For the model and gauss methods: those two focus settings unless --window / --level2-weight were given.
-void apply_few_frame_focus_defaults(const CommandLine& cl, SweepDepthOptions& options);
+// Which focus options the command line set, so that the few-frame defaults leave them alone.
+struct GivenFocusOptions {
+  bool window = false, level2_weight = false, first_level = false;
+};
+GivenFocusOptions given_focus_options(const CommandLine& cl);
+// For the model and gauss methods, the focus settings above unless given; the first level from the sweep's plane
+// distances and options.optics (none: level 1).
+void apply_few_frame_focus_defaults(const GivenFocusOptions& given, const std::vector<double>& distances_m,
+                                    SweepDepthOptions& options);
 
 }  // namespace focusdepth

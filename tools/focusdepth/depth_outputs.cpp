@@ -48,7 +48,11 @@ std::string describe(const SweepDepthOptions& o) {
   s << (o.method ? depth_method_name(*o.method) : std::string("default method"));
   if (o.method == DepthMethod::model) s << " (" << focus_curve_kernel_name(o.model.kernel) << ")";
   s << ", " << focus_measure_kind_name(o.focus.kind);
-  if (o.focus.kind == FocusMeasureKind::vwc) s << " levels " << o.focus.levels << " " << wavelet_name(o.focus.wavelet);
+  if (o.focus.kind == FocusMeasureKind::vwc) {
+    s << " levels ";
+    if (o.focus.first_level > 1) s << o.focus.first_level << "-";  // "levels 3-4": the first measured level on
+    s << o.focus.first_level + o.focus.levels - 1 << " " << wavelet_name(o.focus.wavelet);
+  }
   s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << threshold_text(o.threshold)
     << (o.threshold.kind != DepthThreshold::Kind::none && o.reject_end_peaks ? " + end peaks" : "")
     << (o.refine ? "" : ", no refinement");

@@ -128,6 +128,51 @@ TEST(Vwc, Level2AddsHalfWindowVarianceOfTheApproximation) {
   }
 }
 
+// first_level L: the same measure on the approximation of L − 1 levels of dwt2. So VWC from level 2 with window 2W
+// on a frame equals VWC from level 1 with window W on the frame's aligned level-1 approximation, sample for sample
+// on the native grid (there one sample per 4x4 pixels).
+TEST(Vwc, FirstLevelTwoIsLevelOneOfTheApproximation) {
+  const cv::Mat img = texture({72, 60}, 5);
+  const Wavelet w = Wavelet::db3;
+  for (int levels : {1, 2}) {
+    SCOPED_TRACE("levels " + std::to_string(levels));
+    FocusMeasureParams deep = vwc(levels, 24, 4, w);
+    deep.first_level = 2;
+    const cv::Size a1(aligned_length(img.cols), aligned_length(img.rows));
+    const cv::Mat approx = aligned_crop(dwt2(img, w).approx, w, a1);
+    auto m = make_focus_measure(deep);
+    auto ref_measure = make_focus_measure(vwc(levels, 12, 2, w));
+    cv::Mat fm, ref;
+    m->compute(img, fm);
+    ref_measure->compute(approx, ref);
+    // Stride 4 puts cell r's centre at 4r + 1.5, the level-2 sample r's centre: the native grid itself.
+    ASSERT_EQ(fm.size(), cv::Size((img.cols + 3) / 4, (img.rows + 3) / 4));
+    ASSERT_EQ(ref.size(), cv::Size(aligned_length(a1.width), aligned_length(a1.height)));
+    cv::Mat ref64;
+    ref.convertTo(ref64, CV_64F);
+    EXPECT_LT(max_rel_diff(fm, ref64), 1e-5);
+  }
+}
+
+// Why first_level exists: a coarser level's focus response falls more slowly with blur.
+TEST(Vwc, DeeperFirstLevelRespondsOverMoreBlur) {
+  const cv::Mat sharp = texture({128, 128}, 6);
+  cv::Mat blurred;
+  cv::GaussianBlur(sharp, blurred, cv::Size(0, 0), 3.0);
+  auto retained = [&](int first_level) {
+    FocusMeasureParams p = vwc(2, 32, 2, Wavelet::db3);
+    p.first_level = first_level;
+    auto m = make_focus_measure(p);
+    cv::Mat a, b;
+    m->compute(sharp, a);
+    m->compute(blurred, b);
+    return cv::mean(b)[0] / cv::mean(a)[0];
+  };
+  const double level1 = retained(1), level3 = retained(3);
+  EXPECT_LT(level1, 0.05);  // levels 1-2 have all but lost a 3 px blur
+  EXPECT_GT(level3, 5 * level1);
+}
+
 TEST(FocusMeasure, EveryMeasureIsLargerOnSharpThanBlurred) {
   const cv::Mat sharp = texture({64, 48}, 3);
   cv::Mat blurred;
@@ -289,6 +334,19 @@ TEST(FocusMeasureParams, RejectsInvalidOperators) {
   EXPECT_THROW(make_focus_measure(vwc(2, 16, 0, Wavelet::db2)), ConfigError);
   EXPECT_NO_THROW(make_focus_measure(vwc(1, 4, 1, Wavelet::db1)));
   EXPECT_NO_THROW(make_focus_measure(vwc(2, 8, 1, Wavelet::db1)));
+  FocusMeasureParams deep = vwc(2, 31, 2, Wavelet::db3);
+  deep.first_level = 3;  // level 4 needs 2x2 samples of 16 px: a 32 px window
+  EXPECT_THROW(make_focus_measure(deep), ConfigError);
+  deep.window = 32;
+  EXPECT_NO_THROW(make_focus_measure(deep));
+  deep.first_level = 5;
+  EXPECT_THROW(make_focus_measure(deep), ConfigError);
+  deep.first_level = 0;
+  EXPECT_THROW(make_focus_measure(deep), ConfigError);
+  FocusMeasureParams classic = vwc(2, 32, 2, Wavelet::db3);
+  classic.kind = FocusMeasureKind::lapm;
+  classic.first_level = 2;
+  EXPECT_THROW(make_focus_measure(classic), ConfigError);  // only vwc has levels
 }
 
 TEST(FocusMeasureParams, FromYaml) {
@@ -304,6 +362,9 @@ TEST(FocusMeasureParams, FromYaml) {
   EXPECT_EQ(q.wavelet, Wavelet::db1);
   EXPECT_EQ(q.levels, 1);
   EXPECT_DOUBLE_EQ(q.level2_weight, 0.5);
+  EXPECT_EQ(q.first_level, 1);
+  auto d = YamlSection::from_string("measure: vwc\nfirst_level: 3\nwindow: 32\n");
+  EXPECT_EQ(FocusMeasureParams::from_yaml(d).first_level, 3);
 
   auto expect_error = [](const std::string& text, const std::string& key) {
     auto sec = YamlSection::from_string(text, "focus.yaml");
@@ -321,6 +382,9 @@ TEST(FocusMeasureParams, FromYaml) {
   expect_error("stride: 0\n", "stride");
   expect_error("wavelet: db9\n", "wavelet");
   expect_error("window: 7\n", "window");  // too small for two levels
+  expect_error("first_level: 3\n", "window");  // the default 12 px window is too small for levels 3-4
+  expect_error("first_level: 5\nwindow: 128\n", "first_level");
+  expect_error("measure: teng\nfirst_level: 2\n", "first_level");
   expect_error("windwo: 8\n", "windwo");  // unknown key
 }
 

@@ -1,0 +1,28 @@
+#pragma once
+// Which wavelet level the focus measure should start at for a sweep, from how far apart its planes are in pixels of
+// blur (FocusMeasureParams::first_level). The model fit (thesis §3.3.4) needs the focus curve's shape, so each
+// surface's peak must be seen by more than one plane; VWC on levels 1–2 falls to half at ~1 px of blur, which a
+// dense or 40-plane depth-of-field-stepped sweep (planes ~2 px apart, 1 px depth of field either side) samples well,
+// but a 10-plane one (~8 px apart) sees with a single plane. Levels 3–4 respond over ~4x the blur.
+//
+// Measured on the three-object scene (model, lognormal, `focusdepth eval --thesis --method model --first-level L`):
+// 10 planes, levels 1–2: std 6.9 / 28.7 / 88.5 cm at 1 / 2 / 4 m, the 2 m and 4 m fits bimodal about the nearest
+// plane; levels 3–4: 1.1 / 4.3 / 31.8 cm. 20 planes (~4 px apart): 1.5 / 3.7 / 3.6 cm against 0.10 / 1.2 / 7.4 cm.
+// 40 planes (~2 px): the checkerboard of Appendix B is better on levels 1–2 (mean error 0.29 % against 0.79 %).
+#include <vector>
+
+#include "depth/blur_profile.hpp"
+
+namespace focusdepth {
+
+// The median gap between neighbouring planes in pixels of blur at focus: s·|1/d_k − 1/d_k+1| (BlurProfile's s).
+// 0 with fewer than two planes.
+double median_plane_gap_px(const BlurProfile& blur, const std::vector<double>& plane_distances_m);
+
+inline constexpr double kSparseSweepGapPx = 3.0;   // from this median gap on, the sweep is sparse
+inline constexpr int kSparseSweepFirstLevel = 3;   // and the measure starts at this level
+
+// kSparseSweepFirstLevel for a sparse sweep, else 1.
+int focus_first_level_for_sweep(const BlurProfile& blur, const std::vector<double>& plane_distances_m);
+
+}  // namespace focusdepth
