@@ -53,6 +53,14 @@ void BM_Vwc_L1(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 1)); 
 void BM_Vwc_L1L2_db1(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db1)); }
 void BM_Vwc_L1L2_db6(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db6)); }
 void BM_Vwc_L1L2_stride1(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 2, 1)); }
+// A sparse sweep's measure (sweep_focus_level.hpp): levels 3-4 on the approximation of two dwt2 levels, window 32.
+FocusMeasureParams sparse_sweep_params() {
+  FocusMeasureParams p = params(FocusMeasureKind::vwc);
+  p.first_level = 3;
+  p.window = 32;
+  return p;
+}
+void BM_Vwc_L3L4(benchmark::State& s) { run(s, sparse_sweep_params()); }
 void BM_Lapm(benchmark::State& s) { run(s, params(FocusMeasureKind::lapm)); }
 void BM_Teng(benchmark::State& s) { run(s, params(FocusMeasureKind::teng)); }
 void BM_Glva(benchmark::State& s) { run(s, params(FocusMeasureKind::glva)); }
@@ -122,6 +130,7 @@ BENCHMARK(BM_Vwc_L1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_db1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_db6)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_stride1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Vwc_L3L4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lapm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Teng)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Glva)->Unit(benchmark::kMicrosecond);
