@@ -36,5 +36,8 @@ grep -q "^Checkerboard" "$T/eval.txt" && cli_fail "--hci14 alone must not run th
 rc=0; "$FD" eval --hci14 "$T/none" >/dev/null 2>"$T/err" || rc=$?
 [[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "missing HCI14 folder: exit $rc, $(cat "$T/err")"
 grep -qF "$T/none: HCI14 folder not found" "$T/err" || cli_fail "missing HCI14 folder: message $(cat "$T/err")"
+rc=0; "$FD" eval --thesis --seed x1 >/dev/null 2>"$T/err" || rc=$?
+[[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "bad --seed: exit $rc, $(cat "$T/err")"
+grep -q -- "--seed" "$T/err" || cli_fail "bad --seed: message $(cat "$T/err")"
 [[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
 cli_log "eval HCI14 layout ok (correlation $corr)"

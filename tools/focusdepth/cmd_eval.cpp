@@ -30,7 +30,7 @@ namespace {
 // section 3.2.3 cannot help: those false peaks claim far depths, where it is most lenient.
 constexpr const char* kThesisThreshold = "fixed:0.05";
 constexpr const char* kHci14Threshold = "fixed:0.2";
-constexpr std::uint64_t kEvalSeed = 1;
+constexpr std::uint64_t kEvalSeed = 1;  // the published tables' noise seed (--seed)
 
 const char* const kUsage =
     "usage: focusdepth eval [--thesis] [--hci14 DIR] [--quick] [options]\n"
@@ -49,6 +49,8 @@ const char* const kUsage =
     "  --quick                        checkerboard at 1, 1.5, 2, 3, 4, 5, 6, 7, 8 m only\n"
     "  --scenes DIR                   scene folder (default: deploy/scenes of the repository)\n"
     "  --threads N                    parallel sweeps (default: hardware threads)\n"
+    "  --seed S                       sensor-noise seed of the simulated sweeps (default 1: the tables quoted in\n"
+    "                                 the README; other seeds show how much of a figure is the noise's)\n"
     "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n";
 
 std::string find_repository_dir(const std::string& relative) {
@@ -92,7 +94,7 @@ SweepDepthOptions options_for_plan(SweepDepthOptions o, const GivenFocusOptions&
 }
 
 void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_options, const GivenFocusOptions& given,
-                      bool quick, unsigned threads) {
+                      bool quick, unsigned threads, std::uint64_t seed) {
   const Scene scene = Scene::load((fs::path(scenes) / "checkerboard.yaml").string());
   const std::size_t board = scene.layer_index("board");
   // Appendix B: Heisenberg on the 5 cm sweep (Table B.1), the model on 40 variable-interval frames (Table B.2).
@@ -103,7 +105,7 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
   parallel_indices(distances.size(), threads, [&](std::size_t i) {
-    results[i] = run_target_at_distance(scene, board, distances[i], plan, options, kEvalSeed);
+    results[i] = run_target_at_distance(scene, board, distances[i], plan, options, seed);
   });
   print_checkerboard_table(stdout, results, {describe(options), plan.size(), seconds_since(t0)},
                            few ? ThesisBoardTable::model_b2 : ThesisBoardTable::heisenberg_b1,
@@ -111,7 +113,7 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_
 }
 
 void run_three_objects(const std::string& scenes, const SweepDepthOptions& given_options,
-                       const GivenFocusOptions& given, const SweepDepthOptions& dense_options) {
+                       const GivenFocusOptions& given, const SweepDepthOptions& dense_options, std::uint64_t seed) {
   const Scene scene = Scene::load((fs::path(scenes) / "three_objects.yaml").string());
   std::vector<double> distances;
   for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
@@ -122,11 +124,11 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
     double dense_s = 0, few_s = 0;
     std::thread dense_job([&] {
       const auto t = std::chrono::steady_clock::now();
-      dense_run = run_simulated_sweep(scene, dense_plan, dense_options, kEvalSeed);
+      dense_run = run_simulated_sweep(scene, dense_plan, dense_options, seed);
       dense_s = seconds_since(t);
     });
     const auto t = std::chrono::steady_clock::now();
-    few_run = run_simulated_sweep(scene, few_plan, options, kEvalSeed);
+    few_run = run_simulated_sweep(scene, few_plan, options, seed);
     few_s = seconds_since(t);
     dense_job.join();
     print_model_three_objects_table(stdout, object_stats(dense_run, distances),
@@ -137,7 +139,7 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
   const FocalSweepPlan plan = thesis_sweep(scene);
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   const auto t0 = std::chrono::steady_clock::now();
-  const SimulatedRun run = run_simulated_sweep(scene, plan, options, kEvalSeed);
+  const SimulatedRun run = run_simulated_sweep(scene, plan, options, seed);
   print_three_objects_table(stdout, object_stats(run, distances), run.result.grid.coverage,
                             {describe(options), plan.size(), seconds_since(t0)});
 }
@@ -159,7 +161,7 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
 int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
   for (const char* f : {"--thesis", "--quick"}) specs.push_back({f, false});
-  for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold"}) specs.push_back({v, true});
+  for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold", "--seed"}) specs.push_back({v, true});
   const CommandLine cl(args, specs);
   cl.expect_positional(0, "");
   SweepDepthOptions defaults;
@@ -194,10 +196,11 @@ int run(const std::vector<std::string>& args) {
   }
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
-    run_checkerboard(scenes, options, given, cl.flag("--quick"), threads);
+    const auto seed = static_cast<std::uint64_t>(cl.int_value("--seed", static_cast<int>(kEvalSeed), 0, 1 << 30));
+    run_checkerboard(scenes, options, given, cl.flag("--quick"), threads, seed);
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
-    run_three_objects(scenes, options, given, dense);
+    run_three_objects(scenes, options, given, dense, seed);
   }
   apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
   if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);
