@@ -7,8 +7,9 @@
 //
 // Measured on the three-object scene (model, lognormal, `focusdepth eval --thesis --method model --first-level L`):
 // 10 planes, levels 1–2: std 6.9 / 28.7 / 88.5 cm at 1 / 2 / 4 m, the 2 m and 4 m fits bimodal about the nearest
-// plane; levels 3–4: 1.1 / 4.3 / 31.8 cm. 20 planes (~4 px apart): 1.5 / 3.7 / 3.6 cm against 0.10 / 1.2 / 7.4 cm.
-// 40 planes (~2 px): the checkerboard of Appendix B is better on levels 1–2 (mean error 0.29 % against 0.79 %).
+// plane; levels 3–4: 1.1 / 4.3 / 31.8 cm (level-2 weight 16 both; 1.0 / 3.5 / 33.5 with the 0.25 the tools use
+// there). 20 planes (~4 px apart, weight 16): 1.5 / 3.7 / 3.6 cm against 0.10 / 1.2 / 7.4 cm. 40 planes (~2 px):
+// the checkerboard of Appendix B is better on levels 1–2 (quick set, mean error 0.29 % against 0.79 %).
 #include <vector>
 
 #include "depth/blur_profile.hpp"

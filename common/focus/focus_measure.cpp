@@ -22,7 +22,7 @@ std::optional<std::pair<std::string, std::string>> problem(const FocusMeasurePar
   if (p.kind == FocusMeasureKind::vwc) {
     // The deepest level's window must hold at least 2x2 band samples: a one-sample window has zero variance.
     const int deepest = p.first_level + p.levels - 1;
-    const int needed = 2 << deepest;
+    const int needed = p.min_vwc_window();
     if (p.window < needed)
       return std::pair{"window", "vwc down to level " + std::to_string(deepest) + " needs a window of at least " +
                                      std::to_string(needed) + " pixels, got " + std::to_string(p.window)};

@@ -47,6 +47,8 @@ struct FocusMeasureParams {
   // The `focus:` block: keys measure, levels, first_level, window, stride, wavelet (and level2_weight);
   // range-checked; finish().
   static FocusMeasureParams from_yaml(YamlSection& section);
+  // VWC: the smallest window its deepest level can use (2x2 band samples there): 2^(first_level + levels).
+  int min_vwc_window() const { return 2 << (first_level + levels - 1); }
   // Throws ConfigError if the fields do not make a valid operator (e.g. a window smaller than VWC's levels need).
   void validate() const;
 };

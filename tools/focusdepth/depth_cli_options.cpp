@@ -42,6 +42,9 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   }
   o.focus.levels = cl.int_value("--levels", o.focus.levels, 1, 2);
   o.focus.first_level = cl.int_value("--first-level", o.focus.first_level, 1, FocusMeasureParams::kMaxFirstLevel);
+  // Deeper levels need a wider window: without --window, the smallest they can use.
+  if (o.focus.kind == FocusMeasureKind::vwc && !cl.value("--window"))
+    o.focus.window = std::max(o.focus.window, o.focus.min_vwc_window());
   o.focus.window = cl.int_value("--window", o.focus.window, 1, 4096);
   o.focus.stride = cl.int_value("--stride", o.focus.stride, 1, 64);
   o.focus.level2_weight = cl.double_value("--level2-weight", o.focus.level2_weight, 0.0, 100.0);
@@ -84,13 +87,14 @@ void apply_few_frame_focus_defaults(const GivenFocusOptions& given, const std::v
                                     SweepDepthOptions& options) {
   if (!options.method || *options.method == DepthMethod::heisenberg) return;
   if (!given.window) options.focus.window = kFewFrameWindow;
-  if (!given.level2_weight) options.focus.level2_weight = kFewFrameLevel2Weight;
   if (!given.first_level && options.focus.kind == FocusMeasureKind::vwc && options.optics) {
     options.focus.first_level =
         focus_first_level_for_sweep(BlurProfile::from_optics(TwoLensOptics(*options.optics)), distances_m);
-    const int deepest = options.focus.first_level + options.focus.levels - 1;
-    if (!given.window) options.focus.window = std::max(options.focus.window, 2 << deepest);
   }
+  if (!given.level2_weight)
+    options.focus.level2_weight = options.focus.first_level > 1 ? kSparseSweepLevel2Weight : kFewFrameLevel2Weight;
+  if (!given.window && options.focus.kind == FocusMeasureKind::vwc)
+    options.focus.window = std::max(options.focus.window, options.focus.min_vwc_window());
   try {
     options.focus.validate();
   } catch (const ConfigError& e) {

@@ -21,9 +21,13 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions de
 // Few frames need a wider focus response than the default (tuned for argmax on dense stacks): a 24 px window with
 // the level-2 band dominating (measured: 10-frame three-object std at 2 m 4.7 cm against 13.5 cm with the defaults),
 // and on a sparse sweep the measure starting at a coarser wavelet level (sweep_focus_level.hpp) with the window the
-// deeper levels need (32 px for levels 3-4).
+// deeper levels need (32 px for levels 3-4) and the level-2 weight below.
 inline constexpr int kFewFrameWindow = 24;
 inline constexpr double kFewFrameLevel2Weight = 16.0;
+// From a coarser first level the response is wide already; weighting its second level up only widens it further.
+// Measured (Table 3.1, 10 frames, levels 3-4, seeds 1-8): weight 0.25 (the focus module's default) gives 1 m errors
+// of 1.76-1.86 % against 1.96-2.13 % with 16 (thesis 2.12 %), 2 m 0.00-0.23 % against 0.58-0.80 %.
+inline constexpr double kSparseSweepLevel2Weight = 0.25;
 // Which focus options the command line set, so that the few-frame defaults leave them alone.
 struct GivenFocusOptions {
   bool window = false, level2_weight = false, first_level = false;

@@ -32,17 +32,23 @@ TEST(FewFrameFocusDefaults, TenPlanesStartAtLevelThreeWithTheWindowItNeeds) {
   const SweepDepthOptions o = with_defaults({"--method", "model"}, stepped(10));
   EXPECT_EQ(o.focus.first_level, 3);
   EXPECT_EQ(o.focus.window, 32);
-  EXPECT_DOUBLE_EQ(o.focus.level2_weight, kFewFrameLevel2Weight);
+  EXPECT_DOUBLE_EQ(o.focus.level2_weight, kSparseSweepLevel2Weight);
 }
 
 TEST(FewFrameFocusDefaults, FortyPlanesKeepLevelOne) {
   const SweepDepthOptions o = with_defaults({"--method", "gauss"}, stepped(40));
   EXPECT_EQ(o.focus.first_level, 1);
   EXPECT_EQ(o.focus.window, kFewFrameWindow);
+  EXPECT_DOUBLE_EQ(o.focus.level2_weight, kFewFrameLevel2Weight);
 }
 
 TEST(FewFrameFocusDefaults, WhatTheCommandLineGaveIsKept) {
   EXPECT_EQ(with_defaults({"--method", "model", "--first-level", "1"}, stepped(10)).focus.first_level, 1);
+  // A first level given without a window gets the smallest window its levels need, for any method.
+  const SweepDepthOptions deep = with_defaults({"--method", "model", "--first-level", "3"}, stepped(40));
+  EXPECT_EQ(deep.focus.first_level, 3);
+  EXPECT_EQ(deep.focus.window, 32);
+  EXPECT_EQ(with_defaults({"--method", "heisenberg", "--first-level", "2"}, stepped(40)).focus.window, 16);
   const SweepDepthOptions w = with_defaults({"--method", "model", "--window", "48"}, stepped(10));
   EXPECT_EQ(w.focus.first_level, 3);
   EXPECT_EQ(w.focus.window, 48);
