@@ -1,14 +1,19 @@
 #include "depth/depth_estimator.hpp"
 
 #include "config/config_error.hpp"
+#include "depth/end_peaks.hpp"
 #include "optics/two_lens_optics.hpp"
 
 namespace focusdepth {
 
 DepthEstimator::DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes,
                                const std::vector<double>& distances_m, const std::optional<OpticsParams>& optics,
-                               const FocusCurveFitOptions& model, bool refine)
-    : method_(method), impl_(make(method, fm_size, num_planes, distances_m, optics, model)), refine_(refine) {}
+                               const FocusCurveFitOptions& model, bool refine, bool reject_end_peaks)
+    : method_(method),
+      impl_(make(method, fm_size, num_planes, distances_m, optics, model)),
+      num_planes_(num_planes),
+      refine_(refine),
+      reject_end_peaks_(reject_end_peaks) {}
 
 DepthEstimator::Impl DepthEstimator::make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
                                           const std::optional<OpticsParams>& optics,
@@ -30,9 +35,16 @@ void DepthEstimator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
 }
 
 DepthMap DepthEstimator::finish(const DepthThreshold& t) const {
-  if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) return h->finish(t, refine_);
-  if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) return m->finish(t);
-  return std::get<LogParabolaAccumulator>(impl_).finish(t);
+  DepthMap map;
+  if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) {
+    map = h->finish(t, refine_);
+  } else if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) {
+    map = m->finish(t);
+  } else {
+    map = std::get<LogParabolaAccumulator>(impl_).finish(t);
+  }
+  if (reject_end_peaks_ && t.kind != DepthThreshold::Kind::none) reject_sweep_end_peaks(map, num_planes_);
+  return map;
 }
 
 cv::Mat DepthEstimator::all_in_focus() const {

@@ -22,8 +22,11 @@ namespace focusdepth {
 class DepthEstimator {
  public:
   // Throws InputError when the method cannot run on this sweep (depth_method_unusable) or as the accumulator does.
+  // reject_end_peaks: with a threshold, finish() also rejects the cells that peak at the first or last plane
+  // (end_peaks.hpp), whatever the method.
   DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes, const std::vector<double>& distances_m,
-                 const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model, bool refine);
+                 const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model, bool refine,
+                 bool reject_end_peaks);
 
   // As HeisenbergAccumulator::add (the same checks and messages for every method).
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
@@ -38,7 +41,8 @@ class DepthEstimator {
                    const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model);
   DepthMethod method_;
   Impl impl_;
-  bool refine_;
+  int num_planes_;
+  bool refine_, reject_end_peaks_;
 };
 
 }  // namespace focusdepth

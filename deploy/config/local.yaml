@@ -31,6 +31,7 @@ depth_fit:
   # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
   threshold: fixed:0.3               # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1); any
                                      # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
+  reject_end_peaks: true             # with a threshold (the model also before fitting: model.reject_end_peaks)
   refine: true                       # sub-plane Gaussian peak in diopters
   sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete
   max_sweeps_in_flight: 16          # a memory guard (~3 MB a sweep): beyond, the oldest is finished incomplete

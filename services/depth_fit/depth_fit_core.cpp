@@ -30,6 +30,7 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
     s.fail("threshold", e.what());
   }
   c.refine = s.get<bool>("refine", c.refine);
+  c.reject_end_peaks = s.get<bool>("reject_end_peaks", c.reject_end_peaks);
   c.sweep_timeout_s = s.get<double>("sweep_timeout_s", c.sweep_timeout_s, {0.01, 600.0});
   c.max_sweeps_in_flight = s.get<int>("max_sweeps_in_flight", c.max_sweeps_in_flight, {1, 64});
   c.max_pending_measures = s.get<int>("max_pending_measures", c.max_pending_measures, {0, 100000});
@@ -131,7 +132,8 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
     s.fm_size = m.fm.size();
     try {
       s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, s.plan->distance_m,
-                                               config_.optics, config_.model, config_.refine);
+                                               config_.optics, config_.model, config_.refine,
+                                               config_.reject_end_peaks);
     } catch (const InputError& e) {
       reject(where + ": " + e.what());
     }

@@ -32,6 +32,9 @@ struct DepthFitConfig {
   std::optional<OpticsParams> optics;       // the deployment's optics (acquisition's); model needs them
   DepthThreshold threshold;                 // Heisenberg rejection
   bool refine = true;                       // sub-plane peak refinement
+  // With a threshold, cells peaking at the first or last plane are rejected too (end_peaks.hpp), as by
+  // `focusdepth depth`: their curve is cut off by the sweep.
+  bool reject_end_peaks = true;
   double sweep_timeout_s = 2.0;             // from the sweep's first sign of life to giving up on missing planes
   int max_sweeps_in_flight = 4;             // more → the oldest is finished incomplete
   int max_pending_measures = 256;           // measures held while their SweepInfo has not arrived

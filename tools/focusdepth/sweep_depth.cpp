@@ -76,7 +76,8 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
       t0 = Clock::now();
       if (!acc) {
         out.frame_size = frame.size();
-        acc.emplace(method, fm.size(), num_planes, distances_m, options.optics, options.model, options.refine);
+        acc.emplace(method, fm.size(), num_planes, distances_m, options.optics, options.model, options.refine,
+                    options.reject_end_peaks);
       }
       acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
       acc_ms += ms_since(t0);
@@ -86,8 +87,6 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   }
   auto t0 = Clock::now();
   out.grid = acc->finish(options.threshold);
-  if (options.reject_end_peaks && options.threshold.kind != DepthThreshold::Kind::none)
-    reject_sweep_end_peaks(out.grid, num_planes);
   out.timings.finish = ms_since(t0);
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);

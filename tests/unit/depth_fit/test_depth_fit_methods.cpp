@@ -174,3 +174,23 @@ TEST(DepthFitMethods, ConfigReadsMethodAndModelBlockAndRejectsUnknownMethodNamin
     EXPECT_NE(what.find("argmax"), std::string::npos) << what;
   }
 }
+
+// The end-peak rule of `focusdepth depth` holds in the service (DepthEstimator applies it for every method): with a
+// threshold, a surface beyond the sweep's far plane (its curve rising to the last plane, cut off there) is not
+// reported at the last plane.
+TEST(DepthFitMethods, WithAThresholdEndPeaksAreRejected) {
+  for (DepthMethod method : {DepthMethod::heisenberg, DepthMethod::model}) {
+    SCOPED_TRACE(depth_method_name(method));
+    DepthFitConfig c = config(method);
+    c.threshold = DepthThreshold::parse("fixed:0.9");
+    DepthFitCore core(c);
+    const SweepResult beyond = run(core, 1, frames(20), true, 30.0);
+    EXPECT_EQ(beyond.map.coverage, 0.0);
+    const SweepResult inside = run(core, 2, frames(20), true, 2.0);  // the same sweep on a surface inside it
+    EXPECT_GT(inside.map.coverage, 0.9);
+    if (method == DepthMethod::model) continue;  // the model also refuses end peaks before fitting
+    c.reject_end_peaks = false;
+    DepthFitCore keeping(c);
+    EXPECT_GT(run(keeping, 3, frames(20), true, 30.0).map.coverage, 0.9);
+  }
+}
