@@ -13,11 +13,12 @@ namespace {
 // The first thing wrong with p, as (key, message), or nothing.
 std::optional<std::pair<std::string, std::string>> problem(const FocusMeasureParams& p) {
   if (p.levels < 1 || p.levels > 2) return std::pair{"levels", "must be 1 or 2"};
-  if (p.first_level < 1 || p.first_level > FocusMeasureParams::kMaxFirstLevel)
+  // An unresolved auto is checked as level 1, the least demanding; the chosen level is checked again once chosen.
+  if (!p.first_level_auto && (p.first_level < 1 || p.first_level > FocusMeasureParams::kMaxFirstLevel))
     return std::pair{"first_level", "must be 1 to " + std::to_string(FocusMeasureParams::kMaxFirstLevel)};
   if (p.stride < 1) return std::pair{"stride", "must be at least 1"};
   if (p.window < 1) return std::pair{"window", "must be at least 1"};
-  if (p.kind != FocusMeasureKind::vwc && p.first_level != 1)
+  if (p.kind != FocusMeasureKind::vwc && (p.first_level != 1 || p.first_level_auto))
     return std::pair{"first_level", "only vwc has wavelet levels (" + focus_measure_kind_name(p.kind) + " does not)"};
   if (p.kind == FocusMeasureKind::vwc) {
     // The deepest level's window must hold at least 2x2 band samples: a one-sample window has zero variance.
@@ -58,7 +59,12 @@ FocusMeasureParams FocusMeasureParams::from_yaml(YamlSection& section) {
   p.kind = parse_focus_measure_kind(
       section.choice("measure", {"vwc", "lapm", "teng", "glva"}, focus_measure_kind_name(defaults.kind)));
   p.levels = section.get<int>("levels", defaults.levels, Range<int>{1, 2});
-  p.first_level = section.get<int>("first_level", defaults.first_level, Range<int>{1, FocusMeasureParams::kMaxFirstLevel});
+  const YAML::Node level = section.node()["first_level"];
+  if (level && level.IsScalar() && level.Scalar() == "auto") {
+    p.first_level_auto = section.get<std::string>("first_level", "auto") == "auto";
+  } else {
+    p.first_level = section.get<int>("first_level", defaults.first_level, Range<int>{1, FocusMeasureParams::kMaxFirstLevel});
+  }
   p.window = section.get<int>("window", defaults.window, Range<int>{1, 1024});
   p.stride = section.get<int>("stride", defaults.stride, Range<int>{1, 64});
   p.wavelet = parse_wavelet(section.choice("wavelet", {"db1", "db2", "db3", "db4", "db5", "db6", "haar"},
@@ -70,6 +76,8 @@ FocusMeasureParams FocusMeasureParams::from_yaml(YamlSection& section) {
 }
 
 void FocusMeasureParams::validate() const {
+  if (first_level_auto)
+    throw ConfigError("focus.first_level: auto must be resolved for the sweep before a measure is made");
   if (const auto bad = problem(*this)) throw ConfigError("focus." + bad->first + ": " + bad->second);
 }
 

@@ -30,6 +30,9 @@ struct FocusMeasureParams {
   // each surface's peak (thesis §3.3.4: the fit needs the curve's shape, not one sample of it).
   int first_level = 1;
   static constexpr int kMaxFirstLevel = 4;
+  // `first_level: auto` in a `focus:` block: the level is the sweep's to choose (focus_measure resolves it from the
+  // deployment's sweep plan, sweep_focus_level.hpp). A measure is never made from an unresolved auto (validate).
+  bool first_level_auto = false;
   // Sliding window side in full-resolution pixels. VWC uses window/2^L band samples on level L (window/2 on level 1,
   // window/4 on level 2), each at least 2 (so window >= 2^(L+1) for the deepest level L).
   int window = 12;
@@ -44,8 +47,8 @@ struct FocusMeasureParams {
   // ground truth: mean correlation 0.879, RMSE 4.52 frames; a 9x9 sum-modified-Laplacian gets 0.864 and 4.85). The
   // neighbours (db2..db6, window 8..14, weight 0.125..0.5) are within 0.005 in correlation: a plateau, not a spike.
 
-  // The `focus:` block: keys measure, levels, first_level, window, stride, wavelet (and level2_weight);
-  // range-checked; finish().
+  // The `focus:` block: keys measure, levels, first_level (1-4 or auto), window, stride, wavelet (and
+  // level2_weight); range-checked; finish().
   static FocusMeasureParams from_yaml(YamlSection& section);
   // VWC: the smallest window its deepest level can use (2x2 band samples there): 2^(first_level + levels).
   int min_vwc_window() const { return 2 << (first_level + levels - 1); }

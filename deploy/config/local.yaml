@@ -17,6 +17,10 @@ lens_control:
   health_period_s: 1.0               # ServiceHealth heartbeat (and temperature) period
   instance: 0
 
+focus:                               # the operator every focus worker runs (measure, levels, window, stride, ...)
+  first_level: auto                  # 1-4 | auto: from the sweep: plan below (acquisition's), level 3 with a
+                                     # window >= 32 when its planes are >= 3 px of blur apart (10 frames), else 1
+
 focus_measure:                       # each worker (focus_measure --worker-id K); the operator itself is `focus:`
   queue_capacity: 16                 # frames held between DDS and the operator; full → DDS flow control holds the writer
   status_period_s: 0.2               # WorkerStatus at least this often (also after every frame)

@@ -1,6 +1,12 @@
 #include "focus_measure_core.hpp"
 
+#include <iomanip>
+#include <sstream>
+
 #include "config/config_error.hpp"
+#include "depth/sweep_focus_level.hpp"
+#include "optics/focal_sweep_plan.hpp"
+#include "optics/optics_params.hpp"
 
 namespace focusdepth {
 
@@ -11,6 +17,41 @@ FocusWorkerConfig FocusWorkerConfig::from_yaml(YamlSection& s) {
   c.health_period_s = s.get<double>("health_period_s", c.health_period_s, {0.05, 60.0});
   s.finish();
   return c;
+}
+
+FocusSetup FocusSetup::from_deployment(YamlSection& deployment) {
+  YamlSection focus = deployment.section("focus");
+  const bool window_given = focus.has("window");
+  FocusSetup setup{FocusMeasureParams::from_yaml(focus), ""};
+  FocusMeasureParams& p = setup.params;
+  if (!p.first_level_auto) return setup;
+  p.first_level_auto = false;
+  YamlSection acquisition = deployment.section("acquisition");
+  const YAML::Node mode = acquisition.node()["mode"];
+  if (mode && mode.IsScalar() && mode.Scalar() == "continuous") {
+    setup.why = "first_level auto: 1 (continuous sweep: the frames are not the plan's planes)";
+    return setup;
+  }
+  YamlSection optics_section = deployment.section("optics");
+  const TwoLensOptics optics(OpticsParams::from_yaml(optics_section));
+  YamlSection sweep = deployment.section("sweep");
+  const std::vector<double> planes = FocalSweepPlan::from_yaml(sweep, optics).distances_m();
+  const BlurProfile blur = BlurProfile::from_optics(optics);
+  p.first_level = focus_first_level_for_sweep(blur, planes);
+  std::ostringstream why;
+  why << "first_level auto: " << p.first_level << " (" << planes.size() << " planes, median gap " << std::fixed
+      << std::setprecision(1) << median_plane_gap_px(blur, planes) << " px of blur)";
+  setup.why = why.str();
+  if (p.window < p.min_vwc_window()) {
+    if (window_given) {
+      focus.fail("window", std::to_string(p.window) + " is too small for the levels " + setup.why +
+                               " chose; give at least " + std::to_string(p.min_vwc_window()));
+    }
+    p.window = p.min_vwc_window();
+    setup.why += ", window " + std::to_string(p.window);
+  }
+  p.validate();
+  return setup;
 }
 
 FocusWorkerCore::FocusWorkerCore(const FocusMeasureParams& params)

@@ -22,6 +22,18 @@ struct FocusWorkerConfig {
   static FocusWorkerConfig from_yaml(YamlSection& section);
 };
 
+// The worker's focus measure from a deployment: its `focus:` block, with `first_level: auto` resolved for the sweep
+// the deployment's acquisition runs (sweep_focus_level.hpp: the plan's `sweep:` block through its `optics:`, as
+// acquisition reads them). A sparse plan gets the coarser level and, when the block gives no window, the smallest
+// window those levels take (a given window too small for them is a ConfigError naming it). In continuous mode
+// (acquisition.mode) the frames are not the plan's planes, so auto is level 1. `why` says what auto chose and why
+// ("" without auto), for the worker's ready line.
+struct FocusSetup {
+  FocusMeasureParams params;
+  std::string why;
+  static FocusSetup from_deployment(YamlSection& deployment);
+};
+
 struct FocusWorkerCounters {
   std::uint64_t received = 0;
   std::uint64_t processed = 0;

@@ -21,12 +21,11 @@ int main(int argc, char** argv) {
     }
     if (used != id_text.size() || worker_id < 0 || worker_id > 0xFFFF)
       throw InputError("--worker-id: expected an integer 0..65535, got '" + id_text + "'");
-    YamlSection focus_section = ctx.deployment.section("focus");
+    const FocusSetup focus = FocusSetup::from_deployment(ctx.deployment);
     YamlSection own_section = ctx.deployment.section("focus_measure", true);
-    const FocusMeasureParams focus = FocusMeasureParams::from_yaml(focus_section);
     const FocusWorkerConfig config = FocusWorkerConfig::from_yaml(own_section);
-    FocusMeasureNode node(ctx.dds, static_cast<std::uint32_t>(worker_id), config, focus);
-    std::fprintf(stderr, "focus_measure %ld: ready\n", worker_id);
+    FocusMeasureNode node(ctx.dds, static_cast<std::uint32_t>(worker_id), config, focus.params);
+    std::fprintf(stderr, "focus_measure %ld: ready%s%s\n", worker_id, focus.why.empty() ? "" : "; ", focus.why.c_str());
     node.spin(ctx.stop);
   });
 }

@@ -56,3 +56,62 @@ TEST(FocusWorkerConfig, ReadsAndRejectsUnknownKeys) {
   auto range = YamlSection::from_string("queue_capacity: 0\n", "l.yaml");
   EXPECT_THROW(FocusWorkerConfig::from_yaml(range), ConfigError);
 }
+
+namespace focusdepth {
+namespace {
+
+FocusSetup setup_of(const std::string& deployment) {
+  YamlSection root = YamlSection::from_string(deployment, "deploy.yaml");
+  return FocusSetup::from_deployment(root);
+}
+
+// focus.first_level: auto follows the deployment's sweep, as the tools choose for theirs (sweep_focus_level.hpp).
+TEST(FocusSetup, AutoFirstLevelFollowsTheDeploymentsSweep) {
+  const FocusSetup sparse = setup_of("focus: {first_level: auto}\nsweep: {plan: depth_of_field, subsample: 10}\n");
+  EXPECT_EQ(sparse.params.first_level, 3);
+  EXPECT_EQ(sparse.params.window, 32);  // none given: the smallest levels 3-4 take
+  EXPECT_FALSE(sparse.params.first_level_auto);
+  EXPECT_NE(sparse.why.find("10 planes"), std::string::npos) << sparse.why;
+  EXPECT_NO_THROW(make_focus_measure(sparse.params));
+
+  const FocusSetup dense = setup_of("focus: {first_level: auto}\nsweep: {plan: depth_of_field, subsample: 30}\n");
+  EXPECT_EQ(dense.params.first_level, 1);
+  EXPECT_EQ(dense.params.window, FocusMeasureParams{}.window);
+
+  const FocusSetup given = setup_of("focus: {first_level: auto, window: 48}\nsweep: {subsample: 10}\n");
+  EXPECT_EQ(given.params.window, 48);
+
+  // Continuous mode sweeps the frames it gets, not the plan's planes.
+  const FocusSetup continuous =
+      setup_of("focus: {first_level: auto}\nacquisition: {mode: continuous}\nsweep: {subsample: 10}\n");
+  EXPECT_EQ(continuous.params.first_level, 1);
+  EXPECT_NE(continuous.why.find("continuous"), std::string::npos);
+}
+
+TEST(FocusSetup, WithoutAutoTheBlockIsTakenAsItIs) {
+  const FocusSetup s = setup_of("focus: {first_level: 2, window: 16}\nsweep: {subsample: 10}\n");
+  EXPECT_EQ(s.params.first_level, 2);
+  EXPECT_EQ(s.params.window, 16);
+  EXPECT_TRUE(s.why.empty());
+  EXPECT_EQ(setup_of("sweep: {subsample: 10}\n").params.first_level, 1);  // no focus block: level 1
+}
+
+TEST(FocusSetup, AGivenWindowTooSmallForTheChosenLevelsIsAnErrorNamingIt) {
+  try {
+    setup_of("focus: {first_level: auto, window: 24}\nsweep: {subsample: 10}\n");
+    ADD_FAILURE() << "a 24 px window for levels 3-4 was accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("deploy.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("focus.window"), std::string::npos) << m;
+    EXPECT_NE(m.find("32"), std::string::npos) << m;
+  }
+  // auto is for vwc, and a measure is never made from an unresolved auto.
+  EXPECT_THROW(setup_of("focus: {measure: teng, first_level: auto}\n"), ConfigError);
+  FocusMeasureParams unresolved;
+  unresolved.first_level_auto = true;
+  EXPECT_THROW(make_focus_measure(unresolved), ConfigError);
+}
+
+}  // namespace
+}  // namespace focusdepth
