@@ -15,8 +15,4 @@ double median_plane_gap_px(const BlurProfile& blur, const std::vector<double>& p
   return *mid;
 }
 
-int focus_first_level_for_sweep(const BlurProfile& blur, const std::vector<double>& plane_distances_m) {
-  return median_plane_gap_px(blur, plane_distances_m) >= kSparseSweepGapPx ? kSparseSweepFirstLevel : 1;
-}
-
 }  // namespace focusdepth

@@ -23,7 +23,12 @@ double median_plane_gap_px(const BlurProfile& blur, const std::vector<double>& p
 inline constexpr double kSparseSweepGapPx = 3.0;   // from this median gap on, the sweep is sparse
 inline constexpr int kSparseSweepFirstLevel = 3;   // and the measure starts at this level
 
-// kSparseSweepFirstLevel for a sparse sweep, else 1.
-int focus_first_level_for_sweep(const BlurProfile& blur, const std::vector<double>& plane_distances_m);
+// kSparseSweepFirstLevel for a sparse sweep (a median gap of kSparseSweepGapPx or more), else 1.
+inline int focus_first_level_for_gap(double median_gap_px) {
+  return median_gap_px >= kSparseSweepGapPx ? kSparseSweepFirstLevel : 1;
+}
+inline int focus_first_level_for_sweep(const BlurProfile& blur, const std::vector<double>& plane_distances_m) {
+  return focus_first_level_for_gap(median_plane_gap_px(blur, plane_distances_m));
+}
 
 }  // namespace focusdepth

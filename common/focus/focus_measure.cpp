@@ -61,7 +61,8 @@ FocusMeasureParams FocusMeasureParams::from_yaml(YamlSection& section) {
   p.levels = section.get<int>("levels", defaults.levels, Range<int>{1, 2});
   const YAML::Node level = section.node()["first_level"];
   if (level && level.IsScalar() && level.Scalar() == "auto") {
-    p.first_level_auto = section.get<std::string>("first_level", "auto") == "auto";
+    section.get<std::string>("first_level", "auto");  // read, so finish() counts it
+    p.first_level_auto = true;
   } else {
     p.first_level = section.get<int>("first_level", defaults.first_level, Range<int>{1, FocusMeasureParams::kMaxFirstLevel});
   }

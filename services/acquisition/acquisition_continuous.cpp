@@ -221,6 +221,7 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
 
   camera_->start();
   publish_camera_counters();
+  Clock::time_point counters_due = Clock::now();
   std::uint64_t key = 0;
   while (!stop && !failed && (p.sweeps == 0 || sweeps_done < p.sweeps)) {
     take_events(Clock::now());
@@ -278,7 +279,12 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
       }
     }
     prune();
-    publish_camera_counters();
+    // Per frame the counters change, but ServiceHealth goes out once a health period: refresh them every 100 ms
+    // rather than on every frame (up to the camera's 751 a second), and once more at the end.
+    if (const auto now = Clock::now(); now >= counters_due) {
+      publish_camera_counters();
+      counters_due = now + std::chrono::milliseconds(100);
+    }
   }
   if (failed) status = 1;
   if (!stop && !failed && (p.sweeps == 0 || sweeps_done < p.sweeps) && sweeper) {

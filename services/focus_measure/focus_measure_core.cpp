@@ -36,11 +36,11 @@ FocusSetup FocusSetup::from_deployment(YamlSection& deployment) {
   const TwoLensOptics optics(OpticsParams::from_yaml(optics_section));
   YamlSection sweep = deployment.section("sweep");
   const std::vector<double> planes = FocalSweepPlan::from_yaml(sweep, optics).distances_m();
-  const BlurProfile blur = BlurProfile::from_optics(optics);
-  p.first_level = focus_first_level_for_sweep(blur, planes);
+  const double gap_px = median_plane_gap_px(BlurProfile::from_optics(optics), planes);
+  p.first_level = focus_first_level_for_gap(gap_px);
   std::ostringstream why;
   why << "first_level auto: " << p.first_level << " (" << planes.size() << " planes, median gap " << std::fixed
-      << std::setprecision(1) << median_plane_gap_px(blur, planes) << " px of blur)";
+      << std::setprecision(1) << gap_px << " px of blur)";
   setup.why = why.str();
   if (p.window < p.min_vwc_window()) {
     if (window_given) {

@@ -104,3 +104,37 @@ acq_health_counter() {
   line=$(grep '^health_counters ' "$1" | tail -n 1) || { echo -1; return; }
   [[ $line =~ \ $2=([0-9]+) ]] && echo "${BASH_REMATCH[1]}" || echo -1
 }
+
+# acq_camera_vanish CAMERA LOST_REGEX SWEEP_REGEX [FILE REGEX]: kills the fake camera started as CAMERA
+# (acq_start_arv_fake), starts it again 2 s after acquisition reported LOST_REGEX (and FILE had a line matching
+# REGEX, if given), and fails unless no whole sweep (SWEEP_REGEX, a Python regex on acquisition.out) completed while
+# it was away and one did after the reopen (camera_vanish_watch.py). Sets TIMES to the watcher's timing line.
+acq_camera_vanish() {
+  local camera=$1 lost=$2 sweep=$3; shift 3
+  fd_start watcher /usr/bin/python3 "$FD_LIB_DIR/camera_vanish_watch.py" "$(fd_pid "$camera")" "$FD_TMP" "$lost" \
+    "$sweep" "$@"
+  fd_wait_line "$FD_TMP/watcher.out" '^restart$' 60 >/dev/null ||
+    fd_fail "the loss was not reported: $(cat "$FD_TMP/watcher.out" "$FD_TMP/watcher.err")"
+  fd_start "${camera}_again" arv-fake-gv-camera-0.8 -i 127.0.0.1 -s ARV01  # no probe: it would compete with the reopen
+  touch "$FD_TMP/restarted"
+  local status=0
+  wait "$(fd_pid watcher)" || status=$?
+  ((status == 0)) || fd_fail "watcher: $(cat "$FD_TMP/watcher.out" "$FD_TMP/watcher.err")"
+  TIMES=$(grep '^lost_ms=' "$FD_TMP/watcher.out")
+  fd_log "$TIMES"
+  [[ $TIMES == *" whole_sweeps_while_away=0 "* ]] || fd_fail "a sweep completed while the camera was away"
+}
+
+# acq_stop_continuous TIMEOUT_S: stops acquisition (exit 0, or 1 for an error it counted) and sets SUMMARY to its
+# continuous-mode summary line; fails if a sweep went out with frames missing.
+acq_stop_continuous() {
+  local status=0
+  fd_stop acquisition "$1" || status=$?
+  [[ $status -eq 0 || $status -eq 1 ]] || fd_fail "acquisition exited $status"
+  SUMMARY=$(grep 'acquisition: continuous: [0-9]* sweeps' "$FD_TMP/acquisition.err") || fd_fail "no summary"
+  fd_log "$SUMMARY"
+  if grep -E '^sweep [0-9]+: ([0-9]+)/([0-9]+) frames' "$FD_TMP/acquisition.out" |
+    grep -vE '^sweep [0-9]+: ([0-9]+)/\1 frames'; then
+    fd_fail "a sweep went out with frames missing"
+  fi
+}

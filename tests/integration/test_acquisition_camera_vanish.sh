@@ -22,49 +22,10 @@ fd_wait_line "$FD_TMP/sink1.out" '^health_counters service=acquisition state=1 .
   >/dev/null || fd_fail "no camera counters in ServiceHealth"
 fd_log "before: $(grep '^health_counters ' "$FD_TMP/sink1.out" | tail -n 1)"
 
-# Kill the camera, keep it away 2 s, start it again. The watcher (in the background) kills it, times what
-# acquisition says from the files, and asks the shell to start the camera again (its "restart" line; the shell
-# answers with the file "restarted").
-cat >"$FD_TMP/watch.py" <<'PY'
-import os, re, signal, sys, time
-pid, tmp = int(sys.argv[1]), sys.argv[2]
-def lines(name):
-    with open(f"{tmp}/{name}") as f:
-        return f.read().splitlines()
-def wait(name, pattern, limit_s, after=0):
-    t0 = time.monotonic()
-    while not any(re.search(pattern, l) for l in lines(name)[after:]):
-        if time.monotonic() - t0 > limit_s:
-            sys.exit(f"FAIL no '{pattern}' in {name} within {limit_s} s")
-        time.sleep(0.005)
-    return time.monotonic()
-whole = lambda: sum(bool(re.match(r"sweep \d+: 4/4 frames", l)) for l in lines("acquisition.out"))
-t0 = time.monotonic(); os.kill(pid, signal.SIGKILL)
-t_lost = wait("acquisition.err", r"camera lost, sweeps paused", 30)
-wait("sink1.out", r"^health_counters service=acquisition state=3 .* camera_losses=1 ", 10)
-whole_at_loss = whole()
-time.sleep(2.0)
-whole_during = whole() - whole_at_loss
-out_lines = len(lines("acquisition.out"))
-print("restart", flush=True)
-while not os.path.exists(f"{tmp}/restarted"):
-    time.sleep(0.001)
-t1 = time.monotonic()
-t_back = wait("acquisition.err", r"camera back after", 60)
-t_sweep = wait("acquisition.out", r"^sweep \d+: 4/4 frames", 60, after=out_lines)
-print(f"lost_ms={(t_lost - t0) * 1e3:.0f} whole_sweeps_while_away={whole_during} "
-      f"reopened_ms={(t_back - t1) * 1e3:.0f} first_whole_sweep_ms={(t_sweep - t1) * 1e3:.0f}", flush=True)
-PY
-fd_start watcher /usr/bin/python3 "$FD_TMP/watch.py" "$(fd_pid arv1)" "$FD_TMP"
-fd_wait_line "$FD_TMP/watcher.out" '^restart$' 60 >/dev/null || fd_fail "the loss was not reported"
-fd_start arv2 arv-fake-gv-camera-0.8 -i 127.0.0.1 -s ARV01  # no probe: it would compete with acquisition's reopen
-touch "$FD_TMP/restarted"
-status=0
-wait "$(fd_pid watcher)" || status=$?
-((status == 0)) || fd_fail "watcher: $(cat "$FD_TMP/watcher.out" "$FD_TMP/watcher.err")"
-times=$(grep '^lost_ms=' "$FD_TMP/watcher.out")
-fd_log "$times"
-[[ $times == *" whole_sweeps_while_away=0 "* ]] || fd_fail "a sweep completed while the camera was away"
+# Kill the camera, keep it away 2 s, start it again (acq_camera_vanish: the watcher times what acquisition says);
+# ServiceHealth must say FAILED with camera_losses=1 after the loss.
+acq_camera_vanish arv1 'camera lost, sweeps paused' '^sweep \d+: 4/4 frames' \
+  sink1.out '^health_counters service=acquisition state=3 .* camera_losses=1 '
 fd_wait_line "$FD_TMP/sink1.out" '^health_counters service=acquisition state=1 .* camera_reopens=1 ' 20 >/dev/null ||
   fd_fail "no OK ServiceHealth with camera_reopens=1 after the reopen"
 fd_log "after: $(grep '^health_counters ' "$FD_TMP/sink1.out" | tail -n 1)"

@@ -4,9 +4,8 @@
 // reconnected) while sweeping is asked for again.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "continuous_link.hpp"
+#include "core_actions.hpp"
 
 namespace focusdepth {
 namespace {
@@ -16,10 +15,7 @@ using Kind = ContinuousAction::Kind;
 using Phase = ContinuousLink::Phase;
 using std::chrono::milliseconds;
 
-const ContinuousAction* find(const ContinuousLink::Actions& a, Kind k) {
-  auto it = std::find_if(a.begin(), a.end(), [k](const ContinuousAction& x) { return x.kind == k; });
-  return it == a.end() ? nullptr : &*it;
-}
+using testing::find;
 
 TriangleState running(std::uint32_t request, std::uint64_t origin_ns) {
   return {request, true, true, "", origin_ns, 17.0, 20.0, 1.0};
