@@ -22,24 +22,25 @@ msg::LensStatus to_lens_status(const std::optional<LensErrorKind>& error) {
   return msg::LENS_DEVICE_ERROR;
 }
 
-LensControlNode::LensControlNode(const DdsSettings& dds, LensControlCore& core)
-    : core_(core),
+LensControlNode::LensControlNode(const DdsSettings& dds, const LensControlConfig& config, LensSession& lens)
+    : config_(config),
+      lens_(lens),
       participant_(dds, "lens_control"),
-      health_(participant_, "lens_control", static_cast<std::uint32_t>(core.config().instance),
-              std::chrono::milliseconds(static_cast<long>(core.config().health_period_s * 1000))),
+      health_(participant_, "lens_control", static_cast<std::uint32_t>(config.instance),
+              std::chrono::milliseconds(static_cast<long>(config.health_period_s * 1000))),
       temperature_c_(std::numeric_limits<double>::quiet_NaN()) {
   state_writer_ = participant_.make_writer<msg::LensState>();
   {
-    std::lock_guard lock(core_mutex_);
-    if (core_.connected() || core_.connect()) {
-      const LensInfo& info = *core_.info();
-      std::cerr << "lens_control: lens " << core_.config().device << " firmware " << to_letter(info.firmware) << " "
+    std::lock_guard lock(lens_mutex_);
+    if (lens_.connected() || lens_.connect()) {
+      const LensInfo& info = *lens_.info();
+      std::cerr << "lens_control: lens " << lens_.options().device << " firmware " << to_letter(info.firmware) << " "
                 << info.version.to_string() << " serial " << info.serial << ", focal power " << info.range.min_dpt
                 << ".." << info.range.max_dpt << " dpt" << std::endl;
       health_.set_state(msg::HEALTH_OK);
     } else {
-      std::cerr << "lens_control: " << core_.last_error() << std::endl;
-      health_.error(core_.last_error());
+      std::cerr << "lens_control: " << lens_.last_error() << std::endl;
+      health_.error(lens_.last_error());
       health_.set_state(msg::HEALTH_FAILED);
     }
   }
@@ -55,9 +56,9 @@ void LensControlNode::on_command(const msg::LensCommand& command) {
   LensApplyResult r;
   bool connected = false;
   {
-    std::lock_guard lock(core_mutex_);
-    r = core_.apply(command.target_power_dpt());
-    connected = core_.connected();
+    std::lock_guard lock(lens_mutex_);
+    r = lens_.apply(command.target_power_dpt());
+    connected = lens_.connected();
     triangle_asked_ = false;
   }
   msg::LensState s;
@@ -87,9 +88,9 @@ void LensControlNode::on_triangle(const msg::LensCommand& command) {
   LensTriangleResult r;
   bool connected = false;
   {
-    std::lock_guard lock(core_mutex_);
-    r = core_.start_triangle(command.low_dpt(), command.high_dpt(), command.period_s());
-    connected = core_.connected();
+    std::lock_guard lock(lens_mutex_);
+    r = lens_.start_triangle(command.low_dpt(), command.high_dpt(), command.period_s());
+    connected = lens_.connected();
     triangle_asked_ = !r.error;
   }
   msg::LensState s;
@@ -120,25 +121,25 @@ void LensControlNode::on_triangle(const msg::LensCommand& command) {
 }
 
 void LensControlNode::housekeeping() {
-  std::lock_guard lock(core_mutex_);
-  if (!core_.connected()) {
-    if (core_.connect()) {
-      std::cerr << "lens_control: reconnected to " << core_.config().device << std::endl;
+  std::lock_guard lock(lens_mutex_);
+  if (!lens_.connected()) {
+    if (lens_.connect()) {
+      std::cerr << "lens_control: reconnected to " << lens_.options().device << std::endl;
       health_.set_state(msg::HEALTH_OK);
       health_.publish_now();  // the lens is back: whoever paused for it need not wait for the heartbeat
       if (triangle_asked_) announce_triangle_ended();
     } else {
-      health_.error(core_.last_error());
+      health_.error(lens_.last_error());
       health_.set_state(msg::HEALTH_FAILED);
       return;
     }
   }
-  if (const auto t = core_.read_temperature_c()) {
+  if (const auto t = lens_.read_temperature_c()) {
     temperature_c_ = *t;
     health_.set_temperature_c(*t);
   } else {
-    health_.error(core_.last_error());
-    if (!core_.connected()) health_.set_state(msg::HEALTH_FAILED);
+    health_.error(lens_.last_error());
+    if (!lens_.connected()) health_.set_state(msg::HEALTH_FAILED);
   }
 }
 
@@ -157,10 +158,10 @@ void LensControlNode::announce_triangle_ended() {
 }
 
 bool LensControlNode::link_lost() {
-  std::lock_guard lock(core_mutex_);
-  if (!core_.connected() || core_.check_link()) return false;
-  std::cerr << "lens_control: " << core_.last_error() << std::endl;
-  health_.error(core_.last_error());
+  std::lock_guard lock(lens_mutex_);
+  if (!lens_.connected() || lens_.check_link()) return false;
+  std::cerr << "lens_control: " << lens_.last_error() << std::endl;
+  health_.error(lens_.last_error());
   health_.set_state(msg::HEALTH_FAILED);
   health_.publish_now();
   return true;
@@ -168,8 +169,8 @@ bool LensControlNode::link_lost() {
 
 void LensControlNode::run(const volatile std::sig_atomic_t& stop) {
   using clock = std::chrono::steady_clock;
-  const auto health_period = std::chrono::duration<double>(core_.config().health_period_s);
-  const auto reconnect_period = std::chrono::duration<double>(core_.config().reconnect_period_s);
+  const auto health_period = std::chrono::duration<double>(config_.health_period_s);
+  const auto reconnect_period = std::chrono::duration<double>(config_.reconnect_period_s);
   auto next = clock::now();
   while (stop == 0) {
     // A pulled cable is news at once (the port hangs up), not at the next heartbeat or command.
@@ -177,8 +178,8 @@ void LensControlNode::run(const volatile std::sig_atomic_t& stop) {
     if (clock::now() >= next) {
       housekeeping();
       const bool up = [&] {
-        std::lock_guard lock(core_mutex_);
-        return core_.connected();
+        std::lock_guard lock(lens_mutex_);
+        return lens_.connected();
       }();
       next = clock::now() + std::chrono::duration_cast<clock::duration>(up ? health_period : reconnect_period);
     }

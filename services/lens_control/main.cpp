@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "dds/service_main.hpp"
+#include "lens/lens_discovery.hpp"
 #include "lens_control_node.hpp"
 
 int main(int argc, char** argv) {
@@ -11,9 +12,9 @@ int main(int argc, char** argv) {
   return run_service("lens_control", argc, argv, {{"--device", "PATH", false}}, [](ServiceContext& ctx) {
     YamlSection own_section = ctx.deployment.section("lens_control", true);
     LensControlConfig config = LensControlConfig::from_yaml(own_section);
-    if (const auto it = ctx.options.find("--device"); it != ctx.options.end()) config.device = it->second;
-    LensControlCore core(config);
-    LensControlNode node(ctx.dds, core);
+    if (const auto it = ctx.options.find("--device"); it != ctx.options.end()) config.lens.device = it->second;
+    LensSession lens(config.lens, [](const std::string& device) { return open_lens_transport(device); });
+    LensControlNode node(ctx.dds, config, lens);
     std::fprintf(stderr, "lens_control: running\n");
     node.run(ctx.stop);
     std::fprintf(stderr, "lens_control: stopped\n");

@@ -14,8 +14,8 @@
 #include "lens/lens_discovery.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/lens_error.hpp"
+#include "lens/lens_session.hpp"
 #include "lens/triangle_sweep.hpp"
-#include "lens_control_core.hpp"
 
 namespace focusdepth {
 namespace {
@@ -44,8 +44,8 @@ const char* const kUsage =
     "  --attempts N          tries per exchange before an error (default 3)\n"
     "  --samples N           triangle: read-backs over one period (default 9)\n";
 
-LensControlConfig config_from(const CommandLine& cl) {
-  LensControlConfig c;
+LensSessionOptions config_from(const CommandLine& cl) {
+  LensSessionOptions c;
   c.device = cl.value_or("--device", "auto");
   const std::string fw = cl.choice("--firmware", {"auto", "A", "B", "C", "E", "F"}, "auto");
   if (fw != "auto") c.firmware = lens_firmware_from_letter(fw[0]);
@@ -89,7 +89,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-int run_info(const LensControlConfig& c) {
+int run_info(const LensSessionOptions& c) {
   const auto transport = open_lens_transport(c.device);
   LensDriver driver(*transport, c.driver_options());
   const auto t0 = std::chrono::steady_clock::now();
@@ -108,7 +108,7 @@ int run_info(const LensControlConfig& c) {
   return 0;
 }
 
-int run_get(const LensControlConfig& c) {
+int run_get(const LensSessionOptions& c) {
   const auto transport = open_lens_transport(c.device);
   LensDriver driver(*transport, c.driver_options());
   driver.open();
@@ -119,8 +119,8 @@ int run_get(const LensControlConfig& c) {
 }
 
 // Applies each target through lens_control's own set → settle → read-back; the first failure ends the run.
-int run_apply(const LensControlConfig& c, const std::vector<double>& targets) {
-  LensControlCore core(c, [](const std::string& device) { return open_lens_transport(device); });
+int run_apply(const LensSessionOptions& c, const std::vector<double>& targets) {
+  LensSession core(c, [](const std::string& device) { return open_lens_transport(device); });
   if (!core.connect()) throw LensError(core.last_error_kind(), core.last_error());
   const LensInfo& info = *core.info();
   std::printf("lens %s: firmware %c, serial %s, focal power %.3f..%.3f dpt\n", c.device.c_str(),
@@ -139,7 +139,7 @@ int run_apply(const LensControlConfig& c, const std::vector<double>& targets) {
 
 // Starts the triangle and samples it: origin of the waveform = the moment the mode was confirmed (MwQA is not
 // answered), so "waveform" is our estimate of the drive, good to the few ms of the MMA exchange.
-int run_triangle(const LensControlConfig& c, double low, double high, double period_ms, int samples) {
+int run_triangle(const LensSessionOptions& c, double low, double high, double period_ms, int samples) {
   const auto transport = open_lens_transport(c.device);
   LensDriver driver(*transport, c.driver_options());
   const LensInfo info = driver.open();
@@ -174,7 +174,7 @@ int run(const std::vector<std::string>& args) {
                               {"--timeout-ms", true},
                               {"--attempts", true},
                               {"--samples", true}});
-  const LensControlConfig config = config_from(cl);
+  const LensSessionOptions config = config_from(cl);
   const auto& p = cl.positional();
   if (p.empty()) throw UsageError("missing action: info, set DPT, get or sweep FROM TO STEPS");
   const std::string& action = p[0];

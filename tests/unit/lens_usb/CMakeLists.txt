@@ -6,12 +6,8 @@ if(NOT TARGET focusdepth_lens OR NOT TARGET PkgConfig::LIBUSB OR NOT UMOCKDEV_FO
   message(STATUS "test_lens_usb: skipped (needs libusb, libumockdev-dev and umockdev)")
   return()
 endif()
-add_executable(test_lens_usb main.cpp usb_lens_testbed.cpp test_usb_transport.cpp test_lens_discovery.cpp)
+add_executable(test_lens_usb main.cpp usb_lens_testbed.cpp test_usb_transport.cpp test_lens_discovery.cpp
+                            test_lens_session_usb.cpp)
 target_compile_options(test_lens_usb PRIVATE ${FOCUSDEPTH_WARNINGS})
 target_link_libraries(test_lens_usb PRIVATE focusdepth_lens PkgConfig::UMOCKDEV GTest::gtest)
-# lens_control's core over USB (its reconnect path), when the service's core library is in this build.
-if(TARGET focusdepth_lens_control_core)
-  target_sources(test_lens_usb PRIVATE test_lens_control_usb.cpp)
-  target_link_libraries(test_lens_usb PRIVATE focusdepth_lens_control_core)
-endif()
 gtest_discover_tests(test_lens_usb DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

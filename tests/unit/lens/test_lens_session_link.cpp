@@ -1,9 +1,9 @@
-// LensControlCore::check_link: between commands a lost link drops the session with a not_connected error naming the
+// LensSession::check_link: between commands a lost link drops the session with a not_connected error naming the
 // device, and the next apply() reconnects by itself once the device is back.
 #include <gtest/gtest.h>
 
 #include "lens/emulated_lens_transport.hpp"
-#include "lens_control_core.hpp"
+#include "lens/lens_session.hpp"
 
 namespace focusdepth {
 namespace {
@@ -24,10 +24,10 @@ TEST(LinkWatch, LossIsReportedBetweenCommandsAndTheSessionComesBack) {
   EmulatedLens lens(lens_cfg);
   bool plugged = true;
   int opens = 0;
-  LensControlConfig cfg;
+  LensSessionOptions cfg;
   cfg.device = "cabled";
   cfg.settle_time_s = 0;
-  LensControlCore core(
+  LensSession core(
       cfg,
       [&](const std::string&) -> std::unique_ptr<LensTransport> {
         ++opens;

@@ -1,11 +1,11 @@
-// lens_control's core: config validation, apply = set + settle + read-back, and every failure reported with its
-// kind (never a silent success), reconnecting after the device went silent.
+// LensSession: apply = set + settle + read-back, and every failure reported with its kind (never a silent
+// success), reconnecting after the device went silent.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "lens/emulated_lens_transport.hpp"
-#include "lens_control_core.hpp"
+#include "lens/lens_session.hpp"
 
 namespace focusdepth {
 namespace {
@@ -14,7 +14,7 @@ using namespace std::chrono_literals;
 
 // The core under test talks to an in-process lens model; the model's clock advances only when the core sleeps.
 struct Rig {
-  explicit Rig(EmulatedLensConfig lens_cfg = {}, LensControlConfig cfg = default_config())
+  explicit Rig(EmulatedLensConfig lens_cfg = {}, LensSessionOptions cfg = default_config())
       : lens(lens_cfg, [this] { return now; }),
         core(cfg,
              [this](const std::string& device) -> std::unique_ptr<LensTransport> {
@@ -26,47 +26,19 @@ struct Rig {
                now += std::chrono::duration_cast<EmulatedLens::Clock::duration>(d);
                slept += d.count();
              }) {}
-  static LensControlConfig default_config() {
-    LensControlConfig c;
+  static LensSessionOptions default_config() {
+    LensSessionOptions c;
     c.device = "emulated";
     return c;
   }
   EmulatedLens::Clock::time_point now{};
   EmulatedLens lens;
-  LensControlCore core;
+  LensSession core;
   int opens = 0;
   double slept = 0;
 };
 
-TEST(LensControlConfig, ReadsAndValidatesTheSection) {
-  YamlSection s = YamlSection::from_string(
-      "device: /dev/ttyACM3\nfirmware: B\ntemperature_limits_c: [10, 50]\nsettle_time_s: 0.01\nattempts: 5\n",
-      "dep.yaml");
-  const LensControlConfig c = LensControlConfig::from_yaml(s);
-  EXPECT_EQ(c.device, "/dev/ttyACM3");
-  EXPECT_EQ(c.firmware, LensFirmware::B);
-  EXPECT_EQ(c.temperature_lower_c, 10.0);
-  EXPECT_EQ(c.temperature_upper_c, 50.0);
-  EXPECT_EQ(c.driver_options().attempts, 5);
-  EXPECT_EQ(c.driver_options().reply_timeout, 100ms);
-
-  auto error_of = [](const std::string& yaml) {
-    try {
-      YamlSection bad = YamlSection::from_string(yaml, "dep.yaml");
-      LensControlConfig::from_yaml(bad);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_NE(error_of("firmware: A\n").find("device"), std::string::npos);
-  EXPECT_NE(error_of("device: x\nfirmware: D\n").find("firmware"), std::string::npos);
-  EXPECT_NE(error_of("device: x\ntemperature_limits_c: [50, 10]\n").find("lower < upper"), std::string::npos);
-  EXPECT_NE(error_of("device: x\nattempts: 0\n").find("attempts"), std::string::npos);
-  EXPECT_NE(error_of("device: x\nretries: 3\n").find("retries"), std::string::npos) << "unknown keys are errors";
-}
-
-TEST(LensControlCore, AppliesAndConfirmsByReadBack) {
+TEST(LensSession, AppliesAndConfirmsByReadBack) {
   Rig rig;
   ASSERT_TRUE(rig.core.connect()) << rig.core.last_error();
   const LensApplyResult r = rig.core.apply(18.25);
@@ -77,7 +49,7 @@ TEST(LensControlCore, AppliesAndConfirmsByReadBack) {
   EXPECT_NEAR(*rig.core.read_temperature_c(), 30.0, 1e-9);
 }
 
-TEST(LensControlCore, ASlowLensIsAnErrorNotASuccess) {
+TEST(LensSession, ASlowLensIsAnErrorNotASuccess) {
   EmulatedLensConfig slow;
   slow.settle = 50ms;  // ten times the configured settle time
   Rig rig(slow);
@@ -88,7 +60,7 @@ TEST(LensControlCore, ASlowLensIsAnErrorNotASuccess) {
   EXPECT_NE(r.message.find("after setting 12"), std::string::npos) << r.message;
 }
 
-TEST(LensControlCore, OutOfRangeKeepsTheSession) {
+TEST(LensSession, OutOfRangeKeepsTheSession) {
   Rig rig;
   const LensApplyResult r = rig.core.apply(30.0);
   ASSERT_TRUE(r.error);
@@ -98,7 +70,7 @@ TEST(LensControlCore, OutOfRangeKeepsTheSession) {
   EXPECT_FALSE(rig.core.apply(10.0).error);
 }
 
-TEST(LensControlCore, SilenceDropsTheSessionAndReconnects) {
+TEST(LensSession, SilenceDropsTheSessionAndReconnects) {
   Rig rig;
   ASSERT_FALSE(rig.core.apply(10.0).error);
   rig.lens.set_silent(true);
@@ -117,8 +89,8 @@ TEST(LensControlCore, SilenceDropsTheSessionAndReconnects) {
   EXPECT_EQ(rig.opens, 3);
 }
 
-TEST(LensControlCore, MissingDeviceAndCorruptLensKeepTheirKind) {
-  LensControlConfig cfg = Rig::default_config();
+TEST(LensSession, MissingDeviceAndCorruptLensKeepTheirKind) {
+  LensSessionOptions cfg = Rig::default_config();
   cfg.device = "missing";
   Rig missing({}, cfg);
   EXPECT_FALSE(missing.core.connect());
@@ -138,7 +110,7 @@ TEST(LensControlCore, MissingDeviceAndCorruptLensKeepTheirKind) {
 
 // The continuous sweep: start_triangle runs the device's triangle and says when it started; a following apply()
 // leaves it for focal-power mode; a refused swing is an error of its kind, the lens left as it was.
-TEST(LensControlCore, TriangleStartsAndApplyLeavesIt) {
+TEST(LensSession, TriangleStartsAndApplyLeavesIt) {
   Rig rig;
   ASSERT_TRUE(rig.core.connect());
   const LensTriangleResult t = rig.core.start_triangle(10.0, 18.0, 0.2);

@@ -1,8 +1,9 @@
 #pragma once
-// lens_control's logic without DDS: owns the lens session, applies a target focal power (set, wait for the lens
-// to settle, read back, compare), polls temperature, reconnects after the device went away. Every outcome is a
-// LensApplyResult: a failed or missing reply is an error with its kind and message, never a silent success.
-// Not thread-safe: the node serialises calls.
+// A session with one Lens Driver, without DDS: connect (handshake), apply a target focal power (set, wait for the
+// lens to settle, read back, compare), start the triangle, poll temperature, reconnect after the device went away.
+// Every outcome is a LensApplyResult: a failed or missing reply is an error with its kind and message, never a silent
+// success. Used by lens_control (behind DDS) and by `focusdepth lens` (directly). Not thread-safe: callers
+// serialise calls.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -10,13 +11,14 @@
 #include <optional>
 #include <string>
 
-#include "config/yaml_section.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/lens_transport.hpp"
 
 namespace focusdepth {
 
-struct LensControlConfig {
+// How to reach and drive the lens (lens_control's `lens_control:` section maps onto this; so do `focusdepth lens`'s
+// options).
+struct LensSessionOptions {
   std::string device;                        // serial path (/dev/ttyACM0, the emulator's pty), usb[:SERIAL] or auto
   std::optional<LensFirmware> firmware;      // nullopt: "auto", take the device's word
   double temperature_lower_c = 20.0;
@@ -24,11 +26,7 @@ struct LensControlConfig {
   double settle_time_s = 0.005;              // thesis: 5 ms per plane
   double reply_timeout_s = 0.1;
   int attempts = 3;                          // per exchange
-  double health_period_s = 1.0;              // ServiceHealth + temperature
-  double reconnect_period_s = 2.0;
-  int instance = 0;
 
-  static LensControlConfig from_yaml(YamlSection& section);  // the `lens_control:` block; calls finish()
   LensDriverOptions driver_options() const;
 };
 
@@ -51,13 +49,14 @@ struct LensTriangleResult {
   std::string message;
 };
 
-class LensControlCore {
+class LensSession {
  public:
   using TransportFactory = std::function<std::unique_ptr<LensTransport>(const std::string& device)>;
   using Sleeper = std::function<void(std::chrono::duration<double>)>;
 
-  // Default factory: open_lens_transport (a serial path, usb[:SERIAL] or auto); default sleeper: sleep_for.
-  explicit LensControlCore(LensControlConfig config, TransportFactory open = {}, Sleeper sleep = {});
+  // `open` makes the transport for options.device (open_lens_transport in lens_discovery.hpp for real devices: a
+  // serial path, usb[:SERIAL] or auto); default sleeper: sleep_for.
+  LensSession(LensSessionOptions options, TransportFactory open, Sleeper sleep = {});
 
   // Opens the device and runs the session start-up; on failure keeps the message in last_error() and returns false.
   bool connect();
@@ -79,12 +78,12 @@ class LensControlCore {
   bool check_link();
   // Reads the temperature; nullopt on failure (last_error() says why).
   std::optional<double> read_temperature_c();
-  const LensControlConfig& config() const { return config_; }
+  const LensSessionOptions& options() const { return options_; }
 
  private:
   void drop_session(const LensError& e);
 
-  LensControlConfig config_;
+  LensSessionOptions options_;
   TransportFactory open_;
   Sleeper sleep_;
   std::unique_ptr<LensTransport> transport_;

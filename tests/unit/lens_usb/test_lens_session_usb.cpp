@@ -1,11 +1,11 @@
-// lens_control's core over the libusb transport (the factory `device: usb` resolves to): a pulled cable is reported
+// LensSession over the libusb transport (the factory `device: usb` resolves to): a pulled cable is reported
 // as not_connected, never as an applied focal power, and the session comes back by itself when the device returns.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "lens/lens_discovery.hpp"
-#include "lens_control_core.hpp"
+#include "lens/lens_session.hpp"
 #include "usb_lens_testbed.hpp"
 
 namespace focusdepth {
@@ -13,11 +13,11 @@ namespace {
 
 TEST(LensControlOverUsb, PulledCableIsReportedAndTheSessionReturnsWithTheDevice) {
   UsbLensTestbed bed;
-  LensControlConfig config;
+  LensSessionOptions config;
   config.device = "usb";
   config.settle_time_s = 0.006;
   config.reply_timeout_s = 0.05;
-  LensControlCore core(config, [](const std::string& device) { return open_lens_transport(device); });
+  LensSession core(config, [](const std::string& device) { return open_lens_transport(device); });
   ASSERT_TRUE(core.connect()) << core.last_error();
 
   LensApplyResult r = core.apply(12.0);
@@ -49,10 +49,10 @@ TEST(LensControlOverUsb, PulledCableIsReportedAndTheSessionReturnsWithTheDevice)
 // too, without waiting for the next LensCommand to fail.
 TEST(LensControlOverUsb, IdleLensUnpluggedIsNoticedByTheLinkCheck) {
   UsbLensTestbed bed;
-  LensControlConfig config;
+  LensSessionOptions config;
   config.device = "usb";
   config.reply_timeout_s = 0.05;
-  LensControlCore core(config, [](const std::string& device) { return open_lens_transport(device); });
+  LensSession core(config, [](const std::string& device) { return open_lens_transport(device); });
   ASSERT_TRUE(core.connect()) << core.last_error();
   const std::size_t written = bed.record().bulk_out.size();
   EXPECT_TRUE(core.check_link());
