@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libssl-dev openssl
   libopencv-dev opencv-doc
   libaravis-dev aravis-tools aravis-tools-cli
   libusb-1.0-0-dev umockdev libumockdev-dev

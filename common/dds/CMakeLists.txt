@@ -1,4 +1,6 @@
-# focusdepth_dds: topics, QoS, participant and typed endpoints, the worker content filter. The only code besides
-# services/ and tools/ that knows Fast DDS.
-fd_library(dds SOURCES dds_settings.cpp endpoints.cpp health_reporter.cpp participant.cpp qos.cpp service_main.cpp worker_filter.cpp
-           DEPS focusdepth_idl focusdepth_config fastrtps fastcdr Threads::Threads)
+# focusdepth_dds: topics, QoS, participant and typed endpoints, the worker content filter, the DDS Security files'
+# checks (OpenSSL, which Fast DDS's security plugins use too). The only code besides services/ and tools/ that
+# knows Fast DDS.
+find_package(OpenSSL REQUIRED)
+fd_library(dds SOURCES dds_security.cpp dds_settings.cpp endpoints.cpp health_reporter.cpp participant.cpp qos.cpp service_main.cpp worker_filter.cpp
+           DEPS focusdepth_idl focusdepth_config fastrtps fastcdr OpenSSL::Crypto Threads::Threads)

@@ -1,5 +1,6 @@
 #include "dds/dds_settings.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -9,6 +10,40 @@ namespace {
 const char* env(const char* name) {
   const char* v = std::getenv(name);
   return (v != nullptr && *v != '\0') ? v : nullptr;
+}
+
+// FOCUSDEPTH_DDS_SECURITY=off wins over everything, and says so: a process that silently joins unsecured would
+// be refused by every secured peer with nothing in its own log to tell why.
+void apply_security_environment(DdsSecurity& security) {
+  if (const char* dir = env("FOCUSDEPTH_DDS_SECURITY_DIR")) {
+    security.enabled = true;
+    security.dir = dir;
+  }
+  const char* mode = env("FOCUSDEPTH_DDS_SECURITY");
+  if (mode == nullptr) return;
+  const std::string m(mode);
+  if (m == "off") {
+    if (security.enabled) {
+      std::fprintf(stderr, "warning: DDS Security disabled by FOCUSDEPTH_DDS_SECURITY=off (development and tests only)\n");
+    }
+    security.enabled = false;
+  } else if (m != "on") {
+    throw ConfigError("environment FOCUSDEPTH_DDS_SECURITY: '" + m + "' is not on|off");
+  }
+}
+
+DdsSecurity security_from_yaml(YamlSection& section) {
+  DdsSecurity s;
+  s.enabled = section.get<bool>("enabled", false);
+  const std::string dir = section.get<std::string>("dir", "");
+  s.identity = section.get<std::string>("identity", "");
+  section.finish();
+  if (s.enabled && dir.empty()) section.fail("dir", "required when enabled: the focusdepth-pki folder");
+  if (!dir.empty()) {
+    const std::filesystem::path base = std::filesystem::path(section.file()).parent_path();
+    s.dir = std::filesystem::path(dir).is_absolute() ? dir : (base / dir).lexically_normal().string();
+  }
+  return s;
 }
 
 // FOCUSDEPTH_DDS_PROFILE / FOCUSDEPTH_DDS_DOMAIN win over the file, so a test can force a loopback profile.
@@ -29,6 +64,7 @@ void apply_environment(DdsSettings& s) {
   if (!std::filesystem::is_regular_file(s.profile_file)) {
     throw ConfigError("DDS profile file " + s.profile_file + ": not found");
   }
+  apply_security_environment(s.security);
 }
 
 }  // namespace
@@ -45,6 +81,8 @@ DdsSettings DdsSettings::from_yaml(YamlSection& section) {
   s.profile_file = std::filesystem::path(file).is_absolute() ? file : (base / file).lexically_normal().string();
   s.participant_profile = section.get<std::string>("participant_profile", "");
   s.domain_id = section.get<int>("domain_id", s.domain_id, Range<int>{0, 232});
+  YamlSection security = section.section("security");
+  s.security = security_from_yaml(security);
   section.finish();
   if (!std::filesystem::is_regular_file(s.profile_file) && env("FOCUSDEPTH_DDS_PROFILE") == nullptr) {
     section.fail("profile_file", "file " + s.profile_file + " not found");

@@ -7,10 +7,18 @@
 
 namespace focusdepth {
 
+// `dds: security:` — DDS Security 1.1 (authentication, access control, encryption) from a focusdepth-pki folder.
+struct DdsSecurity {
+  bool enabled = false;
+  std::string dir;       // absolute or relative to the working directory: identity_ca.pem, identities/NAME/, ...
+  std::string identity;  // empty: the participant's own name (its role: depth_fit, focus_measure_0, record, ...)
+};
+
 struct DdsSettings {
   std::string profile_file;         // absolute, or relative to the process's working directory
   std::string participant_profile;  // empty: "focusdepth_" + the file's stem (local.xml -> focusdepth_local)
   int domain_id = 0;                // DDS domain, 0..232
+  DdsSecurity security;
 
   // The participant profile to use: participant_profile, or the name derived from the file.
   std::string profile_name() const;
@@ -19,6 +27,9 @@ struct DdsSettings {
   // The environment may override: FOCUSDEPTH_DDS_PROFILE (a file; the profile name then follows that file unless
   // FOCUSDEPTH_DDS_PARTICIPANT_PROFILE is set) and FOCUSDEPTH_DDS_DOMAIN, so a test or an ECU can change
   // transport or domain without editing the deployment. Calls section.finish(); checks the file exists.
+  // `security: {enabled, dir, identity}` (dir relative to the YAML file). FOCUSDEPTH_DDS_SECURITY=off turns
+  // security off for the process (said on stderr: development and tests only); FOCUSDEPTH_DDS_SECURITY_DIR=DIR
+  // turns it on with that folder (tools without a deployment, tests that give every process one PKI).
   static DdsSettings from_yaml(YamlSection& section);
   // Defaults for tools run without a deployment: profile deploy/dds/local.xml of the source tree, or the env.
   static DdsSettings from_environment(const std::string& default_profile_file);

@@ -2,11 +2,13 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "dds/dds_security.hpp"
 #include "dds/qos.hpp"
 #include "dds/worker_filter.hpp"
 
@@ -39,9 +41,36 @@ void apply_discovery_server_override(dds::DomainParticipantQos& qos) {
     server.metatrafficUnicastLocatorList.push_back(locator);
   }
 }
+// DDS Security 1.1 through Fast DDS's builtin plugins, on whatever transport the profile chose: the files are
+// checked first (Fast DDS would only log a line and return no participant).
+void apply_security(dds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  check_security_files(files);
+  auto uri = [](const std::string& file) { return "file://" + std::filesystem::absolute(file).string(); };
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(files.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(files.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(files.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// With security on, a refused endpoint is the permissions' doing (Access-Permissions denies it): say which file.
+std::string refusal(const DdsSettings& settings, const std::string& participant_name, const char* what,
+                    const char* topic) {
+  if (!settings.security.enabled) return std::string("DDS ") + what + " on " + topic + ": creation failed";
+  const SecurityFiles files = SecurityFiles::of(settings.security, participant_name);
+  return std::string("DDS ") + what + " on " + topic + ": refused by DDS Security: permissions " +
+         files.permissions + " of identity '" + files.identity + "' do not grant " +
+         (std::string(what) == "writer" ? "publish" : "subscribe") + " on " + topic;
+}
 }  // namespace
 
-DdsParticipant::DdsParticipant(const DdsSettings& settings, const std::string& name) : settings_(settings) {
+DdsParticipant::DdsParticipant(const DdsSettings& settings, const std::string& name)
+    : settings_(settings), name_(name) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(settings_.profile_file) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("DDS profile file " + settings_.profile_file + ": cannot be loaded (missing or invalid XML)");
@@ -54,7 +83,14 @@ DdsParticipant::DdsParticipant(const DdsSettings& settings, const std::string& n
   }
   qos.name(name);
   apply_discovery_server_override(qos);
+  if (settings_.security.enabled) apply_security(qos, SecurityFiles::of(settings_.security, name));
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(settings_.domain_id), qos);
+  if (participant_ == nullptr && settings_.security.enabled) {
+    const SecurityFiles files = SecurityFiles::of(settings_.security, name);
+    throw DdsSecurityError("DDS participant '" + name + "': DDS Security refused identity '" + files.identity +
+                           "' (" + files.certificate + ", permissions " + files.permissions + ", governance " +
+                           files.governance + ": see Fast DDS's log line)");
+  }
   if (participant_ == nullptr) {
     throw DdsError("DDS participant '" + name + "' from profile '" + settings_.profile_name() + "' in " +
                    settings_.profile_file + " on domain " + std::to_string(settings_.domain_id) +
@@ -115,7 +151,10 @@ dds::DataWriter* DdsParticipant::create_writer(const TopicSpec& spec, dds::TypeS
   dds::Topic* t = topic(spec, type);
   dds::DataWriter* w = publisher_->create_datawriter(t, writer_qos(spec, publisher_->get_default_datawriter_qos()),
                                                      listener, dds::StatusMask::publication_matched());
-  if (w == nullptr) throw DdsError(std::string("DDS writer on ") + spec.name + ": creation failed");
+  if (w == nullptr && settings_.security.enabled) {
+    throw DdsSecurityError(refusal(settings_, name_, "writer", spec.name));
+  }
+  if (w == nullptr) throw DdsError(refusal(settings_, name_, "writer", spec.name));
   return w;
 }
 
@@ -127,7 +166,10 @@ dds::DataReader* DdsParticipant::create_reader(const TopicSpec& spec, dds::TypeS
   dds::TopicDescription* d = worker_id ? filtered_topic(spec, t, *worker_id) : t;
   dds::DataReader* r =
       subscriber_->create_datareader(d, reader_qos(spec, subscriber_->get_default_datareader_qos()), listener, mask);
-  if (r == nullptr) throw DdsError(std::string("DDS reader on ") + spec.name + ": creation failed");
+  if (r == nullptr && settings_.security.enabled) {
+    throw DdsSecurityError(refusal(settings_, name_, "reader", spec.name));
+  }
+  if (r == nullptr) throw DdsError(refusal(settings_, name_, "reader", spec.name));
   return r;
 }
 

@@ -29,7 +29,9 @@ namespace focusdepth {
 class DdsParticipant {
  public:
   // Loads settings.profile_file, then creates the participant from settings.participant_profile on
-  // settings.domain_id. `name` is the participant's name in discovery (e.g. "lens_control"). Throws DdsError.
+  // settings.domain_id. `name` is the participant's name in discovery (e.g. "lens_control") and, with
+  // settings.security on, its identity unless the settings name another. Throws DdsError, or DdsSecurityError
+  // (an InputError: exit 2) for a security file that cannot be used or an endpoint its permissions refuse.
   DdsParticipant(const DdsSettings& settings, const std::string& name);
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
@@ -69,6 +71,7 @@ class DdsParticipant {
                                                            std::uint32_t worker_id);
 
   DdsSettings settings_;
+  std::string name_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

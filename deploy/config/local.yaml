@@ -5,6 +5,10 @@
 dds:
   profile_file: ../dds/local.xml     # relative to this file; FOCUSDEPTH_DDS_PROFILE overrides
   domain_id: 0                       # FOCUSDEPTH_DDS_DOMAIN overrides
+  security:                          # DDS Security 1.1 (README "DDS Security"): authenticated, access-controlled,
+    enabled: true                    # encrypted; FOCUSDEPTH_DDS_SECURITY=off disables it for a process (dev/tests)
+    dir: ../../out/security          # relative to this file: deploy/security/focusdepth-pki init + services DIR
+    # identity: NAME                 # default: the process's role (depth_fit, focus_measure_<worker id>, record…)
 
 lens_control:
   device: /dev/ttyACM0               # the Lens Driver's CDC-ACM port; the demo passes the emulator's pty instead

@@ -4,6 +4,8 @@
 # inside a loopback-only network namespace. Prints one line per sweep (sweep id, frames, latency, coverage, nearest
 # obstacle, brake state), writes colour depth maps to out/demo/, stops every process after DEMO_SWEEPS sweeps (or on
 # Ctrl-C) and fails unless the last decision is BRAKE: the obstacle ends inside the stopping distance.
+# Secured (DDS Security, local.yaml's dds.security): the identities are made into out/security on first use
+# (deploy/security/focusdepth-pki init + services) and reused after; FOCUSDEPTH_DDS_SECURITY=off runs unsecured.
 #   deploy/scripts/demo.sh BUILD_DIR        (DEMO_SWEEPS=N to change the number of sweeps, default 10)
 set -euo pipefail
 [[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR" >&2; exit 2; }
@@ -38,6 +40,14 @@ sed -E 's/^(    approach_speed_mps:) [0-9.]+/\1 2.0/; s/^(    min_distance_m:) [
 grep -q 'approach_speed_mps: 2.0' "$OUT/scenes/approaching_obstacle.yaml" || { echo "$0: scene not slowed" >&2; exit 1; }
 CONFIG=$OUT/config/deploy.yaml
 cp "$ROOT/deploy/config/local.yaml" "$CONFIG"
+# local.yaml's security dir is relative to deploy/config/: here it is the same folder, named absolutely.
+SECURITY=$ROOT/out/security
+sed -i -E "s|^(    dir:) \.\./\.\./out/security |\1 $SECURITY |" "$CONFIG"
+grep -q "^    dir: $SECURITY " "$CONFIG" || { echo "$0: no dds.security.dir in local.yaml" >&2; exit 1; }
+if [[ ${FOCUSDEPTH_DDS_SECURITY:-on} != off ]]; then
+  "$ROOT/deploy/security/focusdepth-pki" services "$SECURITY" 2>"$OUT/logs/pki.err" ||
+    { echo "$0: focusdepth-pki services $SECURITY failed:" >&2; cat "$OUT/logs/pki.err" >&2; exit 1; }
+fi
 grep -q '^sweep:' "$CONFIG" || printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: 30\n' >>"$CONFIG"
 # This machine is shared (2 cores, other builds): rendering a frame can take ten times its idle time, so the
 # demo's timeouts are generous; the production values stay in local.yaml.
@@ -90,7 +100,8 @@ start brake_monitor "$BUILD/services/brake_monitor/brake_monitor" --config "$CON
 for name in focus_measure_0 focus_measure_1 depth_fit brake_monitor; do
   wait_line "$OUT/logs/$name.err" 'ready' 20 >/dev/null
 done
-echo "demo: $SWEEPS sweeps of approaching_obstacle.yaml (DDS domain $FOCUSDEPTH_DDS_DOMAIN); logs in $OUT/logs"
+echo "demo: $SWEEPS sweeps of approaching_obstacle.yaml (DDS domain $FOCUSDEPTH_DDS_DOMAIN, security" \
+     "${FOCUSDEPTH_DDS_SECURITY:-on}: $SECURITY); logs in $OUT/logs"
 tail -n +1 -f "$OUT/logs/brake_monitor.out" &
 TAIL=$!
 status=0

@@ -8,7 +8,9 @@ set -euo pipefail
 
 FD_LIB_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
-# fd_init BUILD_DIR SOURCE_DIR: sets FD_BUILD, FD_SOURCE, FD_TMP, FOCUSDEPTH_DDS_DOMAIN.
+# fd_init BUILD_DIR SOURCE_DIR: sets FD_BUILD, FD_SOURCE, FD_TMP, FOCUSDEPTH_DDS_DOMAIN. Every process the test
+# starts runs with DDS Security (FOCUSDEPTH_DDS_SECURITY_DIR = the build tree's test PKI, fd_security_pki), unless
+# the test set FD_SECURITY=off before fd_init: then FOCUSDEPTH_DDS_SECURITY=off.
 fd_init() {
   if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
     exec "$FD_LIB_DIR/in_loopback_netns.sh" bash "$0" "$@"
@@ -21,6 +23,26 @@ fd_init() {
   FD_PIDS=()
   FD_NAMES=()
   trap fd_cleanup EXIT
+  if [[ ${FD_SECURITY:-on} == off ]]; then
+    export FOCUSDEPTH_DDS_SECURITY=off
+    unset FOCUSDEPTH_DDS_SECURITY_DIR
+  else
+    FOCUSDEPTH_DDS_SECURITY_DIR=$(fd_security_pki) || exit 1
+    export FOCUSDEPTH_DDS_SECURITY_DIR
+  fi
+}
+
+# fd_security_pki: prints the folder of the test PKI, every role's identity (workers 0-3) made by
+# `focusdepth-pki services` into the build tree once and reused (it re-issues only what changed or expires).
+fd_security_pki() {
+  local dir=$FD_BUILD/security-pki
+  # One maker at a time: tests of two build trees never share it, two tests of one may start together.
+  if ! (flock 9 && "$FD_SOURCE/deploy/security/focusdepth-pki" services "$dir" --workers 4 2>"$FD_TMP/pki.err") \
+      9>"$FD_BUILD/security-pki.lock"; then
+    fd_log "focusdepth-pki services $dir failed: $(cat "$FD_TMP/pki.err")"
+    return 1
+  fi
+  echo "$dir"
 }
 
 fd_log() { echo "[$(basename "$0" .sh)] $*" >&2; }

@@ -8,7 +8,10 @@ DdsSettings command_dds_settings(const std::optional<std::string>& config) {
   if (config) {
     YamlSection root = load_deployment(*config);
     YamlSection dds = root.section("dds", true);
-    return DdsSettings::from_yaml(dds);
+    DdsSettings settings = DdsSettings::from_yaml(dds);
+    // A tool is not the service the deployment may name: it joins with its own role (record, replay, ...).
+    settings.security.identity.clear();
+    return settings;
   }
   return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
 }

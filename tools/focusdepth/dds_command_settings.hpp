@@ -9,7 +9,10 @@
 namespace focusdepth {
 
 // The `dds:` section of the deployment file `config` when given; otherwise deploy/dds/local.xml of the source tree
-// (or FOCUSDEPTH_DDS_PROFILE / FOCUSDEPTH_DDS_DOMAIN). Throws ConfigError naming the file and key.
+// (or FOCUSDEPTH_DDS_PROFILE / FOCUSDEPTH_DDS_DOMAIN). Throws ConfigError naming the file and key. The
+// deployment's `security:` block applies with the tool's own identity (its participant name: record, replay,
+// depth_maps), never the `identity:` the file may give its service; without a deployment, security is on only
+// with FOCUSDEPTH_DDS_SECURITY_DIR.
 DdsSettings command_dds_settings(const std::optional<std::string>& config);
 
 }  // namespace focusdepth

@@ -170,6 +170,9 @@ int main(int argc, char** argv) {
       if (answer->status() != msg::LENS_OK) status = 1;
     }
     return status;
+  } catch (const InputError& e) {  // e.g. a DDS Security file or grant that cannot be used
+    std::cerr << "lens_command: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "lens_command: " << e.what() << "\n";
     return 1;

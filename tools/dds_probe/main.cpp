@@ -1,0 +1,153 @@
+// dds_probe --config FILE --name NAME [--listen T,...] [--forge T,...] [--seconds S]: joins the deployment's DDS
+// domain as participant NAME (with DDS Security: identity NAME), counts the samples of each --listen topic it
+// receives, and publishes made-up samples on each --forge topic (DepthMap: an obstacle 0.6 m ahead filling the
+// map, sweep id 777; VehicleState: 5 m/s) ten times a second, for S seconds (default 5). Prints
+// "received TOPIC N" per listened topic, "forged TOPIC N" per forged one. What an intruder or another team's
+// consumer would do: the DDS Security tests (tests/integration/test_security_*.sh) show what it achieves.
+// Exit 2 for bad arguments or a refused identity/endpoint, 1 for other DDS failures.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "config/deployment_file.hpp"
+#include "dds/participant.hpp"
+#include "dds/stamp.hpp"
+
+namespace focusdepth {
+namespace {
+
+struct Args {
+  std::string config, name;
+  std::vector<std::string> listen, forge;
+  double seconds = 5.0;
+};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc % 2 == 0) throw InputError("options come in pairs");
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--config") a.config = value;
+    else if (key == "--name") a.name = value;
+    else if (key == "--listen") a.listen = split(value);
+    else if (key == "--forge") a.forge = split(value);
+    else if (key == "--seconds") a.seconds = std::stod(value);
+    else throw InputError("unknown option " + key);
+  }
+  if (a.config.empty() || a.name.empty()) throw InputError("give --config FILE and --name NAME");
+  if (!(a.seconds > 0 && a.seconds < 600)) throw InputError("--seconds: 0..600");
+  return a;
+}
+
+// One counting reader per listened topic, kept alive by type erasure.
+struct Listening {
+  std::atomic<long> count{0};
+  std::shared_ptr<void> reader;
+};
+
+template <class Msg>
+std::shared_ptr<void> counting_reader(DdsParticipant& p, std::atomic<long>& count) {
+  return std::shared_ptr<void>(p.make_reader<Msg>([&count](const Msg&) { ++count; }));
+}
+
+std::shared_ptr<void> reader_for(DdsParticipant& p, const std::string& topic, std::atomic<long>& count) {
+  if (topic == "DepthMap") return counting_reader<msg::DepthMap>(p, count);
+  if (topic == "BrakeDecision") return counting_reader<msg::BrakeDecision>(p, count);
+  if (topic == "VehicleState") return counting_reader<msg::VehicleState>(p, count);
+  if (topic == "ServiceHealth") return counting_reader<msg::ServiceHealth>(p, count);
+  if (topic == "LensState") return counting_reader<msg::LensState>(p, count);
+  if (topic == "SweepInfo") return counting_reader<msg::SweepInfo>(p, count);
+  if (topic == "FocalFrame") return counting_reader<msg::FocalFrame>(p, count);
+  throw InputError("--listen " + topic + ": not one of DepthMap, BrakeDecision, VehicleState, ServiceHealth, "
+                   "LensState, SweepInfo, FocalFrame");
+}
+
+msg::DepthMap forged_map() {
+  msg::DepthMap m;
+  m.sweep_id(777);
+  m.width(64);
+  m.height(48);
+  m.metric(true);
+  m.depth(std::vector<float>(64 * 48, 0.6f));
+  m.confidence(std::vector<float>(64 * 48, 1.0f));
+  m.coverage(1.0);
+  m.frames_used(30);
+  m.frames_expected(30);
+  m.complete(true);
+  m.method("heisenberg");
+  return m;
+}
+
+// A publisher of forged samples on `topic`, as a callable run every tick.
+std::function<bool()> forger_for(DdsParticipant& p, const std::string& topic) {
+  if (topic == "DepthMap") {
+    std::shared_ptr<Writer<msg::DepthMap>> w = p.make_writer<msg::DepthMap>();
+    return [w, m = forged_map()]() mutable {
+      m.stamp_ns(stamp_now_ns());
+      return w->publish(m);
+    };
+  }
+  if (topic == "VehicleState") {
+    std::shared_ptr<Writer<msg::VehicleState>> w = p.make_writer<msg::VehicleState>();
+    return [w]() {
+      msg::VehicleState v;
+      v.stamp_ns(stamp_now_ns());
+      v.speed_mps(5.0);
+      return w->publish(v);
+    };
+  }
+  throw InputError("--forge " + topic + ": not one of DepthMap, VehicleState");
+}
+
+int run(const Args& args) {
+  YamlSection root = load_deployment(args.config);
+  YamlSection section = root.section("dds", true);
+  DdsParticipant participant(DdsSettings::from_yaml(section), args.name);
+  std::map<std::string, Listening> listening;
+  for (const auto& t : args.listen) listening[t].reader = reader_for(participant, t, listening[t].count);
+  std::vector<std::pair<std::string, std::function<bool()>>> forgers;
+  for (const auto& t : args.forge) forgers.emplace_back(t, forger_for(participant, t));
+  std::map<std::string, long> forged;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(args.seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    for (auto& [topic, forge] : forgers) forged[topic] += forge() ? 1 : 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (auto& [topic, l] : listening) std::printf("received %s %ld\n", topic.c_str(), l.count.load());
+  for (auto& [topic, n] : forged) std::printf("forged %s %ld\n", topic.c_str(), n);
+  for (auto& [topic, l] : listening) l.reader.reset();  // before the participant
+  forgers.clear();
+  return 0;
+}
+
+}  // namespace
+}  // namespace focusdepth
+
+int main(int argc, char** argv) {
+  try {
+    return focusdepth::run(focusdepth::parse(argc, argv));
+  } catch (const focusdepth::InputError& e) {
+    std::fprintf(stderr, "dds_probe: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_probe: %s\n", e.what());
+    return 1;
+  }
+}
