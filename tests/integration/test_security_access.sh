@@ -53,7 +53,7 @@ run_pipeline() {
   done
   for p in brake depth_fit fm0; do fd_stop "${tag}_$p" || fd_fail "$tag: $p did not exit cleanly"; done
 }
-count() { sed -nE "s/^(received|forged) $2 ([0-9]+)$/\2/p" "$FD_TMP/$1.out"; }
+count() { sed -nE "s/^$2 $3 ([0-9]+)$/\1/p" "$FD_TMP/$1.out"; }  # count LOG received|forged TOPIC
 
 run_pipeline secured
 cat "$FD_TMP/secured_brake.out" >&2
@@ -61,14 +61,14 @@ grep -Eq '^sweep 1 .*  BRAKE  ' "$FD_TMP/secured_brake.out" || fd_fail "secured:
 ! grep -Eq '^sweep 777 ' "$FD_TMP/secured_brake.out" || fd_fail "secured: brake_monitor decided on a forged map"
 [[ $(count secured_intruder forged DepthMap) -gt 50 ]] || fd_fail "intruder did not publish: $(cat "$FD_TMP/secured_intruder.out")"
 for t in DepthMap BrakeDecision ServiceHealth; do
-  [[ $(count secured_intruder "$t") -eq 0 ]] || fd_fail "unauthenticated participant received $t"
+  [[ $(count secured_intruder received "$t") -eq 0 ]] || fd_fail "unauthenticated participant received $t"
 done
-[[ $(count secured_rogue BrakeDecision) -eq 0 ]] || fd_fail "participant of another CA received BrakeDecision"
-[[ $(count secured_consumer DepthMap) -ge 1 ]] || fd_fail "consumer received no DepthMap"
-[[ $(count secured_consumer BrakeDecision) -ge 1 ]] || fd_fail "consumer received no BrakeDecision"
+[[ $(count secured_rogue received BrakeDecision) -eq 0 ]] || fd_fail "participant of another CA received BrakeDecision"
+[[ $(count secured_consumer received DepthMap) -ge 1 ]] || fd_fail "consumer received no DepthMap"
+[[ $(count secured_consumer received BrakeDecision) -ge 1 ]] || fd_fail "consumer received no BrakeDecision"
 fd_log "secured: BRAKE on the real map; intruder received 0 DepthMap/BrakeDecision/ServiceHealth and its" \
   "$(count secured_intruder forged DepthMap) forged maps were ignored; another CA's participant received 0" \
-  "decisions; consumer received $(count secured_consumer DepthMap) maps, $(count secured_consumer BrakeDecision) decisions"
+  "decisions; consumer received $(count secured_consumer received DepthMap) maps, $(count secured_consumer received BrakeDecision) decisions"
 
 # Authenticated, but the permissions of `record` grant no publish on DepthMap.
 fd_expect_fail no_grant "refused by DDS Security: permissions $PKI/identities/record/permissions.p7s of identity 'record' do not grant publish on focusdepth/DepthMap" \

@@ -2,7 +2,8 @@
 // domain as participant NAME (with DDS Security: identity NAME), counts the samples of each --listen topic it
 // receives, and publishes made-up samples on each --forge topic (DepthMap: an obstacle 0.6 m ahead filling the
 // map, sweep id 777; VehicleState: 5 m/s) ten times a second, for S seconds (default 5). Prints
-// "received TOPIC N" per listened topic, "forged TOPIC N" per forged one. What an intruder or another team's
+// "received TOPIC N" per listened topic (forged samples, its own or another probe's, not counted), "forged
+// TOPIC N" per forged one. What an intruder or another team's
 // consumer would do: the DDS Security tests (tests/integration/test_security_*.sh) show what it achieves.
 // Exit 2 for bad arguments or a refused identity/endpoint, 1 for other DDS failures.
 #include <atomic>
@@ -62,9 +63,19 @@ struct Listening {
   std::shared_ptr<void> reader;
 };
 
+constexpr std::uint32_t kForgedSweep = 777;
+
+// Forged samples are not counted: a probe that forges and listens on one topic hears itself.
+bool is_forged(const msg::DepthMap& m) { return m.sweep_id() == kForgedSweep; }
+bool is_forged(const msg::VehicleState& v) { return v.speed_mps() == 5.0 && v.accel_mps2() == -1.0; }
+template <class Msg>
+bool is_forged(const Msg&) { return false; }
+
 template <class Msg>
 std::shared_ptr<void> counting_reader(DdsParticipant& p, std::atomic<long>& count) {
-  return std::shared_ptr<void>(p.make_reader<Msg>([&count](const Msg&) { ++count; }));
+  return std::shared_ptr<void>(p.make_reader<Msg>([&count](const Msg& m) {
+    if (!is_forged(m)) ++count;
+  }));
 }
 
 std::shared_ptr<void> reader_for(DdsParticipant& p, const std::string& topic, std::atomic<long>& count) {
@@ -81,7 +92,7 @@ std::shared_ptr<void> reader_for(DdsParticipant& p, const std::string& topic, st
 
 msg::DepthMap forged_map() {
   msg::DepthMap m;
-  m.sweep_id(777);
+  m.sweep_id(kForgedSweep);
   m.width(64);
   m.height(48);
   m.metric(true);
@@ -110,6 +121,7 @@ std::function<bool()> forger_for(DdsParticipant& p, const std::string& topic) {
       msg::VehicleState v;
       v.stamp_ns(stamp_now_ns());
       v.speed_mps(5.0);
+      v.accel_mps2(-1.0);  // with 5.0: the mark of a forged state
       return w->publish(v);
     };
   }
