@@ -5,6 +5,11 @@
 # replay` of a rendered sweep). Prints how many frames the far worker processed. Everything happens in namespaces
 # this script makes: the outer one has only loopback and the veth; addresses are from 198.18.0.0/15 (RFC 2544,
 # benchmarking), which exist only inside them. Needs root (ip netns).
+# DDS Security: Fast DDS 2.9.1's discovery server cannot serve secured participants (README "DDS Security"), so
+# the default run (CROSS_HOST_DISCOVERY=server) is unsecured and says so. CROSS_HOST_DISCOVERY=peers discovers by
+# unicast to the two addresses instead (SIMPLE discovery, initial peers, UDP only) with security on, the far ECU
+# holding only the CA certificates, the governance and its worker's identity (focus_measure_0) in a folder of its
+# own: unsecured that path works; secured, the far worker is not found yet (open, README).
 set -euo pipefail
 [[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR [SWEEPS]" >&2; exit 2; }
 [[ $(id -u) -eq 0 ]] || { echo "$0: needs root (network namespaces with a veth pair)" >&2; exit 2; }
@@ -39,22 +44,42 @@ ip netns exec "$NS" ip link set fd_ecu up
 ip netns exec "$NS" ip link set lo up
 ip netns exec "$NS" ip -brief addr show fd_ecu | grep -q "$ECU_IP" || { echo "$0: veth not set up" >&2; exit 1; }
 
-export FOCUSDEPTH_DDS_PROFILE=$ROOT/deploy/dds/cross_host.xml
-export FOCUSDEPTH_DISCOVERY_SERVER=$HOST_IP:11811
 export FOCUSDEPTH_DDS_DOMAIN=$((100 + RANDOM % 120))
 CONFIG=$ROOT/deploy/config/local.yaml
+ECU_ENV=()
+if [[ ${CROSS_HOST_DISCOVERY:-server} == server ]]; then
+  export FOCUSDEPTH_DDS_PROFILE=$ROOT/deploy/dds/cross_host.xml
+  export FOCUSDEPTH_DISCOVERY_SERVER=$HOST_IP:11811
+  export FOCUSDEPTH_DDS_SECURITY=off
+  /usr/bin/fast-discovery-server -i 0 -l "$HOST_IP" -p 11811 >"$TMP/discovery.out" 2>&1 &
+  PIDS+=("$!")
+else
+  # cross_host.xml's transport, discovery by unicast to both ECUs instead of through a server.
+  sed -E -e '/<discoveryProtocol>/d' -e '/<discoveryServersList>/,/<\/discoveryServersList>/d' \
+      -e "s|</discovery_config>|</discovery_config><initialPeersList><locator><udpv4><address>$HOST_IP</address></udpv4></locator><locator><udpv4><address>$ECU_IP</address></udpv4></locator></initialPeersList>|" \
+      -e 's|focusdepth_cross_host"|focusdepth_cross_host_peers"|' \
+      "$ROOT/deploy/dds/cross_host.xml" >"$TMP/cross_host_peers.xml"
+  grep -q "<address>$ECU_IP</address>" "$TMP/cross_host_peers.xml" || { echo "$0: peers profile not made" >&2; exit 1; }
+  export FOCUSDEPTH_DDS_PROFILE=$TMP/cross_host_peers.xml
+  "$ROOT/deploy/security/focusdepth-pki" services "$ROOT/out/security" 2>"$TMP/pki.err" ||
+    { echo "$0: focusdepth-pki services failed: $(cat "$TMP/pki.err")" >&2; exit 1; }
+  ecu=$TMP/ecu_security
+  mkdir -p "$ecu/identities"
+  cp "$ROOT/out/security/"{identity_ca.pem,permissions_ca.pem,governance.p7s} "$ecu/"
+  cp -r "$ROOT/out/security/identities/focus_measure_0" "$ecu/identities/"
+  ECU_ENV=(env FOCUSDEPTH_DDS_SECURITY_DIR="$ecu")
+fi
 "$BUILD/tools/focusdepth/focusdepth" render "$ROOT/deploy/scenes/three_objects.yaml" -o "$TMP/sweep" \
   --plan depth_of_field --frames 20 >/dev/null
 
-/usr/bin/fast-discovery-server -i 0 -l "$HOST_IP" -p 11811 >"$TMP/discovery.out" 2>&1 &
-PIDS+=("$!")
 "$BUILD/services/depth_fit/depth_fit" --config "$CONFIG" >"$TMP/depth_fit.out" 2>"$TMP/depth_fit.err" &
 PIDS+=("$!")
-ip netns exec "$NS" "$BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0 \
+ip netns exec "$NS" "${ECU_ENV[@]}" "$BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0 \
   >"$TMP/worker.out" 2>"$TMP/worker.err" &
 WORKER=$!
 PIDS+=("$WORKER")
-echo "cross-host: worker 0 in namespace $NS ($ECU_IP), depth_fit and replay here ($HOST_IP), UDP over the veth"
+echo "cross-host: worker 0 in namespace $NS ($ECU_IP), depth_fit and replay here ($HOST_IP), UDP over the veth," \
+     "discovery ${CROSS_HOST_DISCOVERY:-server}, security ${FOCUSDEPTH_DDS_SECURITY:-on}"
 status=0
 "$BUILD/tools/focusdepth/focusdepth" replay "$TMP/sweep/sweep.yaml" --workers 1 --sweeps "$SWEEPS" \
   --discovery-timeout 30 --wait 10 | sed 's/^/cross-host: /' || status=$?

@@ -2,6 +2,9 @@
 # The cross-host profile: UDP only, discovery through a discovery server (no multicast), here all on 127.0.0.1 in
 # a loopback-only namespace. lens_control and lens_command find each other only through the server, on the
 # profile's default address and on one given by FOCUSDEPTH_DISCOVERY_SERVER.
+# Unsecured: Fast DDS 2.9.1's discovery server cannot serve secured clients (README "DDS Security": the server's
+# GUID prefix becomes the certificate-derived one the clients do not expect, and with RTPS protection it aborts).
+FD_SECURITY=off
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 

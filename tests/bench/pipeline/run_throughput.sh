@@ -3,6 +3,11 @@
 # through focus_measure → depth_fit, with 1 and 2 workers, inside a loopback-only network namespace. Reports
 # frames/s, frames lost and the latency last frame → DepthMap (median, p95), against the goal of 751 frames/s,
 # none lost, ≤ 5 ms. Then where the time goes: the per-frame cost of each stage on its own.
+# Each run is repeated per DDS profile (PROFILES, default "local loopback": shared memory, UDP on 127.0.0.1) and
+# per DDS Security mode (SECURITY, default "off on": on = the governance of focusdepth-pki, frames signed;
+# "encrypted" = FocalFrame and FocusMeasure encrypted too). Start-up is the time from launching the services to
+# their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
+# METHODS and WORKERS (default "1 2") pick the depth_fit methods and worker counts.
 set -euo pipefail
 if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
   exec "$(dirname "$0")/../../integration/in_loopback_netns.sh" bash "$0" "$@"
@@ -27,27 +32,59 @@ echo "pipeline throughput: $SWEEPS sweeps of 30 frames 640x480 MONO8 (three_obje
 echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 # depth_fit's method: the deployment's (auto: the model fit for 30 frames) and the streaming Heisenberg argmax, each
 # with 1 and 2 workers (METHODS="auto" to run one). The deployment is copied with its DDS profile path made absolute.
+PKI_TOOL=$SOURCE/deploy/security/focusdepth-pki
+"$PKI_TOOL" services "$TMP/pki" --workers 2 2>/dev/null
+"$PKI_TOOL" init "$TMP/pki_encrypted" --encrypt-frames 2>/dev/null
+"$PKI_TOOL" services "$TMP/pki_encrypted" --workers 2 2>/dev/null
+now() { date +%s.%N; }
+wait_ready() {  # wait_ready FILE...: until each has a "ready" line (30 s at most)
+  local f end=$((SECONDS + 30))
+  for f in "$@"; do
+    until grep -q "ready" "$f" 2>/dev/null || ((SECONDS > end)); do sleep 0.01; done
+  done
+}
+for profile in ${PROFILES:-local loopback}; do
+for security in ${SECURITY:-off on}; do
+case $security in
+  off) export FOCUSDEPTH_DDS_SECURITY=off; unset FOCUSDEPTH_DDS_SECURITY_DIR ;;
+  on) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki ;;
+  encrypted) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki_encrypted ;;
+  *) echo "SECURITY: off, on or encrypted, not '$security'" >&2; exit 2 ;;
+esac
 for method in ${METHODS:-auto heisenberg}; do
-sed -E -e "s|^(  profile_file:) \.\./dds/|\1 $SOURCE/deploy/dds/|" \
+sed -E -e "s|^(  profile_file:) \.\./dds/local.xml|\1 $SOURCE/deploy/dds/$profile.xml|" \
   -e "/^depth_fit:/,/^[a-z]/s/^(  method:) *[a-z]+/\1 $method/" "$SOURCE/deploy/config/local.yaml" >"$TMP/deploy.yaml"
 CONFIG=$TMP/deploy.yaml
-for workers in 1 2; do
+for workers in ${WORKERS:-1 2}; do
   PIDS=()
+  started=$(now)
+  logs=()
   for ((k = 0; k < workers; ++k)); do
     "$BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id "$k" >/dev/null 2>"$TMP/fm$k.err" &
     PIDS+=("$!")
+    logs+=("$TMP/fm$k.err")
   done
   "$BUILD/services/depth_fit/depth_fit" --config "$CONFIG" >/dev/null 2>"$TMP/df.err" &
   PIDS+=("$!")
-  echo "--- depth_fit method $method, $workers worker(s)"
+  wait_ready "${logs[@]}" "$TMP/df.err"
+  ready=$(now)
+  echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s)"
   "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 \
-    | sed 's/^replay: /  /'
+    >"$TMP/replay.out" 2>"$TMP/replay.err" || { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
+  done_at=$(now)
+  sed 's/^replay: /  /' "$TMP/replay.out" | grep -v '^sweep '
+  sent_s=$(sed -nE 's/.* sent in ([0-9.]+) s .*/\1/p' "$TMP/replay.out")
+  awk -v s="$started" -v r="$ready" -v d="$done_at" -v t="${sent_s:-0}" 'BEGIN {
+    printf "  start-up (launch -> ready) %.0f ms; replay wall %.2f s, of which sending %.2f s\n", (r - s) * 1e3, d - r, t }'
   for p in "${PIDS[@]}"; do kill -TERM "$p"; done
   for p in "${PIDS[@]}"; do wait "$p" || true; done
   PIDS=()
   export FOCUSDEPTH_DDS_DOMAIN=$(((FOCUSDEPTH_DDS_DOMAIN - 99) % 120 + 100))  # a fresh domain per run
 done
 done
+done
+done
+unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR
 echo "--- where the time goes (each stage alone, one core)"
 if [[ -x $BUILD/tests/bench/bench_focus ]]; then
   "$BUILD/tests/bench/bench_focus" --benchmark_filter='BM_Vwc_L1L2$' 2>/dev/null | grep -E '^BM_' | sed 's/^/  /' || true

@@ -29,6 +29,8 @@ struct EnvGuard {  // the overrides must not leak into other tests
     unsetenv("FOCUSDEPTH_DDS_PROFILE");
     unsetenv("FOCUSDEPTH_DDS_DOMAIN");
     unsetenv("FOCUSDEPTH_DDS_PARTICIPANT_PROFILE");
+    unsetenv("FOCUSDEPTH_DDS_SECURITY");
+    unsetenv("FOCUSDEPTH_DDS_SECURITY_DIR");
   }
 };
 
@@ -58,6 +60,35 @@ TEST(DdsSettings, BadValuesAreNamed) {
   EXPECT_NE(error_of("profile_file: ../dds/nope.xml\n").find("nope.xml not found"), std::string::npos);
   EXPECT_NE(error_of("profile_file: ../dds/local.xml\ndomain_id: 500\n").find("domain_id"), std::string::npos);
   EXPECT_NE(error_of("profile_file: ../dds/local.xml\ntransport: shm\n").find("transport"), std::string::npos);
+}
+
+TEST(DdsSettings, SecurityBlockResolvesItsFolderNextToTheDeployment) {
+  EnvGuard guard;
+  const DdsSettings off = from("profile_file: ../dds/local.xml\n");
+  EXPECT_FALSE(off.security.enabled);
+  const DdsSettings s =
+      from("profile_file: ../dds/local.xml\nsecurity:\n  enabled: true\n  dir: ../../out/pki\n  identity: ecu7\n");
+  EXPECT_TRUE(s.security.enabled);
+  EXPECT_EQ(s.security.dir, std::string(FOCUSDEPTH_SOURCE_DIR) + "/out/pki");
+  EXPECT_EQ(s.security.identity, "ecu7");
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\nsecurity:\n  enabled: true\n").find("security.dir"),
+            std::string::npos);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\nsecurity:\n  enable: true\n").find("enable"),
+            std::string::npos);
+}
+
+TEST(DdsSettings, SecurityEnvironmentTurnsItOffOrGivesTheFolder) {
+  EnvGuard guard;
+  const std::string yaml = "profile_file: ../dds/local.xml\nsecurity:\n  enabled: true\n  dir: pki\n";
+  setenv("FOCUSDEPTH_DDS_SECURITY", "off", 1);
+  EXPECT_FALSE(from(yaml).security.enabled);
+  setenv("FOCUSDEPTH_DDS_SECURITY", "sometimes", 1);
+  EXPECT_NE(error_of(yaml).find("FOCUSDEPTH_DDS_SECURITY"), std::string::npos);
+  unsetenv("FOCUSDEPTH_DDS_SECURITY");
+  setenv("FOCUSDEPTH_DDS_SECURITY_DIR", "/etc/focusdepth/security", 1);
+  const DdsSettings s = from("profile_file: ../dds/local.xml\n");
+  EXPECT_TRUE(s.security.enabled);
+  EXPECT_EQ(s.security.dir, "/etc/focusdepth/security");
 }
 
 }  // namespace
