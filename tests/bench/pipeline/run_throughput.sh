@@ -69,10 +69,10 @@ for workers in ${WORKERS:-1 2}; do
   wait_ready "${logs[@]}" "$TMP/df.err"
   ready=$(now)
   echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s)"
-  "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 \
+  "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 --discovery-timeout 30 \
     >"$TMP/replay.out" 2>"$TMP/replay.err" || { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
-  sed 's/^replay: /  /' "$TMP/replay.out" | grep -v '^sweep '
+  sed 's/^replay: /  /' "$TMP/replay.out" | grep -v '^sweep ' || true
   sent_s=$(sed -nE 's/.* sent in ([0-9.]+) s .*/\1/p' "$TMP/replay.out")
   awk -v s="$started" -v r="$ready" -v d="$done_at" -v t="${sent_s:-0}" 'BEGIN {
     printf "  start-up (launch -> ready) %.0f ms; replay wall %.2f s, of which sending %.2f s\n", (r - s) * 1e3, d - r, t }'
