@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-opencv python3-pywt python3-yaml
   iproute2 util-linux procps
+  cyclonedds-dev cyclonedds-tools
 )
 
 missing=()

@@ -49,9 +49,11 @@ inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth:
 // Only the newest map matters; the deadline and the lease tell brake_monitor that depth went stale.
 inline constexpr TopicSpec kDepthMap{"focusdepth/DepthMap", "focusdepth::msg::DepthMap",
                                      Reliability::reliable, Durability::volatile_local, 2, 2, 500, 1000, false};
-// Sampled state at a high rate: the newest value beats a retransmitted old one.
+// Sampled state at a high rate: the newest value beats a retransmitted old one. Written by the vehicle's side
+// (a CAN gateway, Autoware's velocity status), whose writers offer no deadline: a reader requesting one would never
+// match them, so none is requested; brake_monitor has its own staleness timeout (vehicle_timeout_s).
 inline constexpr TopicSpec kVehicleState{"focusdepth/VehicleState", "focusdepth::msg::VehicleState",
-                                         Reliability::best_effort, Durability::volatile_local, 1, 0, 200, 0, false};
+                                         Reliability::best_effort, Durability::volatile_local, 1, 0, 0, 0, false};
 // Safety output: reliable, a late joiner sees the current decision, and silence is detectable.
 inline constexpr TopicSpec kBrakeDecision{"focusdepth/BrakeDecision", "focusdepth::msg::BrakeDecision",
                                           Reliability::reliable, Durability::transient_local, 4, 0, 500, 1000, false};

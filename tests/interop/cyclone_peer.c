@@ -1,0 +1,255 @@
+// A third-party DDS peer: Eclipse Cyclone DDS with C types idlc made from idl/focusdepth.idl and nothing else of
+// focusdepth (no Fast DDS, no topics.hpp). It reads DepthMap and BrakeDecision, checks each map, prints one line
+// per sample, and (with --speed-file) publishes VehicleState at 20 Hz the way a vehicle gateway would: a plain
+// writer that offers no deadline and no liveliness lease. With --naming ros2 it uses the ROS 2 topic and type
+// names (rt/focusdepth/<snake_case>, focusdepth::msg::dds_::<Type>_), as a ROS 2 node on rmw_cyclonedds would.
+//
+//   focusdepth_cyclone_peer --domain D [--naming native|ros2] [--speed-file F] [--seconds S]
+//
+// Output (stdout), one line each: "ready", then
+//   depth sweep=N width=W height=H metric=0|1 complete=0|1 method=M cells=C nan=K posinf=I finite=F sum=S min=A max=B
+//   brake sweep=N state=CLEAR|WARN|BRAKE|FAULT distance=D ttc=T reason=R
+//   BAD <what is wrong>            (a sample that breaks the interface's promises; the exit status is then 1)
+// Exits 0 on SIGTERM/SIGINT or after --seconds, 1 if any sample was bad, 2 for bad arguments.
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <dds/dds.h>
+
+#include "focusdepth.h"       // idlc -l c idl/focusdepth.idl (native names)
+#include "focusdepth_ros2.h"  // idlc -l c of the ROS 2-mangled copy (module focusdepth::msg::dds_, Type_)
+
+// One code path reads both namings: the mangled copy is the same IDL with other names, so the C structs have the
+// same layout. These asserts are what makes reading a ros2 sample through the native struct sound.
+_Static_assert(sizeof(focusdepth_msg_DepthMap) == sizeof(focusdepth_msg_dds__DepthMap_), "DepthMap layout");
+_Static_assert(sizeof(focusdepth_msg_BrakeDecision) == sizeof(focusdepth_msg_dds__BrakeDecision_),
+               "BrakeDecision layout");
+_Static_assert(sizeof(focusdepth_msg_VehicleState) == sizeof(focusdepth_msg_dds__VehicleState_),
+               "VehicleState layout");
+
+static volatile sig_atomic_t stop_requested = 0;
+static void on_signal(int sig) {
+  (void)sig;
+  stop_requested = 1;
+}
+
+struct names {
+  const char* depth_topic;
+  const dds_topic_descriptor_t* depth_type;
+  const char* brake_topic;
+  const dds_topic_descriptor_t* brake_type;
+  const char* vehicle_topic;
+  const dds_topic_descriptor_t* vehicle_type;
+};
+
+static const struct names kNative = {
+    "focusdepth/DepthMap",     &focusdepth_msg_DepthMap_desc,
+    "focusdepth/BrakeDecision", &focusdepth_msg_BrakeDecision_desc,
+    "focusdepth/VehicleState", &focusdepth_msg_VehicleState_desc};
+static const struct names kRos2 = {
+    "rt/focusdepth/depth_map",      &focusdepth_msg_dds__DepthMap__desc,
+    "rt/focusdepth/brake_decision", &focusdepth_msg_dds__BrakeDecision__desc,
+    "rt/focusdepth/vehicle_state",  &focusdepth_msg_dds__VehicleState__desc};
+
+static int bad_samples = 0;
+
+static void bad(const char* what, unsigned sweep) {
+  printf("BAD sweep=%u %s\n", sweep, what);
+  ++bad_samples;
+}
+
+static const char* state_name(int state) {
+  switch (state) {
+    case focusdepth_msg_CLEAR: return "CLEAR";
+    case focusdepth_msg_WARN: return "WARN";
+    case focusdepth_msg_BRAKE: return "BRAKE";
+    case focusdepth_msg_FAULT: return "FAULT";
+    default: return "UNKNOWN";
+  }
+}
+
+// The promises of idl/focusdepth.idl: one value per cell, metres when metric, NaN = unknown, +inf = "beyond the
+// sweep" (no negative or zero distance, no -inf).
+static void on_depth(const focusdepth_msg_DepthMap* m) {
+  const size_t cells = (size_t)m->width * m->height;
+  if (m->depth._length != cells) bad("depth length is not width*height", m->sweep_id);
+  if (m->confidence._length != 0 && m->confidence._length != cells) {
+    bad("confidence length is neither 0 nor width*height", m->sweep_id);
+  }
+  size_t nan = 0, posinf = 0, finite = 0;
+  double sum = 0, lo = INFINITY, hi = -INFINITY;
+  for (uint32_t i = 0; i < m->depth._length; ++i) {
+    const float d = m->depth._buffer[i];
+    if (isnan(d)) {
+      ++nan;
+    } else if (isinf(d)) {
+      if (d < 0) bad("depth -inf", m->sweep_id);
+      ++posinf;
+    } else {
+      if (d <= 0) bad("depth <= 0", m->sweep_id);
+      ++finite;
+      sum += d;
+      if (d < lo) lo = d;
+      if (d > hi) hi = d;
+    }
+  }
+  for (uint32_t i = 0; i < m->confidence._length; ++i) {
+    const float c = m->confidence._buffer[i];
+    if (!(c >= 0 && c <= 1)) {
+      bad("confidence outside [0, 1]", m->sweep_id);
+      break;
+    }
+  }
+  if (memchr(m->method, '\0', sizeof m->method) == NULL) bad("method not terminated", m->sweep_id);
+  printf("depth sweep=%u width=%u height=%u metric=%d complete=%d method=%s cells=%zu nan=%zu posinf=%zu "
+         "finite=%zu sum=%.9g min=%g max=%g\n",
+         m->sweep_id, m->width, m->height, (int)m->metric, (int)m->complete, m->method, (size_t)m->depth._length,
+         nan, posinf, finite, sum, finite ? lo : NAN, finite ? hi : NAN);
+}
+
+static void on_brake(const focusdepth_msg_BrakeDecision* b) {
+  if (memchr(b->reason, '\0', sizeof b->reason) == NULL) bad("reason not terminated", b->sweep_id);
+  if ((int)b->state < focusdepth_msg_CLEAR || (int)b->state > focusdepth_msg_FAULT) {
+    bad("brake state outside the enum", b->sweep_id);
+  }
+  printf("brake sweep=%u state=%s distance=%g ttc=%g reason=%s\n", b->sweep_id, state_name((int)b->state),
+         b->distance_m, b->ttc_s, b->reason);
+}
+
+// Takes every sample waiting on `reader` (loaned, so no copy of a 2.4 MB map) and hands the valid ones on.
+static void drain(dds_entity_t reader, void (*handle)(const void*)) {
+  void* samples[1] = {NULL};
+  dds_sample_info_t info[1];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, info, 1, 1);
+    if (n <= 0) break;
+    if (info[0].valid_data) handle(samples[0]);
+    dds_return_loan(reader, samples, n);
+  }
+}
+static void handle_depth(const void* s) { on_depth((const focusdepth_msg_DepthMap*)s); }
+static void handle_brake(const void* s) { on_brake((const focusdepth_msg_BrakeDecision*)s); }
+
+// The speed the test asks for: the first number in the file; false while the file is missing or holds none.
+static bool read_speed(const char* path, double* speed) {
+  FILE* f = fopen(path, "r");
+  if (f == NULL) return false;
+  const bool ok = fscanf(f, "%lf", speed) == 1 && isfinite(*speed);
+  fclose(f);
+  return ok;
+}
+
+static uint64_t now_ns(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void usage_error(const char* what) {
+  fprintf(stderr, "focusdepth_cyclone_peer: %s (usage: --domain D [--naming native|ros2] [--speed-file F] "
+                  "[--seconds S])\n", what);
+  exit(2);
+}
+
+static dds_entity_t check_entity(dds_entity_t e, const char* what) {
+  if (e < 0) {
+    fprintf(stderr, "focusdepth_cyclone_peer: %s: %s\n", what, dds_strretcode(e));
+    exit(1);
+  }
+  return e;
+}
+
+int main(int argc, char** argv) {
+  long domain = -1;
+  double seconds = 0;
+  const struct names* names = &kNative;
+  const char* speed_file = NULL;
+  for (int i = 1; i < argc; ++i) {
+    const char* value = i + 1 < argc ? argv[i + 1] : NULL;
+    char* end = NULL;
+    if (value == NULL) usage_error("missing value");
+    if (strcmp(argv[i], "--domain") == 0) {
+      domain = strtol(value, &end, 10);
+      if (*end != '\0' || domain < 0 || domain > 232) usage_error("--domain: not 0..232");
+    } else if (strcmp(argv[i], "--naming") == 0) {
+      if (strcmp(value, "native") == 0) names = &kNative;
+      else if (strcmp(value, "ros2") == 0) names = &kRos2;
+      else usage_error("--naming: not native or ros2");
+    } else if (strcmp(argv[i], "--speed-file") == 0) {
+      speed_file = value;
+    } else if (strcmp(argv[i], "--seconds") == 0) {
+      seconds = strtod(value, &end);
+      if (*end != '\0' || !(seconds > 0)) usage_error("--seconds: not a positive number");
+    } else {
+      usage_error("unknown option");
+    }
+    ++i;
+  }
+  if (domain < 0) usage_error("--domain is required");
+  signal(SIGTERM, on_signal);
+  signal(SIGINT, on_signal);
+  setvbuf(stdout, NULL, _IOLBF, 0);
+
+  const dds_entity_t participant =
+      check_entity(dds_create_participant((dds_domainid_t)domain, NULL, NULL), "participant");
+  // What a third-party reader requests: reliable, volatile, a short history, and no deadline or lease (those are
+  // the writer's promises; a reader requesting none matches whatever the writer offers).
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 4);
+  const dds_entity_t depth_reader = check_entity(
+      dds_create_reader(participant,
+                        check_entity(dds_create_topic(participant, names->depth_type, names->depth_topic, NULL, NULL),
+                                     names->depth_topic),
+                        qos, NULL),
+      "DepthMap reader");
+  // BrakeDecision is transient local: a late joiner gets the current decision.
+  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  const dds_entity_t brake_reader = check_entity(
+      dds_create_reader(participant,
+                        check_entity(dds_create_topic(participant, names->brake_type, names->brake_topic, NULL, NULL),
+                                     names->brake_topic),
+                        qos, NULL),
+      "BrakeDecision reader");
+  dds_entity_t vehicle_writer = 0;
+  if (speed_file != NULL) {
+    dds_qos_t* wqos = dds_create_qos();
+    dds_qset_reliability(wqos, DDS_RELIABILITY_BEST_EFFORT, 0);
+    dds_qset_history(wqos, DDS_HISTORY_KEEP_LAST, 1);
+    vehicle_writer = check_entity(
+        dds_create_writer(participant,
+                          check_entity(dds_create_topic(participant, names->vehicle_type, names->vehicle_topic,
+                                                        NULL, NULL),
+                                       names->vehicle_topic),
+                          wqos, NULL),
+        "VehicleState writer");
+    dds_delete_qos(wqos);
+  }
+  dds_delete_qos(qos);
+  printf("ready\n");
+
+  const dds_time_t start = dds_time();
+  dds_time_t next_vehicle = start;
+  while (!stop_requested && (seconds <= 0 || dds_time() - start < (dds_duration_t)(seconds * 1e9))) {
+    drain(depth_reader, handle_depth);
+    drain(brake_reader, handle_brake);
+    double speed = 0;
+    if (vehicle_writer != 0 && dds_time() >= next_vehicle) {
+      next_vehicle += DDS_MSECS(50);
+      if (read_speed(speed_file, &speed)) {
+        focusdepth_msg_VehicleState v = {.stamp_ns = now_ns(), .speed_mps = speed, .accel_mps2 = 0};
+        const dds_return_t rc = dds_write(vehicle_writer, &v);
+        if (rc != DDS_RETCODE_OK) fprintf(stderr, "focusdepth_cyclone_peer: write: %s\n", dds_strretcode(rc));
+      }
+    }
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  dds_delete(participant);
+  return bad_samples == 0 ? 0 : 1;
+}
