@@ -26,6 +26,13 @@ void apply_environment(DdsSettings& s) {
     }
     s.domain_id = static_cast<int>(v);
   }
+  if (const char* n = env("FOCUSDEPTH_DDS_NAMING")) {
+    const auto naming = parse_dds_naming(n);
+    if (!naming) {
+      throw ConfigError(std::string("environment FOCUSDEPTH_DDS_NAMING: '") + n + "' is not native or ros2");
+    }
+    s.naming = *naming;
+  }
   if (!std::filesystem::is_regular_file(s.profile_file)) {
     throw ConfigError("DDS profile file " + s.profile_file + ": not found");
   }
@@ -45,6 +52,7 @@ DdsSettings DdsSettings::from_yaml(YamlSection& section) {
   s.profile_file = std::filesystem::path(file).is_absolute() ? file : (base / file).lexically_normal().string();
   s.participant_profile = section.get<std::string>("participant_profile", "");
   s.domain_id = section.get<int>("domain_id", s.domain_id, Range<int>{0, 232});
+  s.naming = *parse_dds_naming(section.choice("naming", {"native", "ros2"}, "native"));
   section.finish();
   if (!std::filesystem::is_regular_file(s.profile_file) && env("FOCUSDEPTH_DDS_PROFILE") == nullptr) {
     section.fail("profile_file", "file " + s.profile_file + " not found");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/yaml_section.hpp"
+#include "dds/topic_names.hpp"
 
 namespace focusdepth {
 
@@ -11,6 +12,7 @@ struct DdsSettings {
   std::string profile_file;         // absolute, or relative to the process's working directory
   std::string participant_profile;  // empty: "focusdepth_" + the file's stem (local.xml -> focusdepth_local)
   int domain_id = 0;                // DDS domain, 0..232
+  DdsNaming naming = DdsNaming::native;  // topic/type names on the wire: native, or ROS 2's (topic_names.hpp)
 
   // The participant profile to use: participant_profile, or the name derived from the file.
   std::string profile_name() const;
@@ -19,6 +21,7 @@ struct DdsSettings {
   // The environment may override: FOCUSDEPTH_DDS_PROFILE (a file; the profile name then follows that file unless
   // FOCUSDEPTH_DDS_PARTICIPANT_PROFILE is set) and FOCUSDEPTH_DDS_DOMAIN, so a test or an ECU can change
   // transport or domain without editing the deployment. Calls section.finish(); checks the file exists.
+  // `naming` (native | ros2; FOCUSDEPTH_DDS_NAMING overrides) switches every topic to ROS 2's names.
   static DdsSettings from_yaml(YamlSection& section);
   // Defaults for tools run without a deployment: profile deploy/dds/local.xml of the source tree, or the env.
   static DdsSettings from_environment(const std::string& default_profile_file);

@@ -8,6 +8,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "dds/qos.hpp"
+#include "dds/topic_names.hpp"
 #include "dds/worker_filter.hpp"
 
 namespace focusdepth {
@@ -80,14 +81,17 @@ DdsParticipant::~DdsParticipant() {
 dds::Topic* DdsParticipant::topic(const TopicSpec& spec, dds::TypeSupport type) {
   auto it = topics_.find(spec.name);
   if (it != topics_.end()) return it->second;
-  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
-    throw DdsError(std::string("DDS type ") + spec.type + ": cannot be registered");
-  }
   if (type.get_type_name() != spec.type) {
     throw DdsError(std::string("DDS topic ") + spec.name + ": spec names type " + spec.type +
                    " but the generated type is " + type.get_type_name());
   }
-  dds::Topic* t = participant_->create_topic(spec.name, spec.type, participant_->get_default_topic_qos());
+  // The deployment's naming (native or ROS 2's) gives the wire names; the type is registered under that name.
+  const TopicNames names = topic_names(spec, settings_.naming);
+  type->setName(names.type.c_str());
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("DDS type " + names.type + ": cannot be registered");
+  }
+  dds::Topic* t = participant_->create_topic(names.topic, names.type, participant_->get_default_topic_qos());
   if (t == nullptr) throw DdsError(std::string("DDS topic ") + spec.name + ": creation failed");
   topics_.emplace(spec.name, t);
   return t;

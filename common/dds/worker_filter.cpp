@@ -4,7 +4,7 @@
 #include <cstring>
 #include <string_view>
 
-#include "dds/topics.hpp"
+#include "dds/topic_names.hpp"
 
 namespace focusdepth {
 namespace {
@@ -14,6 +14,15 @@ using eprosima::fastrtps::types::ReturnCode_t;
 constexpr std::uint8_t kCdrBe = 0x00;
 constexpr std::uint8_t kCdrLe = 0x01;
 constexpr std::uint32_t kHeaderSize = 4;
+
+// FocalFrame under either naming (topic_names.hpp): the wire layout, and so the filter, is the same.
+bool is_focal_frame_type(const char* type_name) {
+  if (type_name == nullptr) return false;
+  for (const DdsNaming naming : {DdsNaming::native, DdsNaming::ros2}) {
+    if (topic_names(topic::kFocalFrame, naming).type == type_name) return true;
+  }
+  return false;
+}
 }  // namespace
 
 std::optional<std::uint32_t> focal_frame_worker_id(const std::uint8_t* data, std::uint32_t length) {
@@ -49,7 +58,7 @@ ReturnCode_t WorkerIdFilterFactory::create_content_filter(const char* filter_cla
                                                           const ParameterSeq& filter_parameters,
                                                           eprosima::fastdds::dds::IContentFilter*& filter_instance) {
   if (filter_class_name == nullptr || std::strcmp(filter_class_name, kWorkerFilterClass) != 0 ||
-      type_name == nullptr || std::strcmp(type_name, topic::kFocalFrame.type) != 0) {
+      !is_focal_frame_type(type_name)) {
     return ReturnCode_t::RETCODE_BAD_PARAMETER;
   }
   if (filter_parameters.length() != 1) return ReturnCode_t::RETCODE_BAD_PARAMETER;

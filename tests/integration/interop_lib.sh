@@ -15,7 +15,8 @@ fd_interop_init() {
 fd_peer_field() { sed -nE "s/.* $2=([^ ]*).*/\1/p" <<<"$1"; }
 
 # fd_check_peer_map PEER_LINE TIFF: the map the Cyclone peer received equals the one Fast DDS delivered to replay
-# (saved by --save-depth; Debian's python3 has cv2): same size, the same cells NaN / +inf / finite, the same sum of the finite metres.
+# (saved by --save-depth; Debian's python3 has cv2): same size, the same cells NaN / +inf / finite, the same sum
+# of the finite metres.
 fd_check_peer_map() {
   /usr/bin/python3 - "$1" "$2" <<'EOF' || fd_fail "Cyclone's DepthMap differs from Fast DDS's: $1"
 import math, sys

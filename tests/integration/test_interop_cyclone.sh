@@ -59,7 +59,9 @@ run() {
 
 run 1 0 CLEAR
 run 2 3 WARN
-grep -Eq '^(depth|brake) ' "$FD_TMP/other.out" && fd_fail "a peer with $OTHER names received: $(head -2 "$FD_TMP/other.out")"
+if grep -Eq '^(depth|brake) ' "$FD_TMP/other.out"; then
+  fd_fail "a peer with $OTHER names received: $(grep -E -m2 '^(depth|brake) ' "$FD_TMP/other.out")"
+fi
 fd_stop other || fd_fail "Cyclone peer ($OTHER names) did not exit cleanly"
 fd_stop peer || fd_fail "Cyclone peer: bad samples or unclean exit: $(grep BAD "$FD_TMP/peer.out" | head -3)"
 fd_stop brake || fd_fail "brake_monitor did not exit cleanly"

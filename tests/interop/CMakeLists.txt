@@ -6,6 +6,14 @@ find_package(CycloneDDS CONFIG QUIET)
 find_program(CYCLONE_IDLC idlc)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# The .msg files of ros2/focusdepth_msgs against the IDL (no Cyclone needed): they cannot drift apart.
+add_test(NAME interop.ros2_msgs_match_idl
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_ros2_msgs.py
+                 ${PROJECT_SOURCE_DIR}/idl/focusdepth.idl ${PROJECT_SOURCE_DIR}/ros2/focusdepth_msgs/msg)
+add_test(NAME interop.ros2_msgs_check_detects_drift
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_ros2_msgs.py --self-test
+                 ${PROJECT_SOURCE_DIR}/idl/focusdepth.idl ${PROJECT_SOURCE_DIR}/ros2/focusdepth_msgs/msg)
+
 if(NOT CycloneDDS_FOUND OR NOT CYCLONE_IDLC)
   message(STATUS "Cyclone DDS not found: focusdepth_cyclone_peer not built (run deploy/install-deps.sh)")
   return()

@@ -165,6 +165,15 @@ static dds_entity_t check_entity(dds_entity_t e, const char* what) {
   return e;
 }
 
+// A reader or writer on a topic of its own; exits naming the topic if Cyclone refuses.
+static dds_entity_t endpoint(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* topic,
+                             const dds_qos_t* qos, bool writer) {
+  const dds_entity_t t = check_entity(dds_create_topic(participant, type, topic, NULL, NULL), topic);
+  const dds_entity_t e =
+      writer ? dds_create_writer(participant, t, qos, NULL) : dds_create_reader(participant, t, qos, NULL);
+  return check_entity(e, topic);
+}
+
 int main(int argc, char** argv) {
   long domain = -1;
   double seconds = 0;
@@ -203,33 +212,16 @@ int main(int argc, char** argv) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 4);
-  const dds_entity_t depth_reader = check_entity(
-      dds_create_reader(participant,
-                        check_entity(dds_create_topic(participant, names->depth_type, names->depth_topic, NULL, NULL),
-                                     names->depth_topic),
-                        qos, NULL),
-      "DepthMap reader");
+  const dds_entity_t depth_reader = endpoint(participant, names->depth_type, names->depth_topic, qos, false);
   // BrakeDecision is transient local: a late joiner gets the current decision.
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  const dds_entity_t brake_reader = check_entity(
-      dds_create_reader(participant,
-                        check_entity(dds_create_topic(participant, names->brake_type, names->brake_topic, NULL, NULL),
-                                     names->brake_topic),
-                        qos, NULL),
-      "BrakeDecision reader");
+  const dds_entity_t brake_reader = endpoint(participant, names->brake_type, names->brake_topic, qos, false);
   dds_entity_t vehicle_writer = 0;
   if (speed_file != NULL) {
-    dds_qos_t* wqos = dds_create_qos();
-    dds_qset_reliability(wqos, DDS_RELIABILITY_BEST_EFFORT, 0);
-    dds_qset_history(wqos, DDS_HISTORY_KEEP_LAST, 1);
-    vehicle_writer = check_entity(
-        dds_create_writer(participant,
-                          check_entity(dds_create_topic(participant, names->vehicle_type, names->vehicle_topic,
-                                                        NULL, NULL),
-                                       names->vehicle_topic),
-                          wqos, NULL),
-        "VehicleState writer");
-    dds_delete_qos(wqos);
+    dds_reset_qos(qos);
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+    vehicle_writer = endpoint(participant, names->vehicle_type, names->vehicle_topic, qos, true);
   }
   dds_delete_qos(qos);
   printf("ready\n");

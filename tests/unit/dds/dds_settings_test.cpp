@@ -29,6 +29,7 @@ struct EnvGuard {  // the overrides must not leak into other tests
     unsetenv("FOCUSDEPTH_DDS_PROFILE");
     unsetenv("FOCUSDEPTH_DDS_DOMAIN");
     unsetenv("FOCUSDEPTH_DDS_PARTICIPANT_PROFILE");
+    unsetenv("FOCUSDEPTH_DDS_NAMING");
   }
 };
 
@@ -58,6 +59,17 @@ TEST(DdsSettings, BadValuesAreNamed) {
   EXPECT_NE(error_of("profile_file: ../dds/nope.xml\n").find("nope.xml not found"), std::string::npos);
   EXPECT_NE(error_of("profile_file: ../dds/local.xml\ndomain_id: 500\n").find("domain_id"), std::string::npos);
   EXPECT_NE(error_of("profile_file: ../dds/local.xml\ntransport: shm\n").find("transport"), std::string::npos);
+}
+
+TEST(DdsSettings, NamingFromTheFileOrTheEnvironment) {
+  EnvGuard guard;
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\n").naming, DdsNaming::native);
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\nnaming: ros2\n").naming, DdsNaming::ros2);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\nnaming: ros\n").find("naming"), std::string::npos);
+  setenv("FOCUSDEPTH_DDS_NAMING", "ros2", 1);
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\nnaming: native\n").naming, DdsNaming::ros2);
+  setenv("FOCUSDEPTH_DDS_NAMING", "dds", 1);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\n").find("FOCUSDEPTH_DDS_NAMING"), std::string::npos);
 }
 
 }  // namespace

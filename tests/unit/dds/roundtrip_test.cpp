@@ -74,9 +74,10 @@ bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds tim
 
 class RoundTrip : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(RoundTrip, FocalFramesReachOnlyTheirWorker) {
-  DdsParticipant publisher_side(settings_for(GetParam()), "test_acquisition");
-  DdsParticipant worker_side(settings_for(GetParam()), "test_workers");
+// The worker content filter end to end: each of two filtered readers gets exactly the frames addressed to it.
+void expect_frames_reach_only_their_worker(const DdsSettings& settings) {
+  DdsParticipant publisher_side(settings, "test_acquisition");
+  DdsParticipant worker_side(settings, "test_workers");
   Received one, two;
   auto reader1 = worker_side.make_reader<msg::FocalFrame>([&](const msg::FocalFrame& f) { one.add(f); },
                                                           ReaderOptions{.worker_id = 1});
@@ -106,6 +107,29 @@ TEST_P(RoundTrip, FocalFramesReachOnlyTheirWorker) {
     EXPECT_EQ(two.frames[i].worker_id(), 2u);
     EXPECT_EQ(two.frames[i].plane_index(), planes2[i]);
   }
+}
+
+TEST_P(RoundTrip, FocalFramesReachOnlyTheirWorker) { expect_frames_reach_only_their_worker(settings_for(GetParam())); }
+
+// Under ROS 2 names the topics are rt/focusdepth/<snake_case> with the type focusdepth::msg::dds_::<Type>_, and the
+// worker filter (which checks the type name) still routes the frames.
+TEST(RoundTripRos2Naming, FocalFramesReachOnlyTheirWorker) {
+  DdsSettings settings = settings_for("loopback.xml");
+  settings.naming = DdsNaming::ros2;
+  expect_frames_reach_only_their_worker(settings);
+}
+
+TEST(RoundTripRos2Naming, TypesCarryTheRos2NamesAndDoNotMeetNativeOnes) {
+  DdsSettings ros2 = settings_for("loopback.xml");
+  ros2.naming = DdsNaming::ros2;
+  DdsParticipant ros2_side(ros2, "test_ros2_names");
+  DdsParticipant native_side(settings_for("loopback.xml"), "test_native_names");
+  auto ros2_writer = ros2_side.make_writer<msg::DepthMap>();
+  auto native_reader = native_side.make_reader<msg::DepthMap>([](const msg::DepthMap&) {});
+  // (The topic names themselves are what test_interop_ros2.sh's Cyclone peer subscribes to.)
+  EXPECT_NE(ros2_side.native().find_type("focusdepth::msg::dds_::DepthMap_").get(), nullptr);
+  EXPECT_EQ(ros2_side.native().find_type("focusdepth::msg::DepthMap").get(), nullptr);
+  EXPECT_FALSE(ros2_writer->wait_for_matched(1, 1s)) << "a native reader matched a ROS 2-named writer";
 }
 
 TEST_P(RoundTrip, TransientLocalReachesALateReader) {

@@ -5,6 +5,7 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 
+#include "dds/topic_names.hpp"
 #include "dds/topic_traits.hpp"
 #include "dds/worker_filter.hpp"
 
@@ -112,6 +113,13 @@ TEST(WorkerFilter, FactoryMakesUpdatesAndRejects) {
                                           nullptr, nullptr, params, made),
             RC::RETCODE_OK);
   EXPECT_EQ(static_cast<WorkerIdFilter*>(made)->worker_id(), 9u);
+  EXPECT_EQ(factory.delete_content_filter(WorkerIdFilterFactory::kWorkerFilterClass, made), RC::RETCODE_OK);
+  // The same filter under ROS 2 names (dds: naming: ros2).
+  made = nullptr;
+  ASSERT_EQ(factory.create_content_filter(WorkerIdFilterFactory::kWorkerFilterClass,
+                                          topic_names(topic::kFocalFrame, DdsNaming::ros2).type.c_str(), nullptr,
+                                          WorkerIdFilterFactory::kWorkerFilterExpression, params, made),
+            RC::RETCODE_OK);
   EXPECT_EQ(factory.delete_content_filter(WorkerIdFilterFactory::kWorkerFilterClass, made), RC::RETCODE_OK);
 
   IContentFilter* other = nullptr;
