@@ -111,26 +111,6 @@ void expect_frames_reach_only_their_worker(const DdsSettings& settings) {
 
 TEST_P(RoundTrip, FocalFramesReachOnlyTheirWorker) { expect_frames_reach_only_their_worker(settings_for(GetParam())); }
 
-// Under ROS 2 names the topics are rt/focusdepth/<snake_case> with the type focusdepth::msg::dds_::<Type>_, and the
-// worker filter (which checks the type name) still routes the frames.
-TEST(RoundTripRos2Naming, FocalFramesReachOnlyTheirWorker) {
-  DdsSettings settings = settings_for("loopback.xml");
-  settings.naming = DdsNaming::ros2;
-  expect_frames_reach_only_their_worker(settings);
-}
-
-TEST(RoundTripRos2Naming, TypesCarryTheRos2NamesAndDoNotMeetNativeOnes) {
-  DdsSettings ros2 = settings_for("loopback.xml");
-  ros2.naming = DdsNaming::ros2;
-  DdsParticipant ros2_side(ros2, "test_ros2_names");
-  DdsParticipant native_side(settings_for("loopback.xml"), "test_native_names");
-  auto ros2_writer = ros2_side.make_writer<msg::DepthMap>();
-  auto native_reader = native_side.make_reader<msg::DepthMap>([](const msg::DepthMap&) {});
-  // (The topic names themselves are what test_interop_ros2.sh's Cyclone peer subscribes to.)
-  EXPECT_NE(ros2_side.native().find_type("focusdepth::msg::dds_::DepthMap_").get(), nullptr);
-  EXPECT_EQ(ros2_side.native().find_type("focusdepth::msg::DepthMap").get(), nullptr);
-  EXPECT_FALSE(ros2_writer->wait_for_matched(1, 1s)) << "a native reader matched a ROS 2-named writer";
-}
 
 TEST_P(RoundTrip, TransientLocalReachesALateReader) {
   DdsParticipant writer_side(settings_for(GetParam()), "test_sweep_writer");
@@ -220,6 +200,34 @@ INSTANTIATE_TEST_SUITE_P(Profiles, RoundTrip, ::testing::Values("local.xml", "lo
                            const std::string file(info.param);
                            return file.substr(0, file.find('.'));
                          });
+
+// Under ROS 2 names the topics are rt/focusdepth/<snake_case> with the type focusdepth::msg::dds_::<Type>_, and the
+// worker filter (which checks the type name) still routes the frames.
+// A suite of its own, instantiated after Profiles so it runs last: loopback.xml's discovery probes 64 participant ids
+// and ids are not reused within a process, so participants made earlier would push the Profiles suite's last
+// loopback ones out of reach.
+class RoundTripRos2Naming : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RoundTripRos2Naming, FocalFramesReachOnlyTheirWorker) {
+  DdsSettings settings = settings_for(GetParam());
+  settings.naming = DdsNaming::ros2;
+  expect_frames_reach_only_their_worker(settings);
+}
+
+TEST_P(RoundTripRos2Naming, TypesCarryTheRos2NamesAndDoNotMeetNativeOnes) {
+  DdsSettings ros2 = settings_for(GetParam());
+  ros2.naming = DdsNaming::ros2;
+  DdsParticipant ros2_side(ros2, "test_ros2_names");
+  DdsParticipant native_side(settings_for(GetParam()), "test_native_names");
+  auto ros2_writer = ros2_side.make_writer<msg::DepthMap>();
+  auto native_reader = native_side.make_reader<msg::DepthMap>([](const msg::DepthMap&) {});
+  // (The topic names themselves are what test_interop_ros2.sh's Cyclone peer subscribes to.)
+  EXPECT_NE(ros2_side.native().find_type("focusdepth::msg::dds_::DepthMap_").get(), nullptr);
+  EXPECT_EQ(ros2_side.native().find_type("focusdepth::msg::DepthMap").get(), nullptr);
+  EXPECT_FALSE(ros2_writer->wait_for_matched(1, 1s)) << "a native reader matched a ROS 2-named writer";
+}
+
+INSTANTIATE_TEST_SUITE_P(Loopback, RoundTripRos2Naming, ::testing::Values("loopback.xml"));
 
 }  // namespace
 }  // namespace focusdepth
