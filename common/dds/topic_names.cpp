@@ -4,6 +4,7 @@
 
 namespace focusdepth {
 namespace {
+constexpr std::string_view kModule = "focusdepth::msg::";
 constexpr std::string_view kRos2Module = "focusdepth::msg::dds_::";  // rosidl's DDS module of package.msg
 constexpr std::string_view kRos2TopicPrefix = "rt/focusdepth/";      // "rt/" = a ROS topic (not a service)
 }  // namespace
@@ -21,8 +22,9 @@ std::string snake_case(std::string_view camel) {
 }
 
 TopicNames topic_names(const TopicSpec& spec, DdsNaming naming) {
-  if (naming == DdsNaming::native) return {spec.name, spec.type};
   std::string_view type(spec.type);
+  // Only focusdepth's own types are renamed: ROS 2's standard messages (topic::ros2_compat) have ROS 2 names already.
+  if (naming == DdsNaming::native || type.substr(0, kModule.size()) != kModule) return {spec.name, spec.type};
   // Every spec's type is focusdepth::msg::<Type> (tests/unit/dds/topic_names_test.cpp holds the table to it).
   const std::string_view base = type.substr(type.rfind(':') + 1);
   return {std::string(kRos2TopicPrefix) + snake_case(base), std::string(kRos2Module) + std::string(base) + "_"};

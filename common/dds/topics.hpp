@@ -64,6 +64,16 @@ inline constexpr TopicSpec kServiceHealth{"focusdepth/ServiceHealth", "focusdept
 inline constexpr std::array<const TopicSpec*, 10> kAll{
     &kLensCommand, &kLensState,     &kSweepInfo, &kFocalFrame,    &kFocusMeasure,
     &kWorkerStatus, &kDepthMap,     &kVehicleState, &kBrakeDecision, &kServiceHealth};
+// ROS 2's standard messages (idl/ros2_compat/sensor_msgs.idl): a REP 118 view of DepthMap for rviz and Foxglove,
+// published by `focusdepth depth-image`. Their names are ROS 2's in either naming (rt/<topic>, <pkg>::msg::dds_::
+// <Type>_), and their QoS is what a ROS 2 subscriber requests by default: reliable, volatile, nothing else.
+namespace ros2_compat {
+inline constexpr TopicSpec kDepthImage{"rt/focusdepth/depth/image", "sensor_msgs::msg::dds_::Image_",
+                                       Reliability::reliable, Durability::volatile_local, 2, 0, 0, 0, false};
+inline constexpr TopicSpec kDepthCameraInfo{"rt/focusdepth/depth/camera_info", "sensor_msgs::msg::dds_::CameraInfo_",
+                                            Reliability::reliable, Durability::volatile_local, 2, 0, 0, 0, false};
+inline constexpr std::array<const TopicSpec*, 2> kAll{&kDepthImage, &kDepthCameraInfo};
+}  // namespace ros2_compat
 }  // namespace topic
 
 }  // namespace focusdepth

@@ -22,16 +22,18 @@ endif()
 set(idl_file ${PROJECT_SOURCE_DIR}/idl/focusdepth.idl)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(ros2_idl ${gen_dir}/focusdepth_ros2.idl)
-set(gen_sources ${gen_dir}/focusdepth.c ${gen_dir}/focusdepth_ros2.c)
+set(compat_idl ${PROJECT_SOURCE_DIR}/idl/ros2_compat/sensor_msgs.idl)
+set(gen_sources ${gen_dir}/focusdepth.c ${gen_dir}/focusdepth_ros2.c ${gen_dir}/sensor_msgs.c)
 add_custom_command(
   OUTPUT ${gen_dir}/focusdepth.c ${gen_dir}/focusdepth.h ${gen_dir}/focusdepth_ros2.c ${gen_dir}/focusdepth_ros2.h
-         ${ros2_idl}
+         ${gen_dir}/sensor_msgs.c ${gen_dir}/sensor_msgs.h ${ros2_idl}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/ros2_idl.py ${idl_file} ${ros2_idl}
   COMMAND ${CMAKE_COMMAND} -E chdir ${gen_dir} ${CYCLONE_IDLC} -l c -Wno-implicit-extensibility ${idl_file}
   COMMAND ${CMAKE_COMMAND} -E chdir ${gen_dir} ${CYCLONE_IDLC} -l c -Wno-implicit-extensibility ${ros2_idl}
-  DEPENDS ${idl_file} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_idl.py
-  COMMENT "idlc focusdepth.idl and its ROS 2-mangled copy"
+  COMMAND ${CMAKE_COMMAND} -E chdir ${gen_dir} ${CYCLONE_IDLC} -l c -Wno-implicit-extensibility ${compat_idl}
+  DEPENDS ${idl_file} ${compat_idl} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_idl.py
+  COMMENT "idlc focusdepth.idl, its ROS 2-mangled copy, ros2_compat/sensor_msgs.idl"
   VERBATIM)
 
 add_executable(focusdepth_cyclone_peer cyclone_peer.c ${gen_sources})

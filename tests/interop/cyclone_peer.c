@@ -4,7 +4,13 @@
 // writer that offers no deadline and no liveliness lease. With --naming ros2 it uses the ROS 2 topic and type
 // names (rt/focusdepth/<snake_case>, focusdepth::msg::dds_::<Type>_), as a ROS 2 node on rmw_cyclonedds would.
 //
-//   focusdepth_cyclone_peer --domain D [--naming native|ros2] [--speed-file F] [--seconds S]
+//   focusdepth_cyclone_peer --domain D [--naming native|ros2|depth-image] [--speed-file F] [--seconds S]
+//
+// --naming depth-image reads instead what `focusdepth depth-image` publishes: ROS 2's sensor_msgs/Image on
+// rt/focusdepth/depth/image (checked as a REP 118 depth image: 32FC1, step, metres) and CameraInfo on
+// rt/focusdepth/depth/camera_info, printing
+//   image stamp_ns=T width=W height=H cells=C nan=K posinf=I finite=F sum=S min=A max=B frame=ID
+//   camera_info stamp_ns=T width=W height=H fx=.. fy=.. cx=.. cy=.. model=M frame=ID
 //
 // Output (stdout), one line each: "ready", then
 //   depth sweep=N width=W height=H metric=0|1 complete=0|1 method=M cells=C nan=K posinf=I finite=F sum=S min=A max=B
@@ -24,6 +30,7 @@
 
 #include "focusdepth.h"       // idlc -l c idl/focusdepth.idl (native names)
 #include "focusdepth_ros2.h"  // idlc -l c of the ROS 2-mangled copy (module focusdepth::msg::dds_, Type_)
+#include "sensor_msgs.h"      // idlc -l c idl/ros2_compat/sensor_msgs.idl (ROS 2's Image, CameraInfo)
 
 // One code path reads both namings: the mangled copy is the same IDL with other names, so the C structs have the
 // same layout. These asserts are what makes reading a ros2 sample through the native struct sound.
@@ -57,6 +64,12 @@ static const struct names kRos2 = {
     "rt/focusdepth/brake_decision", &focusdepth_msg_dds__BrakeDecision__desc,
     "rt/focusdepth/vehicle_state",  &focusdepth_msg_dds__VehicleState__desc};
 
+// What `focusdepth depth-image` publishes: ROS 2's standard messages, named as ROS 2 names them in any naming.
+static const struct names kDepthImage = {
+    "rt/focusdepth/depth/image",       &sensor_msgs_msg_dds__Image__desc,
+    "rt/focusdepth/depth/camera_info", &sensor_msgs_msg_dds__CameraInfo__desc,
+    "rt/focusdepth/vehicle_state",     &focusdepth_msg_dds__VehicleState__desc};
+
 static int bad_samples = 0;
 
 static void bad(const char* what, unsigned sweep) {
@@ -74,31 +87,44 @@ static const char* state_name(int state) {
   }
 }
 
-// The promises of idl/focusdepth.idl: one value per cell, metres when metric, NaN = unknown, +inf = "beyond the
-// sweep" (no negative or zero distance, no -inf).
+struct depth_stats {
+  size_t nan, posinf, finite;
+  double sum, lo, hi;
+};
+
+// The promises of a depth image: metres, NaN = unknown, +inf = "beyond the sweep"; no distance <= 0, no -inf.
+static struct depth_stats check_depths(const float* d, size_t n, unsigned sweep) {
+  struct depth_stats st = {0, 0, 0, 0, INFINITY, -INFINITY};
+  for (size_t i = 0; i < n; ++i) {
+    if (isnan(d[i])) {
+      ++st.nan;
+    } else if (isinf(d[i])) {
+      if (d[i] < 0) bad("depth -inf", sweep);
+      ++st.posinf;
+    } else {
+      if (d[i] <= 0) bad("depth <= 0", sweep);
+      ++st.finite;
+      st.sum += d[i];
+      if (d[i] < st.lo) st.lo = d[i];
+      if (d[i] > st.hi) st.hi = d[i];
+    }
+  }
+  return st;
+}
+
+static void print_stats(const struct depth_stats* st) {
+  printf("nan=%zu posinf=%zu finite=%zu sum=%.9g min=%g max=%g", st->nan, st->posinf, st->finite, st->sum,
+         st->finite ? st->lo : NAN, st->finite ? st->hi : NAN);
+}
+
+// idl/focusdepth.idl's DepthMap: one value per cell, metres when metric, confidence in [0, 1].
 static void on_depth(const focusdepth_msg_DepthMap* m) {
   const size_t cells = (size_t)m->width * m->height;
   if (m->depth._length != cells) bad("depth length is not width*height", m->sweep_id);
   if (m->confidence._length != 0 && m->confidence._length != cells) {
     bad("confidence length is neither 0 nor width*height", m->sweep_id);
   }
-  size_t nan = 0, posinf = 0, finite = 0;
-  double sum = 0, lo = INFINITY, hi = -INFINITY;
-  for (uint32_t i = 0; i < m->depth._length; ++i) {
-    const float d = m->depth._buffer[i];
-    if (isnan(d)) {
-      ++nan;
-    } else if (isinf(d)) {
-      if (d < 0) bad("depth -inf", m->sweep_id);
-      ++posinf;
-    } else {
-      if (d <= 0) bad("depth <= 0", m->sweep_id);
-      ++finite;
-      sum += d;
-      if (d < lo) lo = d;
-      if (d > hi) hi = d;
-    }
-  }
+  const struct depth_stats st = check_depths(m->depth._buffer, m->depth._length, m->sweep_id);
   for (uint32_t i = 0; i < m->confidence._length; ++i) {
     const float c = m->confidence._buffer[i];
     if (!(c >= 0 && c <= 1)) {
@@ -107,10 +133,38 @@ static void on_depth(const focusdepth_msg_DepthMap* m) {
     }
   }
   if (memchr(m->method, '\0', sizeof m->method) == NULL) bad("method not terminated", m->sweep_id);
-  printf("depth sweep=%u width=%u height=%u metric=%d complete=%d method=%s cells=%zu nan=%zu posinf=%zu "
-         "finite=%zu sum=%.9g min=%g max=%g\n",
-         m->sweep_id, m->width, m->height, (int)m->metric, (int)m->complete, m->method, (size_t)m->depth._length,
-         nan, posinf, finite, sum, finite ? lo : NAN, finite ? hi : NAN);
+  printf("depth sweep=%u width=%u height=%u metric=%d complete=%d method=%s cells=%zu ", m->sweep_id, m->width,
+         m->height, (int)m->metric, (int)m->complete, m->method, (size_t)m->depth._length);
+  print_stats(&st);
+  printf("\n");
+}
+
+// REP 118: encoding 32FC1, rows of width floats, in the byte order is_bigendian declares.
+static void on_image(const sensor_msgs_msg_dds__Image_* img) {
+  const size_t cells = (size_t)img->width * img->height;
+  if (strcmp(img->encoding, "32FC1") != 0) bad("image encoding is not 32FC1", 0);
+  if (img->step != img->width * 4u) bad("image step is not 4*width", 0);
+  if (img->data._length != cells * 4u) bad("image data is not step*height octets", 0);
+  const uint16_t one = 1;
+  const int host_big = *(const uint8_t*)&one == 0;
+  if (img->is_bigendian != host_big) bad("image byte order is not this host's (not decoded here)", 0);
+  float* d = malloc(cells * sizeof(float) + 1);
+  const size_t n = img->data._length / 4u < cells ? img->data._length / 4u : cells;
+  memcpy(d, img->data._buffer, n * sizeof(float));
+  const struct depth_stats st = check_depths(d, n, 0);
+  free(d);
+  printf("image stamp_ns=%llu width=%u height=%u cells=%zu ",
+         (unsigned long long)img->header.stamp.sec * 1000000000ull + img->header.stamp.nanosec, img->width,
+         img->height, n);
+  print_stats(&st);
+  printf(" frame=%s\n", img->header.frame_id);
+}
+
+static void on_camera_info(const sensor_msgs_msg_dds__CameraInfo_* c) {
+  if (c->k[8] != 1 || c->k[1] != 0 || !(c->k[0] > 0) || !(c->k[4] > 0)) bad("camera_info K is not a pinhole", 0);
+  printf("camera_info stamp_ns=%llu width=%u height=%u fx=%.6g fy=%.6g cx=%.6g cy=%.6g model=%s frame=%s\n",
+         (unsigned long long)c->header.stamp.sec * 1000000000ull + c->header.stamp.nanosec, c->width, c->height,
+         c->k[0], c->k[4], c->k[2], c->k[5], c->distortion_model, c->header.frame_id);
 }
 
 static void on_brake(const focusdepth_msg_BrakeDecision* b) {
@@ -135,6 +189,8 @@ static void drain(dds_entity_t reader, void (*handle)(const void*)) {
 }
 static void handle_depth(const void* s) { on_depth((const focusdepth_msg_DepthMap*)s); }
 static void handle_brake(const void* s) { on_brake((const focusdepth_msg_BrakeDecision*)s); }
+static void handle_image(const void* s) { on_image((const sensor_msgs_msg_dds__Image_*)s); }
+static void handle_camera_info(const void* s) { on_camera_info((const sensor_msgs_msg_dds__CameraInfo_*)s); }
 
 // The speed the test asks for: the first number in the file; false while the file is missing or holds none.
 static bool read_speed(const char* path, double* speed) {
@@ -189,7 +245,8 @@ int main(int argc, char** argv) {
     } else if (strcmp(argv[i], "--naming") == 0) {
       if (strcmp(value, "native") == 0) names = &kNative;
       else if (strcmp(value, "ros2") == 0) names = &kRos2;
-      else usage_error("--naming: not native or ros2");
+      else if (strcmp(value, "depth-image") == 0) names = &kDepthImage;
+      else usage_error("--naming: not native, ros2 or depth-image");
     } else if (strcmp(argv[i], "--speed-file") == 0) {
       speed_file = value;
     } else if (strcmp(argv[i], "--seconds") == 0) {
@@ -213,8 +270,9 @@ int main(int argc, char** argv) {
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 4);
   const dds_entity_t depth_reader = endpoint(participant, names->depth_type, names->depth_topic, qos, false);
-  // BrakeDecision is transient local: a late joiner gets the current decision.
-  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  // BrakeDecision is transient local: a late joiner gets the current decision (CameraInfo is volatile, which a
+  // transient-local reader would not match: requested more than offered).
+  if (names != &kDepthImage) dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
   const dds_entity_t brake_reader = endpoint(participant, names->brake_type, names->brake_topic, qos, false);
   dds_entity_t vehicle_writer = 0;
   if (speed_file != NULL) {
@@ -229,8 +287,9 @@ int main(int argc, char** argv) {
   const dds_time_t start = dds_time();
   dds_time_t next_vehicle = start;
   while (!stop_requested && (seconds <= 0 || dds_time() - start < (dds_duration_t)(seconds * 1e9))) {
-    drain(depth_reader, handle_depth);
-    drain(brake_reader, handle_brake);
+    const bool image_view = names == &kDepthImage;
+    drain(depth_reader, image_view ? handle_image : handle_depth);
+    drain(brake_reader, image_view ? handle_camera_info : handle_brake);
     double speed = 0;
     if (vehicle_writer != 0 && dds_time() >= next_vehicle) {
       next_vehicle += DDS_MSECS(50);

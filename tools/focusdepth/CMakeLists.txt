@@ -21,6 +21,7 @@ if(TARGET focusdepth_dds)
     # dds_command_settings: the deployment → DdsSettings rule the DDS commands (record, replay) share.
     target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_command_settings.cpp)
     target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # record, replay: FocalFrame pixels
+    target_link_libraries(focusdepth PRIVATE focusdepth_ros2_compat_idl)  # depth-image: sensor_msgs
   endif()
 endif()
 if(TARGET PkgConfig::ARAVIS AND TARGET PkgConfig::LIBUSB)

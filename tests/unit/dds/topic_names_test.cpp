@@ -38,6 +38,16 @@ TEST(TopicNames, Ros2NamesAreRmwsManglingOfEveryTopic) {
   }
 }
 
+TEST(TopicNames, Ros2StandardMessagesKeepTheirNamesInEitherNaming) {
+  for (const TopicSpec* t : topic::ros2_compat::kAll) {
+    for (const DdsNaming naming : {DdsNaming::native, DdsNaming::ros2}) {
+      EXPECT_EQ(topic_names(*t, naming).topic, t->name);
+      EXPECT_EQ(topic_names(*t, naming).type, t->type);
+    }
+  }
+  EXPECT_EQ(topic_names(topic::ros2_compat::kDepthImage, DdsNaming::ros2).topic, "rt/focusdepth/depth/image");
+}
+
 TEST(TopicNames, SnakeCaseFollowsRos2) {
   EXPECT_EQ(snake_case("DepthMap"), "depth_map");
   EXPECT_EQ(snake_case("LensCommand"), "lens_command");
