@@ -15,6 +15,13 @@ CONFIG=$FD_SOURCE/deploy/config/local.yaml
 fd_local_deployment "$FD_TMP/optics.yaml"
 printf '\noptics:\n  sensor_distance_mm: 50.0\n  pixel_pitch_um: 6.0\n' >>"$FD_TMP/optics.yaml"
 
+# Bad input: exit 2, one line naming what is wrong.
+fd_expect_fail bad_maps "--maps" "$CLI" depth-image --maps x
+fd_local_deployment "$FD_TMP/bad_optics.yaml"
+printf '\noptics:\n  sensor_distance_mm: 10.0\n' >>"$FD_TMP/bad_optics.yaml"
+fd_expect_fail bad_optics "bad_optics.yaml:[0-9]+: optics.sensor_distance_mm" \
+  "$CLI" depth-image --config "$FD_TMP/bad_optics.yaml"
+
 "$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \
   --frames 30 --time 0.8 >/dev/null || fd_fail "render failed"
 fd_start peer "$PEER" --domain "$FOCUSDEPTH_DDS_DOMAIN" --naming depth-image
