@@ -2,5 +2,5 @@
 # checks (OpenSSL, which Fast DDS's security plugins use too). The only code besides services/ and tools/ that
 # knows Fast DDS.
 find_package(OpenSSL REQUIRED)
-fd_library(dds SOURCES dds_security.cpp dds_settings.cpp endpoints.cpp health_reporter.cpp participant.cpp qos.cpp service_main.cpp worker_filter.cpp
+fd_library(dds SOURCES dds_security.cpp dds_settings.cpp endpoints.cpp health_reporter.cpp participant.cpp qos.cpp service_main.cpp topic_names.cpp worker_filter.cpp
            DEPS focusdepth_idl focusdepth_config fastrtps fastcdr OpenSSL::Crypto Threads::Threads)

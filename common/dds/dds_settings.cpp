@@ -61,6 +61,13 @@ void apply_environment(DdsSettings& s) {
     }
     s.domain_id = static_cast<int>(v);
   }
+  if (const char* n = env("FOCUSDEPTH_DDS_NAMING")) {
+    const auto naming = parse_dds_naming(n);
+    if (!naming) {
+      throw ConfigError(std::string("environment FOCUSDEPTH_DDS_NAMING: '") + n + "' is not native or ros2");
+    }
+    s.naming = *naming;
+  }
   if (!std::filesystem::is_regular_file(s.profile_file)) {
     throw ConfigError("DDS profile file " + s.profile_file + ": not found");
   }
@@ -83,6 +90,7 @@ DdsSettings DdsSettings::from_yaml(YamlSection& section) {
   s.domain_id = section.get<int>("domain_id", s.domain_id, Range<int>{0, 232});
   YamlSection security = section.section("security");
   s.security = security_from_yaml(security);
+  s.naming = *parse_dds_naming(section.choice("naming", {"native", "ros2"}, "native"));
   section.finish();
   if (!std::filesystem::is_regular_file(s.profile_file) && env("FOCUSDEPTH_DDS_PROFILE") == nullptr) {
     section.fail("profile_file", "file " + s.profile_file + " not found");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/yaml_section.hpp"
+#include "dds/topic_names.hpp"
 
 namespace focusdepth {
 
@@ -19,6 +20,7 @@ struct DdsSettings {
   std::string participant_profile;  // empty: "focusdepth_" + the file's stem (local.xml -> focusdepth_local)
   int domain_id = 0;                // DDS domain, 0..232
   DdsSecurity security;
+  DdsNaming naming = DdsNaming::native;  // topic/type names on the wire: native, or ROS 2's (topic_names.hpp)
 
   // The participant profile to use: participant_profile, or the name derived from the file.
   std::string profile_name() const;
@@ -30,6 +32,7 @@ struct DdsSettings {
   // `security: {enabled, dir, identity}` (dir relative to the YAML file). FOCUSDEPTH_DDS_SECURITY=off turns
   // security off for the process (said on stderr: development and tests only); FOCUSDEPTH_DDS_SECURITY_DIR=DIR
   // turns it on with that folder (tools without a deployment, tests that give every process one PKI).
+  // `naming` (native | ros2; FOCUSDEPTH_DDS_NAMING overrides) switches every topic to ROS 2's names.
   static DdsSettings from_yaml(YamlSection& section);
   // Defaults for tools run without a deployment: profile deploy/dds/local.xml of the source tree, or the env.
   static DdsSettings from_environment(const std::string& default_profile_file);

@@ -49,9 +49,11 @@ inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth:
 // Only the newest map matters; the deadline and the lease tell brake_monitor that depth went stale.
 inline constexpr TopicSpec kDepthMap{"focusdepth/DepthMap", "focusdepth::msg::DepthMap",
                                      Reliability::reliable, Durability::volatile_local, 2, 2, 500, 1000, false};
-// Sampled state at a high rate: the newest value beats a retransmitted old one.
+// Sampled state at a high rate: the newest value beats a retransmitted old one. Written by the vehicle's side
+// (a CAN gateway, Autoware's velocity status), whose writers offer no deadline: a reader requesting one would never
+// match them, so none is requested; brake_monitor has its own staleness timeout (vehicle_timeout_s).
 inline constexpr TopicSpec kVehicleState{"focusdepth/VehicleState", "focusdepth::msg::VehicleState",
-                                         Reliability::best_effort, Durability::volatile_local, 1, 0, 200, 0, false};
+                                         Reliability::best_effort, Durability::volatile_local, 1, 0, 0, 0, false};
 // Safety output: reliable, a late joiner sees the current decision, and silence is detectable.
 inline constexpr TopicSpec kBrakeDecision{"focusdepth/BrakeDecision", "focusdepth::msg::BrakeDecision",
                                           Reliability::reliable, Durability::transient_local, 4, 0, 500, 1000, false};
@@ -62,6 +64,16 @@ inline constexpr TopicSpec kServiceHealth{"focusdepth/ServiceHealth", "focusdept
 inline constexpr std::array<const TopicSpec*, 10> kAll{
     &kLensCommand, &kLensState,     &kSweepInfo, &kFocalFrame,    &kFocusMeasure,
     &kWorkerStatus, &kDepthMap,     &kVehicleState, &kBrakeDecision, &kServiceHealth};
+// ROS 2's standard messages (idl/ros2_compat/sensor_msgs.idl): a REP 118 view of DepthMap for rviz and Foxglove,
+// published by `focusdepth depth-image`. Their names are ROS 2's in either naming (rt/<topic>, <pkg>::msg::dds_::
+// <Type>_), and their QoS is what a ROS 2 subscriber requests by default: reliable, volatile, nothing else.
+namespace ros2_compat {
+inline constexpr TopicSpec kDepthImage{"rt/focusdepth/depth/image", "sensor_msgs::msg::dds_::Image_",
+                                       Reliability::reliable, Durability::volatile_local, 2, 0, 0, 0, false};
+inline constexpr TopicSpec kDepthCameraInfo{"rt/focusdepth/depth/camera_info", "sensor_msgs::msg::dds_::CameraInfo_",
+                                            Reliability::reliable, Durability::volatile_local, 2, 0, 0, 0, false};
+inline constexpr std::array<const TopicSpec*, 2> kAll{&kDepthImage, &kDepthCameraInfo};
+}  // namespace ros2_compat
 }  // namespace topic
 
 }  // namespace focusdepth

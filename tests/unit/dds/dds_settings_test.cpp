@@ -31,6 +31,7 @@ struct EnvGuard {  // the overrides must not leak into other tests
     unsetenv("FOCUSDEPTH_DDS_PARTICIPANT_PROFILE");
     unsetenv("FOCUSDEPTH_DDS_SECURITY");
     unsetenv("FOCUSDEPTH_DDS_SECURITY_DIR");
+    unsetenv("FOCUSDEPTH_DDS_NAMING");
   }
 };
 
@@ -89,6 +90,17 @@ TEST(DdsSettings, SecurityEnvironmentTurnsItOffOrGivesTheFolder) {
   const DdsSettings s = from("profile_file: ../dds/local.xml\n");
   EXPECT_TRUE(s.security.enabled);
   EXPECT_EQ(s.security.dir, "/etc/focusdepth/security");
+}
+
+TEST(DdsSettings, NamingFromTheFileOrTheEnvironment) {
+  EnvGuard guard;
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\n").naming, DdsNaming::native);
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\nnaming: ros2\n").naming, DdsNaming::ros2);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\nnaming: ros\n").find("naming"), std::string::npos);
+  setenv("FOCUSDEPTH_DDS_NAMING", "ros2", 1);
+  EXPECT_EQ(from("profile_file: ../dds/local.xml\nnaming: native\n").naming, DdsNaming::ros2);
+  setenv("FOCUSDEPTH_DDS_NAMING", "dds", 1);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\n").find("FOCUSDEPTH_DDS_NAMING"), std::string::npos);
 }
 
 }  // namespace
