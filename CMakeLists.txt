@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(focusdepth VERSION 0.1.0 LANGUAGES C CXX)
+project(focusdepth VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +21,7 @@ if(FOCUSDEPTH_WERROR)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(FocusdepthHelpers)
 
 find_package(PkgConfig REQUIRED)
@@ -58,3 +59,4 @@ endif()
 if(FOCUSDEPTH_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
+

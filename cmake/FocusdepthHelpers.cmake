@@ -15,22 +15,26 @@ function(fd_add_subdirectories root)
   endforeach()
 endfunction()
 
-# fd_library(NAME SOURCES ... DEPS ...): static library focusdepth_NAME, include root common/.
+# fd_library(NAME SOURCES ... DEPS ...): static library focusdepth_NAME, include root common/ (include/focusdepth
+# once installed: the interface package, cmake/FocusdepthPackage.cmake, exports some of these libraries).
 function(fd_library name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   add_library(focusdepth_${name} STATIC ${A_SOURCES})
-  target_include_directories(focusdepth_${name} PUBLIC ${PROJECT_SOURCE_DIR}/common)
+  target_include_directories(focusdepth_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common>
+                                                       $<INSTALL_INTERFACE:include/focusdepth>)
   target_compile_options(focusdepth_${name} PRIVATE ${FOCUSDEPTH_WARNINGS})
   target_link_libraries(focusdepth_${name} PUBLIC ${A_DEPS})
   set_target_properties(focusdepth_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# fd_executable(NAME SOURCES ... DEPS ...): an executable with the project's warnings.
+# fd_executable(NAME SOURCES ... DEPS ...): an executable with the project's warnings, its version and --help
+# (focusdepth_program), installed to bin/.
 function(fd_executable name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_compile_options(${name} PRIVATE ${FOCUSDEPTH_WARNINGS})
-  target_link_libraries(${name} PRIVATE ${A_DEPS})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} focusdepth_program)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 # fd_module_binaries(PREFIX LIBS...): for every sub-folder <m> of the current source dir, either add its own

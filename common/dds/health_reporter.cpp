@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "dds/stamp.hpp"
+#include "program/version.hpp"
 
 namespace focusdepth {
 namespace {
@@ -83,6 +84,7 @@ void HealthReporter::publish_now() {
   h.received(received_.load());
   h.published(published_.load());
   h.errors(errors_.load());
+  h.version(kVersion);
   {
     std::lock_guard lock(mutex_);
     h.state(state_);

@@ -1,6 +1,6 @@
 #pragma once
 // The ServiceHealth heartbeat every service publishes: counters and last error, once per period from its own
-// thread, and once more (HEALTH_STOPPING) on destruction. Thread-safe: count from any callback.
+// thread, and once more (HEALTH_STOPPING) on destruction; every heartbeat carries the program's version. Thread-safe: count from any callback.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

@@ -4,6 +4,7 @@
 
 #include "config/config_error.hpp"
 #include "config/deployment_file.hpp"
+#include "program/standard_options.hpp"
 
 namespace focusdepth {
 namespace {
@@ -24,6 +25,7 @@ std::string usage(const std::string& name, const std::vector<ServiceOption>& opt
 
 int run_service(const std::string& name, int argc, char** argv, const std::vector<ServiceOption>& options,
                 const std::function<void(ServiceContext&)>& body) {
+  if (const auto code = answer_standard_option(name, argc, argv, usage(name, options))) return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::map<std::string, std::string> given;

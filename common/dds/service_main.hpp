@@ -1,7 +1,7 @@
 #pragma once
 // What every service's main shares, so each main is only its own wiring: `--config FILE` plus named options,
 // SIGINT/SIGTERM turned into a stop flag, the deployment loaded (top-level sections checked) with its `dds:`
-// section, and failures mapped to exit codes — 2 for a bad command line or configuration (InputError), 1 otherwise.
+// section, --help/--version answered (exit 0), and failures mapped to exit codes — 2 for a bad command line or configuration (InputError), 1 otherwise.
 #include <csignal>
 #include <functional>
 #include <map>

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "acquisition_node.hpp"
+#include "program/standard_options.hpp"
+#include "program/version.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -14,6 +16,7 @@ std::atomic<bool> g_stop{false};
 int main(int argc, char** argv) {
   using namespace focusdepth;
   const char* usage = "usage: acquisition --config DEPLOYMENT.yaml [--sweeps N]\n";
+  if (const auto code = answer_standard_option("acquisition", argc, argv, usage)) return *code;
   std::string config_path, sweeps;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
@@ -37,7 +40,8 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });
     AcquisitionNode node(config);
-    std::cerr << "acquisition: running, " << config.plan.planes.size() << " planes a sweep" << std::endl;
+    std::cerr << "acquisition: running, " << config.plan.planes.size() << " planes a sweep, version " << kVersion
+              << std::endl;
     return node.run(g_stop);
   } catch (const InputError& e) {
     std::cerr << "acquisition: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 
 #include "brake_monitor_node.hpp"
 #include "dds/service_main.hpp"
+#include "program/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;
@@ -12,7 +13,7 @@ int main(int argc, char** argv) {
     YamlSection own_section = ctx.deployment.section("brake_monitor", true);
     const BrakeMonitorConfig config = BrakeMonitorConfig::from_yaml(own_section);
     BrakeMonitorNode node(ctx.dds, config);
-    std::fprintf(stderr, "brake_monitor: ready\n");
+    std::fprintf(stderr, "brake_monitor: ready, version %s\n", kVersion);
     node.spin(ctx.stop);
   });
 }

@@ -5,6 +5,7 @@
 
 #include "depth_fit_node.hpp"
 #include "dds/service_main.hpp"
+#include "program/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;
@@ -15,8 +16,8 @@ int main(int argc, char** argv) {
     DepthFitConfig config = DepthFitConfig::from_yaml(own_section, OpticsParams::from_yaml(optics_section));
     if (ctx.options.count("--png-dir")) config.png_dir = ctx.options.at("--png-dir");  // e.g. the demo's out/
     DepthFitNode node(ctx.dds, config);
-    std::fprintf(stderr, "depth_fit: ready (method %s)\n",
-                 config.method ? depth_method_name(*config.method).c_str() : "auto");
+    std::fprintf(stderr, "depth_fit: ready (method %s), version %s\n",
+                 config.method ? depth_method_name(*config.method).c_str() : "auto", kVersion);
     node.spin(ctx.stop);
   });
 }

@@ -7,6 +7,7 @@
 
 #include "config/config_error.hpp"
 #include "dds/service_main.hpp"
+#include "program/version.hpp"
 #include "focus_measure_node.hpp"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
     YamlSection own_section = ctx.deployment.section("focus_measure", true);
     const FocusWorkerConfig config = FocusWorkerConfig::from_yaml(own_section);
     FocusMeasureNode node(ctx.dds, static_cast<std::uint32_t>(worker_id), config, focus.params);
-    std::fprintf(stderr, "focus_measure %ld: ready%s%s\n", worker_id, focus.why.empty() ? "" : "; ", focus.why.c_str());
+    std::fprintf(stderr, "focus_measure %ld: ready%s%s, version %s\n", worker_id, focus.why.empty() ? "" : "; ",
+                 focus.why.c_str(), kVersion);
     node.spin(ctx.stop);
   });
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "dds/service_main.hpp"
+#include "program/version.hpp"
 #include "lens_control_node.hpp"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
     if (const auto it = ctx.options.find("--device"); it != ctx.options.end()) config.device = it->second;
     LensControlCore core(config);
     LensControlNode node(ctx.dds, core);
-    std::fprintf(stderr, "lens_control: running\n");
+    std::fprintf(stderr, "lens_control: running, version %s\n", kVersion);
     node.run(ctx.stop);
     std::fprintf(stderr, "lens_control: stopped\n");
   });

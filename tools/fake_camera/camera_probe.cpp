@@ -8,6 +8,7 @@
 #include "camera/aravis_camera.hpp"
 #include "config/deployment_file.hpp"
 #include "io/atomic_output.hpp"
+#include "program/standard_options.hpp"
 
 using namespace focusdepth;
 
@@ -108,6 +109,7 @@ std::string numbered(const std::string& prefix, int i) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto code = answer_standard_option("camera_probe", argc, argv, kUsage)) return *code;
   try {
     const ProbeOptions o = parse(std::vector<std::string>(argv + 1, argv + argc));
     AravisCamera camera(o.camera);

@@ -18,6 +18,7 @@
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 #include "io/atomic_output.hpp"
+#include "program/standard_options.hpp"
 
 using namespace focusdepth;
 
@@ -46,6 +47,10 @@ long to_long(const std::string& option, const std::string& v) {
   throw InputError("frame_sink: " + option + " needs a non-negative integer, got '" + v + "'");
 }
 
+const std::string kUsage =
+    "usage: frame_sink --config DEPLOY.yaml --worker-id K [--status-period-ms MS] [--backlog N] [--save-dir DIR]\n"
+    "                  [--crash-after N] [--health SERVICE] [--vehicle]\n";
+
 SinkOptions parse(int argc, char** argv) {
   SinkOptions o;
   bool have_id = false;
@@ -73,8 +78,7 @@ SinkOptions parse(int argc, char** argv) {
     } else if (a == "--health") {
       o.health_of = v;
     } else {
-      throw InputError("frame_sink: unknown option '" + a + "'\nusage: frame_sink --config DEPLOY.yaml --worker-id K "
-                       "[--status-period-ms MS] [--backlog N] [--save-dir DIR] [--crash-after N] [--health SERVICE] [--vehicle]");
+      throw InputError("frame_sink: unknown option '" + a + "'\n" + kUsage);
     }
   }
   if (o.config.empty() || !have_id) throw InputError("frame_sink: --config and --worker-id are required");
@@ -84,6 +88,7 @@ SinkOptions parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto code = answer_standard_option("frame_sink", argc, argv, kUsage)) return *code;
   try {
     const SinkOptions o = parse(argc, argv);
     YamlSection root = load_deployment(o.config);
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
         if (std::string(h.service().c_str()) != o.health_of) return;
         std::lock_guard lock(out_mutex);
         std::cout << "health service=" << h.service().c_str() << " state=" << static_cast<int>(h.state())
-                  << " received=" << h.received() << " published=" << h.published() << " errors=" << h.errors()
+                  << " version=" << h.version().c_str() << " received=" << h.received() << " published=" << h.published() << " errors=" << h.errors()
                   << " last_error=" << h.last_error().c_str() << std::endl;
         if (h.counters().empty()) return;
         std::cout << "health_counters service=" << h.service().c_str() << " state=" << static_cast<int>(h.state());

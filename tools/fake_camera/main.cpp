@@ -11,6 +11,7 @@
 #include "fake_camera_options.hpp"
 #include "gv_camera_host.hpp"
 #include "io/atomic_output.hpp"
+#include "program/standard_options.hpp"
 
 using namespace focusdepth;
 
@@ -61,6 +62,7 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto code = answer_standard_option("fake_camera", argc, argv, FakeCameraOptions::usage())) return *code;
   try {
     const FakeCameraOptions o = FakeCameraOptions::parse(std::vector<std::string>(argv + 1, argv + argc));
     SceneCamera camera(make_renderer(o), o.clock, o.fixed_seed);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "program/standard_options.hpp"
 
 namespace {
 
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
   if (args.empty()) {
     print_overview(std::cerr);
     return 2;
+  }
+  if (args[0] == "--version") {
+    std::cout << focusdepth::version_line("focusdepth") << "\n";
+    return 0;
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview(std::cout);

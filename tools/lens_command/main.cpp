@@ -17,6 +17,7 @@
 #include "config/number_text.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "program/standard_options.hpp"
 
 namespace {
 
@@ -45,6 +46,12 @@ const char* health_name(msg::HealthState s) {
   }
   return "?";
 }
+
+const char* kUsage =
+    "usage: lens_command --config DEPLOYMENT.yaml --power DPT [--sweep N] [--plane N] [--count N] [--timeout S]\n"
+    "       lens_command --config DEPLOYMENT.yaml --health [--timeout S]\n"
+    "Sends LensCommands to lens_control and prints the LensState answering each, or its next ServiceHealth.\n"
+    "Exit 0 answered LENS_OK (or health received), 1 an error status, 2 bad arguments, 3 no answer in time.\n";
 
 struct Args {
   std::string config;
@@ -89,6 +96,7 @@ Args parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto code = answer_standard_option("lens_command", argc, argv, kUsage)) return *code;
   Args args;
   DdsSettings dds;
   try {
@@ -120,7 +128,7 @@ int main(int argc, char** argv) {
         std::cerr << "lens_command: no ServiceHealth from lens_control within " << args.timeout_s << " s\n";
         return 3;
       }
-      std::cout << "state=" << health_name(got->state()) << " received=" << got->received()
+      std::cout << "state=" << health_name(got->state()) << " version=" << got->version() << " received=" << got->received()
                 << " published=" << got->published() << " errors=" << got->errors()
                 << " temperature_c=" << got->temperature_c() << " last_error=\"" << got->last_error() << "\""
                 << std::endl;

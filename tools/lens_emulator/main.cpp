@@ -21,6 +21,7 @@
 
 #include "config/number_text.hpp"
 #include "lens/emulated_lens.hpp"
+#include "program/standard_options.hpp"
 
 namespace {
 
@@ -57,10 +58,6 @@ Options parse(int argc, char** argv) {
   EmulatedLensConfig& c = o.lens;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
-    if (key == "--help" || key == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
     if (i + 1 >= argc) throw std::invalid_argument(key + ": needs a value (or is unknown)");
     const std::string v = argv[++i];
     if (key == "--firmware") {
@@ -134,6 +131,7 @@ struct Pty {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto code = focusdepth::answer_standard_option("lens_emulator", argc, argv, kUsage)) return *code;
   Options options;
   try {
     options = parse(argc, argv);
