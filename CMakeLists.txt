@@ -60,3 +60,5 @@ if(FOCUSDEPTH_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
 
+# install() rules for the data files, systemd units, the interface package; CPack's Debian package (make package).
+include(FocusdepthPackage)

@@ -27,3 +27,8 @@ bench: build
 
 clean:
 	rm -rf build out
+
+# The Debian package (CPack) from the same build tree: build/<preset>/focusdepth_<version>_<arch>.deb.
+.PHONY: package
+package: build
+	@cmake --build --preset $(PRESET) --target package

@@ -18,7 +18,8 @@ add_custom_command(
 add_library(focusdepth_idl STATIC ${gen_sources} ${gen_headers})
 # Generated code: no project warnings (it does not pass -Wpedantic cleanly), and its headers are SYSTEM so that
 # including them does not warn in our own targets either.
-target_include_directories(focusdepth_idl SYSTEM PUBLIC ${gen_dir})
+target_include_directories(focusdepth_idl SYSTEM PUBLIC $<BUILD_INTERFACE:${gen_dir}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/focusdepth/idl>)
 target_compile_options(focusdepth_idl PRIVATE -w)
 target_link_libraries(focusdepth_idl PUBLIC fastrtps fastcdr)
 set_target_properties(focusdepth_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)

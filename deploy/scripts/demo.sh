@@ -5,39 +5,67 @@
 # obstacle, brake state), writes colour depth maps to out/demo/, stops every process after DEMO_SWEEPS sweeps (or on
 # Ctrl-C) and fails unless the last decision is BRAKE: the obstacle ends inside the stopping distance.
 #   deploy/scripts/demo.sh BUILD_DIR        (DEMO_SWEEPS=N to change the number of sweeps, default 10)
+#   deploy/scripts/demo.sh BIN_DIR          the installed binaries (/usr/bin): data from BIN_DIR/../share/focusdepth
+#   focusdepth-demo [BIN_DIR]               this script, installed: its own folder's binaries; maps to ./focusdepth-demo
+# DEMO_OUT=DIR writes the logs and maps there instead.
 set -euo pipefail
-[[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR" >&2; exit 2; }
+SELF=$(cd "$(dirname "$0")" && pwd)/$(basename "$0")
+if [[ $# -eq 0 && -x $(dirname "$SELF")/lens_control ]]; then
+  set -- "$(dirname "$SELF")"
+fi
+[[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR|BIN_DIR" >&2; exit 2; }
+case $1 in
+  --help | -h) echo "usage: $(basename "$0") [BUILD_DIR|BIN_DIR]   (DEMO_SWEEPS=N, DEMO_OUT=DIR)"; exit 0 ;;
+  --version)  # the version of the focusdepth beside it (installed) or of the checkout's build tree
+    for cli in "$(dirname "$SELF")/focusdepth" "$(dirname "$SELF")/../../build/release/tools/focusdepth/focusdepth"; do
+      [[ -x $cli ]] && { echo "$(basename "$0") $("$cli" --version | cut -d' ' -f2)"; exit 0; }
+    done
+    echo "$0: no focusdepth beside it to take the version from" >&2; exit 1 ;;
+esac
 if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
   flags=(-n)
   [[ $(id -u) -eq 0 ]] || flags=(-rn)
-  exec unshare "${flags[@]}" -- env FOCUSDEPTH_IN_NETNS=1 bash -c 'ip link set lo up && exec "$@"' bash "$0" "$@"
+  exec unshare "${flags[@]}" -- env FOCUSDEPTH_IN_NETNS=1 bash -c 'ip link set lo up && exec "$@"' bash "$SELF" "$@"
 fi
-ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=$(cd "$1" && pwd)
 SWEEPS=${DEMO_SWEEPS:-10}
-OUT=$ROOT/out/demo
-for exe in tools/lens_emulator/lens_emulator services/lens_control/lens_control tools/fake_camera/fake_camera \
-           services/acquisition/acquisition services/focus_measure/focus_measure services/depth_fit/depth_fit \
-           services/brake_monitor/brake_monitor; do
-  [[ -x $BUILD/$exe ]] || { echo "$0: $BUILD/$exe is not built" >&2; exit 1; }
+declare -A EXE
+if [[ -x $BUILD/lens_control ]]; then  # installed binaries, data beside them in share/focusdepth
+  DATA=$(cd "$BUILD/../share/focusdepth" && pwd)
+  OUT=${DEMO_OUT:-$PWD/focusdepth-demo}
+  for name in lens_emulator lens_control fake_camera acquisition focus_measure depth_fit brake_monitor; do
+    EXE[$name]=$BUILD/$name
+  done
+else  # a build tree of this checkout
+  ROOT=$(cd "$(dirname "$SELF")/../.." && pwd)
+  DATA=$ROOT/deploy
+  OUT=${DEMO_OUT:-$ROOT/out/demo}
+  for exe in tools/lens_emulator/lens_emulator services/lens_control/lens_control tools/fake_camera/fake_camera \
+             services/acquisition/acquisition services/focus_measure/focus_measure services/depth_fit/depth_fit \
+             services/brake_monitor/brake_monitor; do
+    EXE[$(basename "$exe")]=$BUILD/$exe
+  done
+fi
+for name in "${!EXE[@]}"; do
+  [[ -x ${EXE[$name]} ]] || { echo "$0: ${EXE[$name]} is not built" >&2; exit 1; }
 done
 # Shared memory crosses network namespaces: a domain of our own keeps other runs on this machine apart.
 export FOCUSDEPTH_DDS_DOMAIN=${FOCUSDEPTH_DDS_DOMAIN:-$((100 + RANDOM % 120))}
 
-# The deployment is deploy/config/local.yaml (its relative paths resolve through the links), plus a 30-plane
+# The deployment is config/local.yaml of DATA (its relative paths resolve through the links), plus a 30-plane
 # depth-of-field sweep when it names no sweep plan, so that a sweep takes about a second on an idle machine.
 rm -rf "$OUT"
 mkdir -p "$OUT/config" "$OUT/logs" "$OUT/depth"
-ln -s "$ROOT/deploy/dds" "$OUT/dds"
+ln -s "$DATA/dds" "$OUT/dds"
 # The scene, slowed down: at 10 m/s its obstacle goes from 12 m to 0.5 m in 1.15 s, within the first sweep of a
 # shared 2-core machine (~1 s a sweep). At 2 m/s, stopping at 1.5 m, the demo shows it come into range (CLEAR),
 # inside the warning distance (WARN) and inside the stopping distance (BRAKE, held while it stays there).
 mkdir -p "$OUT/scenes"
 sed -E 's/^(    approach_speed_mps:) [0-9.]+/\1 2.0/; s/^(    min_distance_m:) [0-9.]+/\1 1.5/' \
-  "$ROOT/deploy/scenes/approaching_obstacle.yaml" >"$OUT/scenes/approaching_obstacle.yaml"
+  "$DATA/scenes/approaching_obstacle.yaml" >"$OUT/scenes/approaching_obstacle.yaml"
 grep -q 'approach_speed_mps: 2.0' "$OUT/scenes/approaching_obstacle.yaml" || { echo "$0: scene not slowed" >&2; exit 1; }
 CONFIG=$OUT/config/deploy.yaml
-cp "$ROOT/deploy/config/local.yaml" "$CONFIG"
+cp "$DATA/config/local.yaml" "$CONFIG"
 grep -q '^sweep:' "$CONFIG" || printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: 30\n' >>"$CONFIG"
 # This machine is shared (2 cores, other builds): rendering a frame can take ten times its idle time, so the
 # demo's timeouts are generous; the production values stay in local.yaml.
@@ -77,16 +105,16 @@ stop_all() {  # every process we started, newest first: SIGTERM, then wait (SIGK
 trap stop_all EXIT
 trap 'echo "demo: interrupted" >&2; exit 130' INT TERM
 
-start lens_emulator "$BUILD/tools/lens_emulator/lens_emulator"
+start lens_emulator "${EXE[lens_emulator]}"
 pty=$(wait_line "$OUT/logs/lens_emulator.out" '^/dev/' 10)
-start lens_control "$BUILD/services/lens_control/lens_control" --config "$CONFIG" --device "$pty"
+start lens_control "${EXE[lens_control]}" --config "$CONFIG" --device "$pty"
 wait_line "$OUT/logs/lens_control.err" 'lens_control: lens ' 15 >/dev/null
-start fake_camera "$BUILD/tools/fake_camera/fake_camera" --config "$CONFIG"
+start fake_camera "${EXE[fake_camera]}" --config "$CONFIG"
 wait_line "$OUT/logs/fake_camera.out" '^ready ' 30 >/dev/null
-start focus_measure_0 "$BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0
-start focus_measure_1 "$BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 1
-start depth_fit "$BUILD/services/depth_fit/depth_fit" --config "$CONFIG" --png-dir "$OUT/depth"
-start brake_monitor "$BUILD/services/brake_monitor/brake_monitor" --config "$CONFIG"
+start focus_measure_0 "${EXE[focus_measure]}" --config "$CONFIG" --worker-id 0
+start focus_measure_1 "${EXE[focus_measure]}" --config "$CONFIG" --worker-id 1
+start depth_fit "${EXE[depth_fit]}" --config "$CONFIG" --png-dir "$OUT/depth"
+start brake_monitor "${EXE[brake_monitor]}" --config "$CONFIG"
 for name in focus_measure_0 focus_measure_1 depth_fit brake_monitor; do
   wait_line "$OUT/logs/$name.err" 'ready' 20 >/dev/null
 done
@@ -94,7 +122,7 @@ echo "demo: $SWEEPS sweeps of approaching_obstacle.yaml (DDS domain $FOCUSDEPTH_
 tail -n +1 -f "$OUT/logs/brake_monitor.out" &
 TAIL=$!
 status=0
-"$BUILD/services/acquisition/acquisition" --config "$CONFIG" --sweeps "$SWEEPS" \
+"${EXE[acquisition]}" --config "$CONFIG" --sweeps "$SWEEPS" \
   >"$OUT/logs/acquisition.out" 2>"$OUT/logs/acquisition.err" || status=$?
 # The last sweep's map and decision follow its last frame by a few tens of milliseconds.
 end=$((SECONDS + 5))

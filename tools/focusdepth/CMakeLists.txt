@@ -13,7 +13,7 @@ set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_
                        ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sweep_modes.cpp)
 list(REMOVE_ITEM cmd_sources ${device_cmd_sources})
 fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli focusdepth_calibration Threads::Threads)
-# `eval` finds deploy/scenes and ../shared/data/hci14 from the source tree when run from anywhere.
+# `eval` finds ../shared/data/hci14 beside the source tree when run from anywhere (data files: program/data_dir).
 target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET focusdepth_dds)
   file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)

@@ -14,6 +14,7 @@
 #include "command_line.hpp"
 #include "io/atomic_output.hpp"
 #include "optics/focal_sweep_plan.hpp"
+#include "program/data_dir.hpp"
 #include "sweep_plan_options.hpp"
 
 namespace focusdepth {
@@ -162,8 +163,7 @@ int run(const std::vector<std::string>& args) {
   for (const char* flag : {"--roi", "--recording-optics"}) {
     if (cl.value(flag)) throw UsageError(std::string(flag) + " goes with --recorded");
   }
-  const std::string scene_path =
-      cl.value_or("--scene", std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/scenes/checkerboard.yaml");
+  const std::string scene_path = cl.value_or("--scene", data_file("scenes/checkerboard.yaml"));
   const std::vector<double> distances = parse_distances(cl.value_or("--distances", "0.8,1.5,3"));
   const std::uint64_t seed = cl.uint64_value("--seed", 1);
 

@@ -14,6 +14,7 @@
 #include "eval_experiments.hpp"
 #include "eval_report.hpp"
 #include "parallel_indices.hpp"
+#include "program/data_dir.hpp"
 #include "sim/scene.hpp"
 #include "sweep_plan_options.hpp"
 #include "thesis_results.hpp"
@@ -47,12 +48,13 @@ const char* const kUsage =
     "  --thesis                       run the simulated thesis experiments\n"
     "  --hci14 DIR                    run HCI14 from DIR\n"
     "  --quick                        checkerboard at 1, 1.5, 2, 3, 4, 5, 6, 7, 8 m only\n"
-    "  --scenes DIR                   scene folder (default: deploy/scenes of the repository)\n"
+    "  --scenes DIR                   scene folder (default: deploy/scenes, share/focusdepth/scenes installed)\n"
     "  --threads N                    parallel sweeps (default: hardware threads)\n"
     "  --seed S                       sensor-noise seed of the simulated sweeps (default 1: the tables quoted in\n"
     "                                 the README; other seeds show how much of a figure is the noise's)\n"
     "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n";
 
+// HCI14 is not shipped: it is looked for beside the source tree (or the working directory) only.
 std::string find_repository_dir(const std::string& relative) {
   const std::vector<fs::path> roots = {fs::path(FOCUSDEPTH_SOURCE_DIR), fs::current_path()};
   for (const auto& r : roots)
@@ -184,7 +186,7 @@ int run(const std::vector<std::string>& args) {
   // HCI14 has no focus distances: only Heisenberg runs there, so a few-frame method runs the thesis part only
   // unless --hci14 asks (and then fails with the method's message).
   const bool hci14 = cl.value("--hci14") || (!cl.flag("--thesis") && !few_frame_method(options));
-  const std::string scenes = cl.value_or("--scenes", find_repository_dir("deploy/scenes"));
+  const std::string scenes = cl.value_or("--scenes", data_file("scenes"));
   const std::string hci14_dir = cl.value_or("--hci14", find_repository_dir("../shared/data/hci14"));
 
   // The sweeps run in parallel; each one single-threaded inside so that the threads do not oversubscribe.

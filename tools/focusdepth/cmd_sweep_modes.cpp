@@ -20,6 +20,7 @@
 #include "lens/triangle_sweep.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "parallel_indices.hpp"
+#include "program/data_dir.hpp"
 #include "sim/scene.hpp"
 #include "sim/sensor_noise.hpp"
 #include "sim/sweep_renderer.hpp"
@@ -160,7 +161,7 @@ int run(const std::vector<std::string>& args) {
   defaults.all_in_focus = false;
 
   Experiment e;
-  e.scene = Scene::load(cl.value_or("--scene", std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/scenes/checkerboard.yaml"));
+  e.scene = Scene::load(cl.value_or("--scene", data_file("scenes/checkerboard.yaml")));
   e.board = e.scene.layer_index("board");
   e.options = depth_options_from(cl, defaults);
   e.planes = cl.int_value("--planes", e.planes, 5, 2000);

@@ -1,6 +1,7 @@
 #include "dds_command_settings.hpp"
 
 #include "config/deployment_file.hpp"
+#include "program/data_dir.hpp"
 
 namespace focusdepth {
 
@@ -10,7 +11,7 @@ DdsSettings command_dds_settings(const std::optional<std::string>& config) {
     YamlSection dds = root.section("dds", true);
     return DdsSettings::from_yaml(dds);
   }
-  return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
+  return DdsSettings::from_environment(data_file("dds/local.xml"));
 }
 
 }  // namespace focusdepth
