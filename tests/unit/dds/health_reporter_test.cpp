@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dds/health_reporter.hpp"
+#include "program/version.hpp"
 
 #include "local_test_settings.hpp"
 
@@ -38,6 +39,7 @@ TEST(HealthReporter, HeartbeatsCarryCountersAndState) {
     HealthReporter health(participant, "lens_control", 2, 50ms);
     EXPECT_TRUE(wait_for([](const msg::ServiceHealth& h) { return h.service() == "lens_control"; }));
     EXPECT_EQ(last().instance(), 2u);
+    EXPECT_EQ(last().version(), kVersion);  // the build's project(VERSION)
     EXPECT_EQ(last().state(), msg::HEALTH_STARTING);
     health.set_state(msg::HEALTH_OK);
     health.count_received(3);
