@@ -24,6 +24,14 @@ for unit in acquisition brake_monitor depth_fit focus_measure@ lens_control; do
 done
 [[ -f $PREFIX/lib/systemd/system/focusdepth.target ]] || fd_fail "no focusdepth.target"
 ! grep -rq '@FOCUSDEPTH_' "$PREFIX/lib/systemd/system" || fd_fail "unit with an unfilled @FOCUSDEPTH_...@"
+# systemd's own check (syntax, and that each ExecStart is an executable), where systemd-analyze is installed.
+if command -v systemd-analyze >/dev/null; then
+  (cd "$PREFIX/lib/systemd/system" && systemd-analyze verify --man=no ./*.service ./focusdepth.target) \
+    >"$FD_TMP/verify.log" 2>&1 || fd_fail "systemd-analyze verify: $(cat "$FD_TMP/verify.log")"
+  [[ ! -s $FD_TMP/verify.log ]] || fd_fail "systemd-analyze verify warns: $(cat "$FD_TMP/verify.log")"
+else
+  fd_log "no systemd-analyze: the units' syntax is not verified"
+fi
 
 # The deployment: the installed profile and scene, which exist, and every service accepts it.
 DEPLOY=$PREFIX/etc/focusdepth/deployment.yaml
