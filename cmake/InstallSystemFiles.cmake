@@ -31,6 +31,9 @@ foreach(dir dds scenes)
   endif()
   string(REPLACE " ../${dir}/" " ${fd_datadir}/${dir}/" deployment "${deployment}")
 endforeach()
+# A DDS Security folder of the checkout's out/ (branch security's local.yaml), when named: the ECU's own, beside
+# the deployment (its identities are made per ECU, never shipped).
+string(REPLACE " ../../out/security " " ${fd_sysconfdir}/focusdepth/security " deployment "${deployment}")
 file(WRITE ${FD_STAGING_DIR}/etc/deployment.yaml
      "# Installed from deploy/config/local.yaml: edit for this ECU (the package keeps your changes).\n${deployment}")
 file(INSTALL ${FD_STAGING_DIR}/etc/deployment.yaml DESTINATION ${fd_sysconfdir}/focusdepth)
