@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(focusdepth VERSION 0.1.0 LANGUAGES C CXX)
+project(focusdepth VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +21,7 @@ if(FOCUSDEPTH_WERROR)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(FocusdepthHelpers)
 
 find_package(PkgConfig REQUIRED)
@@ -61,3 +62,6 @@ endif()
 if(FOCUSDEPTH_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
+
+# install() rules for the data files, systemd units, the interface package; CPack's Debian package (make package).
+include(FocusdepthPackage)

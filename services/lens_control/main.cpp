@@ -5,6 +5,7 @@
 
 #include "dds/service_main.hpp"
 #include "lens/lens_discovery.hpp"
+#include "program/version.hpp"
 #include "lens_control_node.hpp"
 
 int main(int argc, char** argv) {
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
     if (const auto it = ctx.options.find("--device"); it != ctx.options.end()) config.lens.device = it->second;
     LensSession lens(config.lens, [](const std::string& device) { return open_lens_transport(device); });
     LensControlNode node(ctx.dds, config, lens);
-    std::fprintf(stderr, "lens_control: running\n");
+    std::fprintf(stderr, "lens_control: running, version %s\n", kVersion);
     node.run(ctx.stop);
     std::fprintf(stderr, "lens_control: stopped\n");
   });

@@ -1,6 +1,7 @@
 #include "dds_command_settings.hpp"
 
 #include "config/deployment_file.hpp"
+#include "program/data_dir.hpp"
 
 namespace focusdepth {
 
@@ -13,7 +14,7 @@ DdsSettings command_dds_settings(const std::optional<std::string>& config) {
     settings.security.identity.clear();
     return settings;
   }
-  return DdsSettings::from_environment(std::string(FOCUSDEPTH_SOURCE_DIR) + "/deploy/dds/local.xml");
+  return DdsSettings::from_environment(data_file("dds/local.xml"));
 }
 
 }  // namespace focusdepth
