@@ -113,9 +113,12 @@ DepthOfField TwoLensOptics::depth_of_field(double plane_m, double blur_threshold
 }
 
 double TwoLensOptics::magnification(double object_m, double plane_m) const {
+  return magnification_at_power(object_m, focal_power_dpt(plane_m));
+}
+
+double TwoLensOptics::magnification_at_power(double object_m, double power_dpt) const {
   require_positive(object_m, "object distance");
-  const double p2 = focal_power_dpt(plane_m);
-  const double m12 = object_m * (1.0 - d2_m_ * p2) + d2_m_;
+  const double m12 = object_m * (1.0 - d2_m_ * power_dpt) + d2_m_;
   return std::abs(d1_m_ / m12);
 }
 

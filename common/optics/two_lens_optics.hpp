@@ -56,6 +56,8 @@ class TwoLensOptics {
   double magnification(double object_m) const;
   // The same with the focus at plane_m (chief-ray magnification: focus breathing of the two-lens system).
   double magnification(double object_m, double plane_m) const;
+  // The same for an active-lens power (which may focus beyond infinity): D1 / |o·(1 − D2·P2) + D2|.
+  double magnification_at_power(double object_m, double power_dpt) const;
   // D1 / (D2·β − 1): the pinhole distance that gives the in-focus magnification above (≈ 54.9 mm by default).
   double effective_focal_length_m() const;
 

@@ -127,6 +127,21 @@ DepthMapSurface parse_depth_map(YamlSection& root, const std::string& base_dir) 
   return d;
 }
 
+// The rendering keys: psf (+ psf_table for a measured one) and breathing.
+void parse_rendering(YamlSection& root, const std::string& base_dir, Scene& s) {
+  const std::string shape =
+      root.choice("psf", {"gaussian", "pillbox", "pillbox_gaussian", "measured"}, "gaussian");
+  s.psf.shape = parse_psf_shape(shape);
+  if (s.psf.shape == PsfShape::measured) {
+    const std::string table = resolve(base_dir, root.require<std::string>("psf_table"));
+    s.psf.measured = std::make_shared<const MeasuredPsf>(MeasuredPsf::load(table));
+  } else if (root.has("psf_table")) {
+    root.fail("psf_table", "is only used with psf: measured");
+  }
+  s.breathing = root.get<bool>("breathing", false);
+  if (s.breathing && s.depth_map) root.fail("breathing", "is only supported for `layers` scenes");
+}
+
 }  // namespace
 
 double SceneLayer::distance_at(double time_s) const {
@@ -189,6 +204,7 @@ Scene Scene::from_yaml(YamlSection& root, const std::string& base_dir) {
     if (list.empty()) root.fail("layers", "needs at least one layer");
     for (std::size_t i = 0; i < list.size(); ++i) s.layers.push_back(parse_layer(list[i], base_dir, s.seed + i + 1));
   }
+  parse_rendering(root, base_dir, s);
   root.finish();
   return s;
 }

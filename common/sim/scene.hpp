@@ -8,6 +8,11 @@
 //      optics: {focal_length_mm: 25.2, ...}               # optional OpticsParams block (defaults otherwise)
 //      noise:  {full_well_e: 10000, read_noise_e: 6, exposure: 0.8, gain: 1.0}   # optional, SensorNoiseParams
 //      seed: 7                                            # optional, mixed into every frame's noise seed
+//      psf: pillbox                                       # optional defocus PSF shape (defocus_psf.hpp): gaussian
+//                                                         #   (default), pillbox, pillbox_gaussian or measured …
+//      psf_table: lens_psf.yaml                           # … whose profile table this is (measured only)
+//      breathing: on                                      # optional, default off: focus breathing, the image scale
+//                                                         #   following the active lens's power (layers only)
 //      layers:
 //        - name: logo_1m                                  # optional, for messages and set_layer_distance by name
 //          distance_m: 1.0                                # from the active lens, at scene time 0
@@ -27,7 +32,7 @@
 //      depth: depth.tiff                                  # float TIFF, metres; NaN, ±inf or <= 0 = no surface
 //      slices: 64                                         # optional, number of depth slices; absent → enough
 //                                                         #   that each is half a 1 px depth of field thick
-//      image: {...}, optics, noise, seed                  # as above; image must match the files if given
+//      image: {...}, optics, noise, seed, psf             # as above; image must match the files if given
 //    (`camera` and `layers` are rejected here: the image already fixes the projection.)
 //
 // Unknown keys, wrong types, out-of-range values and unreadable files are ConfigErrors naming the file and key.
@@ -39,6 +44,7 @@
 #include <vector>
 
 #include "optics/optics_params.hpp"
+#include "sim/defocus_psf.hpp"
 #include "sim/sensor_noise.hpp"
 
 namespace focusdepth {
@@ -83,6 +89,11 @@ struct Scene {
   std::optional<OpticsParams> optics;
   SensorNoiseParams noise;
   std::uint64_t seed = 0;
+  DefocusPsf psf;                  // the defocus PSF's shape (gaussian unless the scene says)
+  // Focus breathing: each frame's image scale follows the active lens's power (two_lens_optics.hpp,
+  // magnification(o, plane)) about the optical centre, instead of the in-focus scale of every surface. Off by
+  // default, so existing scenes and the tables measured on them render as before.
+  bool breathing = false;
   std::vector<SceneLayer> layers;  // kind 1
   std::optional<DepthMapSurface> depth_map;  // kind 2
 

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/defocus_blur.hpp"
+#include "sim/defocus_psf.hpp"
 #include "sim/procedural_texture.hpp"
 #include "sim/scratch_buffer.hpp"
 #include "sim/sensor_noise.hpp"
@@ -78,9 +79,29 @@ SweepRenderer::SweepRenderer(Scene scene)
     : SweepRenderer(scene, TwoLensOptics(scene.optics.value_or(OpticsParams{}))) {}
 
 int SweepRenderer::max_margin_px(double distance_m) const {
-  const double sigma = std::max(optics_.total_blur_px(distance_m, kNearestPlanM),
-                                optics_.total_blur_px(distance_m, std::numeric_limits<double>::infinity()));
-  return std::min(defocus_margin_px(sigma), kMaxMarginPx);
+  const double radius = std::max(optics_.blur_radius_px(distance_m, kNearestPlanM),
+                                 optics_.blur_radius_px(distance_m, std::numeric_limits<double>::infinity()));
+  return std::min(margin_px(blur_extent(radius)), kMaxMarginPx);
+}
+
+double SweepRenderer::blur_extent(double radius_px) const {
+  return scene_.psf.shape == PsfShape::gaussian ? std::hypot(radius_px, optics_.params().blur_floor_px) : radius_px;
+}
+
+int SweepRenderer::margin_px(double extent) const {
+  return scene_.psf.shape == PsfShape::gaussian
+             ? defocus_margin_px(extent)
+             : defocus_psf_margin_px(scene_.psf, extent, optics_.params().blur_floor_px);
+}
+
+double SweepRenderer::extent_at_power(double distance_m, double power_dpt) const {
+  return blur_extent(optics_.blur_radius_px_at_power(distance_m, power_dpt));  // eq. 3.25 (+ floor)
+}
+
+double SweepRenderer::breathing_scale(double distance_m, std::optional<double> power_dpt) const {
+  if (!scene_.breathing || !power_dpt) return 1.0;
+  // The chief ray's magnification at this power over the in-focus one the pinhole projection is built for.
+  return optics_.magnification_at_power(distance_m, *power_dpt) / optics_.magnification(distance_m);
 }
 
 void SweepRenderer::prepare_layers() {
@@ -107,16 +128,17 @@ void SweepRenderer::prepare_layers() {
     LayerSource source;
     source.pyramid = build_pyramid(base);
     source.moving = layer.approach_speed_mps != 0.0;
-    if (!source.moving)
+    if (!source.moving && !scene_.breathing)
       source.cached = project_layer(layer, source, layer.distance_m, max_margin_px(layer.distance_m));
     layers_.push_back(std::move(source));
   }
 }
 
 SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, const LayerSource& source,
-                                                   double distance_m, int margin_px, cv::Mat* pool) const {
+                                                   double distance_m, int margin_px, cv::Mat* pool,
+                                                   double scale) const {
   // Pinhole projection: x right, y up in metres → pixel edges at integer coordinates, the axis at the image centre.
-  const double f = scene_.focal_length_px() / distance_m;
+  const double f = scale * scene_.focal_length_px() / distance_m;
   const double w_px = layer.size_m.width * f, h_px = layer.size_m.height * f;
   const double u0 = 0.5 * scene_.image_size.width + (layer.center_m.x - 0.5 * layer.size_m.width) * f;
   const double v0 = 0.5 * scene_.image_size.height - (layer.center_m.y + 0.5 * layer.size_m.height) * f;
@@ -250,15 +272,14 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   if (moving_pools.size() < layers_.size()) moving_pools.resize(layers_.size());
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     const LayerSource& src = layers_[i];
-    if (!src.moving) {
+    if (!src.moving && !scene_.breathing) {
       entries.push_back({src.cached.distance_m, i, &src.cached});
       continue;
     }
     const SceneLayer& layer = scene_.layers[i];
     const double d = layer.distance_at(time_s);
-    const int margin =
-        power_dpt ? std::min(defocus_margin_px(optics_.total_blur_px_at_power(d, *power_dpt)), kMaxMarginPx) : 0;
-    scratch.push_back(project_layer(layer, src, d, margin, &moving_pools[i]));
+    const int margin = power_dpt ? std::min(margin_px(extent_at_power(d, *power_dpt)), kMaxMarginPx) : 0;
+    scratch.push_back(project_layer(layer, src, d, margin, &moving_pools[i], breathing_scale(d, power_dpt)));
     entries.push_back({d, i, &scratch.back()});
   }
   // Far to near; at equal distance the later surface is drawn later, i.e. in front.
@@ -269,10 +290,10 @@ std::vector<const SweepRenderer::Sprite*> SweepRenderer::surfaces_at(double time
   return out;
 }
 
-void SweepRenderer::blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double sigma) const {
+void SweepRenderer::blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double extent) const {
   thread_local cv::Mat blurred_pool, padded_pool;
   const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
-  const int m = defocus_margin_px(sigma);
+  const int m = margin_px(extent);
   // Only what can reach the image after blurring is blurred, and only the visible part is kept.
   const cv::Rect spread(s.content.x - m, s.content.y - m, s.content.width + 2 * m, s.content.height + 2 * m);
   const cv::Rect reach = spread & cv::Rect(-m, -m, image.width + 2 * m, image.height + 2 * m);
@@ -288,12 +309,14 @@ void SweepRenderer::blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, 
     s.premultiplied_alpha(stored - s.rect.tl()).copyTo(source(stored - reach.tl()));
   }
   cv::Mat blurred = scratch_view(blurred_pool, visible.size(), CV_32FC2);
-  defocus_blur(source, blurred, sigma, visible - reach.tl());
+  if (scene_.psf.shape == PsfShape::gaussian) defocus_blur(source, blurred, extent, visible - reach.tl());
+  else defocus_psf_blur(source, blurred, scene_.psf, extent, optics_.params().blur_floor_px, visible - reach.tl());
   composite_over(out, coverage, blurred, visible.tl(), visible);
 }
 
 void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
-  // Neighbouring slices whose blurs differ by less than 0.25 px + 10 % are blurred as one, at
+  // Neighbouring slices whose blurs (Gaussian sigma, or the PSF's eq. 3.25 radius) differ by less than 0.25 px + 10 %
+  // are blurred as one, at
   // their pixel-weighted mean sigma: near the focus every slice stays apart (blur differs by ~1 px a slice), far from
   // it a few merge, where a few per cent of a large sigma is invisible. Slices are disjoint, so merging is adding.
   thread_local cv::Mat group_pool, coverage_pool;
@@ -301,7 +324,7 @@ void SweepRenderer::blur_slices_over(cv::Mat& out, double power_dpt) const {
   coverage.setTo(cv::Scalar::all(0));
   std::vector<double> sigma(slices_.size());
   for (std::size_t k = 0; k < slices_.size(); ++k)
-    sigma[k] = optics_.total_blur_px_at_power(slices_[k].distance_m, power_dpt);  // eq. 3.25 + floor
+    sigma[k] = extent_at_power(slices_[k].distance_m, power_dpt);
   std::size_t k = 0;
   while (k < slices_.size()) {
     const double tolerance = 0.25 + 0.1 * sigma[k];
@@ -349,7 +372,7 @@ void SweepRenderer::irradiance_into(cv::Mat& out, double power_dpt, double time_
   }
   std::vector<Sprite> scratch;
   for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch))
-    blur_over(out, nullptr, *s, optics_.total_blur_px_at_power(s->distance_m, power_dpt));  // eq. 3.25 + floor
+    blur_over(out, nullptr, *s, extent_at_power(s->distance_m, power_dpt));
 }
 
 cv::Mat SweepRenderer::render_irradiance_at_power(double power_dpt, double time_s) const {

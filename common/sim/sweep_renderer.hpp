@@ -1,9 +1,10 @@
 #pragma once
 // Renders what the camera sees of a Scene with the focus at one plane: each surface blurred by the two-lens PSF
-// (eq. 3.25 plus the blur floor, as a Gaussian), composited far to near so that nearer surfaces hide farther ones
+// (eq. 3.25 and the blur floor, the scene's PSF shape: a Gaussian by default, defocus_psf.hpp), composited far to near so that nearer surfaces hide farther ones
 // (their blurred edges overlap what is behind, as a real defocused occluder does), then sensor noise and 8-bit
 // quantisation. Static surfaces are warped once, at construction; a moving layer is warped per frame from a texture
-// pyramid. render() is const and keeps no state, so one renderer can serve several threads.
+// pyramid; with the scene's focus breathing on, every layer is projected per frame at the active lens's image scale.
+// render() is const and keeps no state, so one renderer can serve several threads.
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -33,7 +34,8 @@ class SweepRenderer {
   // The same two with the active lens at power_dpt (what a lens reports), which may focus beyond infinity.
   cv::Mat render_at_power(double power_dpt, std::uint64_t seed, double time_s = 0.0) const;
   cv::Mat render_irradiance_at_power(double power_dpt, double time_s = 0.0) const;
-  // CV_32F metres: the nearest surface's distance per pixel (where its coverage exceeds half), NaN where none.
+  // CV_32F metres: the nearest surface's distance per pixel (where its coverage exceeds half), NaN where none. With
+  // breathing, in the in-focus geometry (each surface at the scale it has when focused on).
   cv::Mat ground_truth_depth(double time_s = 0.0) const;
 
  private:
@@ -56,14 +58,22 @@ class SweepRenderer {
   // The texture of `layer` projected at `distance_m`, on its bounding box clipped to the image grown by margin_px.
   // Without `pool` (static layers) the box is grown by margin_px too, room for the blur, in new memory; with it
   // (per-frame sprites of moving layers) the box is the surface only, in that reusable buffer.
+  // `scale` multiplies the projection about the optical centre (focus breathing).
   Sprite project_layer(const SceneLayer& layer, const LayerSource& source, double distance_m, int margin_px,
-                       cv::Mat* pool = nullptr) const;
+                       cv::Mat* pool = nullptr, double scale = 1.0) const;
   // Every layer at time_s, in compositing order (far to near). Moving layers are built into `scratch`, with room
   // for the blur at power_dpt (none without).
   std::vector<const Sprite*> surfaces_at(double time_s, std::optional<double> power_dpt,
                                          std::vector<Sprite>& scratch) const;
-  // Blurs sprite `s` by sigma and composites it over `out` (and its coverage over `coverage`, if given).
-  void blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double sigma) const;
+  // Blurs sprite `s` by the PSF of `extent` and composites it over `out` (and its coverage over `coverage`).
+  void blur_over(cv::Mat& out, cv::Mat* coverage, const Sprite& s, double extent) const;
+  // What a blur is described by: the Gaussian's sigma (hypot of eq. 3.25 and the floor) for the Gaussian PSF, the
+  // eq. 3.25 radius for the others (their floor is applied inside defocus_psf_blur).
+  double blur_extent(double radius_px) const;
+  double extent_at_power(double distance_m, double power_dpt) const;
+  int margin_px(double extent) const;
+  // The breathing image scale of a surface at distance_m under the active lens at power_dpt (1 without).
+  double breathing_scale(double distance_m, std::optional<double> power_dpt) const;
   // The depth-map slices, far to near, each or a few neighbours together blurred for the active lens at power_dpt.
   void blur_slices_over(cv::Mat& out, double power_dpt) const;
   // The irradiance of one frame into `out` (CV_32F of image_size()), the active lens at power_dpt.
