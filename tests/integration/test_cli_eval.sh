@@ -39,5 +39,11 @@ grep -qF "$T/none: HCI14 folder not found" "$T/err" || cli_fail "missing HCI14 f
 rc=0; "$FD" eval --thesis --seed x1 >/dev/null 2>"$T/err" || rc=$?
 [[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "bad --seed: exit $rc, $(cat "$T/err")"
 grep -q -- "--seed" "$T/err" || cli_fail "bad --seed: message $(cat "$T/err")"
+# The simulator options: a bad PSF, optics file or board distance is one line naming it, exit 2.
+for bad in "--psf disk" "--psf measured" "--optics $T/none.yaml" "--breathing maybe" "--board-distances 1,x"; do
+  rc=0; "$FD" eval --thesis $bad >/dev/null 2>"$T/err" || rc=$?
+  [[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "eval $bad: exit $rc, $(cat "$T/err")"
+  grep -q -- "${bad%% *}\|none.yaml" "$T/err" || cli_fail "eval $bad: message $(cat "$T/err")"
+done
 [[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
 cli_log "eval HCI14 layout ok (correlation $corr)"

@@ -47,11 +47,18 @@ const char* const kUsage =
     "  --thesis                       run the simulated thesis experiments\n"
     "  --hci14 DIR                    run HCI14 from DIR\n"
     "  --quick                        checkerboard at 1, 1.5, 2, 3, 4, 5, 6, 7, 8 m only\n"
+    "  --board-distances LIST         checkerboard at these distances only (metres, comma-separated, 0.6-9.5)\n"
     "  --scenes DIR                   scene folder (default: deploy/scenes of the repository)\n"
     "  --threads N                    parallel sweeps (default: hardware threads)\n"
     "  --seed S                       sensor-noise seed of the simulated sweeps (default 1: the tables quoted in\n"
     "                                 the README; other seeds show how much of a figure is the noise's)\n"
-    "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n";
+    "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n"
+    "  --psf P                        render the thesis part's scenes with the defocus PSF P: gaussian (the\n"
+    "                                 scenes' default), pillbox, pillbox_gaussian, measured:FILE (a profile\n"
+    "                                 table, common/sim/defocus_psf.hpp)\n"
+    "  --optics FILE                  render and estimate with these optics (a YAML file holding the optics\n"
+    "                                 block's keys) instead of the scenes' own; the sweeps' planes follow them\n"
+    "  --breathing on|off             focus breathing in the rendered frames (default: the scenes', off)\n";
 
 std::string find_repository_dir(const std::string& relative) {
   const std::vector<fs::path> roots = {fs::path(FOCUSDEPTH_SOURCE_DIR), fs::current_path()};
@@ -60,8 +67,28 @@ std::string find_repository_dir(const std::string& relative) {
   return (fs::path(FOCUSDEPTH_SOURCE_DIR) / relative).lexically_normal().string();
 }
 
-std::vector<double> checkerboard_distances(bool quick) {
-  if (quick) return {1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+std::vector<double> checkerboard_distances(const CommandLine& cl) {
+  if (const auto list = cl.value("--board-distances")) {
+    std::vector<double> d;
+    std::size_t start = 0;
+    while (start <= list->size()) {
+      const std::size_t end = std::min(list->find(',', start), list->size());
+      const std::string item = list->substr(start, end - start);
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != item.size() || !(v >= 0.6 && v <= 9.5))
+        throw UsageError("--board-distances: '" + item + "' is not a distance in metres within 0.6-9.5");
+      d.push_back(v);
+      start = end + 1;
+    }
+    return d;
+  }
+  if (cl.flag("--quick")) return {1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
   std::vector<double> d;
   for (const auto& row : thesis_table_b1()) d.push_back(row.distance_cm / 100.0);
   return d;
@@ -93,15 +120,22 @@ SweepDepthOptions options_for_plan(SweepDepthOptions o, const GivenFocusOptions&
   return o;
 }
 
+Scene load_scene(const std::string& scenes, const char* file, const SimulatorOverrides& simulator) {
+  Scene scene = Scene::load((fs::path(scenes) / file).string());
+  simulator.apply(scene);
+  return scene;
+}
+
 void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_options, const GivenFocusOptions& given,
-                      bool quick, unsigned threads, std::uint64_t seed) {
-  const Scene scene = Scene::load((fs::path(scenes) / "checkerboard.yaml").string());
+                      const std::vector<double>& distances, unsigned threads, std::uint64_t seed,
+                      const SimulatorOverrides& simulator) {
+  const Scene scene = load_scene(scenes, "checkerboard.yaml", simulator);
+  std::printf("simulator: %s\n", describe_simulator(scene).c_str());
   const std::size_t board = scene.layer_index("board");
   // Appendix B: Heisenberg on the 5 cm sweep (Table B.1), the model on 40 variable-interval frames (Table B.2).
   const bool few = few_frame_method(given_options);
   const FocalSweepPlan plan = few ? few_frame_sweep(scene, 40) : thesis_sweep(scene);
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
-  const std::vector<double> distances = checkerboard_distances(quick);
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
   parallel_indices(distances.size(), threads, [&](std::size_t i) {
@@ -113,8 +147,9 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_
 }
 
 void run_three_objects(const std::string& scenes, const SweepDepthOptions& given_options,
-                       const GivenFocusOptions& given, const SweepDepthOptions& dense_options, std::uint64_t seed) {
-  const Scene scene = Scene::load((fs::path(scenes) / "three_objects.yaml").string());
+                       const GivenFocusOptions& given, const SweepDepthOptions& dense_options, std::uint64_t seed,
+                       const SimulatorOverrides& simulator) {
+  const Scene scene = load_scene(scenes, "three_objects.yaml", simulator);
   std::vector<double> distances;
   for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
   if (few_frame_method(given_options)) {  // Table 3.1 as the thesis made it: Heisenberg on 200 frames, the model on 10
@@ -158,10 +193,23 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
   print_hci14_table(stdout, root, results, {describe(shown), 0, seconds_since(t0)});
 }
 
+SimulatorOverrides simulator_overrides(const CommandLine& cl) {
+  SimulatorOverrides s;
+  if (const auto psf = cl.value("--psf")) s.psf = parse_psf_option(*psf);
+  if (const auto optics = cl.value("--optics")) s.optics = load_optics_file(*optics);
+  if (const auto b = cl.value("--breathing")) {
+    if (*b != "on" && *b != "off") throw UsageError("--breathing: expected on or off, got '" + *b + "'");
+    s.breathing = *b == "on";
+  }
+  return s;
+}
+
 int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
   for (const char* f : {"--thesis", "--quick"}) specs.push_back({f, false});
-  for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold", "--seed"}) specs.push_back({v, true});
+  for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold", "--seed", "--psf", "--optics",
+                        "--breathing", "--board-distances"})
+    specs.push_back({v, true});
   const CommandLine cl(args, specs);
   cl.expect_positional(0, "");
   SweepDepthOptions defaults;
@@ -178,6 +226,7 @@ int run(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     throw UsageError(std::string("--hci14-threshold: ") + e.what());
   }
+  const SimulatorOverrides simulator = simulator_overrides(cl);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const unsigned threads = static_cast<unsigned>(cl.int_value("--threads", static_cast<int>(hw), 1, 64));
   const bool thesis = cl.flag("--thesis") || !cl.value("--hci14");
@@ -197,10 +246,10 @@ int run(const std::vector<std::string>& args) {
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
     const auto seed = static_cast<std::uint64_t>(cl.int_value("--seed", static_cast<int>(kEvalSeed), 0, 1 << 30));
-    run_checkerboard(scenes, options, given, cl.flag("--quick"), threads, seed);
+    run_checkerboard(scenes, options, given, checkerboard_distances(cl), threads, seed, simulator);
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
-    run_three_objects(scenes, options, given, dense, seed);
+    run_three_objects(scenes, options, given, dense, seed, simulator);
   }
   apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
   if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "config/config_error.hpp"
 #include "io/float_tiff.hpp"
@@ -20,6 +21,41 @@ namespace {
 constexpr double kLayerTolerance_m = 1e-4;
 
 }  // namespace
+
+void SimulatorOverrides::apply(Scene& scene) const {
+  if (psf) scene.psf = *psf;
+  if (optics) scene.optics = *optics;
+  if (breathing) scene.breathing = *breathing;
+}
+
+std::string describe_simulator(const Scene& scene) {
+  const OpticsParams o = scene.optics.value_or(OpticsParams{});
+  std::ostringstream s;
+  s << "psf " << psf_shape_name(scene.psf.shape) << ", optics f1 " << o.focal_length_mm << " mm D1 "
+    << o.sensor_distance_mm << " mm D2 " << o.lens_separation_mm << " mm R " << o.aperture_radius_mm << " mm pitch "
+    << o.pixel_pitch_um << " um floor " << o.blur_floor_px << " px, breathing " << (scene.breathing ? "on" : "off");
+  return s.str();
+}
+
+DefocusPsf parse_psf_option(const std::string& value) {
+  const std::string measured = "measured:";
+  if (value.rfind(measured, 0) == 0) {
+    const std::string file = value.substr(measured.size());
+    if (file.empty()) throw InputError("--psf measured:FILE needs the profile table's file");
+    return {PsfShape::measured, std::make_shared<const MeasuredPsf>(MeasuredPsf::load(file))};
+  }
+  if (value == "measured") throw InputError("--psf measured needs its table: measured:FILE");
+  try {
+    return {parse_psf_shape(value), nullptr};
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--psf: ") + e.what() + " (measured as measured:FILE)");
+  }
+}
+
+OpticsParams load_optics_file(const std::string& path) {
+  YamlSection root = YamlSection::load_file(path);
+  return OpticsParams::from_yaml(root);
+}
 
 SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan, const SweepDepthOptions& options,
                                  std::uint64_t seed) {

@@ -2,16 +2,35 @@
 // The experiments of `focusdepth eval`: each renders (or loads) one sweep, runs the streaming depth estimate on it and
 // measures the result against ground truth. Each call is self-contained (its own renderer, focus measure and
 // accumulator), so calls may run on several threads at once.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eval_metrics.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "sim/defocus_psf.hpp"
 #include "sim/scene.hpp"
 #include "sweep_depth.hpp"
 
 namespace focusdepth {
+
+// What `focusdepth eval --psf / --optics / --breathing` change in the simulated scenes: each stays the scene's own
+// unless given. Estimating with a PSF or optics the scene files were not written for is how the tables show whether
+// an estimator holds beyond the simulator it was developed on.
+struct SimulatorOverrides {
+  std::optional<DefocusPsf> psf;
+  std::optional<OpticsParams> optics;
+  std::optional<bool> breathing;
+  void apply(Scene& scene) const;
+};
+// "psf pillbox, optics f1 25.2 mm D1 49 mm D2 100 mm R 2.5 mm pitch 4.8 um floor 0.6 px, breathing off"
+std::string describe_simulator(const Scene& scene);
+// --psf's value: gaussian | pillbox | pillbox_gaussian | measured:FILE (the table of defocus_psf.hpp). InputError
+// naming the choices, or the table's ConfigError.
+DefocusPsf parse_psf_option(const std::string& value);
+// An optics YAML file whose top level is the optics block (the keys of OpticsParams). ConfigError on bad content.
+OpticsParams load_optics_file(const std::string& path);
 
 // Renders `scene` (its optics, else the defaults) along `plan` and estimates depth; also returns the GT depth.
 struct SimulatedRun {
