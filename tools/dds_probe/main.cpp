@@ -21,6 +21,7 @@
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "program/standard_options.hpp"
 
 namespace focusdepth {
 namespace {
@@ -153,6 +154,12 @@ int run(const Args& args) {
 }  // namespace focusdepth
 
 int main(int argc, char** argv) {
+  static const char* const kUsage =
+      "usage: dds_probe --config FILE --name NAME [--listen T,...] [--forge T,...] [--seconds S]\n"
+      "  joins the deployment's DDS domain as NAME (its DDS Security identity), counts the samples of each --listen\n"
+      "  topic and forges samples on each --forge topic (DepthMap, VehicleState) ten times a second; a test tool.\n"
+      "  exit 2: bad arguments or a refused identity/endpoint; 1: other DDS failures\n";
+  if (const auto code = focusdepth::answer_standard_option("dds_probe", argc, argv, kUsage)) return *code;
   try {
     return focusdepth::run(focusdepth::parse(argc, argv));
   } catch (const focusdepth::InputError& e) {
