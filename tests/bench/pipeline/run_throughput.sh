@@ -4,9 +4,9 @@
 # frames/s, frames lost and the latency last frame → DepthMap (median, p95), against the goal of 751 frames/s,
 # none lost, ≤ 5 ms. Then where the time goes: the per-frame cost of each stage on its own.
 # Each run is repeated per DDS profile (PROFILES, default "local loopback": shared memory, UDP on 127.0.0.1) and
-# per DDS Security mode (SECURITY, default "off on": on = the governance of focusdepth-pki, frames signed;
-# "encrypted" = FocalFrame and FocusMeasure encrypted too). Start-up is the time from launching the services to
-# their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
+# per DDS Security mode (SECURITY, default "off on": on = the governance of focusdepth-pki, every topic
+# encrypted; "signed" = FocalFrame and FocusMeasure only signed, focusdepth-pki init --sign-frames). Start-up is
+# the time from launching the services to their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
 # METHODS and WORKERS (default "1 2") pick the depth_fit methods and worker counts.
 set -euo pipefail
 if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
@@ -34,8 +34,8 @@ echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 # with 1 and 2 workers (METHODS="auto" to run one). The deployment is copied with its DDS profile path made absolute.
 PKI_TOOL=$SOURCE/deploy/security/focusdepth-pki
 "$PKI_TOOL" services "$TMP/pki" --workers 2 2>/dev/null
-"$PKI_TOOL" init "$TMP/pki_encrypted" --encrypt-frames 2>/dev/null
-"$PKI_TOOL" services "$TMP/pki_encrypted" --workers 2 2>/dev/null
+"$PKI_TOOL" init "$TMP/pki_signed" --sign-frames 2>/dev/null
+"$PKI_TOOL" services "$TMP/pki_signed" --workers 2 2>/dev/null
 now() { date +%s.%N; }
 wait_ready() {  # wait_ready FILE...: until each has a "ready" line (30 s at most)
   local f end=$((SECONDS + 30))
@@ -44,12 +44,13 @@ wait_ready() {  # wait_ready FILE...: until each has a "ready" line (30 s at mos
   done
 }
 for profile in ${PROFILES:-local loopback}; do
+export FOCUSDEPTH_DDS_PROFILE=$SOURCE/deploy/dds/$profile.xml  # replay too (it takes no deployment)
 for security in ${SECURITY:-off on}; do
 case $security in
   off) export FOCUSDEPTH_DDS_SECURITY=off; unset FOCUSDEPTH_DDS_SECURITY_DIR ;;
   on) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki ;;
-  encrypted) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki_encrypted ;;
-  *) echo "SECURITY: off, on or encrypted, not '$security'" >&2; exit 2 ;;
+  signed) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki_signed ;;
+  *) echo "SECURITY: off, on or signed, not '$security'" >&2; exit 2 ;;
 esac
 for method in ${METHODS:-auto heisenberg}; do
 sed -E -e "s|^(  profile_file:) \.\./dds/local.xml|\1 $SOURCE/deploy/dds/$profile.xml|" \
@@ -84,7 +85,7 @@ done
 done
 done
 done
-unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR
+unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR FOCUSDEPTH_DDS_PROFILE
 echo "--- where the time goes (each stage alone, one core)"
 if [[ -x $BUILD/tests/bench/bench_focus ]]; then
   "$BUILD/tests/bench/bench_focus" --benchmark_filter='BM_Vwc_L1L2$' 2>/dev/null | grep -E '^BM_' | sed 's/^/  /' || true
