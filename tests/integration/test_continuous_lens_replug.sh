@@ -6,7 +6,8 @@
 # killed and started again: its LensState lease runs out (a pause), the new one is asked for the triangle (a resume).
 # Times are measured.
 # Unsecured: secured, the restarted lens_control must authenticate again with every peer before acquisition
-# hears it; on the loaded 2-core machine (load 15) the resume came after 8 s and the test failed (README "DDS Security").
+# hears it; on the loaded 2-core machine it passed 1 of 2 (resumed 6.2 s after the restart; the failure at load 15
+# resumed after 8 s). README "DDS Security".
 FD_SECURITY=off
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"

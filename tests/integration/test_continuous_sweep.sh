@@ -10,8 +10,8 @@
 #               way and the falling ramps' the other).
 # Both must give complete depth maps where the three-object scene (1, 2, 4 m; the 12 m wall is beyond the 10 m far
 # plane) is at its distance; the frames per second each reaches and the depth errors are printed.
-# Unsecured: secured, this test failed once on the loaded 2-core machine (load 15), cause not diagnosed yet
-# (README "DDS Security").
+# Unsecured: secured, it failed twice on the loaded 2-core machine (load 10-15), once with depth-maps not
+# "listening" within the test's 10 s (a secured participant starts seconds slower there; README "DDS Security").
 FD_SECURITY=off
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
