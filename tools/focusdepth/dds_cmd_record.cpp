@@ -24,6 +24,7 @@
 #include "command_line.hpp"
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
+#include "dds/topic_names.hpp"
 #include "dds/topics.hpp"
 #include "dds_command_settings.hpp"
 #include "io/atomic_output.hpp"
@@ -307,8 +308,9 @@ int run(const std::vector<std::string>& args) {
   auto info_reader = participant.make_reader<msg::SweepInfo>([&](const msg::SweepInfo& i) { collector.on_info(i); });
   auto frame_reader =
       participant.make_reader<msg::FocalFrame>([&](const msg::FocalFrame& f) { collector.on_frame(f); });
-  std::printf("record: listening on %s and %s (domain %d), writing to %s\n", topic::kSweepInfo.name,
-              topic::kFocalFrame.name, settings.domain_id, dir.c_str());
+  std::printf("record: listening on %s and %s (domain %d), writing to %s\n",
+              topic_names(topic::kSweepInfo, settings.naming).topic.c_str(),
+              topic_names(topic::kFocalFrame, settings.naming).topic.c_str(), settings.domain_id, dir.c_str());
   std::fflush(stdout);
 
   const Clock::time_point start = Clock::now();
