@@ -12,6 +12,11 @@ include(CMakePackageConfigHelpers)
 set(FOCUSDEPTH_DATADIR ${CMAKE_INSTALL_DATADIR}/focusdepth)
 install(DIRECTORY deploy/dds deploy/scenes deploy/config DESTINATION ${FOCUSDEPTH_DATADIR})
 install(PROGRAMS deploy/scripts/demo.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME focusdepth-demo)
+# DDS Security's PKI script (branch security), which the installed demo and an ECU's setup run; it needs openssl.
+set(fd_pki ${PROJECT_SOURCE_DIR}/deploy/security/focusdepth-pki)
+if(EXISTS ${fd_pki})
+  install(PROGRAMS ${fd_pki} DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)
 
 # The units and /etc's deployment name paths of the prefix installed to, which is known only at install time
@@ -76,6 +81,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # (unshare from util-linux, ip from iproute2). The fake camera's GenICam description is inside libaravis.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "bash, util-linux, iproute2")
+if(EXISTS ${fd_pki})
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", openssl")
+endif()
 # A consumer building against the interface package (lib/cmake/focusdepth) needs the headers of its dependencies.
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfastrtps-dev, libfastcdr-dev, libopencv-dev, libeigen3-dev, libceres-dev, libyaml-cpp-dev")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/conffiles)

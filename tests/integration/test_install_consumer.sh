@@ -4,6 +4,8 @@
 # demo pipeline started from the installed tree (focusdepth-demo): it prints the depth maps and the brake
 # decisions the pipeline publishes, the last decision being the demo's BRAKE.
 source "$(dirname "$0")/lib.sh"
+# The example is plain Fast DDS with no DDS Security identity of its own: the pipeline runs unsecured for it.
+FD_SECURITY=off
 fd_init "$@"
 
 PREFIX=$FD_TMP/prefix

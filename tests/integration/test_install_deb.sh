@@ -5,6 +5,7 @@
 # again (dpkg -P: the machine is left as it was). Without root only the package itself is checked.
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/install_lib.sh"
+FD_SECURITY=off  # the demo from /usr unsecured: no identities of this test's to install beside it
 fd_init "$@"
 
 VERSION=$(fd_project_version "$FD_SOURCE")
