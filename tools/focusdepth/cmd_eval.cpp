@@ -68,26 +68,8 @@ std::string find_repository_dir(const std::string& relative) {
 }
 
 std::vector<double> checkerboard_distances(const CommandLine& cl) {
-  if (const auto list = cl.value("--board-distances")) {
-    std::vector<double> d;
-    std::size_t start = 0;
-    while (start <= list->size()) {
-      const std::size_t end = std::min(list->find(',', start), list->size());
-      const std::string item = list->substr(start, end - start);
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != item.size() || !(v >= 0.6 && v <= 9.5))
-        throw UsageError("--board-distances: '" + item + "' is not a distance in metres within 0.6-9.5");
-      d.push_back(v);
-      start = end + 1;
-    }
-    return d;
-  }
+  // The sweep spans 0.5-10 m; a board nearer than 0.6 m or beyond 9.5 m would peak at its end planes.
+  if (auto d = cl.double_list("--board-distances", 0.6, 9.5); !d.empty()) return d;
   if (cl.flag("--quick")) return {1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
   std::vector<double> d;
   for (const auto& row : thesis_table_b1()) d.push_back(row.distance_cm / 100.0);

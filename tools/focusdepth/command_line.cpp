@@ -1,5 +1,6 @@
 #include "command_line.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -116,6 +117,26 @@ double CommandLine::double_value(const std::string& name, double fallback, doubl
     throw UsageError(m.str());
   }
   return x;
+}
+
+std::vector<double> CommandLine::double_list(const std::string& name, double min, double max) const {
+  const auto v = value(name);
+  std::vector<double> out;
+  if (!v) return out;
+  std::size_t start = 0;
+  while (start <= v->size()) {
+    const std::size_t end = std::min(v->find(',', start), v->size());
+    const std::string item = v->substr(start, end - start);
+    const std::optional<double> x = parse_number(item);
+    if (!x || *x < min || *x > max) {
+      std::ostringstream m;
+      m << name << ": '" << item << "' is not a number in [" << min << ", " << max << "]";
+      throw UsageError(m.str());
+    }
+    out.push_back(*x);
+    start = end + 1;
+  }
+  return out;
 }
 
 std::string CommandLine::choice(const std::string& name, const std::vector<std::string>& choices,

@@ -28,6 +28,8 @@ class CommandLine {
   int int_value(const std::string& name, int fallback, int min, int max) const;
   std::uint64_t uint64_value(const std::string& name, std::uint64_t fallback) const;
   double double_value(const std::string& name, double fallback, double min, double max) const;
+  // A comma-separated list of numbers, each within [min, max]; empty when the option is absent.
+  std::vector<double> double_list(const std::string& name, double min, double max) const;
   std::string choice(const std::string& name, const std::vector<std::string>& choices,
                      const std::string& fallback) const;
 

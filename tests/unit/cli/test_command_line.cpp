@@ -92,3 +92,11 @@ TEST(CommandRegistry, RejectsADuplicateName) {
   ASSERT_NE(r.find("unit-test-only"), nullptr);
   EXPECT_EQ(r.find("no-such"), nullptr);
 }
+
+TEST(CommandLine, DoubleListIsCommaSeparatedAndRangeChecked) {
+  EXPECT_EQ(CommandLine({"--near", "1,2.5,8"}, kSpecs).double_list("--near", 0.6, 9.5),
+            (std::vector<double>{1.0, 2.5, 8.0}));
+  EXPECT_TRUE(CommandLine({}, kSpecs).double_list("--near", 0.6, 9.5).empty());
+  for (const char* bad : {"1,x", "1,,2", "1,", "0.5", "1,10", "nan"})
+    EXPECT_THROW(CommandLine({"--near", bad}, kSpecs).double_list("--near", 0.6, 9.5), UsageError) << bad;
+}
