@@ -132,6 +132,17 @@ TEST(TwoLensOptics, DefocusedMagnificationFollowsTheChiefRay) {
   EXPECT_NEAR(optics.magnification(o, plane), std::abs(sensor_height / y), 1e-12);
 }
 
+TEST(TwoLensOptics, MagnificationAtPowerIsThePlanesAndReachesBeyondInfinity) {
+  const TwoLensOptics optics;
+  for (double plane : {0.5, 2.0, 10.0})
+    EXPECT_NEAR(optics.magnification_at_power(4.0, optics.focal_power_dpt(plane)), optics.magnification(4.0, plane),
+                1e-15);
+  // Below β the lens focuses beyond infinity; the chief ray still gives D1 / |o·(1 − D2·P2) + D2|.
+  const double p2 = optics.beta_dpt() - 0.5;
+  EXPECT_NEAR(optics.magnification_at_power(4.0, p2), 0.049 / std::abs(4.0 * (1.0 - 0.110 * p2) + 0.110), 1e-12);
+  EXPECT_THROW(optics.magnification_at_power(0.0, p2), std::invalid_argument);
+}
+
 TEST(TwoLensOptics, RejectsNonPositiveDistances) {
   const TwoLensOptics optics;
   EXPECT_THROW(optics.blur_radius_px(0.0, 1.0), std::invalid_argument);
