@@ -16,7 +16,7 @@ declare -A SOURCES=(
   [brake_monitor]="services/brake_monitor" [fake_camera]="tools/fake_camera/fake_camera_link.cpp"
   [frame_sink]="tools/fake_camera/frame_sink.cpp" [lens_command]="tools/lens_command/main.cpp"
   [record]="tools/focusdepth/dds_cmd_record.cpp" [replay]="tools/focusdepth/dds_cmd_replay.cpp"
-  [depth_maps]="tools/focusdepth/dds_cmd_depth_maps.cpp"
+  [depth_maps]="tools/focusdepth/dds_cmd_depth_maps.cpp" [depth_image]="tools/focusdepth/dds_cmd_depth_image.cpp"
 )
 endpoints() {  # endpoints writer|reader PATH: the sorted topic names it makes
   local files
@@ -24,6 +24,10 @@ endpoints() {  # endpoints writer|reader PATH: the sorted topic names it makes
   {
     # shellcheck disable=SC2086
     grep -ohE "make_$1<msg::[A-Za-z]+>" $files | sed -E 's/.*<msg::([A-Za-z]+)>/\1/'
+    # ROS 2's own messages (the REP 118 view) by their topics in topics.hpp's ros2_compat table.
+    # shellcheck disable=SC2086
+    grep -ohE "make_$1<ros::(Image|CameraInfo)_>" $files |
+      sed -E 's|.*<ros::Image_>|rt/focusdepth/depth/image|; s|.*<ros::CameraInfo_>|rt/focusdepth/depth/camera_info|'
     if [[ $1 == writer ]] && grep -q "HealthReporter" $files; then echo ServiceHealth; fi
   } | sort -u | paste -sd, -
 }
