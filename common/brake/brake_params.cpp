@@ -17,6 +17,7 @@ BrakeParams BrakeParams::from_yaml(YamlSection& s) {
   o.outlier_fraction = s.get<double>("outlier_fraction", o.outlier_fraction, {0.0, 0.5});
   o.min_confidence = s.get<double>("min_confidence", o.min_confidence, unit);
   o.max_range_m = s.get<double>("max_range_m", o.max_range_m, {0.1, 1000.0});
+  o.min_observed_fraction = s.get<double>("min_observed_fraction", o.min_observed_fraction, {0.01, 1.0});
   StoppingParams& st = p.stopping;
   st.reaction_time_s = s.get<double>("reaction_time_s", st.reaction_time_s, {0.0, 10.0});
   st.deceleration_mps2 = s.get<double>("deceleration_mps2", st.deceleration_mps2, {0.1, 15.0});

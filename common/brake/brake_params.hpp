@@ -17,7 +17,10 @@ struct ObstacleParams {
   int min_pixels = 150;
   double outlier_fraction = 0.02;
   double min_confidence = 0.0;   // pixels below this confidence are not evidence
-  double max_range_m = 20.0;     // depths beyond this are ignored (the sweep ends at ~10 m)
+  double max_range_m = 20.0;     // depths beyond this are far: observed free, never an obstacle
+  // CLEAR needs at least this fraction of the ROI observed free (beyond the warning distance, or beyond the sweep):
+  // no depth is no evidence (a blind lens, a textureless wall, an obstacle nearer than the near plane).
+  double min_observed_fraction = 0.25;
 };
 
 struct StoppingParams {
@@ -30,7 +33,8 @@ struct StoppingParams {
 struct BrakeParams {
   ObstacleParams obstacle;
   StoppingParams stopping;
-  // Reads roi_x0..roi_y1, min_pixels, outlier_fraction, min_confidence, max_range_m, reaction_time_s,
+  // Reads roi_x0..roi_y1, min_pixels, outlier_fraction, min_confidence, max_range_m, min_observed_fraction,
+  // reaction_time_s,
   // deceleration_mps2, margin_m, warn_lead_s (all optional with the defaults above). Does not call finish():
   // the caller owns the section and may read more keys from it.
   static BrakeParams from_yaml(YamlSection& section);

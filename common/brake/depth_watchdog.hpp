@@ -16,10 +16,12 @@ class DepthWatchdog {
   Clock::time_point due() const { return due_; }
   bool ever_received() const { return received_; }
   Clock::duration deadline() const { return deadline_; }
+  Clock::time_point startup_end() const { return startup_end_; }
 
  private:
   Clock::duration deadline_;
   Clock::time_point due_;
+  Clock::time_point startup_end_;
   bool received_ = false;
 };
 

@@ -22,28 +22,39 @@ Obstacle find_nearest_obstacle(const cv::Mat& depth_m, const cv::Mat& confidence
     throw InputError("depth map: confidence must be CV_32F of the depth's size");
   }
   const cv::Rect r = roi_pixels(depth_m.size(), p.roi);
-  std::vector<float> valid;
+  Obstacle o;
+  o.roi_pixels = r.area();
+  std::vector<float>& valid = o.depths_m;
   valid.reserve(static_cast<std::size_t>(r.area()));
   for (int y = r.y; y < r.y + r.height; ++y) {
     const float* d = depth_m.ptr<float>(y);
     const float* c = confidence.empty() ? nullptr : confidence.ptr<float>(y);
     for (int x = r.x; x < r.x + r.width; ++x) {
-      if (!std::isfinite(d[x]) || d[x] <= 0.0f || d[x] > p.max_range_m) continue;
+      if (!(d[x] > 0.0f)) continue;  // NaN, <= 0 and -inf: unknown
       if (c && !(c[x] >= p.min_confidence)) continue;
-      valid.push_back(d[x]);
+      // Beyond max_range_m (or beyond the sweep, +inf) is far: observed free, never an obstacle.
+      if (d[x] > p.max_range_m) {
+        ++o.far_pixels;
+      } else {
+        valid.push_back(d[x]);
+      }
     }
   }
-  Obstacle o;
+  std::sort(valid.begin(), valid.end());
   o.valid_pixels = static_cast<int>(valid.size());
   const auto by_fraction = static_cast<int>(std::ceil(p.outlier_fraction * static_cast<double>(valid.size())));
   const int k = std::max({p.min_pixels, by_fraction, 1});
   if (o.valid_pixels < k) return o;
   // The k-th nearest depth: the nearest distance that k pixels agree is at least that close.
-  std::nth_element(valid.begin(), valid.begin() + (k - 1), valid.end());
   o.found = true;
   o.distance_m = valid[static_cast<std::size_t>(k - 1)];
   o.support_pixels = k;
   return o;
+}
+
+int Obstacle::free_pixels(double beyond_m) const {
+  const auto first_beyond = std::upper_bound(depths_m.begin(), depths_m.end(), beyond_m);
+  return far_pixels + static_cast<int>(depths_m.end() - first_beyond);
 }
 
 }  // namespace focusdepth

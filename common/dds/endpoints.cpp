@@ -8,6 +8,12 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+TopicSpec with_deadline(const TopicSpec& spec, const ReaderOptions& options) {
+  TopicSpec s = spec;
+  if (options.deadline) s.deadline_ms = static_cast<int>(options.deadline->count());
+  return s;
+}
+
 eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
   return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms.count() / 1000),
                                         static_cast<std::uint32_t>(ms.count() % 1000) * 1000000u);
@@ -64,7 +70,10 @@ void WriterBase::Listener::on_publication_matched(dds::DataWriter*, const dds::P
 // --- ReaderBase ---------------------------------------------------------------------------------------------------
 
 ReaderBase::ReaderBase(DdsParticipant& participant, const TopicSpec& spec, ReaderOptions options)
-    : participant_(participant), spec_(spec), options_(std::move(options)) {}
+    : participant_(participant),
+      adjusted_(with_deadline(spec, options)),
+      spec_(options.deadline ? adjusted_ : spec),
+      options_(std::move(options)) {}
 
 ReaderBase::~ReaderBase() { close(); }
 

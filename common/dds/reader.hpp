@@ -22,7 +22,10 @@ class DdsParticipant;
 struct ReaderOptions {
   // FocalFrame only: receive only the frames addressed to this worker (filtered writer-side, see worker_filter.hpp).
   std::optional<std::uint32_t> worker_id{};
-  // The topic's deadline passed without a new sample (per instance on keyed topics). Listener thread.
+  // Request this deadline instead of the topic's (a reader that tolerates longer gaps than the topic promises).
+  // DDS matches a writer only when it offers a deadline no longer than this, as the topic's writers do.
+  std::optional<std::chrono::milliseconds> deadline{};
+  // The (requested) deadline passed without a new sample (per instance on keyed topics). Listener thread.
   std::function<void()> on_deadline_missed{};
   // A matched writer became alive or lost liveliness; the argument is the number of writers alive now.
   std::function<void(int alive_writers)> on_liveliness_changed{};
@@ -70,7 +73,8 @@ class ReaderBase {
   };
 
   DdsParticipant& participant_;
-  const TopicSpec& spec_;
+  const TopicSpec adjusted_;  // the topic's spec with the options' deadline, when they give one
+  const TopicSpec& spec_;     // the topic's own (its identity matters: kFocalFrame's filter), or adjusted_
   ReaderOptions options_;
   Listener listener_{*this};
   mutable std::mutex mutex_;

@@ -12,6 +12,7 @@ DepthEstimator::DepthEstimator(DepthMethod method, cv::Size fm_size, int num_pla
     : method_(method),
       impl_(make(method, fm_size, num_planes, distances_m, optics, model)),
       num_planes_(num_planes),
+      distances_m_(distances_m),
       refine_(refine),
       reject_end_peaks_(reject_end_peaks) {}
 
@@ -43,7 +44,7 @@ DepthMap DepthEstimator::finish(const DepthThreshold& t) const {
   } else {
     map = std::get<LogParabolaAccumulator>(impl_).finish(t);
   }
-  if (reject_end_peaks_ && t.kind != DepthThreshold::Kind::none) reject_sweep_end_peaks(map, num_planes_);
+  if (reject_end_peaks_ && t.kind != DepthThreshold::Kind::none) mark_sweep_end_peaks(map, num_planes_, distances_m_, t);
   return map;
 }
 

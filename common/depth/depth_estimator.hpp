@@ -22,8 +22,9 @@ namespace focusdepth {
 class DepthEstimator {
  public:
   // Throws InputError when the method cannot run on this sweep (depth_method_unusable) or as the accumulator does.
-  // reject_end_peaks: with a threshold, finish() also rejects the cells that peak at the first or last plane
-  // (end_peaks.hpp), whatever the method.
+  // reject_end_peaks: with a threshold, finish() also applies the end-peak rule (end_peaks.hpp), whatever the
+  // method: cells peaking at the near end are unknown (NaN), localised ones peaking at the far end +inf (beyond the
+  // sweep) when the planes have distances.
   DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes, const std::vector<double>& distances_m,
                  const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model, bool refine,
                  bool reject_end_peaks);
@@ -42,6 +43,7 @@ class DepthEstimator {
   DepthMethod method_;
   Impl impl_;
   int num_planes_;
+  std::vector<double> distances_m_;
   bool refine_, reject_end_peaks_;
 };
 

@@ -8,6 +8,9 @@
 namespace focusdepth {
 namespace {
 
+// +inf (beyond the sweep: observed free space) in a colour no colour map value takes.
+const cv::Scalar kBeyondColour = cv::Scalar::all(160);
+
 // Finite min and max of a float map; false when it has no finite value.
 bool finite_range(const cv::Mat& m, double& lo, double& hi) {
   lo = std::numeric_limits<double>::infinity();
@@ -67,19 +70,22 @@ cv::Mat render_depth_colormap(const cv::Mat& depth, const DepthColormapStyle& st
     if (style.near_is_warm) t = 1.0 - t;
     return static_cast<std::uint8_t>(std::lround(t * 255.0));
   };
-  cv::Mat codes(depth.size(), CV_8U), unknown(depth.size(), CV_8U);
+  cv::Mat codes(depth.size(), CV_8U), unknown(depth.size(), CV_8U), beyond(depth.size(), CV_8U);
   for (int r = 0; r < depth.rows; ++r) {
     const float* d = depth.ptr<float>(r);
     std::uint8_t* c = codes.ptr<std::uint8_t>(r);
     std::uint8_t* u = unknown.ptr<std::uint8_t>(r);
+    std::uint8_t* b = beyond.ptr<std::uint8_t>(r);
     for (int x = 0; x < depth.cols; ++x) {
-      u[x] = std::isfinite(d[x]) ? 0 : 255;
-      c[x] = u[x] ? 0 : code_of(d[x]);
+      b[x] = std::isinf(d[x]) && d[x] > 0 ? 255 : 0;
+      u[x] = std::isfinite(d[x]) || b[x] ? 0 : 255;
+      c[x] = std::isfinite(d[x]) ? code_of(d[x]) : 0;
     }
   }
   cv::Mat map;
   cv::applyColorMap(codes, map, style.colormap);
   map.setTo(cv::Scalar::all(0), unknown);
+  map.setTo(kBeyondColour, beyond);
 
   // Scale bar: gradient strip, ticks, labels, unit caption; sized to read at the map's width.
   const int w = std::max(depth.cols, 160);
@@ -111,7 +117,8 @@ cv::Mat render_depth_colormap(const cv::Mat& depth, const DepthColormapStyle& st
     const int tx = std::clamp(x - ts.width / 2, 0, w - ts.width);
     cv::putText(out, label, {tx, y0 + strip_h + 4 + text_h - 2}, cv::FONT_HERSHEY_SIMPLEX, font, ink, 1, cv::LINE_AA);
   }
-  const std::string caption = style.metric ? "depth [m]   (black: unknown)" : "frame index   (black: unknown)";
+  const std::string caption =
+      style.metric ? "depth [m]   (black: unknown, grey: beyond the sweep)" : "frame index   (black: unknown)";
   int base = 0;
   const cv::Size cs = cv::getTextSize(caption, cv::FONT_HERSHEY_SIMPLEX, font, 1, &base);
   cv::putText(out, caption, {std::max(0, (w - cs.width) / 2), y0 + strip_h + 4 + 2 * text_h + 2},

@@ -1,6 +1,7 @@
 #pragma once
-// A depth map as a picture for people: colour-mapped (near = warm), unknown (NaN) pixels black, and a scale bar with
-// tick labels in metres (or frame-index units) under the map, so a PNG read on its own still says what it shows.
+// A depth map as a picture for people: colour-mapped (near = warm), unknown (NaN) pixels black, beyond the sweep
+// (+inf) grey, and a scale bar with tick labels in metres (or frame-index units) under the map and a caption naming
+// black and grey, so a PNG read on its own still says what it shows.
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 

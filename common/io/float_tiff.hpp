@@ -1,5 +1,5 @@
 #pragma once
-// Depth, confidence and ground truth as 32-bit float TIFF (NaN = unknown survives, unlike any 8/16-bit format).
+// Depth, confidence and ground truth as 32-bit float TIFF (NaN = unknown and +inf = beyond the sweep survive, unlike any 8/16-bit format).
 #include <opencv2/core.hpp>
 
 #include <string>

@@ -51,14 +51,23 @@ brake_monitor:
   min_pixels: 150                    # an obstacle is the nearest depth at least this many ROI pixels reach …
   outlier_fraction: 0.02             # … or this fraction of the valid ROI pixels, whichever is more
   min_confidence: 0.0
-  max_range_m: 9.5                   # the sweep ends at 10 m: a depth there means 'that far or beyond'
+  max_range_m: 9.5                   # the sweep ends at 10 m: a depth beyond this is far (free), never an obstacle
+  min_observed_fraction: 0.25        # CLEAR needs this much of the ROI seen free (beyond the warning distance or
+                                     # +inf, beyond the sweep); less is WARN "blind"
+  blind_timeout_s: 1.0               # blind this long without a break → FAULT
   reaction_time_s: 0.3               # stopping distance = v·t + v²/(2a) + margin (automated: no driver)
   deceleration_mps2: 7.5
   margin_m: 1.0
   warn_lead_s: 1.0                   # WARN this much travel time before BRAKE
-  depth_deadline_s: 1.5              # FAULT when no usable DepthMap for this long
+  depth_deadline_s: 1.5              # FAULT when no usable DepthMap for this long (also the DDS deadline requested)
   startup_grace_s: 15.0              # first DepthMap due this long after start
-  vehicle_timeout_s: 1.0             # FAULT when the speed is older than this
+  max_capture_age_s: 1.0             # FAULT for a map whose first frame is older (stamp_ns − latency_s)
+  min_frames_fraction: 0.75          # FAULT for a map made from fewer of its sweep's planes
+  vehicle_timeout_s: 1.0             # FAULT when the speed is older than this (by arrival and by its stamp)
+  min_speed_mps: -15.0               # a VehicleState outside these is implausible → FAULT, counted
+  max_speed_mps: 70.0
+  max_abs_accel_mps2: 20.0
+  max_future_stamp_s: 0.1            # a stamp further ahead of this host's clock is wrong → FAULT
   check_period_s: 0.02
   health_period_s: 1.0
   print_decisions: true              # one line per decision on stdout

@@ -41,7 +41,7 @@ cp "$ROOT/deploy/config/local.yaml" "$CONFIG"
 grep -q '^sweep:' "$CONFIG" || printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: 30\n' >>"$CONFIG"
 # This machine is shared (2 cores, other builds): rendering a frame can take ten times its idle time, so the
 # demo's timeouts are generous; the production values stay in local.yaml.
-sed -i -E 's/^(  timeout_ms:) [0-9]+/\1 3000/; s/^(  worker_timeout_ms:) [0-9]+/\1 5000/; s/^(  depth_deadline_s:) [0-9.]+/\1 10.0/; s/^(  sweep_timeout_s:) [0-9.]+/\1 10.0/' "$CONFIG"
+sed -i -E 's/^(  timeout_ms:) [0-9]+/\1 3000/; s/^(  worker_timeout_ms:) [0-9]+/\1 5000/; s/^(  depth_deadline_s:) [0-9.]+/\1 10.0/; s/^(  sweep_timeout_s:) [0-9.]+/\1 10.0/; s/^(  max_capture_age_s:) [0-9.]+/\1 10.0/' "$CONFIG"
 
 PIDS=()
 NAMES=()

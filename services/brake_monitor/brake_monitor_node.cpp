@@ -1,9 +1,11 @@
 #include "brake_monitor_node.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
+#include "brake_monitor_inputs.hpp"
 #include "dds/stamp.hpp"
 
 namespace focusdepth {
@@ -21,34 +23,9 @@ msg::BrakeState to_msg(BrakeState s) {
   return msg::FAULT;
 }
 
-// The sample as the core sees it; throws InputError when its sequences do not match its size.
-DepthMapInput to_input(const msg::DepthMap& m) {
-  DepthMapInput in;
-  in.sweep_id = m.sweep_id();
-  const std::uint64_t cells = static_cast<std::uint64_t>(m.width()) * m.height();
-  if (m.depth().size() != cells || (!m.confidence().empty() && m.confidence().size() != cells)) {
-    throw InputError("sweep " + std::to_string(m.sweep_id()) + ": DepthMap of " + std::to_string(m.width()) + "x" +
-                     std::to_string(m.height()) + " carries " + std::to_string(m.depth().size()) + " depths and " +
-                     std::to_string(m.confidence().size()) + " confidences");
-  }
-  if (cells > 0) {
-    // Views into the sample: the core reads them before the callback returns.
-    in.depth = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
-                       const_cast<float*>(m.depth().data()));
-    if (!m.confidence().empty()) {
-      in.confidence = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
-                              const_cast<float*>(m.confidence().data()));
-    }
-  }
-  in.metric = m.metric();
-  in.complete = m.complete();
-  in.frames_used = static_cast<int>(m.frames_used());
-  in.frames_expected = static_cast<int>(m.frames_expected());
-  in.coverage = m.coverage();
-  in.latency_s = m.latency_s();
-  in.missing_planes.assign(m.missing_planes().begin(), m.missing_planes().end());
-  return in;
-}
+Instant now() { return {BrakeMonitorCore::Clock::now(), stamp_now_ns()}; }
+
+std::chrono::milliseconds to_ms(double s) { return std::chrono::milliseconds(static_cast<long long>(std::ceil(s * 1e3))); }
 
 }  // namespace
 
@@ -57,23 +34,60 @@ BrakeMonitorNode::BrakeMonitorNode(const DdsSettings& dds, const BrakeMonitorCon
       participant_(dds, kService),
       decision_writer_(participant_.make_writer<msg::BrakeDecision>()),
       health_(participant_, kService, 0, std::chrono::milliseconds(static_cast<int>(config.health_period_s * 1000))),
-      core_(config, BrakeMonitorCore::Clock::now()) {
+      core_(config, now()),
+      protected_speed_mps_(core_.protected_speed_mps()) {
+  {
+    std::lock_guard lock(mutex_);
+    update_counters();
+    publish(core_.last_verdict(), 0, std::string("FAULT  (") + core_.last_verdict().reason + ")");
+  }
+  sweep_reader_ = participant_.make_reader<msg::SweepInfo>([this](const msg::SweepInfo& s) { on_sweep_info(s); });
   vehicle_reader_ =
       participant_.make_reader<msg::VehicleState>([this](const msg::VehicleState& v) { on_vehicle_state(v); });
-  map_reader_ = participant_.make_reader<msg::DepthMap>([this](const msg::DepthMap& m) { on_depth_map(m); });
+  ReaderOptions map_options;
+  // The reader asks for what the core tolerates (no shorter than the topic's offered deadline, so it matches), and
+  // hears DDS say so as well as its own timer.
+  map_options.deadline = std::max(to_ms(config.depth_deadline_s), std::chrono::milliseconds(topic::kDepthMap.deadline_ms));
+  map_options.on_deadline_missed = [this] {
+    std::lock_guard lock(mutex_);
+    on_depth_event(core_.on_depth_deadline_missed(now()));
+  };
+  map_options.on_liveliness_changed = [this](int alive) {
+    std::lock_guard lock(mutex_);
+    on_depth_event(core_.on_depth_writers_alive(alive, now()));
+  };
+  map_reader_ = participant_.make_reader<msg::DepthMap>([this](const msg::DepthMap& m) { on_depth_map(m); },
+                                                        std::move(map_options));
   health_.set_state(msg::HEALTH_OK);
-  std::lock_guard lock(mutex_);
-  publish(core_.last_verdict(), 0, std::string("FAULT  (") + core_.last_verdict().reason + ")");
 }
 
 BrakeMonitorNode::~BrakeMonitorNode() {
   map_reader_.reset();
   vehicle_reader_.reset();
+  sweep_reader_.reset();
+}
+
+void BrakeMonitorNode::on_sweep_info(const msg::SweepInfo& info) {
+  std::lock_guard lock(mutex_);
+  core_.on_sweep_info(info.sweep_id(), std::vector<double>(info.distance_m().begin(), info.distance_m().end()));
 }
 
 void BrakeMonitorNode::on_vehicle_state(const msg::VehicleState& state) {
   std::lock_guard lock(mutex_);
-  core_.on_vehicle_state(state.speed_mps(), BrakeMonitorCore::Clock::now());
+  std::optional<BrakeVerdict> fault;
+  try {
+    fault = core_.on_vehicle_state(to_vehicle_state_input(state), now());
+  } catch (const InputError& e) {
+    fault = core_.on_vehicle_refused(e.what(), now());
+  }
+  if (fault) {
+    health_.error(fault->reason);
+    publish_fault(*fault);
+  }
+}
+
+void BrakeMonitorNode::on_depth_event(const std::optional<BrakeVerdict>& fault) {
+  if (fault) publish_fault(*fault);
 }
 
 void BrakeMonitorNode::on_depth_map(const msg::DepthMap& map) {
@@ -82,14 +96,30 @@ void BrakeMonitorNode::on_depth_map(const msg::DepthMap& map) {
   DepthMapInput in;
   BrakeVerdict verdict;
   try {
-    in = to_input(map);
-    verdict = core_.on_depth_map(in, BrakeMonitorCore::Clock::now());
+    in = to_depth_map_input(map);
+    verdict = core_.on_depth_map(in, now());
   } catch (const InputError& e) {
     health_.error(e.what());
-    verdict = fault_verdict(e.what());
+    verdict = core_.on_depth_map_refused(e.what());
   }
   last_sweep_ = map.sweep_id();
   publish(verdict, map.sweep_id(), describe_decision(in, verdict));
+}
+
+void BrakeMonitorNode::update_counters() {
+  const BrakeMonitorCounters& c = core_.counters();
+  // Millimetres per second: ServiceHealth counters are integers.
+  health_.set_counter("protected_speed_mmps", static_cast<std::uint64_t>(std::lround(protected_speed_mps_ * 1e3)));
+  health_.set_counter("faults", c.faults);
+  health_.set_counter("maps_stale", c.maps_stale);
+  health_.set_counter("vehicle_rejected", c.vehicle_rejected);
+  health_.set_counter("dds_depth_events", c.dds_events);
+  health_.set_counter("brake_latched", core_.brake_latched() ? 1 : 0);
+}
+
+void BrakeMonitorNode::publish_fault(const BrakeVerdict& fault) {
+  publish(fault, last_sweep_,
+          std::string("after sweep ") + std::to_string(last_sweep_) + "  FAULT  (" + fault.reason + ")");
 }
 
 void BrakeMonitorNode::publish(const BrakeVerdict& v, std::uint32_t sweep_id, const std::string& line) {
@@ -105,6 +135,7 @@ void BrakeMonitorNode::publish(const BrakeVerdict& v, std::uint32_t sweep_id, co
   } else {
     health_.error("BrakeDecision not accepted by DDS");
   }
+  update_counters();
   if (config_.print_decisions) {
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
@@ -119,10 +150,7 @@ void BrakeMonitorNode::spin(const volatile std::sig_atomic_t& stop) {
   while (stop == 0) {
     {
       std::lock_guard lock(mutex_);
-      if (const auto fault = core_.on_timer(Clock::now())) {
-        publish(*fault, last_sweep_, std::string("after sweep ") + std::to_string(last_sweep_) + "  FAULT  (" +
-                                         fault->reason + ")");
-      }
+      if (const auto fault = core_.on_timer(now())) publish_fault(*fault);
     }
     next += period;
     std::this_thread::sleep_until(next);

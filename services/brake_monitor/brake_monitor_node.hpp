@@ -1,10 +1,13 @@
 #pragma once
-// brake_monitor's DDS node: DepthMap + VehicleState → BrakeMonitorCore → BrakeDecision (one line on stdout each,
-// when configured); a periodic check raises FAULT as soon as depth is overdue; ServiceHealth heartbeat.
+// brake_monitor's DDS node: DepthMap + VehicleState (+ SweepInfo, for each map's far plane) → BrakeMonitorCore →
+// BrakeDecision (one line on stdout each, when configured); a periodic check raises FAULT as soon as depth or the
+// vehicle state is overdue, and DepthMap's DDS deadline and liveliness events raise it at once; ServiceHealth
+// heartbeat with the protected speed and the refusal counters.
 #include <csignal>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include <focusdepth.h>
 
@@ -23,11 +26,16 @@ class BrakeMonitorNode {
 
   // Runs the deadline check until `stop` becomes non-zero.
   void spin(const volatile std::sig_atomic_t& stop);
+  double protected_speed_mps() const { return protected_speed_mps_; }
 
  private:
   void on_depth_map(const msg::DepthMap& map);  // listener threads
   void on_vehicle_state(const msg::VehicleState& state);
+  void on_sweep_info(const msg::SweepInfo& info);
+  void on_depth_event(const std::optional<BrakeVerdict>& fault);          // mutex_ held
   void publish(const BrakeVerdict& verdict, std::uint32_t sweep_id, const std::string& line);  // mutex_ held
+  void publish_fault(const BrakeVerdict& fault);                            // mutex_ held
+  void update_counters();                                                   // mutex_ held
 
   BrakeMonitorConfig config_;
   DdsParticipant participant_;  // first: destroyed last
@@ -36,9 +44,12 @@ class BrakeMonitorNode {
 
   std::mutex mutex_;  // guards core_ and last_sweep_
   BrakeMonitorCore core_;
+  const double protected_speed_mps_;
   std::uint32_t last_sweep_ = 0;
 
-  std::unique_ptr<Reader<msg::VehicleState>> vehicle_reader_;  // last: no callback before the rest exists
+  // Last: no callback before the rest exists.
+  std::unique_ptr<Reader<msg::SweepInfo>> sweep_reader_;
+  std::unique_ptr<Reader<msg::VehicleState>> vehicle_reader_;
   std::unique_ptr<Reader<msg::DepthMap>> map_reader_;
 };
 

@@ -3,16 +3,21 @@
 // SIGINT/SIGTERM, 2 on a bad command line or configuration, 1 when DDS cannot start.
 #include <cstdio>
 
+#include "brake/stopping_model.hpp"
+#include "brake/sweep_range.hpp"
 #include "brake_monitor_node.hpp"
 #include "dds/service_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;
   return run_service("brake_monitor", argc, argv, {}, [](ServiceContext& ctx) {
-    YamlSection own_section = ctx.deployment.section("brake_monitor", true);
-    const BrakeMonitorConfig config = BrakeMonitorConfig::from_yaml(own_section);
+    const BrakeMonitorConfig config = BrakeMonitorConfig::from_deployment(ctx.deployment);
     BrakeMonitorNode node(ctx.dds, config);
-    std::fprintf(stderr, "brake_monitor: ready\n");
+    const double range = protected_range_m(sweep_visible_range_m(config.plan_distances_m), config.brake);
+    std::fprintf(stderr,
+                 "brake_monitor: ready, protected speed %.2f m/s (stopping distance within %.2f m: the sweep plan's "
+                 "%zu planes, max_range_m %.3g; a map's own SweepInfo takes precedence)\n",
+                 node.protected_speed_mps(), range, config.plan_distances_m.size(), config.brake.obstacle.max_range_m);
     node.spin(ctx.stop);
   });
 }

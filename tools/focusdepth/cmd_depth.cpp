@@ -14,7 +14,7 @@ namespace {
 const char* const kUsage =
     "usage: focusdepth depth SWEEP.yaml -o DIR [options]\n"
     "Estimates depth from the focal sweep SWEEP.yaml, loading one frame at a time (focus measure, then the\n"
-    "chosen --method: Heisenberg accumulator, per-pixel model fit, or log-parabola). Writes DIR/depth.tiff (float32, metres, NaN = unknown; frame-index units when the\n"
+    "chosen --method: Heisenberg accumulator, per-pixel model fit, or log-parabola). Writes DIR/depth.tiff (float32, metres, NaN = unknown, +inf = beyond the sweep; frame-index units when the\n"
     "sweep has no focus distances), confidence.tiff, sigma2.tiff (normalised sigma^2, flat curve = 1), depth.png (colour with a scale bar), all_in_focus.png and\n"
     "depth.yaml. DIR appears whole or not at all.\n\n"
     "options:\n"

@@ -1,6 +1,7 @@
 // focusdepth depth-maps: listens to depth_fit's DepthMap topic, prints one line per map and can save each as a
 // float TIFF — the output end of a live pipeline (acquisition → focus_measure → depth_fit) for scripts and tests.
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
@@ -25,8 +26,9 @@ namespace {
 
 const char* const kUsage =
     "usage: focusdepth depth-maps [--config DEPLOYMENT.yaml] [--save DIR] [--maps N] [--timeout S]\n"
-    "Prints a line per DepthMap depth_fit publishes: sweep, frames used/expected, complete, coverage, latency;\n"
-    "with --save also writes DIR/depth_<sweep id>.tiff (float metres, NaN unknown). Ends after N maps (exit 0),\n"
+    "Prints a line per DepthMap depth_fit publishes: sweep, frames used/expected, complete, coverage, the fraction\n"
+    "beyond the sweep (+inf), latency; with --save also writes DIR/depth_<sweep id>.tiff (float metres, NaN unknown,\n"
+    "+inf beyond the sweep). Ends after N maps (exit 0),\n"
     "after S seconds without them all (exit 1), or on SIGINT/SIGTERM (exit 0).\n";
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -56,8 +58,12 @@ int run(const std::vector<std::string>& args) {
       }
     }
     std::lock_guard lock(mutex);
-    std::printf("map sweep=%u frames=%u/%u complete=%d coverage=%.3f latency_s=%.3f method=%s%s%s\n", m.sweep_id(),
-                m.frames_used(), m.frames_expected(), m.complete() ? 1 : 0, m.coverage(), m.latency_s(),
+    std::size_t beyond = 0;  // +inf: beyond the sweep
+    for (float d : m.depth()) beyond += std::isinf(d) && d > 0 ? 1 : 0;
+    std::printf("map sweep=%u frames=%u/%u complete=%d coverage=%.3f beyond=%.3f latency_s=%.3f method=%s%s%s\n",
+                m.sweep_id(), m.frames_used(), m.frames_expected(), m.complete() ? 1 : 0, m.coverage(),
+                m.depth().empty() ? 0.0 : static_cast<double>(beyond) / static_cast<double>(m.depth().size()),
+                m.latency_s(),
                 m.method().size() == 0 ? "?" : m.method().c_str(), saved.empty() ? "" : " saved=", saved.c_str());
     std::fflush(stdout);
     ++received;

@@ -57,6 +57,7 @@ const char* const kUsage =
     "  --worker-timeout S   a worker whose frames are not done this long is dropped (default 2)\n"
     "  --wait S             after the last frame, wait this long for the DepthMaps (default 5)\n"
     "  --vehicle-speed V    also publish VehicleState at 20 Hz with this speed (m/s), standing in for the vehicle\n"
+    "  --frame-age S        stamp each frame S seconds before it is sent, as frames that reach the host late\n"
     "  --save-depth DIR     write each DepthMap received as DIR/depth_<sweep id>.tiff (float metres, NaN unknown)\n"
     "  --print-maps         one line per DepthMap received\n"
     "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n";
@@ -267,7 +268,7 @@ int run(const std::vector<std::string>& args) {
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
                               {"--vehicle-speed", true}, {"--save-depth", true},
-                              {"--require-complete", false}, {"--original-rate", false}});
+                              {"--require-complete", false}, {"--original-rate", false}, {"--frame-age", true}});
   if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
   const int workers = cl.int_value("--workers", 1, 1, 1024);
   const int sweeps = cl.int_value("--sweeps", static_cast<int>(cl.positional().size()), 1, 1'000'000);
@@ -281,6 +282,7 @@ int run(const std::vector<std::string>& args) {
       std::chrono::duration<double>(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0)));
   const double wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
   const bool print_maps = cl.flag("--print-maps");
+  const auto frame_age_ns = static_cast<std::uint64_t>(cl.double_value("--frame-age", 0.0, 0.0, 3600.0) * 1e9);
   const std::optional<std::string> save_depth = cl.value("--save-depth");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -420,7 +422,7 @@ int run(const std::vector<std::string>& args) {
       }
       f.worker_id(*worker);
       f.sweep_id(id);
-      const std::uint64_t stamp = stamp_now_ns();
+      const std::uint64_t stamp = stamp_now_ns() - frame_age_ns;
       f.stamp_ns(stamp);
       if (!frame_writer->publish(f)) {
         std::fprintf(stderr, "focusdepth replay: sweep %u plane %u refused by DDS\n", id, f.plane_index());

@@ -30,6 +30,16 @@ ValueRange finite_value_range(const cv::Mat& m) {
   return {*lo, median, *hi};
 }
 
+double beyond_sweep_fraction(const cv::Mat& depth) {
+  if (depth.empty()) return 0.0;
+  std::size_t beyond = 0;
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* p = depth.ptr<float>(r);
+    for (int c = 0; c < depth.cols; ++c) beyond += std::isinf(p[c]) && p[c] > 0 ? 1 : 0;
+  }
+  return static_cast<double>(beyond) / static_cast<double>(depth.total());
+}
+
 namespace {
 // DepthThreshold::to_string() prints 17 digits (exact round trip); a console line wants the short form.
 std::string threshold_text(const DepthThreshold& t) {
@@ -79,7 +89,8 @@ void stage_depth_outputs(AtomicOutputDir& out, const SweepDepth& r, const SweepD
   y << YAML::Key << "units" << YAML::Value << (r.grid.metric ? "m" : "frame_index");
   y << YAML::Key << "width" << YAML::Value << r.frame_size.width;
   y << YAML::Key << "height" << YAML::Value << r.frame_size.height;
-  y << YAML::Key << "coverage" << YAML::Value << r.grid.coverage;
+  y << YAML::Key << "coverage" << YAML::Value << r.grid.coverage;  // finite depths
+  y << YAML::Key << "beyond_sweep" << YAML::Value << beyond_sweep_fraction(r.grid.depth);  // +inf in depth.tiff
   if (std::isfinite(range.median)) {
     y << YAML::Key << "depth_min" << YAML::Value << range.min;
     y << YAML::Key << "depth_median" << YAML::Value << range.median;
@@ -94,6 +105,9 @@ void print_depth_summary(std::ostream& os, const SweepDepth& r) {
   const ValueRange range = finite_value_range(r.depth);
   const auto flags = os.flags();
   os << std::fixed << std::setprecision(1) << "coverage " << 100.0 * r.grid.coverage << " %";
+  if (const double beyond = beyond_sweep_fraction(r.grid.depth); beyond > 0) {
+    os << " (+ " << 100.0 * beyond << " % beyond the sweep)";
+  }
   if (std::isfinite(range.median)) {
     const char* unit = r.grid.metric ? " m" : "";
     os << std::setprecision(r.grid.metric ? 2 : 1) << ", depth " << range.min << "–" << range.max << unit

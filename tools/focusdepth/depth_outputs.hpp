@@ -19,6 +19,8 @@ struct ValueRange {
   double min, median, max;
 };
 ValueRange finite_value_range(const cv::Mat& m);
+// The fraction of cells at +inf: beyond the sweep (a localised focus curve peaking at the far plane, end_peaks.hpp).
+double beyond_sweep_fraction(const cv::Mat& depth);
 
 // "coverage 41.3 %, depth 0.95–9.8 m (median 3.2 m)" and the timings, for the console.
 void print_depth_summary(std::ostream& os, const SweepDepth& result);

@@ -76,11 +76,37 @@ TEST(ObstacleFinder, OutlierFractionScalesSupportWithCoverage) {
   EXPECT_FLOAT_EQ(static_cast<float>(find_nearest_obstacle(depth, cv::Mat(), p).distance_m), 2.0f);
 }
 
-TEST(ObstacleFinder, BeyondMaxRangeIgnored) {
+TEST(ObstacleFinder, BeyondMaxRangeIsFarNotObstacle) {
   cv::Mat depth(10, 10, CV_32F, cv::Scalar(50.0f));
   ObstacleParams p = whole_image(1);
   p.max_range_m = 20;
-  EXPECT_FALSE(find_nearest_obstacle(depth, cv::Mat(), p).found);
+  const Obstacle o = find_nearest_obstacle(depth, cv::Mat(), p);
+  EXPECT_FALSE(o.found);
+  EXPECT_EQ(o.far_pixels, 100);
+  EXPECT_EQ(o.free_pixels(15.0), 100);
+}
+
+TEST(ObstacleFinder, InfinityIsObservedFreeAndNaNIsNot) {
+  cv::Mat depth(10, 10, CV_32F, cv::Scalar(kNaN));
+  depth.row(0).setTo(std::numeric_limits<float>::infinity());  // beyond the sweep: 10 px
+  depth.row(1).setTo(8.0f);                                    // 10 px at 8 m
+  depth.row(2).setTo(3.0f);                                    // 10 px at 3 m
+  depth.row(3).setTo(-std::numeric_limits<float>::infinity()); // nonsense: unknown
+  depth.row(4).setTo(0.0f);                                    // nonsense: unknown
+  cv::Mat conf(10, 10, CV_32F, cv::Scalar(1.0f));
+  conf.at<float>(0, 0) = kNaN;  // a NaN confidence is no evidence either
+  ObstacleParams p = whole_image(5);
+  p.max_range_m = 9.5;
+  p.min_confidence = 0.5;
+  const Obstacle o = find_nearest_obstacle(depth, conf, p);
+  EXPECT_EQ(o.roi_pixels, 100);
+  EXPECT_EQ(o.far_pixels, 9);
+  EXPECT_EQ(o.valid_pixels, 20);
+  ASSERT_TRUE(o.found);
+  EXPECT_FLOAT_EQ(static_cast<float>(o.distance_m), 3.0f);
+  EXPECT_EQ(o.free_pixels(5.0), 19);  // +inf and the 8 m row
+  EXPECT_EQ(o.free_pixels(8.0), 9);   // strictly beyond
+  EXPECT_EQ(o.free_pixels(1.0), 29);
 }
 
 TEST(ObstacleFinder, RejectsWrongTypes) {

@@ -33,6 +33,19 @@ TEST(DepthColormap, UnknownIsBlackNearIsWarmAndAScaleBarIsAdded) {
   EXPECT_GT(dark, 20);
 }
 
+TEST(DepthColormap, BeyondTheSweepHasItsOwnGrey) {
+  cv::Mat d = horizontal_ramp(40, 200, 1.0f, 8.0f);
+  d(cv::Rect(0, 0, 20, 20)).setTo(std::numeric_limits<float>::infinity());
+  d(cv::Rect(40, 0, 20, 20)).setTo(std::numeric_limits<float>::quiet_NaN());
+  const cv::Mat img = render_depth_colormap(d);
+  EXPECT_EQ(img.at<cv::Vec3b>(10, 10), cv::Vec3b(160, 160, 160));
+  EXPECT_EQ(img.at<cv::Vec3b>(10, 50), cv::Vec3b(0, 0, 0));
+  EXPECT_NE(img.at<cv::Vec3b>(30, 10), cv::Vec3b(160, 160, 160));  // below the square: the ramp's colour
+  // +inf does not stretch the scale: the far end of the ramp is still the colour map's far colour.
+  const cv::Vec3b far = img.at<cv::Vec3b>(30, 199);
+  EXPECT_GT(far[0], far[2]);
+}
+
 TEST(DepthColormap, FixedRangeClampsAndAllNaNStillRenders) {
   DepthColormapStyle s;
   s.min_value = 2.0;
