@@ -64,7 +64,8 @@ BrakeVerdict decide_brake(const Obstacle& obstacle, const BrakeSituation& s, con
     } else {
       why << "no obstacle in ROI";
     }
-    v.free_space_seen = v.stopping_distance_m <= range && v.observed_free >= p.obstacle.min_observed_fraction;
+    v.free_space_seen = s.map_complete && v.stopping_distance_m <= range &&
+                        v.observed_free >= p.obstacle.min_observed_fraction;
     if (v.stopping_distance_m > range) {
       why << ", but speed above protected range (" << speed << " m/s needs " << v.stopping_distance_m
           << " m, depth is sure to " << range << " m: " << protected_speed_mps(range, p.stopping) << " m/s)";

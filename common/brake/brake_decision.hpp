@@ -20,8 +20,9 @@ struct BrakeVerdict {
   double stopping_distance_m = 0;  // what the vehicle needs at its current speed
   double observed_free = std::numeric_limits<double>::quiet_NaN();  // ROI fraction seen free beyond the warning
   bool blind = false;              // no obstacle seen and too little free space seen: nothing to judge by
-  bool free_space_seen = false;    // nothing within the stopping distance, which is within the protected range,
-                                   // and min_observed_fraction of the ROI seen free: what releases a held BRAKE
+  bool free_space_seen = false;    // a complete map, nothing within the stopping distance, which is within the
+                                   // protected range, and min_observed_fraction of the ROI seen free: what releases
+                                   // a held BRAKE
 };
 
 // What the decision needs besides the map's obstacle.

@@ -262,9 +262,9 @@ std::optional<BrakeVerdict> BrakeMonitorCore::on_timer(Instant now) {
     timer_fault_.clear();
     return std::nullopt;
   }
-  // The blind timer's reason carries its growing duration: compare what it is, not how long.
-  const bool same = !timer_fault_.empty() && timer_fault_.substr(0, 8) == why->substr(0, 8);
-  if (same && now.steady < next_fault_repeat_) return std::nullopt;
+  // A FAULT standing (from here, a DDS event or a map) is said again once per period, whatever words the timer or
+  // DDS find for it: the depth deadline and the DDS deadline are one condition seen twice.
+  if (!timer_fault_.empty() && now.steady < next_fault_repeat_) return std::nullopt;
   timer_fault_ = *why;
   next_fault_repeat_ = now.steady + watchdog_.deadline();
   return record(fault_verdict(*why));

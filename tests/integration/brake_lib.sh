@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Helpers of the test_brake_*.sh scripts, on top of lib.sh and pipeline_lib.sh (source those first).
+# Helpers of the test_brake_*.sh scripts, on top of lib.sh (source it first) and pipeline_lib.sh (sourced here).
+source "$FD_LIB_DIR/pipeline_lib.sh"
 
 # brake_deployment OUT [SED_ARGS…]: deploy/config/local.yaml for a brake test (fd_local_deployment), its scene path
 # made absolute, and max_capture_age_s generous: this machine's sweeps take about a second idle and several under the
@@ -8,6 +9,26 @@ brake_deployment() {
   local out=$1; shift
   fd_local_deployment "$out" -e "s|^(  file:) \.\./scenes/|\1 $FD_SOURCE/deploy/scenes/|" \
     -e 's/^(  max_capture_age_s:) [0-9.]+/\1 10.0/' "$@"
+}
+
+# brake_setup [SED_ARGS…]: after fd_init: CLI (the focusdepth tool) and CONFIG ($FD_TMP/deploy.yaml, made by
+# brake_deployment with SED_ARGS).
+brake_setup() {
+  CLI=$FD_BUILD/tools/focusdepth/focusdepth
+  CONFIG=$FD_TMP/deploy.yaml
+  brake_deployment "$CONFIG" "$@"
+}
+
+# brake_render DIR TIME FRAMES: approaching_obstacle.yaml at scene time TIME, FRAMES depth-of-field planes, in DIR.
+brake_render() {
+  "$FD_BUILD/tools/focusdepth/focusdepth" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$1" \
+    --plan depth_of_field --frames "$3" --time "$2" >/dev/null || fd_fail "render at t=$2 failed"
+}
+
+# brake_stop_depth [DEPTH_FIT_NAME]: stops brake_monitor, depth_fit and fm0; fails unless each exits cleanly.
+brake_stop_depth() {
+  local name
+  for name in brake "${1:-depth_fit}" fm0; do fd_stop "$name" || fd_fail "$name did not exit cleanly"; done
 }
 
 # brake_key CONFIG KEY: the value of brake_monitor's KEY in CONFIG.
@@ -21,6 +42,27 @@ brake_start_depth() {
   fd_wait_line "$FD_TMP/brake.err" "ready" 30 >/dev/null || fd_fail "brake_monitor did not start"
 }
 
+# brake_depth_loop: the sweep in $FD_TMP/sweep replayed through brake_start_depth's services about 3 times a second
+# (longer than a test needs; its report at the end is not waited for), the vehicle at 3 m/s; waits for 3 decisions.
+brake_depth_loop() {
+  brake_render "$FD_TMP/sweep" 0.8 20
+  brake_start_depth "$CONFIG"
+  fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --sweeps 400 --rate 60 --vehicle-speed 3 \
+    --wait 0
+  fd_wait_line "$FD_TMP/brake.out" '^sweep 3 .*(CLEAR|WARN|BRAKE)  ' 60 >/dev/null || fd_fail "no decisions"
+}
+
+# brake_depth_fault WHAT CMD…: brake_time_to_fault for depth going missing (the depth deadline, the DDS deadline or
+# the lease), asserted within depth_deadline_s plus 1 s of slack.
+brake_depth_fault() {
+  local what=$1 deadline
+  shift
+  deadline=$(brake_key "$CONFIG" depth_deadline_s)
+  brake_time_to_fault "$what" "$(awk -v d="$deadline" 'BEGIN { printf "%d", d + 5 }')" \
+    'no DepthMap within|DepthMap deadline|liveliness' "$@"
+  brake_assert_within "$what" "$deadline" 1.0
+}
+
 # brake_time_to_fault WHAT TIMEOUT_S REGEX CMD…: runs CMD (the fault), waits up to TIMEOUT_S for brake_monitor's
 # first FAULT line after it and checks that it matches REGEX. Sets FAULT_S (seconds from CMD to the line) and
 # FAULT_LINE; logs both.
@@ -29,10 +71,12 @@ brake_time_to_fault() {
   local before t0 t1
   before=$(fd_lines "$FD_TMP/brake.out")
   t0=$(date +%s.%N)
-  "$@"
+  "$@" &  # in the background: the clean-up after a kill (shm segments) is not part of the time measured
+  local cmd=$!
   FAULT_LINE=$(fd_wait_line_after "$FD_TMP/brake.out" "$before" '  FAULT  ' "$timeout") ||
     fd_fail "$what: no FAULT within $timeout s"
   t1=$(date +%s.%N)
+  wait "$cmd" || true
   FAULT_S=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
   fd_log "$what: FAULT after ${FAULT_S} s: $FAULT_LINE"
   grep -Eq -- "$regex" <<<"$FAULT_LINE" || fd_fail "$what: FAULT without the expected reason /$regex/: $FAULT_LINE"

@@ -2,19 +2,15 @@
 # CLEAR → WARN → BRAKE as the obstacle of approaching_obstacle.yaml comes closer: sweeps rendered at scene times
 # 0 s (12 m, beyond the sweep), 0.8 s (4 m) and 1.0 s (2 m), replayed through focus_measure → depth_fit →
 # brake_monitor with the vehicle at 3 m/s (stopping distance 0.9 + 0.6 + 1 = 2.5 m, warning distance 5.5 m).
-# Sweep 1 is CLEAR only because free space is seen: the obstacle and the backdrop beyond the far plane read +inf.
+# Sweep 1 is CLEAR only because free space is seen: the obstacle and the far road, beyond the sweep, read +inf.
 source "$(dirname "$0")/lib.sh"
-source "$(dirname "$0")/pipeline_lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
 fd_init "$@"
-CLI=$FD_BUILD/tools/focusdepth/focusdepth
-CONFIG=$FD_TMP/deploy.yaml
-brake_deployment "$CONFIG"
+brake_setup
 
 sweeps=()
 for t in 0 0.8 1.0; do
-  "$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/t$t" --plan depth_of_field \
-    --frames 30 --time "$t" >/dev/null || fd_fail "render at t=$t failed"
+  brake_render "$FD_TMP/t$t" "$t" 30
   sweeps+=("$FD_TMP/t$t/sweep.yaml")
 done
 brake_start_depth "$CONFIG"
@@ -35,7 +31,5 @@ awk -v a="$free1" -v m="$min_free" 'BEGIN { exit !(a >= m) }' || fd_fail "sweep 
 [[ $(state 3) == BRAKE ]] || fd_fail "sweep 3 (obstacle at 2 m): expected BRAKE, got $(state 3)"
 awk -v a="$(nearest 2)" -v b="$(nearest 3)" 'BEGIN { exit !(a > 3.6 && a < 4.6 && b > 1.8 && b < 2.2) }' \
   || fd_fail "nearest obstacle $(nearest 2) m / $(nearest 3) m, expected about 4 m / 2 m"
-fd_stop brake || fd_fail "brake_monitor did not exit cleanly"
-fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
-fd_stop fm0 || fd_fail "focus_measure did not exit cleanly"
+brake_stop_depth
 fd_log "PASS"

@@ -5,7 +5,6 @@
 # judged (never CLEAR) and re-arms the depth deadline once more. So the bound is sweep_timeout_s + depth_deadline_s
 # after the kill.
 source "$(dirname "$0")/lib.sh"
-source "$(dirname "$0")/pipeline_lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
 source "$(dirname "$0")/acquisition_setup.sh"
 fd_init "$@"
@@ -13,6 +12,10 @@ acq_deployment 15 "sweeps: 0"
 DEADLINE_S=6.0
 SWEEP_TIMEOUT_S=2.0
 cat >>"$FD_TMP/deploy.yaml" <<YAML
+focus:
+  first_level: auto
+focus_measure:
+  status_period_s: 0.1
 depth_fit:
   threshold: fixed:0.3
   sweep_timeout_s: $SWEEP_TIMEOUT_S
@@ -25,15 +28,16 @@ acq_start_lens
 acq_start_camera
 brake_start_depth "$FD_TMP/deploy.yaml"
 fd_start acquisition "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
-fd_wait_line "$FD_TMP/brake.out" '^sweep 2 .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
-# Sweeps run back to back: whenever the kill comes, one is under way. Wait for its first plane to be sure.
-fd_wait_line "$FD_TMP/acquisition.err" 'sweep 3|plane' 30 >/dev/null || true
-sleep 0.3
+# Sweeps run back to back and a map follows its sweep's first frame by about a sweep's time: when the decision for
+# sweep 3 is out, sweep 4 is under way.
+fd_wait_line "$FD_TMP/brake.out" '^sweep 3 .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
+sleep 0.2
 
 brake_time_to_fault "acquisition killed" 30 'no DepthMap within|DepthMap deadline|planes' fd_kill9 acquisition
-grep -E '^sweep [0-9]+ .*INCOMPLETE' "$FD_TMP/brake.out" | tail -n 1 >&2 || true
+sleep "$SWEEP_TIMEOUT_S"
+cut=$(grep -E '^sweep 4 ' "$FD_TMP/brake.out" | head -n 1)
+fd_log "the cut sweep's map: ${cut:-none (no plane of sweep 4 reached depth_fit)}"
+[[ $cut != *"  CLEAR  "* ]] || fd_fail "the cut sweep's map gave CLEAR: $cut"
 brake_assert_within "acquisition killed" "$(awk -v a="$SWEEP_TIMEOUT_S" -v b="$DEADLINE_S" 'BEGIN { print a + b }')" 2.0
-fd_stop brake || fd_fail "brake_monitor did not exit cleanly"
-fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
-fd_stop fm0 || fd_fail "focus_measure did not exit cleanly"
+brake_stop_depth
 fd_log "PASS"

@@ -4,17 +4,13 @@
 # judges a map by its capture time (stamp_ns - latency_s): the first such map is FAULT on arrival, and so is every
 # one after it — no decision is ever made on them.
 source "$(dirname "$0")/lib.sh"
-source "$(dirname "$0")/pipeline_lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
 fd_init "$@"
-CLI=$FD_BUILD/tools/focusdepth/focusdepth
-CONFIG=$FD_TMP/deploy.yaml
-brake_deployment "$CONFIG"
+brake_setup
 MAX_AGE_S=$(brake_key "$CONFIG" max_capture_age_s)
 AGE_S=$(awk -v m="$MAX_AGE_S" 'BEGIN { printf "%g", m + 2 }')
 
-"$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \
-  --frames 20 --time 0.8 >/dev/null || fd_fail "render failed"
+brake_render "$FD_TMP/sweep" 0.8 20
 brake_start_depth "$CONFIG"
 "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --sweeps 2 --vehicle-speed 3 --require-complete \
   >"$FD_TMP/fresh.out" 2>"$FD_TMP/fresh.err" || { cat "$FD_TMP/fresh.err" >&2; fd_fail "fresh replay"; }
@@ -36,7 +32,5 @@ if grep -E '^sweep 1[1-4] ' "$FD_TMP/brake.out" | grep -Eq '  (CLEAR|WARN|BRAKE)
 fi
 fd_log "depth slow: FAULT at the first stale map's arrival (0 s after it: judged on arrival, not by a timer)"
 fd_stop stale || fd_fail "stale replay failed (maps incomplete?)"
-fd_stop brake || fd_fail "brake_monitor did not exit cleanly"
-fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
-fd_stop fm0 || fd_fail "focus_measure did not exit cleanly"
+brake_stop_depth
 fd_log "PASS"

@@ -3,17 +3,14 @@
 # publishes the scene's speed at 20 Hz) is killed; brake_monitor's own vehicle timeout raises FAULT from its timer
 # (VehicleState has no DDS deadline to rely on), not at the next map.
 source "$(dirname "$0")/lib.sh"
-source "$(dirname "$0")/pipeline_lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
 fd_init "$@"
-CLI=$FD_BUILD/tools/focusdepth/focusdepth
-CONFIG=$FD_TMP/deploy.yaml
-# Maps far apart (one sweep every ~4 s, deadline 8 s), so a FAULT that came with a map would come late.
-brake_deployment "$CONFIG" -e 's/^(  depth_deadline_s:) [0-9.]+/\1 8.0/'
+# Maps far apart (one sweep every ~4 s: deadline 8 s, depth_fit waits 10 s for a sweep), so a FAULT that came with
+# a map would come late.
+brake_setup -e 's/^(  depth_deadline_s:) [0-9.]+/\1 8.0/' -e 's/^(  sweep_timeout_s:) [0-9.]+/\1 10.0/'
 TIMEOUT_S=$(brake_key "$CONFIG" vehicle_timeout_s)
 
-"$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \
-  --frames 20 --time 0.8 >/dev/null || fd_fail "render failed"
+brake_render "$FD_TMP/sweep" 0.8 20
 fd_start fake_camera "$FD_BUILD/tools/fake_camera/fake_camera" --config "$CONFIG"
 fd_wait_line "$FD_TMP/fake_camera.out" '^ready ' 30 >/dev/null || fd_fail "fake_camera not ready"
 brake_start_depth "$CONFIG"
@@ -25,7 +22,5 @@ brake_time_to_fault "vehicle silent" "$(awk -v d="$TIMEOUT_S" 'BEGIN { printf "%
 [[ $FAULT_LINE == "after sweep"* ]] || fd_fail "the FAULT came with a map, not from the timer: $FAULT_LINE"
 brake_assert_within "vehicle silent" "$TIMEOUT_S" 1.0
 fd_stop replay || fd_fail "replay did not exit cleanly"
-fd_stop brake || fd_fail "brake_monitor did not exit cleanly"
-fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
-fd_stop fm0 || fd_fail "focus_measure did not exit cleanly"
+brake_stop_depth
 fd_log "PASS"

@@ -114,6 +114,7 @@ TEST(BrakeDecision, NoObstacleIsClearOnlyWhenMapComplete) {
   const BrakeVerdict partial = decide_brake(nothing(900), moving(10.0, false), p);
   EXPECT_EQ(partial.state, BrakeState::warn);
   EXPECT_NE(partial.reason.find("incomplete"), std::string::npos) << partial.reason;
+  EXPECT_FALSE(partial.free_space_seen);  // missing planes may hide what would hold a BRAKE
 }
 
 TEST(BrakeDecision, IncompleteMapStillBrakesButNeverClears) {
