@@ -168,10 +168,9 @@ std::optional<std::string> BrakeMonitorCore::map_unusable(const DepthMapInput& m
     return std::string(buf);
   }
   if (!(map.latency_s >= 0)) return "depth map with negative latency_s " + format_s(map.latency_s);
-  // The capture time is the first frame's stamp: what the map shows is that old, however fresh its arrival.
-  const std::uint64_t capture_ns = map.stamp_ns - std::min<std::uint64_t>(
-                                                      map.stamp_ns, static_cast<std::uint64_t>(map.latency_s * 1e9));
-  const double age_s = seconds_between(capture_ns, now.system_ns);
+  // The capture time is the first frame's stamp (stamp_ns - latency_s): what the map shows is that old, however
+  // fresh its arrival. In seconds, so that no latency, however large, overflows.
+  const double age_s = seconds_between(map.stamp_ns, now.system_ns) + map.latency_s;
   if (age_s > config_.max_capture_age_s) {
     return "depth map captured " + format_s(age_s) + " ago (max_capture_age_s " +
            format_s(config_.max_capture_age_s) + ")";

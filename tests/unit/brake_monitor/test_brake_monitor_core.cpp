@@ -162,7 +162,8 @@ TEST(BrakeMonitorCore, MapsJudgedByCaptureTime) {
   EXPECT_EQ(core.on_depth_map(map_at(20.0f, at(4100ms), true, 0.2), at(5000ms)).state, BrakeState::fault);
   EXPECT_EQ(core.on_depth_map(map_at(20.0f, at(4300ms), true, 0.2), at(5000ms)).state, BrakeState::clear);
   EXPECT_EQ(core.on_depth_map(map_at(20.0f, at(5500ms)), at(5000ms)).state, BrakeState::fault);  // future
-  EXPECT_EQ(core.counters().maps_stale, 3u);
+  EXPECT_EQ(core.on_depth_map(map_at(20.0f, at(5000ms), true, 1e300), at(5000ms)).state, BrakeState::fault);
+  EXPECT_EQ(core.counters().maps_stale, 4u);
 }
 
 TEST(BrakeMonitorCore, UnusableMapsAreFaultAndDoNotRearmTheDeadline) {
