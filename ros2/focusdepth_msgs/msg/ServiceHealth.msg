@@ -17,3 +17,4 @@ uint64 errors
 string<=240 last_error
 float64 temperature_c  # a device's temperature where the service owns one, else NaN
 HealthCounter[<=32] counters  # the service's own counters, by name (HealthReporter::set_counter)
+string<=16 version  # the project version of the service (CMake project(VERSION))
