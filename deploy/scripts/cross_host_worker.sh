@@ -5,11 +5,12 @@
 # replay` of a rendered sweep). Prints how many frames the far worker processed. Everything happens in namespaces
 # this script makes: the outer one has only loopback and the veth; addresses are from 198.18.0.0/15 (RFC 2544,
 # benchmarking), which exist only inside them. Needs root (ip netns).
-# DDS Security: Fast DDS 2.9.1's discovery server cannot serve secured participants (README "DDS Security"), so
-# the default run (CROSS_HOST_DISCOVERY=server) is unsecured and says so. CROSS_HOST_DISCOVERY=peers discovers by
-# unicast to the two addresses instead (SIMPLE discovery, initial peers, UDP only) with security on, the far ECU
-# holding only the CA certificates, the governance and its worker's identity (focus_measure_0) in a folder of its
-# own: unsecured that path works; secured, the far worker is not found yet (open, README).
+# DDS Security: on by default. Fast DDS 2.9.1's discovery server cannot serve secured participants (README "DDS
+# Security"), so the default (CROSS_HOST_DISCOVERY=peers) discovers by unicast to the two addresses instead
+# (SIMPLE discovery, initial peers, UDP only), every process secured: the host side with the PKI of out/security,
+# the far ECU holding only the CA certificates, the governance and its worker's identity (focus_measure_0) in a
+# folder of its own. FOCUSDEPTH_DDS_SECURITY=off runs the same unsecured (to compare). CROSS_HOST_DISCOVERY=server
+# uses fast-discovery-server and deploy/dds/cross_host.xml, always unsecured.
 set -euo pipefail
 [[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR [SWEEPS]" >&2; exit 2; }
 [[ $(id -u) -eq 0 ]] || { echo "$0: needs root (network namespaces with a veth pair)" >&2; exit 2; }
@@ -47,7 +48,8 @@ ip netns exec "$NS" ip -brief addr show fd_ecu | grep -q "$ECU_IP" || { echo "$0
 export FOCUSDEPTH_DDS_DOMAIN=$((100 + RANDOM % 120))
 CONFIG=$ROOT/deploy/config/local.yaml
 ECU_ENV=()
-if [[ ${CROSS_HOST_DISCOVERY:-server} == server ]]; then
+DISCOVERY=${CROSS_HOST_DISCOVERY:-peers}
+if [[ $DISCOVERY == server ]]; then
   export FOCUSDEPTH_DDS_PROFILE=$ROOT/deploy/dds/cross_host.xml
   export FOCUSDEPTH_DISCOVERY_SERVER=$HOST_IP:11811
   export FOCUSDEPTH_DDS_SECURITY=off
@@ -68,6 +70,9 @@ else
   cp "$ROOT/out/security/"{identity_ca.pem,permissions_ca.pem,governance.p7s} "$ecu/"
   cp -r "$ROOT/out/security/identities/focus_measure_0" "$ecu/identities/"
   ECU_ENV=(env FOCUSDEPTH_DDS_SECURITY_DIR="$ecu")
+  # depth_fit takes the PKI from local.yaml; replay has no deployment and needs the folder given. An unsecured
+  # replay is simply ignored by the secured worker (no authentication, nothing matched, nothing said).
+  export FOCUSDEPTH_DDS_SECURITY_DIR=$ROOT/out/security
 fi
 "$BUILD/tools/focusdepth/focusdepth" render "$ROOT/deploy/scenes/three_objects.yaml" -o "$TMP/sweep" \
   --plan depth_of_field --frames 20 >/dev/null
@@ -79,7 +84,7 @@ ip netns exec "$NS" "${ECU_ENV[@]}" "$BUILD/services/focus_measure/focus_measure
 WORKER=$!
 PIDS+=("$WORKER")
 echo "cross-host: worker 0 in namespace $NS ($ECU_IP), depth_fit and replay here ($HOST_IP), UDP over the veth," \
-     "discovery ${CROSS_HOST_DISCOVERY:-server}, security ${FOCUSDEPTH_DDS_SECURITY:-on}"
+     "discovery $DISCOVERY, security ${FOCUSDEPTH_DDS_SECURITY:-on}"
 status=0
 "$BUILD/tools/focusdepth/focusdepth" replay "$TMP/sweep/sweep.yaml" --workers 1 --sweeps "$SWEEPS" \
   --discovery-timeout 30 --wait 10 | sed 's/^/cross-host: /' || status=$?
