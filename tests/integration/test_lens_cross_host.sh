@@ -3,7 +3,9 @@
 # a loopback-only namespace. lens_control and lens_command find each other only through the server, on the
 # profile's default address and on one given by FOCUSDEPTH_DISCOVERY_SERVER.
 # Unsecured: Fast DDS 2.9.1's discovery server cannot serve secured clients (README "DDS Security": the server's
-# GUID prefix becomes the certificate-derived one the clients do not expect, and with RTPS protection it aborts).
+# GUID prefix becomes the certificate-derived one the clients do not expect; given that prefix, the secured server
+# refuses the endpoints in EDP; with RTPS protection it aborts). The secured cross-host path is unicast peers
+# (deploy/scripts/cross_host_worker.sh).
 FD_SECURITY=off
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
