@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "focus/simd_path.hpp"
+
 namespace focusdepth {
 namespace {
 
@@ -15,7 +17,7 @@ std::vector<float> inverse_counts(int n, int before, int after) {
 }
 
 // d[c] = p[c] + ... + p[c+k-1], four taps per pass so the running output is loaded and stored k/4 times, not k.
-void horizontal_sum(const float* __restrict p, float* __restrict d, int n, int k) {
+FOCUSDEPTH_KERNEL_BODY void horizontal_sum(const float* __restrict p, float* __restrict d, int n, int k) {
   int i = 0;
   if (k >= 4) {
     for (int c = 0; c < n; ++c) d[c] = (p[c] + p[c + 1]) + (p[c + 2] + p[c + 3]);
@@ -34,6 +36,35 @@ void horizontal_sum(const float* __restrict p, float* __restrict d, int n, int k
   }
 }
 
+// One row step of the column sums, then their row sums: cs += enter - leave (either may be null) and d = the k-wide
+// sums of p (cs lies inside p, `before` samples in). (cs + enter) - leave is the order the sums always had.
+FOCUSDEPTH_KERNEL_BODY void slide_body(float* __restrict cs, const float* __restrict enter,
+                                       const float* __restrict leave, int n) {
+  if (enter != nullptr && leave != nullptr) {
+    for (int c = 0; c < n; ++c) cs[c] = (cs[c] + enter[c]) - leave[c];
+  } else if (enter != nullptr) {
+    for (int c = 0; c < n; ++c) cs[c] += enter[c];
+  } else if (leave != nullptr) {
+    for (int c = 0; c < n; ++c) cs[c] -= leave[c];
+  }
+}
+void slide_baseline(float* cs, const float* enter, const float* leave, int n) { slide_body(cs, enter, leave, n); }
+FOCUSDEPTH_TARGET_AVX2 void slide_avx2(float* cs, const float* enter, const float* leave, int n) {
+  slide_body(cs, enter, leave, n);
+}
+void horizontal_sum_baseline(const float* p, float* d, int n, int k) { horizontal_sum(p, d, n, k); }
+FOCUSDEPTH_TARGET_AVX2 void horizontal_sum_avx2(const float* p, float* d, int n, int k) { horizontal_sum(p, d, n, k); }
+
+struct BoxKernels {
+  void (*slide)(float*, const float*, const float*, int);
+  void (*horizontal_sum)(const float*, float*, int, int);
+};
+const BoxKernels& box_kernels() {
+  static constexpr BoxKernels baseline{slide_baseline, horizontal_sum_baseline};
+  static constexpr BoxKernels avx2{slide_avx2, horizontal_sum_avx2};
+  return active_simd_path() == SimdPath::avx2 ? avx2 : baseline;
+}
+
 }  // namespace
 
 void ClippedBoxSum::configure(cv::Size size, int k) {
@@ -50,25 +81,18 @@ void ClippedBoxSum::configure(cv::Size size, int k) {
 
 void ClippedBoxSum::advance(int a, const cv::Mat& src, int i) {
   const int rows = size_.height, cols = size_.width;
+  const BoxKernels& kernels = box_kernels();
   float* column_sum = padded(i) + before_;
   if (a % k_ == 0) {
     std::fill(column_sum, column_sum + cols, 0.0f);
     const int r_end = std::min(rows, a + after_ + 1);
-    for (int r = std::max(0, a - before_); r < r_end; ++r) {
-      const float* s = src.ptr<float>(r);
-      for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
-    }
+    for (int r = std::max(0, a - before_); r < r_end; ++r) kernels.slide(column_sum, src.ptr<float>(r), nullptr, cols);
   } else {
-    if (a + after_ < rows) {
-      const float* s = src.ptr<float>(a + after_);
-      for (int c = 0; c < cols; ++c) column_sum[c] += s[c];
-    }
-    if (a - before_ - 1 >= 0) {
-      const float* s = src.ptr<float>(a - before_ - 1);
-      for (int c = 0; c < cols; ++c) column_sum[c] -= s[c];
-    }
+    const float* enter = a + after_ < rows ? src.ptr<float>(a + after_) : nullptr;
+    const float* leave = a - before_ - 1 >= 0 ? src.ptr<float>(a - before_ - 1) : nullptr;
+    kernels.slide(column_sum, enter, leave, cols);
   }
-  horizontal_sum(padded(i), out_row(i), cols, k_);
+  kernels.horizontal_sum(padded(i), out_row(i), cols, k_);
 }
 
 void ClippedBoxSum::sum(const cv::Mat& src, cv::Mat& dst) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
+#include "focus/simd_path.hpp"
 
 namespace focusdepth {
 namespace {
@@ -40,7 +41,7 @@ void split_row(const T* src, const std::vector<int>& map, int interior_begin, in
 // Row pass for H = F/2 taps per polyphase branch: lo[t] = sum_m ce_lo[m]*even[t+m] + co_lo[m]*odd[t+m] (and hi),
 // the sums held in registers across the taps; the tap count is a template argument so the loop over t vectorises.
 template <int H>
-void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps, float* __restrict lo,
+FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps, float* __restrict lo,
                 float* __restrict hi, int n) {
   float cel[H], col[H], ceh[H], coh[H];  // local copies: provably unaliased by the stores
   for (int m = 0; m < H; ++m) {
@@ -62,7 +63,7 @@ void row_kernel(const float* __restrict even, const float* __restrict odd, const
 
 // Column pass for F taps: each output row is a weighted sum of F rows of the row pass, four bands at once.
 template <int F>
-void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo, const float* dec_hi,
+FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo, const float* dec_hi,
                    float* __restrict approx, float* __restrict horizontal, float* __restrict vertical,
                    float* __restrict diagonal, int n) {
   const float* l[F];
@@ -93,10 +94,34 @@ void column_kernel(const float* const* lo_rows, const float* const* hi_rows, con
 using RowKernel = void (*)(const float*, const float*, const float*, float*, float*, int);
 using ColumnKernel = void (*)(const float* const*, const float* const*, const float*, const float*, float*, float*,
                               float*, float*, int);
-constexpr RowKernel kRowKernels[] = {row_kernel<1>, row_kernel<2>, row_kernel<3>,
-                                     row_kernel<4>, row_kernel<5>, row_kernel<6>};
-constexpr ColumnKernel kColumnKernels[] = {column_kernel<2>, column_kernel<4>,  column_kernel<6>,
-                                           column_kernel<8>, column_kernel<10>, column_kernel<12>};
+
+// Each kernel twice: for the build's baseline and for AVX2 (simd_path.hpp), the same body inlined into both.
+template <int H>
+void row_baseline(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
+  row_kernel<H>(e, o, taps, lo, hi, n);
+}
+template <int H>
+FOCUSDEPTH_TARGET_AVX2 void row_avx2(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
+  row_kernel<H>(e, o, taps, lo, hi, n);
+}
+template <int F>
+void column_baseline(const float* const* l, const float* const* h, const float* fl, const float* fh, float* a,
+                     float* ho, float* v, float* d, int n) {
+  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+}
+template <int F>
+FOCUSDEPTH_TARGET_AVX2 void column_avx2(const float* const* l, const float* const* h, const float* fl,
+                                        const float* fh, float* a, float* ho, float* v, float* d, int n) {
+  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+}
+
+constexpr RowKernel kRowKernels[2][6] = {
+    {row_baseline<1>, row_baseline<2>, row_baseline<3>, row_baseline<4>, row_baseline<5>, row_baseline<6>},
+    {row_avx2<1>, row_avx2<2>, row_avx2<3>, row_avx2<4>, row_avx2<5>, row_avx2<6>}};
+constexpr ColumnKernel kColumnKernels[2][6] = {
+    {column_baseline<2>, column_baseline<4>, column_baseline<6>, column_baseline<8>, column_baseline<10>,
+     column_baseline<12>},
+    {column_avx2<2>, column_avx2<4>, column_avx2<6>, column_avx2<8>, column_avx2<10>, column_avx2<12>}};
 
 void check_image(const cv::Mat& image) {
   if (image.empty()) throw InputError("dwt2: empty image");
@@ -156,8 +181,9 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
     taps[2 * h + m] = hi_[2 * (h - 1 - m) + 1];
     taps[3 * h + m] = hi_[2 * (h - 1 - m)];
   }
-  const RowKernel row_kernel = kRowKernels[h - 1];
-  const ColumnKernel column_kernel = kColumnKernels[h - 1];
+  const int path = active_simd_path() == SimdPath::avx2 ? 1 : 0;
+  const RowKernel row_kernel = kRowKernels[path][h - 1];
+  const ColumnKernel column_kernel = kColumnKernels[path][h - 1];
 
   // Rows: the column pass reads extended rows e = 0 .. 2*nr+F-3, i.e. input rows mirror(base_r + e).
   const int base_r = 2 * out_rows.start + 2 - F;

@@ -3,8 +3,43 @@
 #include <algorithm>
 
 #include "focus/frame_checks.hpp"
+#include "focus/simd_path.hpp"
 
 namespace focusdepth {
+namespace {
+
+// q = H^2 + V^2 + D^2 for one row of the three detail bands.
+FOCUSDEPTH_KERNEL_BODY void squares_body(const float* __restrict h, const float* __restrict v,
+                                         const float* __restrict d, float* __restrict q, int n) {
+  for (int c = 0; c < n; ++c) q[c] = h[c] * h[c] + v[c] * v[c] + d[c] * d[c];
+}
+
+// One output row of the summed variances from the window sums of the squares (s2) and of the bands (sh, sv, sd).
+FOCUSDEPTH_KERNEL_BODY void variance_body(const float* __restrict s2, const float* __restrict sh,
+                                          const float* __restrict sv, const float* __restrict sd, float ir,
+                                          const float* __restrict inv_c, float* __restrict o, int n) {
+  for (int c = 0; c < n; ++c) {
+    const float inv = ir * inv_c[c];
+    const float mh = sh[c] * inv, mv = sv[c] * inv, md = sd[c] * inv;
+    // Rounding can leave a flat window a hair below zero; NaN passes through to the finite check.
+    o[c] = std::max(s2[c] * inv - mh * mh - mv * mv - md * md, 0.0f);
+  }
+}
+
+void squares_baseline(const float* h, const float* v, const float* d, float* q, int n) { squares_body(h, v, d, q, n); }
+FOCUSDEPTH_TARGET_AVX2 void squares_avx2(const float* h, const float* v, const float* d, float* q, int n) {
+  squares_body(h, v, d, q, n);
+}
+void variance_baseline(const float* s2, const float* sh, const float* sv, const float* sd, float ir,
+                       const float* inv_c, float* o, int n) {
+  variance_body(s2, sh, sv, sd, ir, inv_c, o, n);
+}
+FOCUSDEPTH_TARGET_AVX2 void variance_avx2(const float* s2, const float* sh, const float* sv, const float* sd, float ir,
+                                          const float* inv_c, float* o, int n) {
+  variance_body(s2, sh, sv, sd, ir, inv_c, o, n);
+}
+
+}  // namespace
 
 VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
     : params_(p), dwt1_(p.wavelet), dwt2_(p.wavelet) {
@@ -24,15 +59,14 @@ cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
 void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst) {
   const cv::Size size = bands.horizontal.size();
   const int cols = size.width;
+  const bool avx2 = active_simd_path() == SimdPath::avx2;
+  const auto squares = avx2 ? squares_avx2 : squares_baseline;
+  const auto variance = avx2 ? variance_avx2 : variance_baseline;
   // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2).
   squares_.create(size, CV_32F);
-  for (int r = 0; r < size.height; ++r) {
-    const float* h = bands.horizontal.ptr<float>(r);
-    const float* v = bands.vertical.ptr<float>(r);
-    const float* d = bands.diagonal.ptr<float>(r);
-    float* q = squares_.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) q[c] = h[c] * h[c] + v[c] * v[c] + d[c] * d[c];
-  }
+  for (int r = 0; r < size.height; ++r)
+    squares(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
+            squares_.ptr<float>(r), cols);
   const std::vector<float>& inv_r = box.inverse_row_counts();
   const float* inv_c = box.inverse_col_counts().data();
   dst.create(size, CV_32F);
@@ -40,18 +74,7 @@ void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, Clip
   // sums come out.
   box.sum_rows({&squares_, &bands.horizontal, &bands.vertical, &bands.diagonal},
                [&](int a, const float* const* sums) {
-                 const float* s2 = sums[0];
-                 const float* sh = sums[1];
-                 const float* sv = sums[2];
-                 const float* sd = sums[3];
-                 float* o = dst.ptr<float>(a);
-                 const float ir = inv_r[a];
-                 for (int c = 0; c < cols; ++c) {
-                   const float inv = ir * inv_c[c];
-                   const float mh = sh[c] * inv, mv = sv[c] * inv, md = sd[c] * inv;
-                   // Rounding can leave a flat window a hair below zero; NaN passes through to the finite check.
-                   o[c] = std::max(s2[c] * inv - mh * mh - mv * mv - md * md, 0.0f);
-                 }
+                 variance(sums[0], sums[1], sums[2], sums[3], inv_r[a], inv_c, dst.ptr<float>(a), cols);
                });
 }
 

@@ -1,0 +1,34 @@
+#pragma once
+// Which instruction set the focus kernels run on. The build targets baseline x86-64 (SSE2) so its binaries run on any
+// vehicle computer; the hot loops are compiled a second time for AVX2 and picked at run time when the CPU has it.
+// Both paths compute every sample with the same operations in the same order (no FMA contraction), so their outputs
+// are bit-identical: the choice changes speed only.
+//
+// FOCUSDEPTH_FOCUS_SIMD=baseline in the environment (read once, at the first frame) forces the baseline path, e.g. to
+// compare the two on one machine; force_simd_path does the same from code (tests, benchmarks).
+#include <optional>
+
+namespace focusdepth {
+
+enum class SimdPath { baseline, avx2 };
+
+// The path the focus kernels use now.
+SimdPath active_simd_path();
+// True if this CPU can run path p.
+bool simd_path_supported(SimdPath p);
+// Overrides the choice (nullopt: back to the CPU's and the environment's); a path the CPU lacks falls back to
+// baseline. Not thread-safe against frames being computed: set it before.
+void force_simd_path(std::optional<SimdPath> p);
+const char* simd_path_name(SimdPath p);
+
+}  // namespace focusdepth
+
+// Marks a kernel's AVX2 clone. GCC and Clang inline the always_inline body into it and vectorise it 8 floats wide.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FOCUSDEPTH_HAVE_AVX2_PATH 1
+#define FOCUSDEPTH_TARGET_AVX2 __attribute__((target("avx2")))
+#else
+#define FOCUSDEPTH_HAVE_AVX2_PATH 0
+#define FOCUSDEPTH_TARGET_AVX2
+#endif
+#define FOCUSDEPTH_KERNEL_BODY inline __attribute__((always_inline))
