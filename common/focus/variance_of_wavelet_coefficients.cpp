@@ -56,23 +56,24 @@ cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
   return strided_size(frame, params_.stride);
 }
 
-void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst) {
+void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& squares,
+                                                    cv::Mat& dst) {
   const cv::Size size = bands.horizontal.size();
   const int cols = size.width;
   const bool avx2 = active_simd_path() == SimdPath::avx2;
-  const auto squares = avx2 ? squares_avx2 : squares_baseline;
+  const auto square_row = avx2 ? squares_avx2 : squares_baseline;
   const auto variance = avx2 ? variance_avx2 : variance_baseline;
   // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2).
-  squares_.create(size, CV_32F);
+  squares.create(size, CV_32F);
   for (int r = 0; r < size.height; ++r)
-    squares(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
-            squares_.ptr<float>(r), cols);
+    square_row(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
+               squares.ptr<float>(r), cols);
   const std::vector<float>& inv_r = box.inverse_row_counts();
   const float* inv_c = box.inverse_col_counts().data();
   dst.create(size, CV_32F);
   // Variance = E[x^2] - E[x]^2 per band (eqs. 2.11–2.13 expanded), summed over the bands, row by row as the window
   // sums come out.
-  box.sum_rows({&squares_, &bands.horizontal, &bands.vertical, &bands.diagonal},
+  box.sum_rows({&squares, &bands.horizontal, &bands.vertical, &bands.diagonal},
                [&](int a, const float* const* sums) {
                  variance(sums[0], sums[1], sums[2], sums[3], inv_r[a], inv_c, dst.ptr<float>(a), cols);
                });
@@ -88,11 +89,11 @@ void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::
   const int first = params_.window >> params_.first_level;  // window in band samples of the first measured level
   dwt1_.compute_aligned(input, level1_);
   box1_.configure(level1_.horizontal.size(), first);
-  detail_variance(level1_, box1_, fm);
+  detail_variance(level1_, box1_, squares1_, fm);
   if (params_.levels >= 2) {
     dwt2_.compute_aligned(level1_.approx, level2_);
     box2_.configure(level2_.horizontal.size(), first / 2);
-    detail_variance(level2_, box2_, variance2_);
+    detail_variance(level2_, box2_, squares2_, variance2_);
     // Level-2 sample c covers level-1 samples 2c and 2c+1: centred at 2c + 0.5 in level-1 units, a stride-1 output.
     level2_up_.configure(variance2_.size(), NativeGrid{2.0, 0.5}, fm.size(), 1);
     level2_up_.resample(variance2_, variance2_up_);

@@ -38,8 +38,9 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   NativeGrid native_grid() const;
 
  private:
-  // dst = sum over the three detail bands of their window variances (eqs. 2.11–2.13 on one level).
-  void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& dst);
+  // dst = sum over the three detail bands of their window variances (eqs. 2.11–2.13 on one level). squares: that
+  // level's own scratch (one per level: levels differ in size, and a shared one would be reallocated every frame).
+  void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& squares, cv::Mat& dst);
 
   FocusMeasureParams params_;
   std::vector<Dwt2> coarse_;  // first_level − 1 transforms down to the first measured level's input
@@ -48,7 +49,7 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   Dwt2Bands level1_, level2_;
   ClippedBoxSum box1_, box2_;
   GridResampler level2_up_, output_;
-  cv::Mat squares_, variance2_, variance2_up_, native_;
+  cv::Mat squares1_, squares2_, variance2_, variance2_up_, native_;
 };
 
 }  // namespace focusdepth
