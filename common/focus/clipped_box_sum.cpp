@@ -1,6 +1,8 @@
 #include "focus/clipped_box_sum.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 
 #include "focus/simd_path.hpp"
 
@@ -52,8 +54,58 @@ void slide_baseline(float* cs, const float* enter, const float* leave, int n) { 
 FOCUSDEPTH_TARGET_AVX2 void slide_avx2(float* cs, const float* enter, const float* leave, int n) {
   slide_body(cs, enter, leave, n);
 }
-void horizontal_sum_baseline(const float* p, float* d, int n, int k) { horizontal_sum(p, d, n, k); }
-FOCUSDEPTH_TARGET_AVX2 void horizontal_sum_avx2(const float* p, float* d, int n, int k) { horizontal_sum(p, d, n, k); }
+// The same sums for a window known at compile time, in one pass (each output stored once, not once per pass), added
+// in horizontal_sum's order: ((p0 + p1) + (p2 + p3)), then each further group of four, then the rest one by one.
+template <int K>
+FOCUSDEPTH_KERNEL_BODY void horizontal_sum_fixed(const float* __restrict p, float* __restrict d, int n) {
+  for (int c = 0; c < n; ++c) {
+    const float* q = p + c;
+    float s;
+    int i;
+    if constexpr (K >= 4) {
+      s = (q[0] + q[1]) + (q[2] + q[3]);
+      i = 4;
+    } else {
+      s = q[0];
+      i = 1;
+    }
+    for (; i + 4 <= K; i += 4) s += (q[i] + q[i + 1]) + (q[i + 2] + q[i + 3]);
+    for (; i < K; ++i) s += q[i];
+    d[c] = s;
+  }
+}
+
+// Windows up to kFixedWindows band samples (VWC's default 12-pixel window: 6 on level 1, 3 on level 2) take the
+// one-pass sum; wider ones the pass-per-four-taps one.
+constexpr int kFixedWindows = 16;
+using FixedSum = void (*)(const float*, float*, int);
+template <int K>
+void fixed_baseline(const float* p, float* d, int n) {
+  horizontal_sum_fixed<K>(p, d, n);
+}
+template <int K>
+FOCUSDEPTH_TARGET_AVX2 void fixed_avx2(const float* p, float* d, int n) {
+  horizontal_sum_fixed<K>(p, d, n);
+}
+template <int... K>
+constexpr std::array<FixedSum, sizeof...(K)> baseline_table(std::integer_sequence<int, K...>) {
+  return {fixed_baseline<K + 1>...};
+}
+template <int... K>
+constexpr std::array<FixedSum, sizeof...(K)> avx2_table(std::integer_sequence<int, K...>) {
+  return {fixed_avx2<K + 1>...};
+}
+constexpr auto kFixedBaseline = baseline_table(std::make_integer_sequence<int, kFixedWindows>());
+constexpr auto kFixedAvx2 = avx2_table(std::make_integer_sequence<int, kFixedWindows>());
+
+void horizontal_sum_baseline(const float* p, float* d, int n, int k) {
+  if (k <= kFixedWindows) return kFixedBaseline[k - 1](p, d, n);
+  horizontal_sum(p, d, n, k);
+}
+FOCUSDEPTH_TARGET_AVX2 void horizontal_sum_avx2(const float* p, float* d, int n, int k) {
+  if (k <= kFixedWindows) return kFixedAvx2[k - 1](p, d, n);
+  horizontal_sum(p, d, n, k);
+}
 
 struct BoxKernels {
   void (*slide)(float*, const float*, const float*, int);

@@ -21,7 +21,7 @@ int mirror(int i, int n) {
 }
 
 template <class T>
-void split_row(const T* src, const std::vector<int>& map, int interior_begin, int interior_end, int base, float* even,
+FOCUSDEPTH_KERNEL_BODY void split_row(const T* src, const std::vector<int>& map, int interior_begin, int interior_end, int base, float* even,
                float* odd, int count) {
   for (int m = 0; m < interior_begin; ++m) {
     even[m] = static_cast<float>(src[map[2 * m]]);
@@ -89,6 +89,23 @@ FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const flo
     vertical[c] = sv;
     diagonal[c] = sd;
   }
+}
+
+template <class T>
+void split_baseline(const T* src, const std::vector<int>& map, int begin, int end, int base, float* even, float* odd,
+                    int count) {
+  split_row(src, map, begin, end, base, even, odd, count);
+}
+template <class T>
+FOCUSDEPTH_TARGET_AVX2 void split_avx2(const T* src, const std::vector<int>& map, int begin, int end, int base,
+                                       float* even, float* odd, int count) {
+  split_row(src, map, begin, end, base, even, odd, count);
+}
+// One input row, converted to float and split into its polyphase parts, on the chosen path.
+template <class T>
+void split(bool avx2, const T* src, const std::vector<int>& map, int begin, int end, int base, float* even,
+           float* odd, int count) {
+  (avx2 ? split_avx2<T> : split_baseline<T>)(src, map, begin, end, base, even, odd, count);
 }
 
 using RowKernel = void (*)(const float*, const float*, const float*, float*, float*, int);
@@ -202,15 +219,15 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
   for (int r = rmin; r <= rmax; ++r) {
     switch (image.depth()) {
       case CV_8U:
-        split_row(image.ptr<std::uint8_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
-                  odd_.data(), np);
+        split(path == 1, image.ptr<std::uint8_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
+              odd_.data(), np);
         break;
       case CV_16U:
-        split_row(image.ptr<std::uint16_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
-                  odd_.data(), np);
+        split(path == 1, image.ptr<std::uint16_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
+              odd_.data(), np);
         break;
       default:
-        split_row(image.ptr<float>(r), col_map_, interior_begin, interior_end, base_c, even_.data(), odd_.data(), np);
+        split(path == 1, image.ptr<float>(r), col_map_, interior_begin, interior_end, base_c, even_.data(), odd_.data(), np);
         break;
     }
     row_kernel(even_.data(), odd_.data(), taps, row_lo_.ptr<float>(r - rmin), row_hi_.ptr<float>(r - rmin), nc);

@@ -37,6 +37,7 @@ class GridResampler {
   bool identity_ = false;
   std::vector<Tap> row_taps_, col_taps_;
   std::vector<float> row_;  // one row interpolated down the columns
+  int doubled_pairs_ = 0;   // output columns 1 .. 2*doubled_pairs_ follow the doubling pattern (resample's fast path)
 };
 
 }  // namespace focusdepth
