@@ -1,11 +1,14 @@
 // Focus-measure speed per VGA frame, single thread. Compare our VWC (levels 1+2) with a straightforward OpenCV
 // implementation of the same measure in the same run:
 //   bench_focus --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
+// BM_Vwc_L1L2 runs the path the CPU supports (AVX2 where it has it), BM_Vwc_L1L2_baseline the build's baseline
+// path (simd_path.hpp), in the same process.
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "focus/focus_measure.hpp"
+#include "focus/simd_path.hpp"
 
 namespace focusdepth {
 namespace {
@@ -31,7 +34,7 @@ void run(benchmark::State& state, const FocusMeasureParams& p) {
     measure->compute(frame, fm);
     benchmark::DoNotOptimize(fm.data);
   }
-  state.SetLabel(std::to_string(fm.cols) + "x" + std::to_string(fm.rows));
+  state.SetLabel(std::to_string(fm.cols) + "x" + std::to_string(fm.rows) + " " + simd_path_name(active_simd_path()));
 }
 
 // The defaults (window, wavelet, stride 2) with the given kind, levels and stride.
@@ -49,6 +52,11 @@ FocusMeasureParams with_wavelet(FocusMeasureParams p, Wavelet w) {
 }
 
 void BM_Vwc_L1L2(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc)); }
+void BM_Vwc_L1L2_baseline(benchmark::State& s) {
+  force_simd_path(SimdPath::baseline);
+  run(s, params(FocusMeasureKind::vwc));
+  force_simd_path(std::nullopt);
+}
 void BM_Vwc_L1(benchmark::State& s) { run(s, params(FocusMeasureKind::vwc, 1)); }
 void BM_Vwc_L1L2_db1(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db1)); }
 void BM_Vwc_L1L2_db6(benchmark::State& s) { run(s, with_wavelet(params(FocusMeasureKind::vwc), Wavelet::db6)); }
@@ -125,6 +133,7 @@ void BM_Vwc_L1L2_OpenCvReference(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Vwc_L1L2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Vwc_L1L2_baseline)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_OpenCvReference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Vwc_L1L2_db1)->Unit(benchmark::kMicrosecond);
