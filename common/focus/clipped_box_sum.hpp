@@ -4,6 +4,7 @@
 // count is separable, so a window mean is sum * inverse_row_count(a) * inverse_col_count(b).
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <initializer_list>
 #include <vector>
 
@@ -22,7 +23,13 @@ class ClippedBoxSum {
   // source's sums in source order (sums[i][c], valid during the call).
   static constexpr int kMaxSources = 4;
   template <class RowFn>
-  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done);
+  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done) {
+    sum_rows(sources, row_done, [](int) {});
+  }
+  // The same, calling fill_row(r) once for each source row r, in order, just before any sum reads it: a caller can
+  // compute a source row by row (VWC's squares) while the rows it is made from are still in cache.
+  template <class RowFn, class FillFn>
+  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row);
   const std::vector<float>& inverse_row_counts() const { return inv_rows_; }
   const std::vector<float>& inverse_col_counts() const { return inv_cols_; }
   int k() const { return k_; }
@@ -40,12 +47,14 @@ class ClippedBoxSum {
   std::vector<float> padded_, out_rows_;
 };
 
-template <class RowFn>
-void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done) {
+template <class RowFn, class FillFn>
+void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row) {
   CV_Assert(static_cast<int>(sources.size()) <= kMaxSources);
   for (const cv::Mat* s : sources) CV_Assert(s->type() == CV_32F && s->size() == size_);
   const float* sums[kMaxSources] = {};
+  int filled = -1;
   for (int a = 0; a < size_.height; ++a) {
+    for (const int needed = std::min(size_.height - 1, a + after_); filled < needed;) fill_row(++filled);
     int i = 0;
     for (const cv::Mat* s : sources) {
       advance(a, *s, i);

@@ -63,20 +63,23 @@ void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, Clip
   const bool avx2 = active_simd_path() == SimdPath::avx2;
   const auto square_row = avx2 ? squares_avx2 : squares_baseline;
   const auto variance = avx2 ? variance_avx2 : variance_baseline;
-  // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2).
+  // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2). Each row
+  // of it is made just before the window sums first read it, while that row of the bands is in cache for both.
   squares.create(size, CV_32F);
-  for (int r = 0; r < size.height; ++r)
-    square_row(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
-               squares.ptr<float>(r), cols);
   const std::vector<float>& inv_r = box.inverse_row_counts();
   const float* inv_c = box.inverse_col_counts().data();
   dst.create(size, CV_32F);
   // Variance = E[x^2] - E[x]^2 per band (eqs. 2.11–2.13 expanded), summed over the bands, row by row as the window
   // sums come out.
-  box.sum_rows({&squares, &bands.horizontal, &bands.vertical, &bands.diagonal},
-               [&](int a, const float* const* sums) {
-                 variance(sums[0], sums[1], sums[2], sums[3], inv_r[a], inv_c, dst.ptr<float>(a), cols);
-               });
+  box.sum_rows(
+      {&squares, &bands.horizontal, &bands.vertical, &bands.diagonal},
+      [&](int a, const float* const* sums) {
+        variance(sums[0], sums[1], sums[2], sums[3], inv_r[a], inv_c, dst.ptr<float>(a), cols);
+      },
+      [&](int r) {
+        square_row(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
+                   squares.ptr<float>(r), cols);
+      });
 }
 
 void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {
