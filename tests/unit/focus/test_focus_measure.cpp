@@ -9,6 +9,7 @@
 
 #include "config/config_error.hpp"
 #include "focus/dwt2.hpp"
+#include "vwc_reference.hpp"
 
 namespace focusdepth {
 namespace {
@@ -107,23 +108,7 @@ TEST(Vwc, Level2AddsHalfWindowVarianceOfTheApproximation) {
     const cv::Mat approx1 = aligned_crop(full1.approx, w, a1);
     const cv::Size a2(aligned_length(a1.width), aligned_length(a1.height));
     const cv::Mat ref2 = naive_vwc_level(dwt2(approx1, w), w, a2, window / 4);
-    cv::Mat ref = ref1.clone();
-    auto tap = [](int i, int n, int& i0, int& i1, double& f) {
-      const double u = std::clamp((i - 0.5) / 2.0, 0.0, double(n - 1));
-      i0 = int(std::floor(u));
-      i1 = std::min(i0 + 1, n - 1);
-      f = u - i0;
-    };
-    for (int r = 0; r < a1.height; ++r)
-      for (int c = 0; c < a1.width; ++c) {
-        int r0, r1, c0, c1;
-        double fr, fc;
-        tap(r, a2.height, r0, r1, fr);
-        tap(c, a2.width, c0, c1, fc);
-        const double top = ref2.at<double>(r0, c0) * (1 - fc) + ref2.at<double>(r0, c1) * fc;
-        const double bottom = ref2.at<double>(r1, c0) * (1 - fc) + ref2.at<double>(r1, c1) * fc;
-        ref.at<double>(r, c) += weight * (top * (1 - fr) + bottom * fr);
-      }
+    const cv::Mat ref = ref1 + weight * reference::reference_resample(ref2, a1, 2.0, 0.5, 1);
     EXPECT_LT(max_rel_diff(fm, ref), 1e-5) << "weight " << weight;
   }
 }
