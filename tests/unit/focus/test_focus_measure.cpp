@@ -37,27 +37,16 @@ FocusMeasureParams vwc(int levels, int window, int stride, Wavelet w) {
 // summed squared deviations divided by the window's sample count. Bands: pywt's output cropped at the aligned offset.
 cv::Mat naive_vwc_level(const Dwt2Bands& full, Wavelet w, cv::Size aligned, int k) {
   const AlignedOffsets off = aligned_offsets(w);
-  auto crop = [&](int row_off, int col_off) { return cv::Rect(col_off, row_off, aligned.width, aligned.height); };
-  const cv::Mat bands[] = {full.horizontal(crop(off.high, off.low)), full.vertical(crop(off.low, off.high)),
-                           full.diagonal(crop(off.high, off.high))};
-  cv::Mat fm(aligned, CV_64F, cv::Scalar(0));
-  for (int a = 0; a < aligned.height; ++a)
-    for (int b = 0; b < aligned.width; ++b) {
-      const int r0 = std::max(0, a - (k - 1) / 2), r1 = std::min(aligned.height - 1, a + k / 2);
-      const int c0 = std::max(0, b - (k - 1) / 2), c1 = std::min(aligned.width - 1, b + k / 2);
-      const double n = double(r1 - r0 + 1) * (c1 - c0 + 1);
-      double total = 0;
-      for (const cv::Mat& band : bands) {
-        double mu = 0;
-        for (int r = r0; r <= r1; ++r)
-          for (int c = c0; c <= c1; ++c) mu += band.at<float>(r, c);
-        mu /= n;
-        for (int r = r0; r <= r1; ++r)
-          for (int c = c0; c <= c1; ++c) total += std::pow(band.at<float>(r, c) - mu, 2);
-      }
-      fm.at<double>(a, b) = total / n;
-    }
-  return fm;
+  auto crop = [&](const cv::Mat& band, int row_off, int col_off) {
+    cv::Mat d;
+    band(cv::Rect(col_off, row_off, aligned.width, aligned.height)).convertTo(d, CV_64F);
+    return d;
+  };
+  reference::Bands bands;
+  bands.horizontal = crop(full.horizontal, off.high, off.low);
+  bands.vertical = crop(full.vertical, off.low, off.high);
+  bands.diagonal = crop(full.diagonal, off.high, off.high);
+  return reference::reference_level(bands, k);
 }
 
 cv::Mat aligned_crop(const cv::Mat& m, Wavelet w, cv::Size aligned) {
