@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/config_error.hpp"
+#include "focus/simd_path.hpp"
 
 namespace focusdepth {
 namespace {
@@ -20,7 +21,7 @@ int mirror(int i, int n) {
 }
 
 template <class T>
-void split_row(const T* src, const std::vector<int>& map, int interior_begin, int interior_end, int base, float* even,
+FOCUSDEPTH_KERNEL_BODY void split_row(const T* src, const std::vector<int>& map, int interior_begin, int interior_end, int base, float* even,
                float* odd, int count) {
   for (int m = 0; m < interior_begin; ++m) {
     even[m] = static_cast<float>(src[map[2 * m]]);
@@ -40,7 +41,7 @@ void split_row(const T* src, const std::vector<int>& map, int interior_begin, in
 // Row pass for H = F/2 taps per polyphase branch: lo[t] = sum_m ce_lo[m]*even[t+m] + co_lo[m]*odd[t+m] (and hi),
 // the sums held in registers across the taps; the tap count is a template argument so the loop over t vectorises.
 template <int H>
-void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps, float* __restrict lo,
+FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps, float* __restrict lo,
                 float* __restrict hi, int n) {
   float cel[H], col[H], ceh[H], coh[H];  // local copies: provably unaliased by the stores
   for (int m = 0; m < H; ++m) {
@@ -62,7 +63,7 @@ void row_kernel(const float* __restrict even, const float* __restrict odd, const
 
 // Column pass for F taps: each output row is a weighted sum of F rows of the row pass, four bands at once.
 template <int F>
-void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo, const float* dec_hi,
+FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo, const float* dec_hi,
                    float* __restrict approx, float* __restrict horizontal, float* __restrict vertical,
                    float* __restrict diagonal, int n) {
   const float* l[F];
@@ -90,13 +91,54 @@ void column_kernel(const float* const* lo_rows, const float* const* hi_rows, con
   }
 }
 
+template <class T>
+void split_baseline(const T* src, const std::vector<int>& map, int begin, int end, int base, float* even, float* odd,
+                    int count) {
+  split_row(src, map, begin, end, base, even, odd, count);
+}
+template <class T>
+FOCUSDEPTH_TARGET_AVX2 void split_avx2(const T* src, const std::vector<int>& map, int begin, int end, int base,
+                                       float* even, float* odd, int count) {
+  split_row(src, map, begin, end, base, even, odd, count);
+}
+// One input row, converted to float and split into its polyphase parts, on the chosen path.
+template <class T>
+void split(bool avx2, const T* src, const std::vector<int>& map, int begin, int end, int base, float* even,
+           float* odd, int count) {
+  (avx2 ? split_avx2<T> : split_baseline<T>)(src, map, begin, end, base, even, odd, count);
+}
+
 using RowKernel = void (*)(const float*, const float*, const float*, float*, float*, int);
 using ColumnKernel = void (*)(const float* const*, const float* const*, const float*, const float*, float*, float*,
                               float*, float*, int);
-constexpr RowKernel kRowKernels[] = {row_kernel<1>, row_kernel<2>, row_kernel<3>,
-                                     row_kernel<4>, row_kernel<5>, row_kernel<6>};
-constexpr ColumnKernel kColumnKernels[] = {column_kernel<2>, column_kernel<4>,  column_kernel<6>,
-                                           column_kernel<8>, column_kernel<10>, column_kernel<12>};
+
+// Each kernel twice: for the build's baseline and for AVX2 (simd_path.hpp), the same body inlined into both.
+template <int H>
+void row_baseline(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
+  row_kernel<H>(e, o, taps, lo, hi, n);
+}
+template <int H>
+FOCUSDEPTH_TARGET_AVX2 void row_avx2(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
+  row_kernel<H>(e, o, taps, lo, hi, n);
+}
+template <int F>
+void column_baseline(const float* const* l, const float* const* h, const float* fl, const float* fh, float* a,
+                     float* ho, float* v, float* d, int n) {
+  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+}
+template <int F>
+FOCUSDEPTH_TARGET_AVX2 void column_avx2(const float* const* l, const float* const* h, const float* fl,
+                                        const float* fh, float* a, float* ho, float* v, float* d, int n) {
+  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+}
+
+constexpr RowKernel kRowKernels[2][6] = {
+    {row_baseline<1>, row_baseline<2>, row_baseline<3>, row_baseline<4>, row_baseline<5>, row_baseline<6>},
+    {row_avx2<1>, row_avx2<2>, row_avx2<3>, row_avx2<4>, row_avx2<5>, row_avx2<6>}};
+constexpr ColumnKernel kColumnKernels[2][6] = {
+    {column_baseline<2>, column_baseline<4>, column_baseline<6>, column_baseline<8>, column_baseline<10>,
+     column_baseline<12>},
+    {column_avx2<2>, column_avx2<4>, column_avx2<6>, column_avx2<8>, column_avx2<10>, column_avx2<12>}};
 
 void check_image(const cv::Mat& image) {
   if (image.empty()) throw InputError("dwt2: empty image");
@@ -156,8 +198,9 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
     taps[2 * h + m] = hi_[2 * (h - 1 - m) + 1];
     taps[3 * h + m] = hi_[2 * (h - 1 - m)];
   }
-  const RowKernel row_kernel = kRowKernels[h - 1];
-  const ColumnKernel column_kernel = kColumnKernels[h - 1];
+  const int path = active_simd_path() == SimdPath::avx2 ? 1 : 0;
+  const RowKernel row_kernel = kRowKernels[path][h - 1];
+  const ColumnKernel column_kernel = kColumnKernels[path][h - 1];
 
   // Rows: the column pass reads extended rows e = 0 .. 2*nr+F-3, i.e. input rows mirror(base_r + e).
   const int base_r = 2 * out_rows.start + 2 - F;
@@ -176,15 +219,15 @@ void Dwt2::compute(const cv::Mat& image, cv::Range out_rows, cv::Range out_cols,
   for (int r = rmin; r <= rmax; ++r) {
     switch (image.depth()) {
       case CV_8U:
-        split_row(image.ptr<std::uint8_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
-                  odd_.data(), np);
+        split(path == 1, image.ptr<std::uint8_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
+              odd_.data(), np);
         break;
       case CV_16U:
-        split_row(image.ptr<std::uint16_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
-                  odd_.data(), np);
+        split(path == 1, image.ptr<std::uint16_t>(r), col_map_, interior_begin, interior_end, base_c, even_.data(),
+              odd_.data(), np);
         break;
       default:
-        split_row(image.ptr<float>(r), col_map_, interior_begin, interior_end, base_c, even_.data(), odd_.data(), np);
+        split(path == 1, image.ptr<float>(r), col_map_, interior_begin, interior_end, base_c, even_.data(), odd_.data(), np);
         break;
     }
     row_kernel(even_.data(), odd_.data(), taps, row_lo_.ptr<float>(r - rmin), row_hi_.ptr<float>(r - rmin), nc);

@@ -9,6 +9,7 @@
 
 #include "config/config_error.hpp"
 #include "focus/dwt2.hpp"
+#include "vwc_reference.hpp"
 
 namespace focusdepth {
 namespace {
@@ -36,27 +37,16 @@ FocusMeasureParams vwc(int levels, int window, int stride, Wavelet w) {
 // summed squared deviations divided by the window's sample count. Bands: pywt's output cropped at the aligned offset.
 cv::Mat naive_vwc_level(const Dwt2Bands& full, Wavelet w, cv::Size aligned, int k) {
   const AlignedOffsets off = aligned_offsets(w);
-  auto crop = [&](int row_off, int col_off) { return cv::Rect(col_off, row_off, aligned.width, aligned.height); };
-  const cv::Mat bands[] = {full.horizontal(crop(off.high, off.low)), full.vertical(crop(off.low, off.high)),
-                           full.diagonal(crop(off.high, off.high))};
-  cv::Mat fm(aligned, CV_64F, cv::Scalar(0));
-  for (int a = 0; a < aligned.height; ++a)
-    for (int b = 0; b < aligned.width; ++b) {
-      const int r0 = std::max(0, a - (k - 1) / 2), r1 = std::min(aligned.height - 1, a + k / 2);
-      const int c0 = std::max(0, b - (k - 1) / 2), c1 = std::min(aligned.width - 1, b + k / 2);
-      const double n = double(r1 - r0 + 1) * (c1 - c0 + 1);
-      double total = 0;
-      for (const cv::Mat& band : bands) {
-        double mu = 0;
-        for (int r = r0; r <= r1; ++r)
-          for (int c = c0; c <= c1; ++c) mu += band.at<float>(r, c);
-        mu /= n;
-        for (int r = r0; r <= r1; ++r)
-          for (int c = c0; c <= c1; ++c) total += std::pow(band.at<float>(r, c) - mu, 2);
-      }
-      fm.at<double>(a, b) = total / n;
-    }
-  return fm;
+  auto crop = [&](const cv::Mat& band, int row_off, int col_off) {
+    cv::Mat d;
+    band(cv::Rect(col_off, row_off, aligned.width, aligned.height)).convertTo(d, CV_64F);
+    return d;
+  };
+  reference::Bands bands;
+  bands.horizontal = crop(full.horizontal, off.high, off.low);
+  bands.vertical = crop(full.vertical, off.low, off.high);
+  bands.diagonal = crop(full.diagonal, off.high, off.high);
+  return reference::reference_level(bands, k);
 }
 
 cv::Mat aligned_crop(const cv::Mat& m, Wavelet w, cv::Size aligned) {
@@ -107,23 +97,7 @@ TEST(Vwc, Level2AddsHalfWindowVarianceOfTheApproximation) {
     const cv::Mat approx1 = aligned_crop(full1.approx, w, a1);
     const cv::Size a2(aligned_length(a1.width), aligned_length(a1.height));
     const cv::Mat ref2 = naive_vwc_level(dwt2(approx1, w), w, a2, window / 4);
-    cv::Mat ref = ref1.clone();
-    auto tap = [](int i, int n, int& i0, int& i1, double& f) {
-      const double u = std::clamp((i - 0.5) / 2.0, 0.0, double(n - 1));
-      i0 = int(std::floor(u));
-      i1 = std::min(i0 + 1, n - 1);
-      f = u - i0;
-    };
-    for (int r = 0; r < a1.height; ++r)
-      for (int c = 0; c < a1.width; ++c) {
-        int r0, r1, c0, c1;
-        double fr, fc;
-        tap(r, a2.height, r0, r1, fr);
-        tap(c, a2.width, c0, c1, fc);
-        const double top = ref2.at<double>(r0, c0) * (1 - fc) + ref2.at<double>(r0, c1) * fc;
-        const double bottom = ref2.at<double>(r1, c0) * (1 - fc) + ref2.at<double>(r1, c1) * fc;
-        ref.at<double>(r, c) += weight * (top * (1 - fr) + bottom * fr);
-      }
+    const cv::Mat ref = ref1 + weight * reference::reference_resample(ref2, a1, 2.0, 0.5, 1);
     EXPECT_LT(max_rel_diff(fm, ref), 1e-5) << "weight " << weight;
   }
 }
