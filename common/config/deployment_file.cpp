@@ -8,7 +8,7 @@ namespace {
 YamlSection checked(YamlSection root) {
   const auto& known = deployment_sections();
   for (const auto& entry : root.node()) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = root.key_name(entry.first);
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

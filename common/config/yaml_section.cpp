@@ -83,7 +83,8 @@ T YamlSection::convert(const YAML::Node& n, const std::string& key, Range<T> ran
       // yaml-cpp accepts "1.5" as int by truncation in some versions; insist on an integer literal.
       const std::string s = n.Scalar();
       std::size_t pos = 0;
-      long long v = std::stoll(s, &pos, 0);
+      // Base 10 always: with base 0, `index: 010` read as 8 and `0x10` as 16.
+      long long v = std::stoll(s, &pos, 10);
       if (pos != s.size()) throw std::invalid_argument(s);
       if (v < static_cast<long long>(std::numeric_limits<T>::lowest()) ||
           v > static_cast<long long>(std::numeric_limits<T>::max()))
@@ -190,10 +191,19 @@ std::vector<YamlSection> YamlSection::sections(const std::string& key, bool requ
   return out;
 }
 
+std::string YamlSection::key_name(const YAML::Node& key) const {
+  // `? [a, b] : 1` or `{x: 1}: 2` is valid YAML, and as<std::string>() on it throws yaml-cpp's own exception.
+  if (!key.IsScalar()) {
+    throw ConfigError(where(file_, key) + ": " + (path_.empty() ? std::string("document") : path_) +
+                      ": a key must be a name, not a " + (key.IsMap() ? "mapping" : key.IsSequence() ? "list" : "null"));
+  }
+  return key.Scalar();
+}
+
 void YamlSection::finish() const {
   if (!node_.IsMap()) return;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string k = it->first.as<std::string>();
+    const std::string k = key_name(it->first);
     if (!used_.count(k)) {
       throw ConfigError(where(file_, it->first) + ": " + key_path(k) + ": unknown key");
     }

@@ -61,6 +61,8 @@ class YamlSection {
   const std::string& path() const { return path_; }
   const YAML::Node& node() const { return node_; }
   std::string key_path(const std::string& key) const;
+  // A key of this mapping as text; ConfigError naming the file and line when it is a mapping or list.
+  std::string key_name(const YAML::Node& key) const;
 
  private:
   YAML::Node child(const std::string& key) const;

@@ -46,6 +46,37 @@ TEST(YamlSection, WrongTypeAndRange) {
   EXPECT_NE(message_of([&] { s.require<int>("absent"); }).find("absent: required key is missing"), std::string::npos);
 }
 
+// Integers are decimal: a leading zero is not octal, and hexadecimal is refused, naming the key.
+TEST(YamlSection, IntegersAreBaseTen) {
+  auto s = YamlSection::from_string("a: 010\nb: 0x10\nc: -007\nd: [08, 0x1]\n", "f.yaml");
+  EXPECT_EQ(s.require<int>("a"), 10);
+  EXPECT_EQ(s.require<std::int64_t>("c"), -7);
+  EXPECT_NE(message_of([&] { s.require<int>("b"); }).find("f.yaml:2: b: expected an integer, got '0x10'"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { s.list<int>("d"); }).find("d.1: expected an integer, got '0x1'"), std::string::npos);
+}
+
+// A mapping or list where a scalar is expected, as a value or as a key, is a ConfigError naming file, line and key
+// (the tools' exit 2), never yaml-cpp's own exception (which was exit 1).
+TEST(YamlSection, NonScalarValuesAndKeysAreConfigErrors) {
+  auto s = YamlSection::from_string("n: {x: 1}\nt: [a, b]\nb: {}\nl: [[1], 2]\nm: [1]\n", "f.yaml");
+  EXPECT_NE(message_of([&] { s.require<double>("n"); }).find("f.yaml:1: n: expected a number"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.get<std::string>("t", ""); }).find("t: expected a string"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.get<bool>("b", false); }).find("b: expected a boolean"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.choice("t", {"a"}, "a"); }).find("t: expected a string"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.list<int>("l"); }).find("l.0: expected an integer"), std::string::npos);
+  EXPECT_NE(message_of([&] { s.section("m"); }).find("m: expected a mapping"), std::string::npos);
+  for (const char* doc : {"? [1, 2]\n: 3\n", "{x: 1}: 2\n", "sub:\n  ? {a: b}\n  : 1\n"}) {
+    auto d = YamlSection::from_string(doc, "k.yaml");
+    std::string m = message_of([&] {
+      d.section("sub").finish();
+      d.finish();
+    });
+    EXPECT_NE(m.find("k.yaml:"), std::string::npos) << doc;
+    EXPECT_NE(m.find("a key must be a name"), std::string::npos) << doc << ": " << m;
+  }
+}
+
 TEST(YamlSection, ChoiceListsAndSyntaxErrors) {
   auto s = YamlSection::from_string("m: vwc\nbad: foo\nl: [1, 2, 3]\n", "f.yaml");
   EXPECT_EQ(s.choice("m", {"vwc", "lapm"}, "lapm"), "vwc");
