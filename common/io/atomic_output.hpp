@@ -1,7 +1,9 @@
 #pragma once
 // Outputs that appear whole or not at all. A tool that fails halfway (a bad frame, a full disk) must not leave a
 // depth.tiff from this run beside a depth.png from the last one: every file is written under a staging name first and
-// renamed into place only when all of them succeeded. rename(2) within one file system is atomic.
+// renamed into place only when all of them succeeded. rename(2) within one file system is atomic; the files and
+// their folder are fsync'ed before and after it, so what was renamed is on disk. Staging names a killed run left
+// behind (its process gone) are removed by the next write beside them.
 #include <opencv2/core.hpp>
 
 #include <string>

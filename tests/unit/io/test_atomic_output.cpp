@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "config/config_error.hpp"
@@ -100,4 +103,38 @@ TEST(WriteFileAtomically, WritesWholeFileAndNoTemporary) {
   EXPECT_EQ(entries_in(d.path() / "sub"), 1u);
   EXPECT_THROW(write_image_atomically(d / "y.nosuchformat", cv::Mat(2, 2, CV_8U)), InputError);
   EXPECT_EQ(entries_in(d.path()), 1u);
+}
+
+namespace {
+// The pid of a process that has exited (and been reaped): no process has it, for the moment of the test.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+}  // namespace
+
+// A run killed before its commit leaves its staging folder (and a half-written temporary); the next run beside it
+// removes them. Those of a live process stay: it may still commit.
+TEST(AtomicOutputDir, AKilledRunsStagingIsRemovedByTheNextRun) {
+  TempDir d;
+  const std::string dead = std::to_string(dead_pid()), live = std::to_string(::getppid());
+  fs::create_directories(d.path() / (".out.partial-" + dead + "-0"));
+  focusdepth::testing::write_text((d.path() / (".out.partial-" + dead + "-0") / "frame_001.png").string(), "half");
+  fs::create_directories(d.path() / (".out.partial-" + live + "-3"));
+  focusdepth::testing::write_text(d / (".x.tmp-" + dead + "-1.yaml"), "a:");
+  fs::create_directories(d.path() / ".out.partial-notapid-0");  // not our name: left alone
+  {
+    AtomicOutputDir out(d / "out");
+    out.write_text("a.txt", "a");
+    out.commit();
+  }
+  EXPECT_FALSE(fs::exists(d.path() / (".out.partial-" + dead + "-0")));
+  EXPECT_TRUE(fs::exists(d.path() / (".out.partial-" + live + "-3")));
+  EXPECT_TRUE(fs::exists(d.path() / ".out.partial-notapid-0"));
+  write_file_atomically(d / "x.yaml", "a: 1\n");
+  EXPECT_FALSE(fs::exists(d / (".x.tmp-" + dead + "-1.yaml")));
+  EXPECT_TRUE(fs::exists(d / "out/a.txt"));
 }
