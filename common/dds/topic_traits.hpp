@@ -3,6 +3,7 @@
 // A message type without a specialisation here does not compile as a topic.
 #include <focusdepthPubSubTypes.h>
 
+#include "dds/checked_pub_sub_type.hpp"
 #include "dds/topics.hpp"
 
 namespace focusdepth {
@@ -10,11 +11,11 @@ namespace focusdepth {
 template <class Msg>
 struct TopicTraits;
 
-#define FOCUSDEPTH_TOPIC_TRAITS(TYPE, SPEC)                  \
-  template <>                                                \
-  struct TopicTraits<msg::TYPE> {                            \
-    using PubSubType = msg::TYPE##PubSubType;                \
-    static constexpr const TopicSpec& spec = topic::SPEC;    \
+#define FOCUSDEPTH_TOPIC_TRAITS(TYPE, SPEC)                        \
+  template <>                                                      \
+  struct TopicTraits<msg::TYPE> {                                  \
+    using PubSubType = CheckedPubSubType<msg::TYPE##PubSubType>;   \
+    static constexpr const TopicSpec& spec = topic::SPEC;          \
   }
 
 FOCUSDEPTH_TOPIC_TRAITS(LensCommand, kLensCommand);
