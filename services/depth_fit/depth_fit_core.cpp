@@ -1,16 +1,28 @@
 #include "depth_fit_core.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
+#include "acquisition_params.hpp"
 #include "config/config_error.hpp"
+#include "optics/focal_sweep_plan.hpp"
+#include "optics/two_lens_optics.hpp"
 
 namespace focusdepth {
 namespace {
 
-constexpr int kMaxPlanes = 256;        // SweepInfo's bound
 constexpr std::size_t kFinishedMemory = 64;
+constexpr double kMiB = 1024.0 * 1024.0;
 
 std::string sweep_name(std::uint32_t id) { return "sweep " + std::to_string(id); }
+
+std::string mib(std::size_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / kMiB);
+  return text;
+}
+
+std::size_t map_bytes(const cv::Mat& fm) { return fm.total() * fm.elemSize(); }
 
 }  // namespace
 
@@ -36,7 +48,37 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
   c.max_pending_measures = s.get<int>("max_pending_measures", c.max_pending_measures, {0, 100000});
   c.png_dir = s.get<std::string>("png_dir", c.png_dir);
   c.health_period_s = s.get<double>("health_period_s", c.health_period_s, {0.05, 60.0});
+  const double largest_mb = static_cast<double>(kLargestSweepBytes) / kMiB;
+  c.max_sweep_bytes = static_cast<std::size_t>(s.get<double>("max_sweep_mb", largest_mb, {1.0, 65536.0}) * kMiB);
+  c.max_held_bytes = static_cast<std::size_t>(s.get<double>("max_held_mb", 2 * largest_mb, {1.0, 65536.0}) * kMiB);
+  if (c.max_held_bytes < c.max_sweep_bytes) s.fail("max_held_mb", "must be at least max_sweep_mb");
+  c.max_planes = s.get<int>("max_planes", c.max_planes, {1, kMaxSweepPlanes});
   s.finish();
+  return c;
+}
+
+DepthFitConfig DepthFitConfig::from_deployment(YamlSection& deployment) {
+  YamlSection own = deployment.section("depth_fit", true);
+  const bool planes_given = own.has("max_planes");
+  YamlSection optics_section = deployment.section("optics");
+  const OpticsParams optics = OpticsParams::from_yaml(optics_section);
+  DepthFitConfig c = from_yaml(own, optics);
+  YamlSection acquisition_section = deployment.section("acquisition");
+  const AcquisitionParams acquisition = AcquisitionParams::from_yaml(acquisition_section);
+  if (!planes_given && acquisition.mode == AcquisitionMode::stepped) {
+    YamlSection sweep = deployment.section("sweep");
+    c.max_planes = std::min<int>(kMaxSweepPlanes,
+                                 static_cast<int>(FocalSweepPlan::from_yaml(sweep, TwoLensOptics(optics)).planes.size()));
+  }
+  const double resend_s = acquisition.worker_timeout_ms / 1000.0 + kResendMarginS;
+  if (c.sweep_timeout_s < resend_s) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "%.3g s is shorter than acquisition.worker_timeout_ms (%d ms) + %.1f s: the frames of a lost "
+                  "worker would be resent after their sweep was given up; give at least %.3g s",
+                  c.sweep_timeout_s, acquisition.worker_timeout_ms, kResendMarginS, resend_s);
+    own.fail("sweep_timeout_s", message);
+  }
   return c;
 }
 
@@ -65,8 +107,9 @@ void DepthFitCore::evict_if_full(std::vector<SweepResult>& out) {
 
 std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, Clock::time_point now) {
   const std::string where = sweep_name(info.sweep_id) + " SweepInfo";
-  if (info.plane_count < 1 || info.plane_count > kMaxPlanes) {
-    reject(where + ": plane_count " + std::to_string(info.plane_count) + " outside 1.." + std::to_string(kMaxPlanes));
+  if (info.plane_count < 1 || info.plane_count > config_.max_planes) {
+    reject(where + ": plane_count " + std::to_string(info.plane_count) + " outside 1.." +
+           std::to_string(config_.max_planes) + " (the deployment's plan; depth_fit.max_planes)");
   }
   if (!info.distance_m.empty() && static_cast<int>(info.distance_m.size()) != info.plane_count) {
     reject(where + ": " + std::to_string(info.distance_m.size()) + " distances for " +
@@ -91,6 +134,7 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
     if (it != sweeps_.end()) {
       counters_.measures_dropped += it->second.pending.size();
       pending_total_ -= it->second.pending.size();
+      held_total_ -= it->second.held_bytes;
       sweeps_.erase(it);
     }
     refused_.push_back(info.sweep_id);
@@ -111,6 +155,8 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   std::vector<PlaneMeasure> pending = std::move(s.pending);
   s.pending.clear();
   pending_total_ -= pending.size();
+  held_total_ -= s.held_bytes;  // the pending maps are counted again as the estimator takes them
+  s.held_bytes = 0;
   for (const PlaneMeasure& m : pending) {
     try {
       accept(s, m);
@@ -120,6 +166,17 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   }
   if (s.frames == info.plane_count) out.push_back(finish_sweep(info.sweep_id, "complete"));
   return out;
+}
+
+void DepthFitCore::check_budget(const Sweep& s, std::size_t bytes, const std::string& where) {
+  if (bytes <= s.held_bytes) return;  // holding no more than before passes whatever the budgets
+  const std::size_t total = held_total_ - s.held_bytes + bytes;
+  if (bytes > config_.max_sweep_bytes || total > config_.max_held_bytes) {
+    ++counters_.measures_over_budget;
+    reject(where + ": refused, the sweep would hold " + mib(bytes) + " of focus maps (depth_fit.max_sweep_mb " +
+           mib(config_.max_sweep_bytes) + "), all sweeps " + mib(total) + " (depth_fit.max_held_mb " +
+           mib(config_.max_held_bytes) + ")");
+  }
 }
 
 void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
@@ -141,6 +198,15 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
     reject(where + ": focus measure " + std::to_string(m.fm.cols) + "x" + std::to_string(m.fm.rows) +
            " differs from the sweep's " + std::to_string(s.fm_size.width) + "x" + std::to_string(s.fm_size.height));
   }
+  // What the estimator holds with this map: a model fit every map, the in-order folds those past a missing plane.
+  int folded = s.folded;
+  if (m.plane_index == folded + 1) {
+    ++folded;
+    while (folded < s.plan->plane_count && s.received[static_cast<std::size_t>(folded)]) ++folded;
+  }
+  const int held_maps = s.method == DepthMethod::model ? s.frames + 1 : s.frames + 1 - folded;
+  const std::size_t held = static_cast<std::size_t>(held_maps) * map_bytes(m.fm);
+  check_budget(s, held, where);
   try {
     s.acc->add(m.plane_index, m.fm);
   } catch (const InputError& e) {
@@ -148,6 +214,9 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   }
   s.received[static_cast<std::size_t>(m.plane_index - 1)] = true;
   ++s.frames;
+  s.folded = folded;
+  held_total_ = held_total_ - s.held_bytes + held;
+  s.held_bytes = held;
   ++counters_.measures;
   s.first_stamp = s.first_stamp == 0 ? m.frame_stamp_ns : std::min(s.first_stamp, m.frame_stamp_ns);
   s.last_stamp = std::max(s.last_stamp, m.frame_stamp_ns);
@@ -174,10 +243,13 @@ std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::
     if (static_cast<int>(pending_total_) >= config_.max_pending_measures) {
       reject(where + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
     }
+    check_budget(s, s.held_bytes + map_bytes(m.fm), where);
     PlaneMeasure held = m;
     held.fm = m.fm.clone();  // the caller's map may be a view into a sample it reuses
     s.pending.push_back(std::move(held));
     ++pending_total_;
+    s.held_bytes += map_bytes(m.fm);
+    held_total_ += map_bytes(m.fm);
     return out;
   }
   accept(s, m);
@@ -241,6 +313,7 @@ SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reas
   } else {
     ++counters_.sweeps_incomplete;
   }
+  held_total_ -= s.held_bytes;
   sweeps_.erase(it);
   finished_.push_back(id);
   if (finished_.size() > kFinishedMemory) finished_.erase(finished_.begin());

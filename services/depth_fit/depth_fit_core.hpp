@@ -23,6 +23,11 @@
 
 namespace focusdepth {
 
+// The largest sweep SweepInfo and FocusMeasure can describe: 256 planes of 307200 float values (640×480 at stride
+// 1), 300 MiB of maps if an estimator holds them all.
+inline constexpr int kMaxSweepPlanes = 256;
+inline constexpr std::size_t kLargestSweepBytes = std::size_t{kMaxSweepPlanes} * 307200 * sizeof(float);
+
 struct DepthFitConfig {
   // The estimator: empty = auto, choose_depth_method per sweep (model below 60 planes when the SweepInfo has
   // distances, else heisenberg). An explicit model or gauss on a sweep it cannot run on (no distances, too few
@@ -38,12 +43,28 @@ struct DepthFitConfig {
   double sweep_timeout_s = 2.0;             // from the sweep's first sign of life to giving up on missing planes
   int max_sweeps_in_flight = 4;             // more → the oldest is finished incomplete
   int max_pending_measures = 256;           // measures held while their SweepInfo has not arrived
+  // Memory budgets for the focus maps held: those an estimator keeps until its sweep finishes (a model fit keeps
+  // every map; Heisenberg and gauss fold maps in plane order and hold those after a missing plane) and the measures
+  // waiting for their SweepInfo. Per sweep (`max_sweep_mb`) and over all sweeps (`max_held_mb`); defaults: the
+  // largest legal sweep, and two of them. A measure that would pass either is refused (measures_over_budget); its
+  // sweep goes on and finishes with what it has. Without them 16 sweeps × 255 planes with plane 1 withheld held 4.9 GB.
+  std::size_t max_sweep_bytes = kLargestSweepBytes;
+  std::size_t max_held_bytes = 2 * kLargestSweepBytes;
+  // A SweepInfo with more planes is refused: the deployment's plan (from_deployment: its sweep's plane count in
+  // stepped mode, 256 in continuous mode), or `max_planes`.
+  int max_planes = kMaxSweepPlanes;
   std::string png_dir;                      // colour depth maps written here when not empty
   double health_period_s = 1.0;
   // The `depth_fit:` section (method auto|heisenberg|model|gauss, threshold, ..., an optional `model:` block as
   // FocusCurveFitOptions::from_yaml reads it); calls finish(). optics: the deployment's `optics:` block, as the
   // acquisition that computed the sweeps' distances read it.
   static DepthFitConfig from_yaml(YamlSection& section, std::optional<OpticsParams> optics = std::nullopt);
+  // The service's configuration from its deployment: the `depth_fit:` section, the `optics:` acquisition computes
+  // distances with, max_planes from the `sweep:` plan (unless the section gives it), and a check that
+  // sweep_timeout_s leaves time for a lost worker's frames to be resent (acquisition.worker_timeout_ms +
+  // kResendMarginS), else resent frames arrive after their sweep was given up: ConfigError naming both keys.
+  static constexpr double kResendMarginS = 1.0;
+  static DepthFitConfig from_deployment(YamlSection& deployment);
 };
 
 // What depth_fit needs of a SweepInfo.
@@ -84,6 +105,7 @@ struct DepthFitCounters {
   std::uint64_t sweeps_refused = 0;   // SweepInfo the configured method cannot run on (also counted in errors)
   std::uint64_t measures_dropped = 0; // measures of refused sweeps
   std::uint64_t finish_errors = 0;    // sweeps whose estimator could not finish (SweepResult::error)
+  std::uint64_t measures_over_budget = 0;  // refused: their maps would pass max_sweep_bytes or max_held_bytes
   std::uint64_t sweeps_by_method[3] = {0, 0, 0};  // finished with a map, by DepthMethod
 };
 
@@ -110,6 +132,7 @@ class DepthFitCore {
   std::vector<SweepResult> flush();
 
   std::size_t sweeps_in_flight() const { return sweeps_.size(); }
+  std::size_t held_bytes() const { return held_total_; }  // the maps held now, as the budgets count them
   const DepthFitCounters& counters() const { return counters_; }
   const DepthFitConfig& config() const { return config_; }
 
@@ -124,10 +147,14 @@ class DepthFitCore {
     Clock::time_point deadline;
     std::uint64_t first_stamp = 0, last_stamp = 0;
     int frames = 0;
+    int folded = 0;                 // planes 1..folded all received: what an in-order estimator no longer holds
+    std::size_t held_bytes = 0;     // maps the estimator holds plus the pending ones (the budgets' count)
   };
 
   [[noreturn]] void reject(const std::string& message);
   void accept(Sweep& s, const PlaneMeasure& m);
+  // Throws (counted) when holding `bytes` for sweep `s` instead of what it holds now would pass a budget.
+  void check_budget(const Sweep& s, std::size_t bytes, const std::string& where);
   SweepResult finish_sweep(std::uint32_t id, const std::string& reason);
   void evict_if_full(std::vector<SweepResult>& out);
   bool recently_finished(std::uint32_t id) const;
@@ -138,6 +165,7 @@ class DepthFitCore {
   std::vector<std::uint32_t> finished_;               // ring of recent ids, to reject late measures
   std::vector<std::uint32_t> refused_;                // ring of refused sweeps' ids, whose measures are dropped
   std::size_t pending_total_ = 0;
+  std::size_t held_total_ = 0;                        // Σ Sweep::held_bytes
   DepthFitCounters counters_;
 };
 

@@ -8,6 +8,7 @@
 
 #include "config/config_error.hpp"
 #include "dds/stamp.hpp"
+#include "depth_fit_inputs.hpp"
 #include "io/atomic_output.hpp"
 #include "io/depth_colormap.hpp"
 
@@ -64,28 +65,17 @@ void DepthFitNode::post(InboxItem item) {
 
 void DepthFitNode::on_sweep_info(const msg::SweepInfo& info) {
   health_.count_received();
-  post(SweepPlanInfo{info.sweep_id(), static_cast<int>(info.plane_count()), info.distance_m()});
+  post(sweep_plan_from_sample(info));
 }
 
 void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
   health_.count_received();
-  if (static_cast<std::uint64_t>(m.width()) * m.height() != m.values().size() || m.values().empty()) {
-    const std::string error = "sweep " + std::to_string(m.sweep_id()) + " plane " + std::to_string(m.plane_index()) +
-                              ": FocusMeasure of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
-                              " carries " + std::to_string(m.values().size()) + " values";
-    health_.error(error);
-    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", error.c_str());
-    return;
+  try {
+    post(plane_measure_from_sample(m));
+  } catch (const InputError& e) {
+    health_.error(e.what());
+    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", e.what());
   }
-  PlaneMeasure pm;
-  pm.sweep_id = m.sweep_id();
-  pm.plane_index = static_cast<int>(m.plane_index());
-  // A copy: the reader reuses the sample's buffer once this callback returns.
-  pm.fm = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
-                  const_cast<float*>(m.values().data()))
-              .clone();
-  pm.frame_stamp_ns = m.frame_stamp_ns();
-  post(std::move(pm));
 }
 
 void DepthFitNode::fold() {
@@ -128,6 +118,8 @@ void DepthFitNode::update_counters() {
   health_.set_counter("sweeps_refused", c.sweeps_refused);
   health_.set_counter("measures_dropped", c.measures_dropped);
   health_.set_counter("finish_errors", c.finish_errors);
+  health_.set_counter("measures_over_budget", c.measures_over_budget);
+  health_.set_counter("held_bytes", core_.held_bytes());
 }
 
 void DepthFitNode::publish(std::vector<SweepResult> results) {

@@ -9,10 +9,9 @@
 int main(int argc, char** argv) {
   using namespace focusdepth;
   return run_service("depth_fit", argc, argv, {{"--png-dir", "DIR"}}, [](ServiceContext& ctx) {
-    YamlSection own_section = ctx.deployment.section("depth_fit", true);
-    // The optics acquisition computed the sweeps' focus distances with (defaults when the block is absent, as there).
-    YamlSection optics_section = ctx.deployment.section("optics");
-    DepthFitConfig config = DepthFitConfig::from_yaml(own_section, OpticsParams::from_yaml(optics_section));
+    // With the optics acquisition computed the sweeps' focus distances with (defaults when the block is absent, as
+    // there), and the plan's plane count.
+    DepthFitConfig config = DepthFitConfig::from_deployment(ctx.deployment);
     if (ctx.options.count("--png-dir")) config.png_dir = ctx.options.at("--png-dir");  // e.g. the demo's out/
     DepthFitNode node(ctx.dds, config);
     std::fprintf(stderr, "depth_fit: ready (method %s)\n",
