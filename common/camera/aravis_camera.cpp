@@ -9,6 +9,7 @@
 
 #include "camera/frame_decoder.hpp"
 #include "camera/frame_sequence_monitor.hpp"
+#include "config/config_error.hpp"
 
 namespace focusdepth {
 namespace {
@@ -237,7 +238,16 @@ struct AravisCamera::Impl {
     f.system_timestamp_ns = arv_buffer_get_system_timestamp(buffer);
     std::size_t size = 0;
     const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_data(buffer, &size));
-    const std::size_t expected = frame_size_bytes(f.encoding, f.width, f.height);
+    std::size_t expected = 0;
+    try {
+      expected = frame_size_bytes(f.encoding, f.width, f.height);
+    } catch (const InputError&) {
+      // A zero or absurd width/height in the buffer's header: not an image. The buffer goes back to the stream's
+      // pool either way (before, this leaked it, and each such buffer shrank the pool for good).
+      ++counted.incomplete;
+      arv_stream_push_buffer(stream, buffer);
+      return frame;
+    }
     // Aravis' in-process fake reports a data size of 0: the image is there, sized by width × height.
     if (size == 0 && expected <= payload) size = expected;
     if (data == nullptr || size < expected) {

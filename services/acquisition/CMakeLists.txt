@@ -3,5 +3,8 @@
 fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp continuous_link.cpp
            DEPS focusdepth_optics focusdepth_config focusdepth_lens)
 target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The received LensState → the cores' types (the node and tests/fuzz use it).
+fd_library(acquisition_inputs SOURCES acquisition_inputs.cpp DEPS focusdepth_acquisition focusdepth_idl)
 fd_executable(acquisition SOURCES main.cpp acquisition_config.cpp acquisition_node.cpp acquisition_continuous.cpp
-              DEPS focusdepth_acquisition focusdepth_camera focusdepth_camera_msg focusdepth_dds)
+              DEPS focusdepth_acquisition focusdepth_acquisition_inputs focusdepth_camera focusdepth_camera_msg
+                   focusdepth_dds)

@@ -299,11 +299,26 @@ AcquisitionCore::Actions AcquisitionCore::on_camera_health(bool camera_ok, const
   return out;
 }
 
+AcquisitionCore::Actions AcquisitionCore::on_frame_refused(std::uint32_t sweep_id, int plane_index,
+                                                           Clock::time_point now) {
+  auto it = ledger_.find({sweep_id, plane_index});
+  if (it == ledger_.end() || !it->second) return {};
+  it->second.reset();
+  ++counters_.frames_refused;
+  ++counters_.frames_waiting;
+  if (!resend_at_) resend_at_ = now + kResendDelay;
+  return {};
+}
+
 AcquisitionCore::Actions AcquisitionCore::tick(Clock::time_point now) {
   Actions out;
   if (stopping_) return out;  // stopped: nothing more is sent (a finished run still resends a lost worker's frames)
   for (std::uint32_t id : workers_.expire(now, ms(params_.worker_timeout_ms))) {
     lose_worker(id, "silent for over " + std::to_string(params_.worker_timeout_ms) + " ms", out);
+  }
+  if (resend_at_ && now >= *resend_at_ && workers_.size() > 0) {
+    resend_at_.reset();
+    deliver_waiting(out);
   }
   switch (phase_) {
     case Phase::waiting_lens:
@@ -363,6 +378,7 @@ std::optional<AcquisitionCore::Clock::time_point> AcquisitionCore::next_deadline
   if (phase_ == Phase::waiting_lens) earliest(lens_deadline_);
   if (phase_ == Phase::between_sweeps) earliest(next_sweep_at_);
   if (auto oldest = workers_.oldest_report()) earliest(*oldest + ms(params_.worker_timeout_ms));
+  if (resend_at_ && workers_.size() > 0) earliest(*resend_at_);
   return t;
 }
 

@@ -85,6 +85,7 @@ struct AcquisitionCounters {
   std::uint64_t lens_commands = 0, lens_timeouts = 0, lens_errors = 0, stale_lens_states = 0;
   std::uint64_t frames_grabbed = 0, grab_timeouts = 0, camera_dropped = 0;
   std::uint64_t frames_published = 0, frames_resent = 0, frames_lost = 0, frames_waiting = 0;
+  std::uint64_t frames_refused = 0;  // publishes DDS did not take (each sent again)
   std::uint64_t workers_joined = 0, workers_lost = 0;
   std::uint64_t lens_pauses = 0;  // times sweeps were paused because lens_control lost the lens
   std::uint64_t camera_pauses = 0;  // times sweeps were paused because the camera vanished
@@ -114,7 +115,12 @@ class AcquisitionCore {
   // The camera vanished (camera_ok false: the sweep in progress is aborted, none starts) or is open again (sweeps
   // resume); repeats change nothing. Instead of on_grab when a grab found the camera gone.
   Actions on_camera_health(bool camera_ok, const std::string& why, Clock::time_point now);
-  Actions tick(Clock::time_point now);  // timeouts: lens, workers' silence, the next sweep's start
+  // DDS did not take a frame a publish_frame action sent (the writer refused it: history full, a blocked write):
+  // the frame is not with its worker, so it is marked waiting and sent again, to the least-loaded worker, by the
+  // tick kResendDelay later (not at once: a refusal is the writer being full). Unknown or waiting frames: nothing.
+  static constexpr std::chrono::milliseconds kResendDelay{20};
+  Actions on_frame_refused(std::uint32_t sweep_id, int plane_index, Clock::time_point now);
+  Actions tick(Clock::time_point now);  // timeouts: lens, workers' silence, the next sweep's start, resends
   Actions stop(Clock::time_point now);  // aborts a sweep in progress; no further sweeps
 
   // When tick must be called next at the latest (nullopt: only events can change anything).
@@ -164,6 +170,7 @@ class AcquisitionCore {
   int lens_attempts_ = 0, grab_attempts_ = 0, frames_this_sweep_ = 0;
   Clock::time_point lens_deadline_{}, sweep_started_{}, next_sweep_at_{};
   Clock::time_point lens_commanded_at_{}, triggered_at_{};
+  std::optional<Clock::time_point> resend_at_;  // frames DDS refused are sent again from then
   double lens_s_ = 0, camera_s_ = 0;
   std::map<FrameKey, std::optional<std::uint32_t>> ledger_;  // frames of the retained sweeps → their worker
   std::deque<std::uint32_t> retained_;                        // sweep ids whose frames are kept, oldest first

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "acquisition_inputs.hpp"
 #include "camera/focal_frame_codec.hpp"
 #include "dds/stamp.hpp"
 
@@ -16,11 +17,6 @@ msg::SweepPlanKind plan_kind(const std::string& name) {
   if (name == "uniform_diopters") return msg::PLAN_UNIFORM_DIOPTERS;
   if (name == "depth_of_field") return msg::PLAN_DEPTH_OF_FIELD;
   return msg::PLAN_EXPLICIT;
-}
-
-LensReply to_reply(const msg::LensState& s) {
-  return {s.sweep_id(), s.plane_index(), s.status() == msg::LENS_OK, s.settled(), s.applied_power_dpt(),
-          std::string(s.message().c_str())};
 }
 
 }  // namespace
@@ -54,10 +50,9 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
           // LensState is transient local: an earlier run's answers (its request numbers, its waveforms) arrive
           // on discovery and must not pass for this run's.
           if (s.stamp_ns() < created_ns) return;
-          push(TriangleState{s.sweep_id(), s.status() == msg::LENS_OK, s.drive() == msg::LENS_DRIVE_TRIANGLE,
-                             s.message().c_str(), s.wave_origin_ns(), s.low_dpt(), s.high_dpt(), s.period_s()});
+          push(triangle_state_from_sample(s));
         } else {
-          push(to_reply(s));
+          push(lens_reply_from_sample(s));
         }
       },
       std::move(lens_options));
@@ -280,7 +275,8 @@ void AcquisitionNode::publish_frame(const AcquisitionAction& a) {
     health_.count_published();
   } else {
     error("sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index) +
-          ": FocalFrame refused by DDS");
+          ": FocalFrame refused by DDS; sent again");
+    perform(core_.on_frame_refused(a.sweep_id, a.plane_index, Clock::now()));
   }
 }
 

@@ -1,10 +1,27 @@
 #include "continuous_link.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
 namespace focusdepth {
+namespace {
+
+// What TriangleSweep would refuse, as a message; nullopt for a waveform it takes.
+std::optional<std::string> triangle_problem(double low_dpt, double high_dpt, double period_s) {
+  std::ostringstream why;
+  if (!(std::isfinite(low_dpt) && std::isfinite(high_dpt) && low_dpt < high_dpt)) {
+    why << "low_dpt " << low_dpt << " must be below high_dpt " << high_dpt << ", both finite";
+  } else if (!(std::isfinite(period_s) && period_s > 0.0)) {
+    why << "period_s " << period_s << " must be finite and positive";
+  } else {
+    return std::nullopt;
+  }
+  return why.str();
+}
+
+}  // namespace
 
 ContinuousLink::ContinuousLink(int lens_timeout_ms, int lens_retries)
     : timeout_ms_(lens_timeout_ms), retries_(lens_retries) {
@@ -67,7 +84,15 @@ void ContinuousLink::settle_phase(Clock::time_point now, Actions& out) {
 ContinuousLink::Actions ContinuousLink::on_lens_state(const TriangleState& s, Clock::time_point now) {
   Actions out;
   if (!started_) return out;
-  const bool running = s.status_ok && s.triangle && s.period_s > 0;
+  // A LensState that says the triangle runs but gives a waveform no lens can run (low >= high, a non-finite or
+  // non-positive period) is a refusal, not a wave to sweep by: it comes from a broken or foreign lens_control.
+  std::optional<std::string> malformed;
+  if (s.status_ok && s.triangle) {
+    malformed = triangle_problem(s.low_dpt, s.high_dpt, s.period_s);
+    if (malformed) ++counters_.malformed_lens_states;
+  }
+  const bool running = s.status_ok && s.triangle && !malformed;
+  const std::string message = malformed ? "malformed triangle in LensState: " + *malformed : s.message;
   if (s.request == request_ && s.request != 0 && phase_ != Phase::sweeping && !wave_) {
     // The answer to the request outstanding (perhaps arriving while the camera is away: the wave is kept); one
     // arriving while the lens is away was overtaken by the loss.
@@ -78,9 +103,9 @@ ContinuousLink::Actions ContinuousLink::on_lens_state(const TriangleState& s, Cl
       attempts_ = 0;
       if (phase_ == Phase::requesting) settle_phase(now, out);
     } else if (!ever_confirmed_ && counters_.lens_pauses == 0) {
-      out.push_back({ContinuousAction::Kind::fail, "lens: triangle refused: " + s.message});
+      out.push_back({ContinuousAction::Kind::fail, "lens: triangle refused: " + message});
     } else {
-      out.push_back({ContinuousAction::Kind::error, "lens: triangle refused (asking again): " + s.message});
+      out.push_back({ContinuousAction::Kind::error, "lens: triangle refused (asking again): " + message});
     }
     return out;
   }
@@ -88,7 +113,7 @@ ContinuousLink::Actions ContinuousLink::on_lens_state(const TriangleState& s, Cl
   // The confirmed triangle runs no more (lens_control reconnected, or the lens failed a command): ask again.
   ++counters_.triangle_ended;
   wave_.reset();
-  const std::string why = "the triangle ended (" + (s.message.empty() ? std::string("drive no longer triangle") : s.message) + ")";
+  const std::string why = "the triangle ended (" + (message.empty() ? std::string("drive no longer triangle") : message) + ")";
   if (phase_ == Phase::sweeping) {
     leave_sweeping(why, out);
     if (!paused_) {

@@ -44,6 +44,7 @@ struct ContinuousAction {
 
 struct ContinuousCounters {
   std::uint64_t triangle_requests = 0, lens_pauses = 0, camera_pauses = 0, triangle_ended = 0, ramps_aborted = 0;
+  std::uint64_t malformed_lens_states = 0;  // said the triangle runs, with a waveform no lens runs (a refusal)
 };
 
 class ContinuousLink {

@@ -266,6 +266,36 @@ TEST(AcquisitionCore, FramesOfAVanishedWorkerAreResentToAnother) {
   EXPECT_EQ(find(take_plane(core, t0 + milliseconds(10), 102), Kind::publish_frame)->worker_id, 2u);
 }
 
+// A frame DDS did not take is not with its worker: it waits and the tick kResendDelay later sends it again, so it is
+// neither lost nor counted as delivered. A refusal of an unknown frame changes nothing.
+TEST(AcquisitionCore, AFrameDdsRefusedIsSentAgain) {
+  AcquisitionCore core(params(), three_planes());
+  const auto t0 = Clock::time_point{};
+  core.on_worker_status({1, 0, 0, 0}, t0);
+  core.on_worker_status({2, 0, 0, 0}, t0);
+  core.start(t0);
+  ASSERT_EQ(find(take_plane(core, t0, 100), Kind::publish_frame)->worker_id, 1u);
+  EXPECT_TRUE(core.on_frame_refused(10, 1, t0).empty());
+  EXPECT_EQ(core.frame_worker(10, 1), std::nullopt);
+  EXPECT_EQ(core.counters().frames_refused, 1u);
+  EXPECT_EQ(core.counters().frames_waiting, 1u);
+  ASSERT_TRUE(core.next_deadline().has_value());
+  EXPECT_LE(*core.next_deadline(), t0 + AcquisitionCore::kResendDelay);
+  EXPECT_TRUE(all(core.tick(t0 + milliseconds(1)), Kind::publish_frame).empty());  // not at once
+  const Actions a = core.tick(t0 + AcquisitionCore::kResendDelay);
+  const auto resent = all(a, Kind::publish_frame);
+  ASSERT_EQ(resent.size(), 1u);
+  EXPECT_EQ(resent[0]->plane_index, 1);
+  EXPECT_TRUE(resent[0]->resend);
+  EXPECT_EQ(resent[0]->worker_id, 2u);  // worker 1 still counts the refused frame as sent: 2 has less load
+  EXPECT_EQ(core.frame_worker(10, 1), 2u);
+  EXPECT_EQ(core.counters().frames_waiting, 0u);
+  EXPECT_EQ(core.counters().frames_resent, 1u);
+  EXPECT_TRUE(core.on_frame_refused(10, 3, t0).empty());   // never grabbed
+  EXPECT_TRUE(core.on_frame_refused(99, 1, t0).empty());   // not a sweep of this run
+  EXPECT_EQ(core.counters().frames_refused, 1u);
+}
+
 TEST(AcquisitionCore, SilentWorkerIsDroppedByTheClockAndItsFramesWaitForANewOne) {
   AcquisitionCore core(params(), three_planes());
   const auto t0 = Clock::time_point{};

@@ -4,6 +4,8 @@
 // reconnected) while sweeping is asked for again.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "continuous_link.hpp"
 #include "core_actions.hpp"
 
@@ -39,6 +41,35 @@ TEST(ContinuousLink, ConfirmedTriangleStartsRampsOnItsWaveform) {
   EXPECT_DOUBLE_EQ(s.link.wave()->period_s(), 1.0);
   EXPECT_TRUE(s.link.on_lens_state(running(1, 5'000'000'000), s.t).empty());  // a repeat changes nothing
   EXPECT_TRUE(s.link.tick(s.t + milliseconds(500)).empty());
+}
+
+// A LensState saying the triangle runs with a waveform no lens can run (found by tests/fuzz: TriangleSweep threw
+// and acquisition exited 1) is a refusal: at the start the run fails with the reason, while sweeping it ends the
+// triangle and a new one is asked for. Nothing throws.
+TEST(ContinuousLink, MalformedTriangleIsARefusalNotAWave) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const TriangleState& bad : {TriangleState{1, true, true, "", 0, 2.0, 2.0, 1.0},
+                                  TriangleState{1, true, true, "", 0, 3.0, 1.0, 1.0},
+                                  TriangleState{1, true, true, "", 0, 1.0, 3.0, inf},
+                                  TriangleState{1, true, true, "", 0, 1.0, 3.0, 0.0},
+                                  TriangleState{1, true, true, "", 0, 1.0, 3.0, -1.0},
+                                  TriangleState{1, true, true, "", 0, -inf, 3.0, 1.0}}) {
+    ContinuousLink link(100, 1);
+    const Clock::time_point t = Clock::time_point{} + milliseconds(1000);
+    link.start(t);
+    ContinuousLink::Actions a;
+    EXPECT_NO_THROW(a = link.on_lens_state(bad, t));
+    ASSERT_NE(find(a, Kind::fail), nullptr);
+    EXPECT_NE(find(a, Kind::fail)->message.find("malformed triangle in LensState"), std::string::npos);
+    EXPECT_FALSE(link.wave().has_value());
+    EXPECT_EQ(link.counters().malformed_lens_states, 1u);
+  }
+  Started s;
+  const auto a = s.link.on_lens_state(TriangleState{0, true, true, "", 0, 5.0, 4.0, 1.0}, s.t);
+  ASSERT_NE(find(a, Kind::abort_ramp), nullptr);
+  EXPECT_NE(find(a, Kind::abort_ramp)->message.find("low_dpt 5 must be below high_dpt 4"), std::string::npos);
+  EXPECT_NE(find(a, Kind::request_triangle), nullptr);
+  EXPECT_FALSE(s.link.wave().has_value());
 }
 
 TEST(ContinuousLink, LostLensAbortsTheRampPausesAndAsksForANewTriangleWhenBack) {
