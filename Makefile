@@ -1,9 +1,10 @@
 # Thin wrapper: every target installs what is missing (deploy/install-deps.sh), then uses the CMake presets.
 PRESET ?= release
+FUZZ_S ?= 60
 JOBS   ?= $(shell nproc)
 BUILD  := build/$(PRESET)
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench fuzz clean
 
 all: build
 
@@ -24,6 +25,12 @@ demo: build
 
 bench: build
 	@bash tests/bench/run.sh $(BUILD)
+
+# Every libFuzzer target (tests/fuzz) for FUZZ_S seconds on a copy of its seed corpus; fails on any crash.
+fuzz: deps
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS)
+	@bash tests/fuzz/run.sh build/fuzz $(FUZZ_S)
 
 clean:
 	rm -rf build out

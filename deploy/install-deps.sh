@@ -10,6 +10,7 @@ packages=(
   libusb-1.0-0-dev umockdev libumockdev-dev
   libeigen3-dev libceres-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   python3-numpy python3-opencv python3-pywt python3-yaml
   iproute2 util-linux procps
 )
