@@ -5,7 +5,7 @@
 # `focusdepth depth` (the 2 m object near 2 m); replaying the recording through 2 focus_measure workers + depth_fit
 # gives 3 complete maps, and --original-rate takes as long as the recording did. A second recording stopped by
 # SIGTERM leaves only whole sweep directories. Bad input: an unwritable -o, a directory with sweeps in it already,
-# --original-rate of a sweep without stamps.
+# --original-rate of a sweep without stamps, sweeps larger than record's --max-sweep-mb.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
@@ -114,10 +114,21 @@ CONFIG=$FD_SOURCE/deploy/config/local.yaml
 fd_start fm0 "$FM" --config "$CONFIG" --worker-id 0
 fd_start fm1 "$FM" --config "$CONFIG" --worker-id 1
 fd_start depth_fit "$DF" --config "$CONFIG"
+# A recorder with a per-sweep budget of 1 MiB listens too: the 10 frames of 300 KiB do not fit, so the frames past
+# the budget are refused (counted) and no sweep is written, instead of held whatever they cost.
+fd_start record3 "$CLI" record -o "$FD_TMP/rec3" --config "$CONFIG" --max-sweep-mb 1 --sweep-timeout 1
+fd_wait_line "$FD_TMP/record3.out" '^record: listening on ' 20 >/dev/null || fd_fail "record3 did not start"
 "$CLI" replay "$FD_TMP"/rec/sweep_*/sweep.yaml --workers 2 --require-complete --wait 10 \
   >"$FD_TMP/replay.out" 2>"$FD_TMP/replay.err" || { cat "$FD_TMP/replay.out" "$FD_TMP/replay.err" >&2; fd_fail "replay"; }
 cat "$FD_TMP/replay.out" >&2
 grep -q "depth maps 3 complete, 0 incomplete, 0 missing; frames lost 0" "$FD_TMP/replay.out" || fd_fail "maps lost"
+sleep 1.5  # record3 gives the incomplete sweeps up after its --sweep-timeout
+fd_stop record3 || fd_fail "record3 did not exit 0 on SIGTERM"
+cat "$FD_TMP/record3.out" >&2
+grep -Eq '^record: 0 sweeps recorded .* ([1-9][0-9]*) refused \(outside the sweep or over --max-sweep-mb\)' \
+  "$FD_TMP/record3.out" || fd_fail "record --max-sweep-mb 1: $(tail -n 1 "$FD_TMP/record3.out")"
+grep -q 'skipped, incomplete: 3/10 frames' "$FD_TMP/record3.out" || fd_fail "record3: no sweep cut at 3 frames"
+[[ ! -e $FD_TMP/rec3 ]] || [[ -z $(ls "$FD_TMP/rec3") ]] || fd_fail "record3 wrote $(ls "$FD_TMP/rec3")"
 "$CLI" replay "$FD_TMP"/rec/sweep_*/sweep.yaml --workers 2 --original-rate --require-complete --wait 10 \
   --first-sweep-id 101 >"$FD_TMP/replay_orig.out" 2>"$FD_TMP/replay_orig.err" ||
   { cat "$FD_TMP/replay_orig.out" "$FD_TMP/replay_orig.err" >&2; fd_fail "replay --original-rate"; }

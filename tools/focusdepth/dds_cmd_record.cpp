@@ -57,14 +57,20 @@ const char* const kUsage =
     "  --sweeps N          stop after N sweeps recorded (default: until --timeout or Ctrl-C)\n"
     "  --timeout S         stop after S seconds (default 0: none); with --sweeps, fewer than N by then is an error\n"
     "  --sweep-timeout S   an incomplete sweep with no news this long is skipped (default 3)\n"
+    "  --max-sweep-mb M    frames held for one sweep, at most (default 320: 256 planes of the largest FocalFrame);\n"
+    "                      all sweeps being collected hold at most twice that. A frame beyond, or of a plane\n"
+    "                      outside 1..256 or its SweepInfo's plane_count, is refused (counted in the summary)\n"
     "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n";
 
 constexpr std::size_t kMaxSweepsInFlight = 8;  // a memory guard: ~2.5 MB a sweep of 8 VGA frames
+constexpr std::uint32_t kMaxPlanes = 256;       // SweepInfo's bound
+constexpr double kDefaultMaxSweepMb = 320.0;     // 256 planes × 1310720 bytes (the FocalFrame pixel bound)
 
 // A sweep being collected from the two topics; frames may arrive before their SweepInfo.
 struct PendingSweep {
   std::optional<msg::SweepInfo> info;
   std::map<std::uint32_t, msg::FocalFrame> frames;  // by plane index; a resent frame is kept once
+  std::size_t bytes = 0;                            // Σ frames' pixel bytes
   Clock::time_point last_news = Clock::now();
 };
 
@@ -80,6 +86,9 @@ struct FinishedSweep {
 // main thread (take_finished), hence the lock; the listeners only copy the sample in.
 class SweepCollector {
  public:
+  // Memory bounds: a sweep holds at most max_sweep_bytes of frames, all sweeps twice that.
+  explicit SweepCollector(std::size_t max_sweep_bytes) : max_sweep_bytes_(max_sweep_bytes) {}
+
   void on_info(const msg::SweepInfo& info) {
     std::lock_guard lock(mutex_);
     const auto done = finished_.find(info.sweep_id());
@@ -89,6 +98,16 @@ class SweepCollector {
     }
     PendingSweep& s = pending_[info.sweep_id()];
     s.info = info;
+    // Frames that came first for planes the sweep does not have are refused now.
+    for (auto it = s.frames.begin(); it != s.frames.end();) {
+      if (it->first <= info.plane_count()) {
+        ++it;
+        continue;
+      }
+      release(s, it->second);
+      it = s.frames.erase(it);
+      ++refused_frames_;
+    }
     s.last_news = Clock::now();
     cv_.notify_all();
   }
@@ -100,8 +119,19 @@ class SweepCollector {
       return;
     }
     PendingSweep& s = pending_[frame.sweep_id()];
-    if (!s.frames.emplace(frame.plane_index(), frame).second) ++duplicate_frames_;
     s.last_news = Clock::now();
+    const std::uint32_t planes = s.info ? std::min(s.info->plane_count(), kMaxPlanes) : kMaxPlanes;
+    const std::size_t bytes = frame.pixels().size();
+    if (s.frames.count(frame.plane_index())) {
+      ++duplicate_frames_;
+    } else if (frame.plane_index() < 1 || frame.plane_index() > planes || s.bytes + bytes > max_sweep_bytes_ ||
+               held_bytes_ + bytes > 2 * max_sweep_bytes_) {
+      ++refused_frames_;  // a malformed or runaway sender must not take the memory of the whole recording
+    } else {
+      s.frames.emplace(frame.plane_index(), frame);
+      s.bytes += bytes;
+      held_bytes_ += bytes;
+    }
     cv_.notify_all();
   }
 
@@ -135,6 +165,7 @@ class SweepCollector {
                              : "nothing new for " + seconds_text(timeout);
       }
       finished_[f.id] = s.info ? s.info->stamp_ns() : 0;
+      held_bytes_ -= s.bytes;
       f.sweep = std::move(s);
       it = pending_.erase(it);
       out.push_back(std::move(f));
@@ -150,8 +181,17 @@ class SweepCollector {
     std::lock_guard lock(mutex_);
     return late_frames_;
   }
+  std::uint64_t refused_frames() const {
+    std::lock_guard lock(mutex_);
+    return refused_frames_;
+  }
 
  private:
+  void release(PendingSweep& s, const msg::FocalFrame& frame) {
+    s.bytes -= frame.pixels().size();
+    held_bytes_ -= frame.pixels().size();
+  }
+
   static bool all_planes(const PendingSweep& s) {
     for (std::uint32_t p = 1; p <= s.info->plane_count(); ++p) {
       if (!s.frames.count(p)) return false;
@@ -169,7 +209,9 @@ class SweepCollector {
   std::condition_variable cv_;
   std::map<std::uint32_t, PendingSweep> pending_;
   std::map<std::uint32_t, std::uint64_t> finished_;  // sweep id → its SweepInfo stamp (0 if none came)
-  std::uint64_t duplicate_frames_ = 0, late_frames_ = 0;
+  std::uint64_t duplicate_frames_ = 0, late_frames_ = 0, refused_frames_ = 0;
+  const std::size_t max_sweep_bytes_;
+  std::size_t held_bytes_ = 0;  // Σ pending sweeps' bytes
 };
 
 std::string sweep_dir_name(std::uint32_t id) {
@@ -282,13 +324,15 @@ std::string range_text(double a, double b) {
 
 int run(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"-o", true}, {"--config", true}, {"--sweeps", true}, {"--timeout", true},
-                              {"--sweep-timeout", true}});
+                              {"--sweep-timeout", true}, {"--max-sweep-mb", true}});
   cl.expect_positional(0, "");
   const std::string dir = cl.required("-o");
   const int target = cl.int_value("--sweeps", 0, 1, 1'000'000);
   const double timeout_s = cl.double_value("--timeout", 0, 0, 1e6);  // 0: none
   const auto sweep_timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(cl.double_value("--sweep-timeout", 3.0, 0.1, 600.0)));
+  const auto max_sweep_bytes =
+      static_cast<std::size_t>(cl.double_value("--max-sweep-mb", kDefaultMaxSweepMb, 1.0, 65536.0) * 1024 * 1024);
   const std::optional<std::string> config = cl.value("--config");
   const DdsSettings settings = command_dds_settings(config);
   std::optional<OpticsParams> optics = OpticsParams{};
@@ -302,7 +346,7 @@ int run(const std::vector<std::string>& args) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   DdsParticipant participant(settings, "record");
-  SweepCollector collector;
+  SweepCollector collector(max_sweep_bytes);
   // No worker filter: every worker's frames. Declared after the collector, so they are closed before it goes.
   auto info_reader = participant.make_reader<msg::SweepInfo>([&](const msg::SweepInfo& i) { collector.on_info(i); });
   auto frame_reader =
@@ -378,10 +422,12 @@ int run(const std::vector<std::string>& args) {
   handle(collector.take_finished(sweep_timeout, true));
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   std::printf("record: %d sweeps recorded (%llu frames) in %.1f s, %d skipped incomplete, %d announced without frames; "
-              "%llu duplicate and %llu late frames ignored; %s\n",
+              "%llu duplicate and %llu late frames ignored, %llu refused (outside the sweep or over --max-sweep-mb); "
+              "%s\n",
               recorded, static_cast<unsigned long long>(frames_written), elapsed, skipped, unseen,
               static_cast<unsigned long long>(collector.duplicate_frames()),
-              static_cast<unsigned long long>(collector.late_frames()), ended);
+              static_cast<unsigned long long>(collector.late_frames()),
+              static_cast<unsigned long long>(collector.refused_frames()), ended);
   std::fflush(stdout);
   if (target > 0 && recorded < target && g_stop == 0) {
     std::fprintf(stderr, "focusdepth record: only %d of %d sweeps recorded within %.1f s\n", recorded, target,
