@@ -5,8 +5,8 @@
 #   stepped:    15 depth-of-field planes, a software trigger per plane (the thesis's set / settle / trigger);
 #   continuous: the lens's triangle over the same focal-power range, the camera free-running, one sweep per rising
 #               ramp, each frame's power from its exposure stamp and the waveform's phase;
-#   both:       the same with a sweep per ramp (the falling ones too), the simulated lens 20 ms behind its drive
-#               and acquisition's lag_ms 20 (nolag: lag_ms 0, printed only: the depths shift, the rising ramps' one
+#   both:       the same with a sweep per ramp (the falling ones too), the simulated lens LENS_LAG_MS behind its
+#               drive and acquisition's lag_ms as much (nolag: lag_ms 0, printed only: the depths shift, the rising ramps' one
 #               way and the falling ramps' the other).
 # Both must give complete depth maps where the three-object scene (1, 2, 4 m; the 12 m wall is beyond the 10 m far
 # plane) is at its distance; the frames per second each reaches and the depth errors are printed.
@@ -19,8 +19,12 @@ for b in "$CLI" "$FD_BUILD/services/acquisition/acquisition" "$FD_BUILD/services
   [[ -x $b ]] || fd_fail "missing $b (build it first)"
 done
 SWEEPS=3
-PERIOD_MS=${FD_CONTINUOUS_PERIOD_MS:-1000}
-RATE_HZ=${FD_CONTINUOUS_RATE_HZ:-45}
+# 20 frames a ramp at 20 Hz over a 2 s triangle (not 22 at 45 Hz over 1 s): the same sweeps for half the frames a
+# second, so a busy machine's fake_camera still delivers them (at 45 Hz under load it gave 17.8 frames/s, sweeps of
+# 5 frames and no depth). The simulated lens lag is 40 ms, the same shift in diopters as 20 ms was on the 1 s period.
+PERIOD_MS=${FD_CONTINUOUS_PERIOD_MS:-2000}
+RATE_HZ=${FD_CONTINUOUS_RATE_HZ:-20}
+LENS_LAG_MS=$((20 * PERIOD_MS / 1000))
 
 "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/truth" --frames 3 >/dev/null ||
   fd_fail "render (ground truth) failed"
@@ -85,8 +89,8 @@ run() {
 run stepped stepped
 run continuous continuous rising
 # Both ramps, with a lens 20 ms behind its drive: compensated by lag_ms (and, for the figures, not compensated).
-run both continuous both 20 20
-run nolag continuous both 20 0
+run both continuous both "$LENS_LAG_MS" "$LENS_LAG_MS"
+run nolag continuous both "$LENS_LAG_MS" 0
 grep -Eq "lens_control: triangle [0-9.]+\.\.[0-9.]+ dpt, period $PERIOD_MS ms" "$FD_TMP/lens_continuous.err" ||
   fd_fail "lens_control did not start the triangle"
 for name in continuous both; do
@@ -143,9 +147,13 @@ for mode in ("stepped", "continuous", "both", "nolag"):
         good = ok.sum() > 0.02 * dm.size and np.mean(rel < 0.10) > 0.6
         if mode != "nolag":
             ok_all &= bool(good)
-        medians.append(float(np.median(rel)))
+        # A sweep with no cell in range has no error to take a median of: it counts as wholly wrong (1.0), not NaN.
+        # Under load the free-running camera gives fewer frames a sweep, and the uncompensated lag (nolag) then had a
+        # sweep of 11 frames with no depth in range: its NaN failed "nolag worse than both", which it showed.
+        medians.append(float(np.median(rel)) if rel.size else 1.0)
         print(f"DEPTH {mode} sweep {s}: {ok.sum()} of {dm.size} cells with depth in range, median relative error "
-              f"{np.median(rel):.3f}, within 10 % {np.mean(rel < 0.10):.2f}; median depth {', '.join(per_object)}"
+              f"{medians[-1]:.3f}, within 10 % {np.mean(rel < 0.10) if rel.size else 0:.2f}; median depth "
+              f"{', '.join(per_object)}"
               f"{'' if good else '  <-- BAD'}", file=sys.stderr)
     print(f"DEPTH {mode}: median of the sweeps' median relative errors {np.median(medians):.3f}", file=sys.stderr)
     summary_error[mode] = float(np.median(medians))
