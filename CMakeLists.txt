@@ -13,6 +13,9 @@ option(FOCUSDEPTH_WERROR "Treat warnings as errors" OFF)
 option(FOCUSDEPTH_BUILD_TESTS "Build unit and integration tests" ON)
 option(FOCUSDEPTH_BUILD_BENCH "Build benchmarks" ON)
 option(FOCUSDEPTH_BUILD_DDS "Build the DDS interface, services and device tools" ON)
+# libFuzzer targets (tests/fuzz); the `fuzz` preset turns it on with clang and the sanitizers, and leaves out
+# the tools, tests and benchmarks the fuzzers do not need.
+option(FOCUSDEPTH_FUZZ "Build the libFuzzer targets in tests/fuzz" OFF)
 
 # Warnings apply to our own targets only (generated code is compiled without -Wpedantic).
 set(FOCUSDEPTH_WARNINGS -Wall -Wextra -Wpedantic)
@@ -51,7 +54,9 @@ if(FOCUSDEPTH_BUILD_DDS)
   fd_add_subdirectories(idl)
   fd_add_subdirectories(services)
 endif()
-fd_add_subdirectories(tools)
+if(NOT FOCUSDEPTH_FUZZ)
+  fd_add_subdirectories(tools)
+endif()
 if(FOCUSDEPTH_BUILD_TESTS)
   add_subdirectory(tests/unit)
   add_subdirectory(tests/integration)
@@ -62,6 +67,12 @@ endif()
 if(FOCUSDEPTH_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
+if(FOCUSDEPTH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # install() rules for the data files, systemd units, the interface package; CPack's Debian package (make package).
-include(FocusdepthPackage)
+# Not in the fuzz build, which has no tools to install.
+if(NOT FOCUSDEPTH_FUZZ)
+  include(FocusdepthPackage)
+endif()
