@@ -22,6 +22,14 @@ if(TARGET focusdepth_dds)
     target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_command_settings.cpp)
     target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # record, replay: FocalFrame pixels
     target_link_libraries(focusdepth PRIVATE focusdepth_ros2_compat_idl)  # depth-image: sensor_msgs
+    # record --mcap: the IDL's text is each channel's schema, built into the tool (rewritten only when it changes).
+    file(READ ${PROJECT_SOURCE_DIR}/idl/focusdepth.idl fd_idl_text)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/focusdepth_idl_text.hpp.new
+         "#pragma once\n// Generated from idl/focusdepth.idl by tools/focusdepth/CMakeLists.txt.\n"
+         "inline constexpr const char kFocusdepthIdlText[] = R\"fdidl(${fd_idl_text})fdidl\";\n")
+    configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/focusdepth_idl_text.hpp.new
+                   ${CMAKE_CURRENT_BINARY_DIR}/generated/focusdepth_idl_text.hpp COPYONLY)
+    target_include_directories(focusdepth PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   endif()
 endif()
 if(TARGET PkgConfig::ARAVIS AND TARGET PkgConfig::LIBUSB)

@@ -25,6 +25,7 @@
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
+#include "dds_cmd_record_mcap.hpp"
 #include "dds_command_settings.hpp"
 #include "io/atomic_output.hpp"
 #include "io/frame_io.hpp"
@@ -281,6 +282,7 @@ std::string range_text(double a, double b) {
 }
 
 int run(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_record_mcap(args);  // all topics
   const CommandLine cl(args, {{"-o", true}, {"--config", true}, {"--sweeps", true}, {"--timeout", true},
                               {"--sweep-timeout", true}});
   cl.expect_positional(0, "");

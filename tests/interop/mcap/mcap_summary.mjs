@@ -1,9 +1,14 @@
 // Reads an MCAP file with the MCAP project's own reader (@mcap/core), twice: through the summary and indexes (as
 // Foxglove seeks) and as a stream of every record with CRC checks (as a player reads). Prints one JSON object:
 // header, schemas, channels and the message count per topic; exits 1, naming the mismatch, when the two readings,
-// or the Statistics record, disagree. Usage: node mcap_summary.mjs FILE
+// or the Statistics record, disagree. Each message of an omgidl/cdr channel is also decoded from its schema with
+// Foxglove's own IDL parser and CDR reader (what Foxglove does to show it): `first` holds each topic's first message
+// so decoded (byte arrays shortened to their length), `decodeErrors` any message that failed.
+// Usage: node mcap_summary.mjs FILE
 import { open, readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
 
 const file = process.argv[2];
 if (!file) {
@@ -27,8 +32,33 @@ const readable = {
 const indexed = await McapIndexedReader.Initialize({ readable });
 const indexedCounts = {};
 const topicOf = (channelId) => indexed.channelsById.get(channelId)?.topic ?? `?channel ${channelId}`;
+const decoders = new Map();  // channel id -> MessageReader, for omgidl/cdr channels
+for (const c of indexed.channelsById.values()) {
+  const schema = indexed.schemasById.get(c.schemaId);
+  if (schema?.encoding !== "omgidl" || c.messageEncoding !== "cdr") continue;
+  try {
+    decoders.set(c.id, new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data))));
+  } catch (e) {
+    fail(`schema ${schema.name} of ${c.topic} does not parse: ${e.message}`);
+  }
+}
+const first = {};
+const decodeErrors = [];
+const shorten = (v) =>
+  ArrayBuffer.isView(v) ? `<${v.length} values>` : typeof v === "bigint" ? Number(v)
+    : Array.isArray(v) ? v.map(shorten)
+    : v && typeof v === "object" ? Object.fromEntries(Object.entries(v).map(([k, x]) => [k, shorten(x)])) : v;
 let lastLogTime = -1n;
 for await (const m of indexed.readMessages()) {
+  const decoder = decoders.get(m.channelId);
+  if (decoder) {
+    try {
+      const value = decoder.readMessage(m.data);
+      if (!(topicOf(m.channelId) in first)) first[topicOf(m.channelId)] = shorten(value);
+    } catch (e) {
+      decodeErrors.push(`${topicOf(m.channelId)} #${m.sequence}: ${e.message}`);
+    }
+  }
   if (m.logTime < lastLogTime) fail(`messages out of log-time order at ${m.logTime}`);
   lastLogTime = m.logTime;
   indexedCounts[topicOf(m.channelId)] = (indexedCounts[topicOf(m.channelId)] ?? 0) + 1;
@@ -67,4 +97,6 @@ console.log(JSON.stringify({
     messageEncoding: c.messageEncoding, metadata: Object.fromEntries(c.metadata),
   })),
   counts: indexedCounts,
+  first,
+  decodeErrors,
 }));
