@@ -5,7 +5,9 @@
 # streamed with CRC checks) and every message decoded by Foxglove's omgidl parser and CDR reader
 # (tests/interop/mcap/mcap_summary.mjs): ten channels, each with its IDL schema, the per-topic counts record printed,
 # the decoded sweeps and frames as acquisition planned them. A record killed by SIGKILL leaves no file under its
-# name; a record stopped by SIGTERM leaves a whole, readable one. Bad input: an existing FILE, a missing folder.
+# name; a record stopped by SIGTERM leaves a whole, readable one. replay --mcap of the recording into a worker and
+# depth_fit gives depth maps, and recorded again its SweepInfos and FocalFrames are the recorded bytes. Bad input: an
+# existing FILE, a missing folder.
 # The reader: the versions package-lock.json pins, installed into the build tree once (again when the lock changes),
 # before fd_init moves the test into its network namespace, where no registry is reachable.
 if [[ ${FOCUSDEPTH_IN_NETNS:-} != 1 && $# -ge 2 ]]; then
@@ -66,6 +68,19 @@ fd_stop stopped || fd_fail "record did not exit 0 on SIGTERM (status $?)"
 grep -Eq '\(stopped \(signal\)\) -> ' "$FD_TMP/stopped.out" || fd_fail "stopped: $(cat "$FD_TMP/stopped.out")"
 fd_stop acquisition || fd_log "acquisition exited $? on SIGTERM"
 for p in brake depth_fit fm0 fake_camera lens_control lens_emulator; do fd_stop $p || true; done
+
+# Round trip: run.mcap's sweeps replayed into a worker and depth_fit, and recorded again.
+fd_start fm0b "$FD_BUILD/services/focus_measure/focus_measure" --config "$FD_TMP/deploy.yaml" --worker-id 0
+fd_start depth_fit2 "$FD_BUILD/services/depth_fit/depth_fit" --config "$FD_TMP/deploy.yaml"
+fd_start again "$CLI" record --mcap "$FD_TMP/replayed.mcap" --config "$FD_TMP/deploy.yaml"
+fd_wait_line "$FD_TMP/again.out" '^record: listening on 10 topics' 20 >/dev/null || fd_fail "again: did not start"
+"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 2 --discovery-timeout 30 --wait 4 >"$FD_TMP/replay.out" \
+  2>"$FD_TMP/replay.err" || fd_fail "replay --mcap exited $?: $(cat "$FD_TMP/replay.err")"
+cat "$FD_TMP/replay.out" >&2
+fd_stop again || fd_fail "record (again) did not exit 0 on SIGTERM"
+for p in depth_fit2 fm0b; do fd_stop $p || true; done
+grep -Eq '^replay: published [0-9]+ SweepInfo and [0-9]+ FocalFrame \(0 refused by DDS\); ([3-9]|[1-9][0-9]+) DepthMaps received$' \
+  "$FD_TMP/replay.out" || fd_fail "replay: $(tail -n 1 "$FD_TMP/replay.out")"
 ls -A "$FD_TMP" | grep -q '\.partial-' && fd_fail "staging left behind: $(ls -A "$FD_TMP" | grep '\.partial-')"
 
 for f in run stopped; do
@@ -106,5 +121,17 @@ assert info["plane_count"] == planes, info
 assert (frame["width"], frame["height"]) == (640, 480) and 1 <= frame["plane_index"] <= planes, frame
 print(f"decoded: SweepInfo {info['sweep_id']} of {info['plane_count']} planes, FocalFrame {frame['width']}x{frame['height']}",
       file=sys.stderr)
+PY
+node "$CHECK/mcap_summary.mjs" "$FD_TMP/replayed.mcap" >"$FD_TMP/replayed.json" 2>"$FD_TMP/replayed.check.err" ||
+  fd_fail "@mcap/core rejects replayed.mcap: $(cat "$FD_TMP/replayed.check.err")"
+/usr/bin/python3 - "$FD_TMP" <<'PY' || fd_fail "replayed sweeps differ from the recorded ones"
+import json, sys
+a, b = (json.load(open(f"{sys.argv[1]}/{n}.json")) for n in ("run", "replayed"))
+for t in ("focusdepth/SweepInfo", "focusdepth/FocalFrame"):
+    assert a["counts"][t] == b["counts"].get(t), f"{t}: {a['counts'][t]} recorded, {b['counts'].get(t)} replayed"
+    assert a["digests"][t] == b["digests"][t], f"{t}: the replayed bytes differ"
+assert b["counts"].get("focusdepth/FocusMeasure") == a["counts"]["focusdepth/FocalFrame"], "a frame not measured"
+print(f"round trip: {a['counts']['focusdepth/FocalFrame']} FocalFrames byte for byte; replayed recording also has "
+      f"{b['counts'].get('focusdepth/DepthMap', 0)} DepthMaps", file=sys.stderr)
 PY
 fd_log "PASS"

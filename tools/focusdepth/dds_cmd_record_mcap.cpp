@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -32,11 +33,10 @@
 #include "dds_command_settings.hpp"
 #include "focusdepth_idl_text.hpp"
 #include "io/mcap_writer.hpp"
+#include "raw_cdr_type.hpp"
 
 namespace fs = std::filesystem;
 namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds
-using eprosima::fastrtps::rtps::InstanceHandle_t;
-using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 namespace focusdepth {
 namespace {
@@ -57,60 +57,6 @@ const char* const kUsage =
     "  --sweeps N      stop once N sweeps were recorded whole (SweepInfo and every plane's FocalFrame); with\n"
     "                  --seconds, fewer than N by then is an error\n"
     "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --seconds, 2 bad option, config or FILE\n";
-
-// A sample as its serialized bytes (encapsulation header included: MCAP's `cdr` encoding starts with it).
-struct RawSample {
-  std::vector<unsigned char> bytes;
-};
-
-// Registered under the real type's name and key kind (a keyless reader would not match a keyed writer); the key,
-// when Fast DDS needs it, is computed by the generated type from a decoded copy.
-template <class Msg>
-class RawCdrType : public fdds::TopicDataType {
- public:
-  RawCdrType() {
-    setName(real_.getName());
-    m_typeSize = real_.m_typeSize;
-    m_isGetKeyDefined = real_.m_isGetKeyDefined;
-  }
-  bool serialize(void* data, SerializedPayload_t* payload) override {
-    const auto& bytes = static_cast<RawSample*>(data)->bytes;
-    if (payload->max_size < bytes.size()) return false;
-    std::copy(bytes.begin(), bytes.end(), payload->data);
-    payload->length = static_cast<std::uint32_t>(bytes.size());
-    return true;
-  }
-  bool deserialize(SerializedPayload_t* payload, void* data) override {
-    static_cast<RawSample*>(data)->bytes.assign(payload->data, payload->data + payload->length);
-    return true;
-  }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    const auto size = static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size());
-    return [size] { return size; };
-  }
-  void* createData() override { return new RawSample(); }
-  void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
-  bool getKey(void* data, InstanceHandle_t* handle, bool force_md5) override {
-    Msg msg;
-    return decode(static_cast<RawSample*>(data)->bytes, msg) && real_.getKey(&msg, handle, force_md5);
-  }
-
-  // The generated type's decoding of recorded bytes (false for bytes it cannot read).
-  static bool decode(const std::vector<unsigned char>& bytes, Msg& out) {
-    SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-    std::copy(bytes.begin(), bytes.end(), payload.data);
-    payload.length = static_cast<std::uint32_t>(bytes.size());
-    typename TopicTraits<Msg>::PubSubType real;
-    try {
-      return real.deserialize(&payload, &out);
-    } catch (...) {  // fastcdr throws on truncated input
-      return false;
-    }
-  }
-
- private:
-  typename TopicTraits<Msg>::PubSubType real_;
-};
 
 // Counts sweeps recorded whole, for --sweeps: a SweepInfo and a FocalFrame for each of its planes.
 class SweepCounter {
@@ -263,6 +209,10 @@ class StagedFile {
 }  // namespace
 
 int run_record_mcap(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--help") != args.end()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
   const CommandLine cl(args, {{"--mcap", true}, {"--config", true}, {"--seconds", true}, {"--sweeps", true}});
   cl.expect_positional(0, "");
   const std::string file = cl.required("--mcap");

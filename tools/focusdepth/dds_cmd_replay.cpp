@@ -20,6 +20,7 @@
 #include "command_line.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "dds_cmd_replay_mcap.hpp"
 #include "dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
@@ -263,6 +264,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int run(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},

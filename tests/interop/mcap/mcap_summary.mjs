@@ -3,8 +3,10 @@
 // header, schemas, channels and the message count per topic; exits 1, naming the mismatch, when the two readings,
 // or the Statistics record, disagree. Each message of an omgidl/cdr channel is also decoded from its schema with
 // Foxglove's own IDL parser and CDR reader (what Foxglove does to show it): `first` holds each topic's first message
-// so decoded (byte arrays shortened to their length), `decodeErrors` any message that failed.
+// so decoded (byte arrays shortened to their length), `decodeErrors` any message that failed, `digests` a
+// SHA-256 per topic over its messages' bytes in order.
 // Usage: node mcap_summary.mjs FILE
+import { createHash } from "node:crypto";
 import { open, readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { parseIDL } from "@foxglove/omgidl-parser";
@@ -43,6 +45,7 @@ for (const c of indexed.channelsById.values()) {
   }
 }
 const first = {};
+const hashes = {};  // topic -> sha256 over its messages' data in order: equal for byte-identical streams
 const decodeErrors = [];
 const shorten = (v) =>
   ArrayBuffer.isView(v) ? `<${v.length} values>` : typeof v === "bigint" ? Number(v)
@@ -50,6 +53,8 @@ const shorten = (v) =>
     : v && typeof v === "object" ? Object.fromEntries(Object.entries(v).map(([k, x]) => [k, shorten(x)])) : v;
 let lastLogTime = -1n;
 for await (const m of indexed.readMessages()) {
+  const length = new Uint8Array(new Uint32Array([m.data.length]).buffer);
+  (hashes[topicOf(m.channelId)] ??= createHash("sha256")).update(length).update(m.data);
   const decoder = decoders.get(m.channelId);
   if (decoder) {
     try {
@@ -99,4 +104,5 @@ console.log(JSON.stringify({
   counts: indexedCounts,
   first,
   decodeErrors,
+  digests: Object.fromEntries(Object.entries(hashes).map(([t, h]) => [t, h.digest("hex")])),
 }));

@@ -1,0 +1,146 @@
+// focusdepth replay --mcap FILE : a `record --mcap` recording's SweepInfos and FocalFrames published again, as the
+// bytes recorded, at the pace they were received (their log times), in place of acquisition; the DepthMaps that
+// come back are counted. The FocalFrames keep their recorded worker_id: the same workers must be running.
+#include "dds_cmd_replay_mcap.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+
+#include "command_line.hpp"
+#include "config/config_error.hpp"
+#include "dds/participant.hpp"
+#include "dds/topic_names.hpp"
+#include "dds_command_settings.hpp"
+#include "io/mcap_reader.hpp"
+#include "raw_cdr_type.hpp"
+
+namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds
+
+namespace focusdepth {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+const char* const kUsage =
+    "usage: focusdepth replay --mcap FILE [options]\n"
+    "Publishes the SweepInfo and FocalFrame messages of a `focusdepth record --mcap` recording again, byte for byte\n"
+    "and at their recorded spacing, then waits for the DepthMaps and counts them.\n\n"
+    "options:\n"
+    "  --config FILE          deployment file whose dds: section to use\n"
+    "  --readers N            FocalFrame readers (workers, recorders) to wait for before sending (default 1)\n"
+    "  --discovery-timeout S  wait this long for them (default 10)\n"
+    "  --wait S               after the last frame, wait this long for DepthMaps (default 3)\n"
+    "exit: 0 done, 1 fewer FocalFrame readers than --readers in time, 2 bad option, config or FILE\n";
+
+// One topic's writer of recorded bytes.
+class RawWriter {
+ public:
+  RawWriter(DdsParticipant& p, const TopicSpec& spec, fdds::TypeSupport type)
+      : participant_(p), writer_(p.create_writer(spec, type, nullptr)) {}
+  ~RawWriter() { participant_.delete_writer(writer_); }
+  RawWriter(const RawWriter&) = delete;
+  RawWriter& operator=(const RawWriter&) = delete;
+  bool publish(const std::string& bytes) {
+    sample_.bytes.assign(bytes.begin(), bytes.end());
+    return writer_->write(&sample_);
+  }
+  int matched() const {
+    fdds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  DdsParticipant& participant_;
+  fdds::DataWriter* writer_;
+  RawSample sample_;
+};
+
+}  // namespace
+
+int run_replay_mcap(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--help") != args.end()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const CommandLine cl(args, {{"--mcap", true}, {"--config", true}, {"--discovery-timeout", true}, {"--wait", true},
+                              {"--readers", true}});
+  cl.expect_positional(0, "");
+  const std::string file = cl.required("--mcap");
+  const double discovery_s = cl.double_value("--discovery-timeout", 10, 0, 600);
+  const double wait_s = cl.double_value("--wait", 3, 0, 600);
+  const int readers = cl.int_value("--readers", 1, 1, 1000);
+  const DdsSettings settings = command_dds_settings(cl.value("--config"));
+  const McapReader recording(file);
+  // The recording's topic names are the wire names of its naming (ROS 2's without rt/): match either.
+  const auto is = [&](const McapChannel& c, const TopicSpec& spec) {
+    for (DdsNaming n : {DdsNaming::native, DdsNaming::ros2}) {
+      const std::string t = topic_names(spec, n).topic;
+      if (c.topic == t || "rt" + c.topic == t) return true;
+    }
+    return false;
+  };
+  std::size_t infos = 0, frames = 0;
+  recording.for_each_message([&](const McapChannel& c, const McapMessage&) {
+    infos += is(c, topic::kSweepInfo);
+    frames += is(c, topic::kFocalFrame);
+  });
+  if (frames == 0) throw InputError(file + ": holds no FocalFrame messages to replay");
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  DdsParticipant participant(settings, "replay");
+  std::atomic<int> maps{0};
+  auto depth_reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap&) { ++maps; });
+  RawWriter info_writer(participant, topic::kSweepInfo, fdds::TypeSupport(new RawCdrType<msg::SweepInfo>()));
+  RawWriter frame_writer(participant, topic::kFocalFrame, fdds::TypeSupport(new RawCdrType<msg::FocalFrame>()));
+  std::printf("replay: %s: %zu SweepInfo and %zu FocalFrame messages\n", file.c_str(), infos, frames);
+  std::fflush(stdout);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
+  while (frame_writer.matched() < readers && std::chrono::steady_clock::now() < until && g_stop == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (frame_writer.matched() < readers) {
+    std::fprintf(stderr, "focusdepth replay: %d of %d FocalFrame readers within %.1f s\n", frame_writer.matched(),
+                 readers, discovery_s);
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // depth_fit's match (it reads FocusMeasure only)
+
+  // Paced by the recorded log times, from now.
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t first_log = 0;
+  bool started = false;
+  std::size_t sent_infos = 0, sent_frames = 0, failed = 0;
+  recording.for_each_message([&](const McapChannel& c, const McapMessage& m) {
+    const bool info = is(c, topic::kSweepInfo), frame = is(c, topic::kFocalFrame);
+    if ((!info && !frame) || g_stop != 0) return;
+    if (!started) first_log = m.log_time, started = true;
+    std::this_thread::sleep_until(start + std::chrono::nanoseconds(m.log_time - first_log));
+    const bool ok = (info ? info_writer : frame_writer).publish(m.data);
+    failed += !ok;
+    (info ? sent_infos : sent_frames) += ok;
+  });
+  const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  while (std::chrono::steady_clock::now() < wait_until && g_stop == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  depth_reader.reset();
+  std::printf("replay: published %zu SweepInfo and %zu FocalFrame (%zu refused by DDS); %d DepthMaps received\n",
+              sent_infos, sent_frames, failed, maps.load());
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace focusdepth
