@@ -58,7 +58,9 @@ const char* const kUsage =
     "  --sweeps N          stop after N sweeps recorded (default: until --timeout or Ctrl-C)\n"
     "  --timeout S         stop after S seconds (default 0: none); with --sweeps, fewer than N by then is an error\n"
     "  --sweep-timeout S   an incomplete sweep with no news this long is skipped (default 3)\n"
-    "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n";
+    "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n"
+    "\nfocusdepth record --mcap FILE [--config FILE] [--seconds S] [--sweeps N]: every topic instead, into one MCAP\n"
+    "file (new; written whole at the end) for Foxglove; --sweeps counts whole sweeps (dds_cmd_record_mcap.cpp)\n";
 
 constexpr std::size_t kMaxSweepsInFlight = 8;  // a memory guard: ~2.5 MB a sweep of 8 VGA frames
 

@@ -8,7 +8,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -44,19 +43,12 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-const char* const kUsage =
-    "usage: focusdepth record --mcap FILE [--seconds S | --sweeps N] [options]\n"
-    "Records every focusdepth topic (the ten of idl/README.md) into the MCAP file FILE: one channel per topic, the\n"
-    "samples' CDR bytes as received (log time = receive time, publish time = the sample's source timestamp), the\n"
-    "IDL as each channel's schema (omgidl), so Foxglove and the MCAP tools decode it without ROS. FILE appears only\n"
-    "whole, at the end. Prints the messages written per topic.\n\n"
-    "options:\n"
-    "  --mcap FILE     the recording (must not exist; its folder must)\n"
-    "  --config FILE   deployment file: its dds: section (default: local.xml, or env)\n"
-    "  --seconds S     stop after S seconds (default 0: none)\n"
-    "  --sweeps N      stop once N sweeps were recorded whole (SweepInfo and every plane's FocalFrame); with\n"
-    "                  --seconds, fewer than N by then is an error\n"
-    "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --seconds, 2 bad option, config or FILE\n";
+// Options (the command's usage, in dds_cmd_record.cpp, lists them):
+//     --mcap FILE     the recording (must not exist; its folder must)
+//     --config FILE   deployment file: its dds: section (default: local.xml, or env)
+//     --seconds S     stop after S seconds (default 0: none)
+//     --sweeps N      stop once N sweeps were recorded whole (SweepInfo and every plane's FocalFrame); with
+//                     --seconds, fewer than N by then is an error
 
 // Counts sweeps recorded whole, for --sweeps: a SweepInfo and a FocalFrame for each of its planes.
 class SweepCounter {
@@ -209,10 +201,6 @@ class StagedFile {
 }  // namespace
 
 int run_record_mcap(const std::vector<std::string>& args) {
-  if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
   const CommandLine cl(args, {{"--mcap", true}, {"--config", true}, {"--seconds", true}, {"--sweeps", true}});
   cl.expect_positional(0, "");
   const std::string file = cl.required("--mcap");

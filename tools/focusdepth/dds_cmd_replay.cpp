@@ -60,7 +60,9 @@ const char* const kUsage =
     "  --vehicle-speed V    also publish VehicleState at 20 Hz with this speed (m/s), standing in for the vehicle\n"
     "  --save-depth DIR     write each DepthMap received as DIR/depth_<sweep id>.tiff (float metres, NaN unknown)\n"
     "  --print-maps         one line per DepthMap received\n"
-    "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n";
+    "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n"
+    "\nfocusdepth replay --mcap FILE [--config FILE] [--readers N] [--discovery-timeout S] [--wait S]: a record\n"
+    "--mcap file's SweepInfos and FocalFrames, byte for byte at their recorded spacing (dds_cmd_replay_mcap.cpp)\n";
 
 // One recorded sweep, ready to publish: the plan and every frame's sample (pixels included).
 struct ReplaySweep {

@@ -3,7 +3,6 @@
 // come back are counted. The FocalFrames keep their recorded worker_id: the same workers must be running.
 #include "dds_cmd_replay_mcap.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -32,16 +31,11 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-const char* const kUsage =
-    "usage: focusdepth replay --mcap FILE [options]\n"
-    "Publishes the SweepInfo and FocalFrame messages of a `focusdepth record --mcap` recording again, byte for byte\n"
-    "and at their recorded spacing, then waits for the DepthMaps and counts them.\n\n"
-    "options:\n"
-    "  --config FILE          deployment file whose dds: section to use\n"
-    "  --readers N            FocalFrame readers (workers, recorders) to wait for before sending (default 1)\n"
-    "  --discovery-timeout S  wait this long for them (default 10)\n"
-    "  --wait S               after the last frame, wait this long for DepthMaps (default 3)\n"
-    "exit: 0 done, 1 fewer FocalFrame readers than --readers in time, 2 bad option, config or FILE\n";
+// Options (the command's usage, in dds_cmd_replay.cpp, lists them):
+//     --config FILE          deployment file whose dds: section to use
+//     --readers N            FocalFrame readers (workers, recorders) to wait for before sending (default 1)
+//     --discovery-timeout S  wait this long for them (default 10)
+//     --wait S               after the last frame, wait this long for DepthMaps (default 3)
 
 // One topic's writer of recorded bytes.
 class RawWriter {
@@ -70,10 +64,6 @@ class RawWriter {
 }  // namespace
 
 int run_replay_mcap(const std::vector<std::string>& args) {
-  if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
   const CommandLine cl(args, {{"--mcap", true}, {"--config", true}, {"--discovery-timeout", true}, {"--wait", true},
                               {"--readers", true}});
   cl.expect_positional(0, "");
