@@ -15,7 +15,7 @@ declare -A SOURCES=(
   [focus_measure_0]="services/focus_measure" [depth_fit]="services/depth_fit"
   [brake_monitor]="services/brake_monitor" [fake_camera]="tools/fake_camera/fake_camera_link.cpp"
   [frame_sink]="tools/fake_camera/frame_sink.cpp" [lens_command]="tools/lens_command/main.cpp"
-  [record]="tools/focusdepth/dds_cmd_record.cpp" [replay]="tools/focusdepth/dds_cmd_replay.cpp"
+  [record]="tools/focusdepth/dds_cmd_record.cpp tools/focusdepth/dds_cmd_record_mcap.cpp" [replay]="tools/focusdepth/dds_cmd_replay.cpp"
   [depth_maps]="tools/focusdepth/dds_cmd_depth_maps.cpp"
 )
 endpoints() {  # endpoints writer|reader PATH: the sorted topic names it makes
@@ -35,9 +35,12 @@ while read -r name pub sub; do
   sub=$(sorted "${sub#subscribe=}")
   [[ $name == vehicle_gateway ]] && { [[ $pub == VehicleState && -z $sub ]] || fail "vehicle_gateway: $pub / $sub"; continue; }
   [[ -n ${SOURCES[$name]:-} ]] || fail "role $name: no sources known to this test"
-  (cd "$SRC" && [[ -e ${SOURCES[$name]} ]]) || fail "role $name: ${SOURCES[$name]} not found"
-  want_pub=$(cd "$SRC" && endpoints writer "${SOURCES[$name]}")
-  want_sub=$(cd "$SRC" && endpoints reader "${SOURCES[$name]}")
+  # shellcheck disable=SC2086  # a role's sources may be several paths
+  (cd "$SRC" && ls -d ${SOURCES[$name]} >/dev/null 2>&1) || fail "role $name: ${SOURCES[$name]} not found"
+  # shellcheck disable=SC2086
+  want_pub=$(cd "$SRC" && endpoints writer ${SOURCES[$name]})
+  # shellcheck disable=SC2086
+  want_sub=$(cd "$SRC" && endpoints reader ${SOURCES[$name]})
   [[ $pub == "$want_pub" ]] || fail "role $name publishes [$pub], its code writes [$want_pub]"
   [[ $sub == "$want_sub" ]] || fail "role $name subscribes [$sub], its code reads [$want_sub]"
   echo "[test_security_roles] $name: publish [$pub] subscribe [$sub]: as its code"

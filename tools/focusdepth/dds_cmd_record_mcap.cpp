@@ -161,7 +161,7 @@ class RawReader : public fdds::DataReaderListener {
 };
 
 template <class Msg>
-std::unique_ptr<RawReader> raw_reader(DdsParticipant& p, Recording& r,
+std::unique_ptr<RawReader> make_reader(DdsParticipant& p, Recording& r,
                                       SampleCounter count = {}) {
   return std::make_unique<RawReader>(p, TopicTraits<Msg>::spec, fdds::TypeSupport(new RawCdrType<Msg>()), r,
                                      std::move(count));
@@ -224,22 +224,22 @@ int run_record_mcap(const std::vector<std::string>& args) {
     DdsParticipant participant(settings, "record");
     Recording recording(out, settings.naming);
     std::vector<std::unique_ptr<RawReader>> readers;
-    readers.push_back(raw_reader<msg::LensCommand>(participant, recording));
-    readers.push_back(raw_reader<msg::LensState>(participant, recording));
-    readers.push_back(raw_reader<msg::SweepInfo>(participant, recording, [](const RawSample& s, SweepCounter& c) {
+    readers.push_back(make_reader<msg::LensCommand>(participant, recording));
+    readers.push_back(make_reader<msg::LensState>(participant, recording));
+    readers.push_back(make_reader<msg::SweepInfo>(participant, recording, [](const RawSample& s, SweepCounter& c) {
       msg::SweepInfo i;
       if (RawCdrType<msg::SweepInfo>::decode(s.bytes, i)) c.on_info(i);
     }));
-    readers.push_back(raw_reader<msg::FocalFrame>(participant, recording, [](const RawSample& s, SweepCounter& c) {
+    readers.push_back(make_reader<msg::FocalFrame>(participant, recording, [](const RawSample& s, SweepCounter& c) {
       msg::FocalFrame f;
       if (RawCdrType<msg::FocalFrame>::decode(s.bytes, f)) c.on_frame(f);
     }));
-    readers.push_back(raw_reader<msg::FocusMeasure>(participant, recording));
-    readers.push_back(raw_reader<msg::WorkerStatus>(participant, recording));
-    readers.push_back(raw_reader<msg::DepthMap>(participant, recording));
-    readers.push_back(raw_reader<msg::VehicleState>(participant, recording));
-    readers.push_back(raw_reader<msg::BrakeDecision>(participant, recording));
-    readers.push_back(raw_reader<msg::ServiceHealth>(participant, recording));
+    readers.push_back(make_reader<msg::FocusMeasure>(participant, recording));
+    readers.push_back(make_reader<msg::WorkerStatus>(participant, recording));
+    readers.push_back(make_reader<msg::DepthMap>(participant, recording));
+    readers.push_back(make_reader<msg::VehicleState>(participant, recording));
+    readers.push_back(make_reader<msg::BrakeDecision>(participant, recording));
+    readers.push_back(make_reader<msg::ServiceHealth>(participant, recording));
     std::printf("record: listening on %zu topics (domain %d, %s naming), writing %s\n", readers.size(),
                 settings.domain_id, to_string(settings.naming), file.c_str());
     std::fflush(stdout);
