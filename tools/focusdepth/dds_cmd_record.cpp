@@ -26,6 +26,7 @@
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/topics.hpp"
+#include "dds_cmd_record_mcap.hpp"
 #include "dds_command_settings.hpp"
 #include "io/atomic_output.hpp"
 #include "io/frame_io.hpp"
@@ -61,7 +62,9 @@ const char* const kUsage =
     "  --max-sweep-mb M    frames held for one sweep, at most (default 320: 256 planes of the largest FocalFrame);\n"
     "                      all sweeps being collected hold at most twice that. A frame beyond, or of a plane\n"
     "                      outside 1..256 or its SweepInfo's plane_count, is refused (counted in the summary)\n"
-    "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n";
+    "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n"
+    "\nfocusdepth record --mcap FILE [--config FILE] [--seconds S] [--sweeps N]: every topic instead, into one MCAP\n"
+    "file (new; written whole at the end) for Foxglove; --sweeps counts whole sweeps (dds_cmd_record_mcap.cpp)\n";
 
 constexpr std::size_t kMaxSweepsInFlight = 8;  // a memory guard: ~2.5 MB a sweep of 8 VGA frames
 constexpr std::uint32_t kMaxPlanes = 256;       // SweepInfo's bound
@@ -324,6 +327,7 @@ std::string range_text(double a, double b) {
 }
 
 int run(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_record_mcap(args);  // all topics
   const CommandLine cl(args, {{"-o", true}, {"--config", true}, {"--sweeps", true}, {"--timeout", true},
                               {"--sweep-timeout", true}, {"--max-sweep-mb", true}});
   cl.expect_positional(0, "");

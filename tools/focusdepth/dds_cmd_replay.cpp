@@ -20,6 +20,7 @@
 #include "command_line.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
+#include "dds_cmd_replay_mcap.hpp"
 #include "dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
@@ -60,7 +61,9 @@ const char* const kUsage =
     "  --frame-age S        stamp each frame S seconds before it is sent, as frames that reach the host late\n"
     "  --save-depth DIR     write each DepthMap received as DIR/depth_<sweep id>.tiff (float metres, NaN unknown)\n"
     "  --print-maps         one line per DepthMap received\n"
-    "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n";
+    "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n"
+    "\nfocusdepth replay --mcap FILE [--config FILE] [--readers N] [--discovery-timeout S] [--wait S]: a record\n"
+    "--mcap file's SweepInfos and FocalFrames, byte for byte at their recorded spacing (dds_cmd_replay_mcap.cpp)\n";
 
 // One recorded sweep, ready to publish: the plan and every frame's sample (pixels included).
 struct ReplaySweep {
@@ -264,6 +267,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int run(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
