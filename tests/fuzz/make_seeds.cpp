@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,35 @@ msg::LensState lens_state(std::uint32_t sweep, std::uint32_t plane, bool triangl
   return s;
 }
 
+msg::DepthMap depth_map(std::uint32_t id, float obstacle_m) {
+  msg::DepthMap m;
+  m.sweep_id(id);
+  m.stamp_ns(1797142200000000000ull);
+  m.width(8);
+  m.height(6);
+  m.metric(true);
+  m.complete(true);
+  m.frames_used(10);
+  m.frames_expected(10);
+  m.latency_s(0.1);
+  m.method("heisenberg");
+  for (int i = 0; i < 48; ++i) {
+    const float d = i % 7 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                    : i % 3 == 0 ? std::numeric_limits<float>::infinity() : obstacle_m;
+    m.depth().push_back(d);
+    m.confidence().push_back(0.5f);
+  }
+  m.coverage(0.5);
+  return m;
+}
+
+msg::VehicleState vehicle(double speed) {
+  msg::VehicleState v;
+  v.stamp_ns(1797142200000000000ull);
+  v.speed_mps(speed);
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -179,6 +209,16 @@ int main(int argc, char** argv) {
   record(triangle, 2, Bytes{1});
   record(triangle, 1, Bytes{10});
   record(triangle, 0, cdr<msg::LensStatePubSubType>(lens_state(2, 0, true)));
+  // brake_monitor: the sweep's plan, the vehicle moving, a free map, an obstacle close (BRAKE), a blind map, time.
+  Bytes drive;
+  record(drive, 2, cdr<msg::SweepInfoPubSubType>(sweep_info(1, 10)));
+  record(drive, 1, cdr<msg::VehicleStatePubSubType>(vehicle(3.0)));
+  record(drive, 0, cdr<msg::DepthMapPubSubType>(depth_map(1, 9.0f)));
+  record(drive, 0, cdr<msg::DepthMapPubSubType>(depth_map(2, 1.5f)));
+  record(drive, 0, cdr<msg::DepthMapPubSubType>(depth_map(3, std::numeric_limits<float>::quiet_NaN())));
+  record(drive, 3, Bytes{60});
+  record(drive, 4, Bytes{1});
+  write(dir / "brake_monitor_samples" / "drive", drive);
   write(dir / "acquisition_lens_state" / "stepped", stepped);
   write(dir / "acquisition_lens_state" / "triangle", triangle);
   return 0;
