@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ make pkg-config clang-format
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libssl-dev openssl
   libopencv-dev opencv-doc
