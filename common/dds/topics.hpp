@@ -17,7 +17,7 @@ struct TopicSpec {
   Reliability reliability;
   Durability durability;
   int history_depth;         // KEEP_LAST depth, on writer and reader (per instance on keyed topics)
-  int extra_samples;         // reader resource_limits().extra_samples: room for reliable bursts (platform notes)
+  int extra_samples;         // reader resource_limits().extra_samples, for bursts (docs/platform-notes.md)
   int deadline_ms;           // 0 = none; else offered (writer) = requested (reader) period
   int liveliness_lease_ms;   // 0 = infinite; else AUTOMATIC liveliness with this lease
   bool keyed;                // the IDL type has @key members

@@ -1,7 +1,7 @@
 #pragma once
 // Routes each FocalFrame to one focus worker. The built-in SQL filter deserialises every sample (~10 ms per
-// image, platform notes); this one reads the 4-byte worker_id at its fixed place in the serialized sample. It is
-// registered on every participant (DdsParticipant does it), so either side may evaluate it; FocalFrame's QoS keeps
+// image, docs/platform-notes.md); this one reads the 4-byte worker_id at its fixed place in the serialized sample. It
+// is registered on every participant (DdsParticipant does it), so either side may evaluate it; FocalFrame's QoS keeps
 // it on the reader side (see topics.hpp: writer-side filtering lost every sample in Fast DDS 2.9.1).
 #include <cstdint>
 #include <optional>

@@ -5,7 +5,7 @@
 //   gauss       closed-form weighted log-parabola over all frames, LogParabolaAccumulator: needs distances.
 // The default depends on the frame count: below kModelDefaultBelowPlanes planes the plane spacing is wider than the
 // focus response, so the argmax's quantisation dominates and the model wins (measured with `focusdepth eval
-// --method`, see the issue-4 report); with dense sweeps Heisenberg is as accurate and far cheaper. A sweep without
+// --method`, docs/decisions.md); with dense sweeps Heisenberg is as accurate and far cheaper. A sweep without
 // focus distances or optics can only run Heisenberg (in frame-index units), so that is its default; asking for
 // model or gauss explicitly on such a sweep is an error, never a silently different method.
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 // Per-pixel least-squares fit of the focus-curve model (focus_curve_model.hpp) to one sweep's focus values
 // (thesis §3.3.4), with ceres::TinySolver (Levenberg–Marquardt, analytic Jacobian): a full ceres::Problem per pixel
-// costs ~15–25 µs, far too slow for a map (platform notes); TinySolver is header-only and allocation-free per fit.
+// costs ~15–25 µs, far too slow for a map (docs/platform-notes.md); TinySolver is header-only, allocation-free.
 //
 // Bounds (TinySolver has none): u = 1/o is the logistic map u = u_lo + (u_hi − u_lo)·sigmoid(z) of a free z, with
 // [u_lo, u_hi] the sweep's diopter range, so the fit can never leave the sweep; w likewise between min_width_px and

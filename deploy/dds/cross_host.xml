@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Across ECUs: UDPv4 with 4 MB socket buffers (smaller ones push loopback/LAN latency to ~10 ms with heavy
-     retransmission, platform notes) and a discovery server instead of multicast. The server runs as
+     retransmission, docs/platform-notes.md) and a discovery server instead of multicast. The server runs as
        fast-discovery-server -i 0 -l <address> -p 11811
      and its address here is the single-host default; FOCUSDEPTH_DISCOVERY_SERVER=<ipv4>:<port> overrides it
      at start-up (DdsParticipant). The prefix is the one `-i 0` gives the server. -->

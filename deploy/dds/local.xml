@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Single host: every sample goes over shared memory (bounded types may use data sharing on top), discovery too.
      No UDP transport at all, so nothing leaves the machine. The default 512 KB segment caps 300 KB samples at a
-     few hundred per second (platform notes). 128 MB, not the 16 MB a reliable burst of 1.3 MB frames needs: the
+     few hundred per second (docs/platform-notes.md). 128 MB, not the 16 MB a reliable burst of 1.3 MB frames needs: the
      port of a killed reader keeps the frames queued for it pinned in the writer's segment until its participant
      lease runs out, and with 16 MB the frames to the surviving focus worker then stopped for good (measured:
      test_pipeline_worker_killed after test_pipeline_depth failed 3 of 8 runs at 16 MB, 0 of 12 at 128 MB).

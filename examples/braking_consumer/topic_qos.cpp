@@ -24,7 +24,7 @@ fdds::DataReaderQos reader_qos(const focusdepth::TopicSpec& spec) {
   q.resource_limits().allocated_samples = spec.history_depth;
   q.resource_limits().extra_samples = spec.extra_samples;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  // As the project's readers: no data sharing (a late data-sharing match misses samples; platform notes).
+  // As the project's readers: no data sharing (a late data-sharing match misses samples: docs/platform-notes.md).
   q.data_sharing().off();
   if (spec.deadline_ms > 0) q.deadline().period = from_ms(spec.deadline_ms);
   if (spec.liveliness_lease_ms > 0) {

@@ -11,7 +11,7 @@ cli_init() {
   [[ -x "$FD" ]] || { echo "$0: $FD not built" >&2; exit 1; }
   T=$(mktemp -d)
   trap 'rm -rf "$T"' EXIT
-  PY=/usr/bin/python3  # Debian's, with numpy and cv2 (platform notes)
+  PY=/usr/bin/python3  # Debian's, with numpy and cv2 (docs/platform-notes.md)
   FAILS=0
 }
 

@@ -21,7 +21,7 @@ class AravisCameraFake : public ::testing::Test {
     s.device = "Fake_1";
     s.width = 320;
     s.height = 240;
-    s.trigger = TriggerMode::free_run;  // the in-process fake ignores software triggers (platform notes)
+    s.trigger = TriggerMode::free_run;  // the in-process fake ignores software triggers (docs/platform-notes.md)
     s.frame_rate_hz = 100.0;
     s.buffer_count = 4;
     s.exposure_us = 20000;  // the fake scales its pattern by 1 + gain + log10(exposure / 10 ms): 1 ms would be black
