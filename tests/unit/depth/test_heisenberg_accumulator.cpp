@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "../error_of.hpp"
 #include "config/config_error.hpp"
 #include "depth/heisenberg_accumulator.hpp"
 
@@ -165,14 +166,7 @@ void expect_matches_reference(const DepthMap& got, const Stack& stack, const std
   EXPECT_GT(checked, 0);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 }  // namespace
 

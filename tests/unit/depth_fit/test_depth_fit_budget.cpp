@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "../error_of.hpp"
 #include "config/config_error.hpp"
 #include "depth_fit_core.hpp"
 
@@ -36,14 +37,7 @@ DepthFitConfig config(std::size_t sweep_maps, std::size_t total_maps, DepthMetho
   return c;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../error_of.hpp"
 #include "config/config_error.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
@@ -20,14 +21,7 @@ cv::Mat ramp(int type, double scale) {
   m.convertTo(out, type);
   return out;
 }
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 }  // namespace
 
 TEST(LoadFrameGray, EightBitGrayIsReturnedUnchanged) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../error_of.hpp"
 #include "io/float_tiff.hpp"
 #include "sim/scene.hpp"
 
@@ -12,14 +13,7 @@ using namespace focusdepth;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 Scene parse(const std::string& text, const std::string& base_dir = "") {
   auto root = YamlSection::from_string(text, "scene.yaml");
