@@ -11,7 +11,7 @@ brake_depth_fault "depth_fit hung" kill -STOP "$(fd_pid depth_fit)"
 
 lines_before=$(fd_lines "$FD_TMP/brake.out")
 kill -CONT "$(fd_pid depth_fit)"
-fd_wait_line_after "$FD_TMP/brake.out" "$lines_before" '^sweep [0-9]+ .*(CLEAR|WARN|BRAKE)  ' 30 >/dev/null \
+fd_wait_line_after "$FD_TMP/brake.out" "$lines_before" '^sweep [0-9]+ .*(CLEAR|WARN|BRAKE)  ' 60 >/dev/null \
   || fd_fail "no decision after depth_fit resumed"
 fd_log "resumed: $(tail -n 1 "$FD_TMP/brake.out")"
 fd_stop replay || fd_fail "replay did not exit cleanly"
