@@ -9,6 +9,9 @@
 # FD_INTEROP_NAMING=ros2 with FOCUSDEPTH_DDS_NAMING=ros2 runs it all under ROS 2 names (test_interop_ros2.sh).
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/interop_lib.sh"
+# The Cyclone peer joins without DDS Security (it is the third party without our certificates), so the pipeline it
+# talks to runs unsecured too; the secured case is test_security_access.sh.
+FD_SECURITY=off
 fd_init "$@"
 fd_interop_init
 NAMING=${FD_INTEROP_NAMING:-native}

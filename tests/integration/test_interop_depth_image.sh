@@ -7,6 +7,9 @@
 # carry the map's stamp.
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/interop_lib.sh"
+# The Cyclone peer joins without DDS Security (it is the third party without our certificates), so the pipeline it
+# talks to runs unsecured too; the secured case is test_security_access.sh.
+FD_SECURITY=off
 fd_init "$@"
 fd_interop_init
 CLI=$FD_BUILD/tools/focusdepth/focusdepth
