@@ -5,12 +5,10 @@
 #include "config/config_error.hpp"
 #include "config/deployment_file.hpp"
 #include "program/standard_options.hpp"
+#include "program/stop_signal.hpp"
 
 namespace focusdepth {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 std::string usage(const std::string& name, const std::vector<ServiceOption>& options) {
   std::string u = "usage: " + name + " --config FILE";
@@ -26,8 +24,7 @@ std::string usage(const std::string& name, const std::vector<ServiceOption>& opt
 int run_service(const std::string& name, int argc, char** argv, const std::vector<ServiceOption>& options,
                 const std::function<void(ServiceContext&)>& body) {
   if (const auto code = answer_standard_option(name, argc, argv, usage(name, options))) return *code;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::map<std::string, std::string> given;
   bool bad = argc % 2 == 0;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -47,7 +44,7 @@ int run_service(const std::string& name, int argc, char** argv, const std::vecto
     YamlSection deployment = load_deployment(given.at("--config"));
     YamlSection dds_section = deployment.section("dds", true);
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);
-    ServiceContext context{deployment, dds, given, g_stop};
+    ServiceContext context{deployment, dds, given, stop_flag()};
     body(context);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());

@@ -22,6 +22,7 @@
 #include "dds/ros2_compat_traits.hpp"
 #include "dds_command_settings.hpp"
 #include "optics/optics_params.hpp"
+#include "program/stop_signal.hpp"
 
 namespace focusdepth {
 namespace {
@@ -36,9 +37,6 @@ const char* const kUsage =
     "header.frame_id ID, default focusdepth_camera). One line per map. Ends after N maps (exit 0), after S seconds\n"
     "without them all (exit 1), or on SIGINT/SIGTERM (exit 0). A map in plane units or of the wrong size is skipped\n"
     "with a message.\n";
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 std_msgs::msg::dds_::Header_ header(std::uint64_t stamp_ns, const std::string& frame_id) {
   std_msgs::msg::dds_::Header_ h;
@@ -139,12 +137,11 @@ int run(const std::vector<std::string>& args) {
     ++published;
     cv.notify_all();
   });
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::fprintf(stderr, "focusdepth depth-image: listening\n");
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::unique_lock lock(mutex);
-  while (g_stop == 0 && (target == 0 || published < target)) {
+  while (!stop_requested() && (target == 0 || published < target)) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
       std::fprintf(stderr, "focusdepth depth-image: %d of %d maps within %.1f s\n", published, target, timeout_s);

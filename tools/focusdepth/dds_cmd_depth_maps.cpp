@@ -20,6 +20,7 @@
 #include "dds/topics.hpp"
 #include "dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
+#include "program/stop_signal.hpp"
 
 namespace focusdepth {
 namespace {
@@ -30,9 +31,6 @@ const char* const kUsage =
     "beyond the sweep (+inf), latency; with --save also writes DIR/depth_<sweep id>.tiff (float metres, NaN unknown,\n"
     "+inf beyond the sweep). Ends after N maps (exit 0),\n"
     "after S seconds without them all (exit 1), or on SIGINT/SIGTERM (exit 0).\n";
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 int run(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"--config", true}, {"--save", true}, {"--maps", true}, {"--timeout", true}});
@@ -69,12 +67,11 @@ int run(const std::vector<std::string>& args) {
     ++received;
     cv.notify_all();
   });
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::fprintf(stderr, "focusdepth depth-maps: listening\n");
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::unique_lock lock(mutex);
-  while (g_stop == 0 && (target == 0 || received < target)) {
+  while (!stop_requested() && (target == 0 || received < target)) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
       std::fprintf(stderr, "focusdepth depth-maps: %d of %d maps within %.1f s\n", received, target, timeout_s);

@@ -32,6 +32,7 @@
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "program/stop_signal.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,8 +43,6 @@ using Clock = std::chrono::steady_clock;
 
 // SIGINT/SIGTERM: stop taking sweeps; a sweep being written is finished (the flag is read between sweeps), the
 // incomplete ones are discarded, and DDS is shut down cleanly (so it releases its shared memory).
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 const char* const kUsage =
     "usage: focusdepth record -o DIR [options]\n"
@@ -348,8 +347,7 @@ int run(const std::vector<std::string>& args) {
   }
   prepare_output_dir(dir);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   DdsParticipant participant(settings, "record");
   SweepCollector collector(max_sweep_bytes);
   // No worker filter: every worker's frames. Declared after the collector, so they are closed before it goes.
@@ -410,7 +408,7 @@ int run(const std::vector<std::string>& args) {
   };
 
   const char* ended = "stopped (signal)";
-  while (g_stop == 0) {
+  while (!stop_requested()) {
     if (target > 0 && recorded >= target) {
       ended = "sweeps recorded";
       break;
@@ -435,7 +433,7 @@ int run(const std::vector<std::string>& args) {
               static_cast<unsigned long long>(collector.late_frames()),
               static_cast<unsigned long long>(collector.refused_frames()), ended);
   std::fflush(stdout);
-  if (target > 0 && recorded < target && g_stop == 0) {
+  if (target > 0 && recorded < target && !stop_requested()) {
     std::fprintf(stderr, "focusdepth record: only %d of %d sweeps recorded within %.1f s\n", recorded, target,
                  timeout_s);
     return 1;

@@ -32,6 +32,7 @@
 #include "dds_command_settings.hpp"
 #include "focusdepth_idl_text.hpp"
 #include "io/mcap_writer.hpp"
+#include "program/stop_signal.hpp"
 #include "raw_cdr_type.hpp"
 
 namespace fs = std::filesystem;
@@ -39,9 +40,6 @@ namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds
 
 namespace focusdepth {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 // Options (the command's usage, in dds_cmd_record.cpp, lists them):
 //     --mcap FILE     the recording (must not exist; its folder must)
@@ -214,8 +212,7 @@ int run_record_mcap(const std::vector<std::string>& args) {
   std::ofstream out(staged.path(), std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(file + ": cannot write " + staged.path());
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::map<std::string, std::uint64_t> counts;
   int sweeps = 0;
   const char* ended = "stopped (signal)";
@@ -245,7 +242,7 @@ int run_record_mcap(const std::vector<std::string>& args) {
     std::fflush(stdout);
 
     const auto start = std::chrono::steady_clock::now();
-    while (g_stop == 0) {
+    while (!stop_requested()) {
       elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (target > 0 && (sweeps = recording.whole_sweeps()) >= target) {
         ended = "sweeps recorded";
@@ -270,7 +267,7 @@ int run_record_mcap(const std::vector<std::string>& args) {
               sweeps, elapsed, ended, file.c_str());
   for (const auto& [topic, n] : counts) std::printf("  %s %llu\n", topic.c_str(), static_cast<unsigned long long>(n));
   std::fflush(stdout);
-  if (target > 0 && sweeps < target && g_stop == 0) {
+  if (target > 0 && sweeps < target && !stop_requested()) {
     std::fprintf(stderr, "focusdepth record: only %d of %d sweeps recorded within %.1f s\n", sweeps, target, seconds);
     return 1;
   }

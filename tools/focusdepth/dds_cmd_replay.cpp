@@ -26,6 +26,7 @@
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "program/stop_signal.hpp"
 
 namespace focusdepth {
 namespace {
@@ -34,8 +35,6 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
 // SIGINT/SIGTERM: stop sending, report what came back, exit cleanly (so DDS releases its shared memory).
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 const char* const kUsage =
     "usage: focusdepth replay SWEEP.yaml... [options]\n"
@@ -175,7 +174,7 @@ class WorkerWindow {
   // frames have not progressed for `worker_timeout` is dropped. nullopt when no worker is left, or on a signal.
   std::optional<std::uint32_t> acquire(Clock::duration worker_timeout) {
     std::unique_lock lock(mutex_);
-    while (g_stop == 0) {
+    while (!stop_requested()) {
       const Clock::time_point now = Clock::now();
       std::optional<std::uint32_t> best;
       std::uint64_t best_load = 0;
@@ -288,8 +287,7 @@ int run(const std::vector<std::string>& args) {
   const bool print_maps = cl.flag("--print-maps");
   const auto frame_age_ns = static_cast<std::uint64_t>(cl.double_value("--frame-age", 0.0, 0.0, 3600.0) * 1e9);
   const std::optional<std::string> save_depth = cl.value("--save-depth");
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   std::optional<double> vehicle_speed;
   if (cl.value("--vehicle-speed")) vehicle_speed = cl.double_value("--vehicle-speed", 0.0, -100.0, 100.0);
 
@@ -399,7 +397,7 @@ int run(const std::vector<std::string>& args) {
   bool out_of_workers = false;
   const Clock::time_point start = Clock::now();
   const std::uint64_t start_ns = stamp_now_ns();
-  for (int n = 0; n < sweeps && !out_of_workers && g_stop == 0; ++n) {
+  for (int n = 0; n < sweeps && !out_of_workers && !stop_requested(); ++n) {
     ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
     const std::uint32_t id = first_id + static_cast<std::uint32_t>(n);
     {
@@ -418,7 +416,7 @@ int run(const std::vector<std::string>& args) {
       }
       ++scheduled;
       const std::optional<std::uint32_t> worker = balance.acquire(worker_timeout);
-      if (!worker && g_stop != 0) break;
+      if (!worker && stop_requested()) break;
       if (!worker) {
         out_of_workers = true;
         std::fprintf(stderr, "focusdepth replay: every worker was dropped; stopping at sweep %u\n", id);
@@ -444,7 +442,7 @@ int run(const std::vector<std::string>& args) {
   std::unique_lock lock(outcome_mutex);
   const Clock::time_point wait_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                          std::chrono::duration<double>(wait_s));
-  while (g_stop == 0 && maps_received < outcomes.size() && Clock::now() < wait_until) {
+  while (!stop_requested() && maps_received < outcomes.size() && Clock::now() < wait_until) {
     outcome_cv.wait_for(lock, milliseconds(50));
   }
   std::vector<double> last_to_map, first_to_map;

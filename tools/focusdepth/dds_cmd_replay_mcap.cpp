@@ -21,15 +21,13 @@
 #include "dds/topic_names.hpp"
 #include "dds_command_settings.hpp"
 #include "io/mcap_reader.hpp"
+#include "program/stop_signal.hpp"
 #include "raw_cdr_type.hpp"
 
 namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds
 
 namespace focusdepth {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 // Options (the command's usage, in dds_cmd_replay.cpp, lists them):
 //     --config FILE          deployment file whose dds: section to use
@@ -88,8 +86,7 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   });
   if (frames == 0) throw InputError(file + ": holds no FocalFrame messages to replay");
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_signals();
   DdsParticipant participant(settings, "replay");
   std::atomic<int> maps{0};
   auto depth_reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap&) { ++maps; });
@@ -98,7 +95,7 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   std::printf("replay: %s: %zu SweepInfo and %zu FocalFrame messages\n", file.c_str(), infos, frames);
   std::fflush(stdout);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
-  while (frame_writer.matched() < readers && std::chrono::steady_clock::now() < until && g_stop == 0) {
+  while (frame_writer.matched() < readers && std::chrono::steady_clock::now() < until && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (frame_writer.matched() < readers) {
@@ -115,7 +112,7 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   std::size_t sent_infos = 0, sent_frames = 0, failed = 0;
   recording.for_each_message([&](const McapChannel& c, const McapMessage& m) {
     const bool info = is(c, topic::kSweepInfo), frame = is(c, topic::kFocalFrame);
-    if ((!info && !frame) || g_stop != 0) return;
+    if ((!info && !frame) || stop_requested()) return;
     if (!started) first_log = m.log_time, started = true;
     std::this_thread::sleep_until(start + std::chrono::nanoseconds(m.log_time - first_log));
     const bool ok = (info ? info_writer : frame_writer).publish(m.data);
@@ -123,7 +120,7 @@ int run_replay_mcap(const std::vector<std::string>& args) {
     (info ? sent_infos : sent_frames) += ok;
   });
   const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-  while (std::chrono::steady_clock::now() < wait_until && g_stop == 0) {
+  while (std::chrono::steady_clock::now() < wait_until && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   depth_reader.reset();
