@@ -1,5 +1,6 @@
 #include "continuous_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -174,7 +175,10 @@ ContinuousLink::Actions ContinuousLink::tick(Clock::time_point now) {
   const std::string what = "no LensState for the triangle within " + std::to_string(timeout_ms_) + " ms";
   // At the start, silence is retried for kStartPatience too: a LensCommand (volatile) sent before lens_control's
   // reader has matched acquisition's writer is lost, and discovery can take that long on a loaded machine.
-  if (!ever_confirmed_ && counters_.lens_pauses == 0 && attempts_ > retries_ && now - started_at_ >= kStartPatience) {
+  // The patience is counted in requests sent as well as in time: a loop that did not run for a while (a starved
+  // process on loaded cores) has not asked, and must not fail for lens_control's silence it never tested.
+  if (!ever_confirmed_ && counters_.lens_pauses == 0 && attempts_ >= start_attempts() &&
+      now - started_at_ >= kStartPatience) {
     out.push_back({ContinuousAction::Kind::fail,
                    "lens: " + what + " (" + std::to_string(attempts_) + " request(s))"});
     return out;
@@ -182,6 +186,13 @@ ContinuousLink::Actions ContinuousLink::tick(Clock::time_point now) {
   out.push_back({ContinuousAction::Kind::error, "lens: " + what + ", asking again"});
   request(now, out);
   return out;
+}
+
+int ContinuousLink::start_attempts() const {
+  const auto per_timeout = std::chrono::milliseconds(timeout_ms_);
+  const auto in_patience = static_cast<int>(
+      (std::chrono::milliseconds(kStartPatience) + per_timeout - std::chrono::milliseconds(1)) / per_timeout);
+  return std::max(retries_ + 1, in_patience);
 }
 
 std::optional<ContinuousLink::Clock::time_point> ContinuousLink::next_deadline() const {

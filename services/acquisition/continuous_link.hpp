@@ -54,8 +54,8 @@ class ContinuousLink {
   enum class Phase { requesting, sweeping, paused_for_lens, paused_for_camera };
 
   // lens_timeout_ms > 0: how long a request waits for its LensState; at the start unanswered requests are resent
-  // (at least lens_retries times, and for kStartPatience), then fail; after a pause requests go on every
-  // lens_timeout_ms until one is confirmed.
+  // (at least lens_retries times, and for kStartPatience: as many requests as fit in it, however late the ticks
+  // come), then fail; after a pause requests go on every lens_timeout_ms until one is confirmed.
   static constexpr std::chrono::seconds kStartPatience{10};
   ContinuousLink(int lens_timeout_ms, int lens_retries);
 
@@ -74,6 +74,7 @@ class ContinuousLink {
 
  private:
   void request(Clock::time_point now, Actions& out);
+  int start_attempts() const;  // requests the start's silence must have gone unanswered before the run fails
   void leave_sweeping(const std::string& why, Actions& out);
   void settle_phase(Clock::time_point now, Actions& out);  // after a health change: pause or go on
 

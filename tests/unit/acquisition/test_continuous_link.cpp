@@ -192,6 +192,34 @@ TEST(ContinuousLink, AtTheStartARefusalOrSilenceFailsAfterThePauseTheyAreRetried
   }
 }
 
+TEST(ContinuousLink, AStalledLoopDoesNotSpendTheStartPatience) {
+  // A process starved on loaded cores ticks late: the patience is the requests sent, not only the time gone.
+  ContinuousLink link(200, 1);
+  const auto t = Clock::time_point{} + milliseconds(1000);
+  link.start(t);
+  EXPECT_NE(find(link.tick(t + milliseconds(200)), Kind::request_triangle), nullptr);
+  auto now = t + ContinuousLink::kStartPatience + milliseconds(500);  // no tick for 10 s
+  auto a = link.tick(now);
+  EXPECT_EQ(find(a, Kind::fail), nullptr);
+  EXPECT_NE(find(a, Kind::request_triangle), nullptr);
+  int requests = 3;
+  for (; requests < 50; ++requests) {  // 10 s / 200 ms: the run fails on the 50th request left unanswered
+    now += milliseconds(200);
+    a = link.tick(now);
+    ASSERT_EQ(find(a, Kind::fail), nullptr) << "after " << requests << " requests";
+  }
+  now += milliseconds(200);
+  EXPECT_NE(find(link.tick(now), Kind::fail), nullptr);
+  EXPECT_EQ(link.counters().triangle_requests, 50u);
+  // Answered in time, a late tick changes nothing: the triangle is confirmed.
+  ContinuousLink late(200, 1);
+  late.start(t);
+  late.tick(t + ContinuousLink::kStartPatience + milliseconds(500));
+  const auto confirmed =
+      late.on_lens_state({2, true, true, "", 0, 0.5, 2.0, 0.1}, t + ContinuousLink::kStartPatience + milliseconds(600));
+  EXPECT_NE(find(confirmed, Kind::start_ramps), nullptr);
+}
+
 TEST(ContinuousLink, LensAlreadyLostAtTheStartIsWaitedFor) {
   ContinuousLink link(100, 1);
   auto t = Clock::time_point{} + milliseconds(1000);
