@@ -219,13 +219,25 @@ struct AravisCamera::Impl {
     }
   }
 
-  // One popped buffer → a frame, or nullopt (counted) when the buffer is not a whole image of the configured format.
+  // One popped buffer → a frame, or nullopt (counted) when the buffer is not a whole image of the configured
+  // format and region. Every buffer goes back to the stream's pool, whatever it held: one kept would shrink the
+  // pool for good.
   std::optional<GrabbedFrame> take(ArvBuffer* buffer) {
     std::optional<GrabbedFrame> frame;
-    if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS ||
-        arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE ||
-        arv_buffer_get_image_pixel_format(buffer) != arv_format) {
+    if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS) {
       ++counted.incomplete;
+      arv_stream_push_buffer(stream, buffer);
+      return frame;
+    }
+    // Complete, but not the image asked for: another payload, pixel format or size than configured and read back
+    // (a camera reconfigured behind our back, a corrupt leader). Passed on, it would be a frame of the wrong
+    // geometry in a sweep that says otherwise.
+    if (arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE ||
+        arv_buffer_get_image_pixel_format(buffer) != arv_format ||
+        arv_buffer_get_image_width(buffer) != settings.width ||
+        arv_buffer_get_image_height(buffer) != settings.height) {
+      ++counted.malformed;
+      sequence.observe(arv_buffer_get_frame_id(buffer));  // it arrived: not a frame-id gap (`dropped`)
       arv_stream_push_buffer(stream, buffer);
       return frame;
     }
@@ -242,16 +254,14 @@ struct AravisCamera::Impl {
     try {
       expected = frame_size_bytes(f.encoding, f.width, f.height);
     } catch (const InputError&) {
-      // A zero or absurd width/height in the buffer's header: not an image. The buffer goes back to the stream's
-      // pool either way (before, this leaked it, and each such buffer shrank the pool for good).
-      ++counted.incomplete;
+      ++counted.malformed;  // cannot happen after the size check above, but a frame size must never throw here
       arv_stream_push_buffer(stream, buffer);
       return frame;
     }
     // Aravis' in-process fake reports a data size of 0: the image is there, sized by width × height.
     if (size == 0 && expected <= payload) size = expected;
     if (data == nullptr || size < expected) {
-      ++counted.incomplete;
+      ++counted.malformed;
       arv_stream_push_buffer(stream, buffer);
       return frame;
     }
@@ -407,6 +417,7 @@ StreamCounters AravisCamera::counters() const {
   c.grabbed = impl_->counted.grabbed;
   c.timeouts = impl_->counted.timeouts;
   c.incomplete = impl_->counted.incomplete;
+  c.malformed = impl_->counted.malformed;
   c.flushed = impl_->counted.flushed;
   c.dropped = impl_->sequence.dropped();
   c.out_of_order = impl_->sequence.out_of_order();

@@ -12,6 +12,7 @@ StreamCounters& StreamCounters::operator+=(const StreamCounters& o) {
   grabbed += o.grabbed;
   timeouts += o.timeouts;
   incomplete += o.incomplete;
+  malformed += o.malformed;
   flushed += o.flushed;
   dropped += o.dropped;
   out_of_order += o.out_of_order;

@@ -20,6 +20,7 @@ struct StreamCounters {
   std::uint64_t grabbed = 0;     // frames returned by grab()
   std::uint64_t timeouts = 0;    // grab() calls that ended without a frame: late or lost frames
   std::uint64_t incomplete = 0;  // buffers popped with a status other than success (skipped)
+  std::uint64_t malformed = 0;   // buffers said complete whose image is not the configured one (size, format): skipped
   std::uint64_t flushed = 0;     // whole frames dropped by flush() (stale: exposed before the last trigger)
   std::uint64_t dropped = 0;     // frame-id gaps
   std::uint64_t out_of_order = 0;

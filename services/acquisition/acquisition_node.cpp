@@ -149,10 +149,11 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
   std::cerr << "acquisition: " << c.sweeps_completed << " sweeps complete, " << c.sweeps_aborted << " aborted; "
             << c.frames_published << " frames published, " << c.frames_resent << " resent, "
             << c.frames_lost + c.frames_waiting << " lost; lens timeouts " << c.lens_timeouts << ", errors "
-            << c.lens_errors << "; camera timeouts " << s.timeouts << ", dropped " << s.dropped << ", incomplete " << s.incomplete << "; workers lost "
-            << c.workers_lost << "; camera losses " << camera_losses_ << ", reopens " << camera_reopens_
-            << "; stream completed " << s.completed << ", failures " << s.failures << ", underruns " << s.underruns
-            << ", resent packets " << s.resent_packets << ", missing packets " << s.missing_packets << std::endl;
+            << c.lens_errors << "; camera timeouts " << s.timeouts << ", dropped " << s.dropped << ", incomplete "
+            << s.incomplete << ", malformed " << s.malformed << "; workers lost " << c.workers_lost
+            << "; camera losses " << camera_losses_ << ", reopens " << camera_reopens_ << "; stream completed "
+            << s.completed << ", failures " << s.failures << ", underruns " << s.underruns << ", resent packets "
+            << s.resent_packets << ", missing packets " << s.missing_packets << std::endl;
   health_.set_state(msg::HEALTH_STOPPING);
   return aborted_any_ ? 1 : 0;
 }
@@ -308,6 +309,7 @@ void AcquisitionNode::publish_camera_counters() {
   health_.set_counter("camera_grabbed", s.grabbed);
   health_.set_counter("camera_timeouts", s.timeouts);
   health_.set_counter("camera_incomplete", s.incomplete);
+  health_.set_counter("camera_malformed", s.malformed);
   health_.set_counter("camera_dropped", s.dropped);
   health_.set_counter("camera_losses", camera_losses_);
   health_.set_counter("camera_reopens", camera_reopens_);

@@ -141,9 +141,9 @@ int main(int argc, char** argv) {
     const StreamCounters c = camera.counters();
     std::cout << "counters completed=" << c.completed << " failures=" << c.failures << " underruns=" << c.underruns
               << " resent=" << c.resent_packets << " missing_packets=" << c.missing_packets
-              << " resend_requests=" << c.resend_requests
-              << " grabbed=" << c.grabbed << " timeouts=" << c.timeouts << " incomplete=" << c.incomplete << " flushed=" << c.flushed
-              << " dropped=" << c.dropped << " out_of_order=" << c.out_of_order << std::endl;
+              << " resend_requests=" << c.resend_requests << " grabbed=" << c.grabbed << " timeouts=" << c.timeouts
+              << " incomplete=" << c.incomplete << " flushed=" << c.flushed << " dropped=" << c.dropped
+              << " out_of_order=" << c.out_of_order << " malformed=" << c.malformed << std::endl;
     std::cout << "stream_info";
     for (const auto& [name, value] : c.stream_info) std::cout << " " << name << "=" << value;
     std::cout << std::endl;

@@ -59,8 +59,9 @@ void apply_config(FakeCameraOptions& o) {
 std::string FakeCameraOptions::usage() {
   return "usage: fake_camera [--config DEPLOY.yaml] [--scene SCENE.yaml] [--address 127.0.0.1] [--serial FD01]\n"
          "                   [--focal-power DPT | --focus-m M] [--clock start|first-frame] [--fixed-seed N]\n"
-         "                   [--trigger-frequency HZ] [--vehicle-rate HZ] [--no-dds]\n"
-         "       fake_camera --scene SCENE.yaml [--config DEPLOY.yaml] --focal-power DPT|--focus-m M --render-only OUT.png\n"
+         "                   [--trigger-frequency HZ] [--vehicle-rate HZ] [--no-dds] [--malformed-every N]\n"
+         "       fake_camera --scene SCENE.yaml [--config DEPLOY.yaml] --focal-power DPT|--focus-m M --render-only "
+         "OUT.png\n"
          "                   [--time S] [--fixed-seed N]\n"
          "Serves a GigE Vision camera whose frames are the scene rendered at the lens's current focal power\n"
          "(LensState over DDS; --focal-power until the first one, or always with --no-dds). Prints \"ready\".\n";
@@ -106,6 +107,12 @@ FakeCameraOptions FakeCameraOptions::parse(const std::vector<std::string>& args)
     } else if (a == "--vehicle-rate") {
       o.vehicle_rate_hz = parse_double(a, value());
       if (!(o.vehicle_rate_hz > 0.0)) throw InputError("fake_camera: --vehicle-rate must be > 0");
+    } else if (a == "--malformed-every") {
+      const double n = parse_double(a, value());
+      if (!(n >= 1 && n <= 1e6) || n != static_cast<double>(static_cast<int>(n))) {
+        throw InputError("fake_camera: --malformed-every needs an integer from 1 to 1000000");
+      }
+      o.malformed_every = static_cast<int>(n);
     } else if (a == "--no-dds") {
       o.dds = false;
     } else if (a == "--render-only") {

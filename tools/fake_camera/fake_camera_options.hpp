@@ -23,6 +23,7 @@ struct FakeCameraOptions {
   double trigger_frequency_hz = 1000.0;   // how often the fake polls its software trigger register
   double vehicle_rate_hz = 20.0;          // VehicleState publication rate
   double lens_lag_s = 0.0;                // continuous sweep: the simulated lens follows the triangle this late
+  int malformed_every = 0;                // fault injection: after every N frames one 16 px narrower than asked
   bool dds = true;                        // subscribe to LensState and publish VehicleState
   std::string render_only;                // write one frame to this PNG and exit (no camera, no DDS)
   double render_time_s = 0.0;             // scene time of that frame

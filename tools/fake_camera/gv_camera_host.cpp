@@ -34,13 +34,14 @@ void fill_pattern(ArvBuffer* buffer, void* host, guint32 exposure_us, guint32, A
   static_cast<GvCameraHost*>(host)->render_into(data, width, height, significant_bits_of(format), start_ns,
                                                 exposure_us * 1e-6);
   arv_buffer_set_timestamp(buffer, start_ns);
+  static_cast<GvCameraHost*>(host)->after_fill();
 }
 
 }  // namespace
 
 GvCameraHost::GvCameraHost(SceneCamera& source, const std::string& address, const std::string& serial,
-                           double trigger_frequency_hz)
-    : source_(source) {
+                           double trigger_frequency_hz, int malformed_every)
+    : source_(source), malformed_every_(malformed_every) {
   camera_ = arv_gv_fake_camera_new(address.c_str(), serial.c_str());
   if (camera_ == nullptr || !arv_gv_fake_camera_is_running(camera_)) {
     if (camera_) g_object_unref(camera_);
@@ -60,6 +61,23 @@ GvCameraHost::~GvCameraHost() {
   // Back to Aravis' own pattern before the source goes away: a frame in flight must not call into a dead object.
   arv_fake_camera_set_fill_pattern(arv_gv_fake_camera_get_fake_camera(camera_), nullptr, nullptr);
   g_object_unref(camera_);
+}
+
+void GvCameraHost::after_fill() noexcept {
+  if (malformed_every_ <= 0 || camera_ == nullptr) return;
+  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(camera_);
+  if (restore_width_ != 0) {  // the frame just filled was the malformed one
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, restore_width_);
+    restore_width_ = 0;
+    ++malformed_sent_;
+    return;
+  }
+  if (++frames_filled_ % static_cast<std::uint64_t>(malformed_every_) != 0) return;
+  guint32 width = 0;
+  arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, &width);
+  if (width <= 16) return;
+  restore_width_ = width;
+  arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, width - 16);
 }
 
 void GvCameraHost::render_into(std::uint8_t* data, int width, int height, int bits, std::uint64_t exposure_start_ns,

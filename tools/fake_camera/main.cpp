@@ -37,7 +37,7 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
     YamlSection dds = root.section("dds", true);
     link = std::make_unique<FakeCameraLink>(DdsSettings::from_yaml(dds), camera);
   }
-  GvCameraHost host(camera, o.address, o.serial, o.trigger_frequency_hz);
+  GvCameraHost host(camera, o.address, o.serial, o.trigger_frequency_hz, o.malformed_every);
   std::cout << "ready " << o.address << " " << camera.image_size().width << "x" << camera.image_size().height
             << std::endl;
 
@@ -55,6 +55,7 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
   }
   if (camera.frames_while_moving() > 0) std::cerr << ", " << camera.frames_while_moving() << " with the lens moving";
   if (host.fill_errors() > 0) std::cerr << ", " << host.fill_errors() << " frames not rendered";
+  if (o.malformed_every > 0) std::cerr << ", " << host.malformed_sent() << " sent malformed";
   std::cerr << std::endl;
   return 0;
 }

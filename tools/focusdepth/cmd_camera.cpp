@@ -93,13 +93,14 @@ bool decodable(const std::string& genicam) {
 }
 
 void print_counters(const StreamCounters& c) {
-  std::printf("counters completed=%llu failures=%llu underruns=%llu resent=%llu missing=%llu grabbed=%llu "
-              "timeouts=%llu incomplete=%llu dropped=%llu\n",
-              static_cast<unsigned long long>(c.completed), static_cast<unsigned long long>(c.failures),
-              static_cast<unsigned long long>(c.underruns), static_cast<unsigned long long>(c.resent_packets),
-              static_cast<unsigned long long>(c.missing_packets), static_cast<unsigned long long>(c.grabbed),
-              static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.incomplete),
-              static_cast<unsigned long long>(c.dropped));
+  std::printf(
+      "counters completed=%llu failures=%llu underruns=%llu resent=%llu missing=%llu grabbed=%llu "
+      "timeouts=%llu incomplete=%llu dropped=%llu malformed=%llu\n",
+      static_cast<unsigned long long>(c.completed), static_cast<unsigned long long>(c.failures),
+      static_cast<unsigned long long>(c.underruns), static_cast<unsigned long long>(c.resent_packets),
+      static_cast<unsigned long long>(c.missing_packets), static_cast<unsigned long long>(c.grabbed),
+      static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.incomplete),
+      static_cast<unsigned long long>(c.dropped), static_cast<unsigned long long>(c.malformed));
 }
 
 int run_info(const CameraSettings& s) {

@@ -17,6 +17,7 @@ TEST(StreamCounters, SumEveryCounterAndStreamInfoByName) {
   a.grabbed = 9;
   a.timeouts = 5;
   a.incomplete = 1;
+  a.malformed = 3;
   a.flushed = 6;
   a.dropped = 7;
   a.out_of_order = 8;
@@ -34,6 +35,7 @@ TEST(StreamCounters, SumEveryCounterAndStreamInfoByName) {
   EXPECT_EQ(a.grabbed, 18u);
   EXPECT_EQ(a.timeouts, 10u);
   EXPECT_EQ(a.incomplete, 2u);
+  EXPECT_EQ(a.malformed, 6u);
   EXPECT_EQ(a.flushed, 12u);
   EXPECT_EQ(a.dropped, 14u);
   EXPECT_EQ(a.out_of_order, 16u);
