@@ -74,7 +74,7 @@ fd_start fm0b "$FD_BUILD/services/focus_measure/focus_measure" --config "$FD_TMP
 fd_start depth_fit2 "$FD_BUILD/services/depth_fit/depth_fit" --config "$FD_TMP/deploy.yaml"
 fd_start again "$CLI" record --mcap "$FD_TMP/replayed.mcap" --config "$FD_TMP/deploy.yaml"
 fd_wait_line "$FD_TMP/again.out" '^record: listening on 10 topics' 20 >/dev/null || fd_fail "again: did not start"
-"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 2 --discovery-timeout 30 --wait 4 >"$FD_TMP/replay.out" \
+"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 2 --sweep-readers 2 --discovery-timeout 60 --wait 4 >"$FD_TMP/replay.out" \
   2>"$FD_TMP/replay.err" || fd_fail "replay --mcap exited $?: $(cat "$FD_TMP/replay.err")"
 cat "$FD_TMP/replay.out" >&2
 fd_stop again || fd_fail "record (again) did not exit 0 on SIGTERM"

@@ -38,8 +38,10 @@ run_pipeline() {
   if [[ $tag == secured ]]; then
     fd_start secured_rogue env FOCUSDEPTH_DDS_SECURITY_DIR="$FD_TMP/rogue" "$PROBE" --config "$CONFIG" \
       --name depth_fit --listen BrakeDecision --forge DepthMap --seconds 12
+    # Longer than the forgers: on loaded cores the secured endpoints' key exchange can lag the map; brake_monitor
+    # republishes its decision every heartbeat, so a consumer that matched late still hears one.
     fd_start secured_consumer "$PROBE" --config "$CONFIG" --name consumer --listen DepthMap,BrakeDecision \
-      --seconds 12
+      --seconds 30
   fi
   sleep 2  # the probes matched (or were refused) before the real map comes
   "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --vehicle-speed 3 --require-complete \

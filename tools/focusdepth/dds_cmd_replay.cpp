@@ -61,8 +61,9 @@ const char* const kUsage =
     "  --save-depth DIR     write each DepthMap received as DIR/depth_<sweep id>.tiff (float metres, NaN unknown)\n"
     "  --print-maps         one line per DepthMap received\n"
     "  --require-complete   exit 1 unless every sweep came back as a complete DepthMap\n"
-    "\nfocusdepth replay --mcap FILE [--config FILE] [--readers N] [--discovery-timeout S] [--wait S]: a record\n"
-    "--mcap file's SweepInfos and FocalFrames, byte for byte at their recorded spacing (dds_cmd_replay_mcap.cpp)\n";
+    "\nfocusdepth replay --mcap FILE [--config FILE] [--readers N] [--sweep-readers N] [--discovery-timeout S]\n"
+    "[--wait S]: a record --mcap file's SweepInfos and FocalFrames, byte for byte at their recorded spacing, once N\n"
+    "FocalFrame and N SweepInfo readers (default 1 each) matched (dds_cmd_replay_mcap.cpp)\n";
 
 // One recorded sweep, ready to publish: the plan and every frame's sample (pixels included).
 struct ReplaySweep {

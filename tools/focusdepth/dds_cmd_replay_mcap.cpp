@@ -32,6 +32,7 @@ namespace {
 // Options (the command's usage, in dds_cmd_replay.cpp, lists them):
 //     --config FILE          deployment file whose dds: section to use
 //     --readers N            FocalFrame readers (workers, recorders) to wait for before sending (default 1)
+//     --sweep-readers N      SweepInfo readers (depth_fit, recorders, brake_monitor) to wait for too (default 1)
 //     --discovery-timeout S  wait this long for them (default 10)
 //     --wait S               after the last frame, wait this long for DepthMaps (default 3)
 
@@ -62,13 +63,18 @@ class RawWriter {
 }  // namespace
 
 int run_replay_mcap(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {{"--mcap", true}, {"--config", true}, {"--discovery-timeout", true}, {"--wait", true},
-                              {"--readers", true}});
+  const CommandLine cl(args, {{"--mcap", true},
+                              {"--config", true},
+                              {"--discovery-timeout", true},
+                              {"--wait", true},
+                              {"--readers", true},
+                              {"--sweep-readers", true}});
   cl.expect_positional(0, "");
   const std::string file = cl.required("--mcap");
   const double discovery_s = cl.double_value("--discovery-timeout", 10, 0, 600);
   const double wait_s = cl.double_value("--wait", 3, 0, 600);
   const int readers = cl.int_value("--readers", 1, 1, 1000);
+  const int sweep_readers = cl.int_value("--sweep-readers", 1, 0, 1000);
   const DdsSettings settings = command_dds_settings(cl.value("--config"));
   const McapReader recording(file);
   // The recording's topic names are the wire names of its naming (ROS 2's without rt/): match either.
@@ -95,15 +101,19 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   std::printf("replay: %s: %zu SweepInfo and %zu FocalFrame messages\n", file.c_str(), infos, frames);
   std::fflush(stdout);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
-  while (frame_writer.matched() < readers && std::chrono::steady_clock::now() < until && !stop_requested()) {
+  // SweepInfo is volatile: one sent before depth_fit's reader matched is lost, and its sweep times out (the
+  // FocalFrame readers alone say nothing of depth_fit, which reads FocusMeasure).
+  const auto discovered = [&] { return frame_writer.matched() >= readers && info_writer.matched() >= sweep_readers; };
+  while (!discovered() && std::chrono::steady_clock::now() < until && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (frame_writer.matched() < readers) {
-    std::fprintf(stderr, "focusdepth replay: %d of %d FocalFrame readers within %.1f s\n", frame_writer.matched(),
-                 readers, discovery_s);
+  if (!discovered()) {
+    std::fprintf(stderr, "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s\n",
+                 frame_writer.matched(), readers, info_writer.matched(), sweep_readers, discovery_s);
     return 1;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // depth_fit's match (it reads FocusMeasure only)
+  // Matching is seen from our side first: let discovery finish on the far side too (as replay from a folder does).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
   // Paced by the recorded log times, from now.
   const auto start = std::chrono::steady_clock::now();
