@@ -16,7 +16,11 @@ fd_init "$@"
 fd_interop_init
 NAMING=${FD_INTEROP_NAMING:-native}
 CLI=$FD_BUILD/tools/focusdepth/focusdepth
-CONFIG=$FD_SOURCE/deploy/config/local.yaml
+# The deployment with a generous max_capture_age_s: a replayed sweep takes about a second idle and several on a
+# loaded 2-core machine, and this test is about what Cyclone reads, not freshness (test_brake_fault_stale's).
+CONFIG=$FD_TMP/deploy.yaml
+fd_local_deployment "$CONFIG" -e 's/^(  max_capture_age_s:) [0-9.]+/\1 10.0/'
+grep -q '^  max_capture_age_s: 10.0' "$CONFIG" || fd_fail "deployment: max_capture_age_s not set"
 
 "$CLI" render "$FD_SOURCE/deploy/scenes/approaching_obstacle.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \
   --frames 30 --time 0.8 >/dev/null || fd_fail "render failed"

@@ -21,15 +21,21 @@ for firmware in A B; do
     || fd_fail "triangle: applied values or mode"
   /usr/bin/python3 - "$FD_TMP/tri_$firmware" <<'PY' || fd_fail "triangle: read-backs do not follow the waveform"
 import re, sys
-rows = [re.match(r"sample (\d+)/9 +t +([\d.]+) ms +read +([\d.]+) dpt +waveform +([\d.]+) dpt", l)
-        for l in open(sys.argv[1]) if l.startswith("sample")]
+text = open(sys.argv[1]).read()
+rows = [re.match(r"sample (\d+)/9 +t +([\d.]+) ms +read +([\d.]+) dpt +waveform +([\d.]+) dpt +\(read took ([\d.]+) ms\)", l)
+        for l in text.splitlines() if l.startswith("sample")]
 assert len(rows) == 9 and all(rows), rows
+started_ms = float(re.search(r"started in ([\d.]+) ms", text).group(1))
 reads = [float(r.group(3)) for r in rows]
 assert all(9.995 <= v <= 18.005 for v in reads), reads
-# 8 dpt per 100 ms: 0.08 dpt/ms; allow 5 ms of origin and read-time uncertainty.
+# 8 dpt per 100 ms: 0.08 dpt/ms. The lens read its power somewhere within the exchange, and its waveform started
+# somewhere within the start's exchange: allow 5 ms plus both (what a loaded host stretches), at that slope.
 for r in rows:
-    assert abs(float(r.group(3)) - float(r.group(4))) <= 0.4, r.group(0)
-assert max(reads) > 17.0 and reads[0] < 11.0 and reads[-1] < 11.0, reads  # up, and down again
+    allowed = 0.08 * (5.0 + float(r.group(5)) + started_ms)
+    assert abs(float(r.group(3)) - float(r.group(4))) <= allowed, (r.group(0), allowed)
+# Up, and down again (the samples' times slip on a loaded host, so the swing is asked of the reads, not exact values).
+peak = reads.index(max(reads))
+assert 0 < peak < len(reads) - 1 and reads[peak] - reads[0] > 3.0 and reads[peak] - reads[-1] > 3.0, reads
 PY
   out=$("$FD" lens --device "$dev" info) || fd_fail "info after triangle failed"
   [[ $out == *"mode          focal power"* ]] || fd_fail "a new session did not bring focal-power mode back: $out"

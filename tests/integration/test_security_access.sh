@@ -16,7 +16,10 @@ PROBE=$FD_BUILD/tools/dds_probe/dds_probe
 PKI_TOOL=$FD_SOURCE/deploy/security/focusdepth-pki
 PKI=$FOCUSDEPTH_DDS_SECURITY_DIR
 CONFIG=$FD_TMP/deploy.yaml
-fd_local_deployment "$CONFIG"
+# max_capture_age_s generous: under load a replayed sweep is older than the production 1 s, which would make the
+# real map's BRAKE a FAULT; freshness is test_brake_fault_stale's, this test is about who may speak.
+fd_local_deployment "$CONFIG" -e 's/^(  max_capture_age_s:) [0-9.]+/\1 10.0/'
+grep -q '^  max_capture_age_s: 10.0' "$CONFIG" || fd_fail "deployment: max_capture_age_s not set"
 
 "$PKI_TOOL" issue "$PKI" consumer --subscribe focusdepth/DepthMap,focusdepth/BrakeDecision 2>/dev/null ||
   fd_fail "issue consumer"

@@ -158,8 +158,10 @@ int run_triangle(const LensSessionOptions& c, double low, double high, double pe
     std::this_thread::sleep_until(due);
     const double t_ms = ms_since(origin);
     const double dpt = driver.read_focal_power();
-    std::printf("sample %d/%d  t %8.2f ms  read %8.3f dpt  waveform %8.3f dpt\n", i + 1, samples, t_ms, dpt,
-                wave.power_at(t_ms / 1000.0));
+    // How long the exchange took: the lens read its power somewhere in it (a loaded host stretches it).
+    const double read_ms = ms_since(origin) - t_ms;
+    std::printf("sample %d/%d  t %8.2f ms  read %8.3f dpt  waveform %8.3f dpt  (read took %.2f ms)\n", i + 1, samples,
+                t_ms, dpt, wave.power_at(t_ms / 1000.0), read_ms);
     std::fflush(stdout);
   }
   return 0;
