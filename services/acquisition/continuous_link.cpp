@@ -171,7 +171,8 @@ ContinuousLink::Actions ContinuousLink::on_camera_health(bool ok, const std::str
 
 ContinuousLink::Actions ContinuousLink::tick(Clock::time_point now) {
   Actions out;
-  if (phase_ != Phase::requesting || now < request_deadline_) return out;
+  // Before start() nothing was asked: no deadline (acquisition ticks while it waits for its workers).
+  if (!started_ || phase_ != Phase::requesting || now < request_deadline_) return out;
   const std::string what = "no LensState for the triangle within " + std::to_string(timeout_ms_) + " ms";
   // At the start, silence is retried for kStartPatience too: a LensCommand (volatile) sent before lens_control's
   // reader has matched acquisition's writer is lost, and discovery can take that long on a loaded machine.
@@ -196,7 +197,7 @@ int ContinuousLink::start_attempts() const {
 }
 
 std::optional<ContinuousLink::Clock::time_point> ContinuousLink::next_deadline() const {
-  if (phase_ == Phase::requesting) return request_deadline_;
+  if (started_ && phase_ == Phase::requesting) return request_deadline_;
   return std::nullopt;
 }
 

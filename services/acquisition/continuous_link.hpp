@@ -64,7 +64,7 @@ class ContinuousLink {
   Actions on_lens_state(const TriangleState& s, Clock::time_point now);
   Actions on_lens_health(bool ok, const std::string& why, Clock::time_point now);
   Actions on_camera_health(bool ok, const std::string& why, Clock::time_point now);
-  Actions tick(Clock::time_point now);  // a request's timeout
+  Actions tick(Clock::time_point now);  // a request's timeout; nothing before start()
 
   Phase phase() const { return phase_; }
   bool sweeping() const { return phase_ == Phase::sweeping; }

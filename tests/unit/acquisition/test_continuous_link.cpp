@@ -34,6 +34,20 @@ struct Started {
   }
 };
 
+// Ticks come before the start (acquisition waiting for its workers): nothing is asked for, nothing counted, until
+// start(). (Before: the first tick found the unset deadline passed and asked, with an error, while workers were
+// still awaited; an answer to that request could confirm a triangle the run then never swept by.)
+TEST(ContinuousLink, NoRequestBeforeTheStart) {
+  ContinuousLink link(100, 1);
+  auto t = Clock::time_point{} + milliseconds(1000);
+  for (int i = 0; i < 30; ++i, t += milliseconds(100)) EXPECT_TRUE(link.tick(t).empty()) << i;
+  EXPECT_EQ(link.counters().triangle_requests, 0u);
+  EXPECT_EQ(link.next_deadline(), std::nullopt);
+  const auto a = link.start(t);
+  ASSERT_NE(find(a, Kind::request_triangle), nullptr);
+  EXPECT_EQ(find(a, Kind::request_triangle)->request, 1u);
+}
+
 TEST(ContinuousLink, ConfirmedTriangleStartsRampsOnItsWaveform) {
   Started s;
   ASSERT_TRUE(s.link.wave().has_value());
