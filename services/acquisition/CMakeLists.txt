@@ -1,6 +1,7 @@
 # acquisition: the pure sweep state machine (focusdepth_acquisition, unit-tested with plain data), and the service
 # that runs it against the camera and DDS.
 fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp continuous_link.cpp
+           continuous_acquisition_core.cpp
            DEPS focusdepth_optics focusdepth_config focusdepth_lens)
 target_include_directories(focusdepth_acquisition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The received LensState → the cores' types (the node and tests/fuzz use it).

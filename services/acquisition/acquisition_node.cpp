@@ -115,19 +115,10 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
     if (auto d = core_.next_deadline()) wake_at = std::min(wake_at, *d);
     if (!camera_ && !reopening_.valid()) wake_at = std::min(wake_at, next_reopen_at_);
     if (reopening_.valid()) wake_at = std::min(wake_at, Clock::now() + std::chrono::milliseconds(10));
-    std::deque<Event> events;
-    {
-      std::unique_lock lock(mutex_);
-      wake_.wait_until(lock, wake_at, [this] { return !events_.empty(); });
-      events.swap(events_);
-    }
     // A camera call can block for seconds (a vanished camera's trigger): what arrived meanwhile (a worker's status,
     // above all) is taken in before tick judges anyone silent.
-    while (!events.empty() && !stop) {
+    for (auto events = take_events(wake_at); !events.empty() && !stop; events = take_events(Clock::now())) {
       for (const Event& e : events) handle(e);
-      events.clear();
-      std::lock_guard lock(mutex_);
-      events.swap(events_);
     }
     perform(core_.tick(Clock::now()));
     if (core_.phase() == AcquisitionCore::Phase::waiting_workers && !said_waiting) {

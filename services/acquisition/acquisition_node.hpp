@@ -7,8 +7,8 @@
 // line, camera_losses), the core pauses sweeps, and the node reopens it with a doubling delay
 // (camera reopen_period_ms .. reopen_max_period_ms); once it is open again sweeps resume. The camera's stream
 // counters, summed over every opening, are in each ServiceHealth (HealthReporter::set_counter, "camera_*").
-// acquisition.mode: continuous runs run_continuous() instead of the core (acquisition_continuous.cpp), with the
-// same pause and reopen, driven by ContinuousLink.
+// acquisition.mode: continuous runs run_continuous() instead (acquisition_continuous.cpp): the same shape around
+// ContinuousAcquisitionCore, with the camera free-running, and the same camera pause and reopen.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -16,13 +16,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <variant>
 
 #include "acquisition_config.hpp"
 #include "acquisition_core.hpp"
 #include "camera/aravis_camera.hpp"
-#include "continuous_link.hpp"
+#include "continuous_acquisition_core.hpp"
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 
@@ -50,7 +51,19 @@ class AcquisitionNode {
   using Event = std::variant<LensReply, WorkerReport, LivelinessLost, LensHealth, TriangleState>;  // the last: continuous mode
 
   void wait_for_lens_control(const std::atomic<bool>& stop);
-  int run_continuous(const std::atomic<bool>& stop);  // acquisition_continuous.cpp
+  // What the DDS callbacks queued, waiting until `until` for the first event.
+  std::deque<Event> take_events(AcquisitionCore::Clock::time_point until);
+
+  // Continuous mode (acquisition_continuous.cpp).
+  int run_continuous(const std::atomic<bool>& stop);
+  void take_continuous_events(AcquisitionCore::Clock::time_point until);  // then the core's tick
+  void wait_for_camera();  // lost: reopen it when due, and wait for that or an event
+  void grab_continuous();  // one frame of the free-running camera to the core
+  // `frame`: the frame just given to the core (on_frame), for its keep_frame
+  void perform(const ContinuousAcquisitionCore::Actions& actions, const GrabbedFrame* frame = nullptr);
+  void request_triangle(std::uint32_t request);
+  void keep_frame(std::uint64_t key, const GrabbedFrame& frame);
+  void publish_sweep(const ContinuousSweep& sweep);
 
   void push(Event e);
   void handle(const Event& e);
@@ -88,6 +101,9 @@ class AcquisitionNode {
   std::atomic<int> lens_writers_alive_{0};  // continuous mode: lens_control's LensState writer
 
   std::map<std::pair<std::uint32_t, int>, msg::FocalFrame> frames_;  // kept for resending, as the core says
+  std::optional<ContinuousAcquisitionCore> continuous_;              // continuous mode's core
+  std::map<std::uint64_t, msg::FocalFrame> kept_frames_;             // continuous: by the core's key, as it says
+  bool camera_running_ = false;                                      // continuous: the core said start_camera
   bool aborted_any_ = false;
 
   using Clock = AcquisitionCore::Clock;
