@@ -1,5 +1,5 @@
-# acquisition: the pure sweep state machine (focusdepth_acquisition, unit-tested with plain data), and the service
-# that runs it against the camera and DDS.
+# acquisition: the pure cores, stepped and continuous (focusdepth_acquisition, unit-tested with plain data), and
+# the service that runs them against the camera and DDS.
 fd_library(acquisition SOURCES acquisition_params.cpp worker_pool.cpp acquisition_core.cpp ramp_sweeper.cpp continuous_link.cpp
            continuous_acquisition_core.cpp
            DEPS focusdepth_optics focusdepth_config focusdepth_lens)

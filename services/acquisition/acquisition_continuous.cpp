@@ -58,16 +58,14 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
   health_.set_state(msg::HEALTH_OK);
   health_.publish_now();
   perform(core.start(Clock::now()));
-  // Workers, then the triangle confirmed, before the camera runs (start_camera).
-  while (!stop && !core.finished() && !camera_running_) {
-    Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
-    if (auto d = core.next_deadline()) wake_at = std::min(wake_at, *d);
-    take_continuous_events(wake_at);
-  }
-  if (stop) return 0;
-  if (!camera_running_) return 1;  // failed
   Clock::time_point counters_due = Clock::now();
   while (!stop && !core.finished()) {
+    if (!camera_running_) {  // the workers, then the triangle confirmed, before the camera runs (start_camera)
+      Clock::time_point wake_at = Clock::now() + std::chrono::milliseconds(50);
+      if (auto d = core.next_deadline()) wake_at = std::min(wake_at, *d);
+      take_continuous_events(wake_at);
+      continue;
+    }
     take_continuous_events(Clock::now());
     // Aravis' heartbeat may have found the camera gone between grabs; a lost one is reopened, then free-runs again.
     if (camera_ && camera_->lost()) {
@@ -87,6 +85,7 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
       counters_due = now + std::chrono::milliseconds(100);
     }
   }
+  if (!camera_running_) return stop ? 0 : 1;  // stopped, or failed, before the camera ran: no summary
   core.finish();
   kept_frames_.clear();
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));

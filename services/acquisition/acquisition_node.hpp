@@ -74,11 +74,11 @@ class AcquisitionNode {
   void publish_frame(const AcquisitionAction& a);
   void report_sweep(const SweepReport& r);
   void error(const std::string& message);
-  // close it, pause sweeps (stepped: the core; continuous: the caller tells its ContinuousLink), schedule the first
+  // close it, pause sweeps (stepped: the core; continuous: the caller tells its core), schedule the first
   // reopen
   void camera_lost();
   // starts an attempt when due (on its own thread), or takes its result; true when the camera is open again (then
-  // sweeps resume: stepped, the core is told; continuous, the caller's link)
+  // sweeps resume: stepped, the core is told; continuous, the caller's core)
   bool try_reopen_camera();
   void publish_camera_counters();
 

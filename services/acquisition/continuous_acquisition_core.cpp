@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
-#include <stdexcept>
 
 namespace focusdepth {
 namespace {
@@ -28,10 +27,7 @@ double focus_distance_m(const TwoLensOptics& optics, double power_dpt) {
 ContinuousAcquisitionCore::ContinuousAcquisitionCore(ContinuousSetup setup)
     : setup_(std::move(setup)),
       link_(setup_.params.lens_timeout_ms, setup_.params.lens_retries),
-      next_sweep_id_(setup_.params.first_sweep_id) {
-  if (!(setup_.low_dpt < setup_.high_dpt))
-    throw std::invalid_argument("continuous acquisition: the plan's focal powers must span a range");
-}
+      next_sweep_id_(setup_.params.first_sweep_id) {}
 
 bool ContinuousAcquisitionCore::finished() const {
   const int sweeps = setup_.params.sweeps;

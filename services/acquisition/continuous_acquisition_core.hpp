@@ -84,7 +84,8 @@ class ContinuousAcquisitionCore {
   using Actions = std::vector<ContinuousAcquisitionAction>;
   enum class Phase { idle, waiting_workers, waiting_triangle, running };
 
-  // Throws std::invalid_argument for params ContinuousLink or RampSweeper refuse, or low_dpt >= high_dpt.
+  // Throws std::invalid_argument for params ContinuousLink refuses (RampSweeper's: at start_ramps). A range that
+  // is none (a one-plane plan) is asked for as it is: lens_control refuses it, and the run fails with its reason.
   explicit ContinuousAcquisitionCore(ContinuousSetup setup);
 
   // Waits for min_workers, then asks for the triangle; start_camera once it is confirmed.
