@@ -12,6 +12,7 @@
 # plane) is at its distance; the frames per second each reaches and the depth errors are printed.
 # Unsecured: secured, it failed twice on the loaded 2-core machine (load 10-15), once with depth-maps not
 # "listening" within the test's 10 s (a secured participant starts seconds slower there; README "DDS Security").
+# Unsecured, 10 s ran out too at load 16-21 (four builds beside the suite): the wait is 60 s.
 FD_SECURITY=off
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
@@ -73,7 +74,7 @@ run() {
   fd_start "fm1_$mode" "$FD_BUILD/services/focus_measure/focus_measure" --config "$cfg" --worker-id 1
   fd_start "df_$mode" "$FD_BUILD/services/depth_fit/depth_fit" --config "$cfg"
   fd_start "maps_$mode" "$CLI" depth-maps --config "$cfg" --save "$FD_TMP/$mode" --maps "$SWEEPS" --timeout 120
-  fd_wait_line "$FD_TMP/maps_$mode.err" 'listening' 10 >/dev/null || fd_fail "depth-maps not listening"
+  fd_wait_line "$FD_TMP/maps_$mode.err" 'listening' 60 >/dev/null || fd_fail "depth-maps not listening"
   [[ -n ${FD_RECORD:-} ]] && fd_start "rec_$mode" "$CLI" record -o "$FD_TMP/rec_$mode" --config "$cfg" --sweeps "$SWEEPS" --timeout 120
   local status=0
   timeout 120 "$FD_BUILD/services/acquisition/acquisition" --config "$cfg" >"$FD_TMP/acq_$mode.out" \
