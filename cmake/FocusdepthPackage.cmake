@@ -3,6 +3,8 @@
 #   share/focusdepth/{dds,scenes,config}  deploy/'s data files, found at run time relative to the executable
 #                                         (common/program/data_dir.hpp); share/focusdepth/idl the IDL
 #   lib/systemd/system                    the units, their ExecStart at this prefix's bin/ (InstallSystemFiles.cmake)
+#   lib/sysusers.d/focusdepth.conf        the system user the units run as (the .deb's postinst creates it)
+#   lib/udev/rules.d                      the Lens Driver (03eb:2018) for group dialout (lens_control's libusb/tty)
 #   etc/focusdepth/deployment.yaml        deploy/config/local.yaml pointing at share/focusdepth (a conffile)
 #   bin/focusdepth-demo                   deploy/scripts/demo.sh: `make demo` against the installed tree
 #   include/focusdepth, lib/cmake/focusdepth  the interface package: find_package(focusdepth CONFIG) gives
@@ -23,6 +25,9 @@ install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
 # (cmake --install --prefix, CPack's /usr): the script fills them in then.
 install(CODE "set(FD_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")\nset(FD_STAGING_DIR \"${PROJECT_BINARY_DIR}/install-configured\")")
 install(SCRIPT cmake/InstallSystemFiles.cmake)
+# lib/, not CMAKE_INSTALL_LIBDIR (lib/<multiarch> on Debian): where systemd-sysusers and udev look.
+install(FILES deploy/sysusers/focusdepth.conf DESTINATION lib/sysusers.d)
+install(FILES deploy/udev/70-focusdepth-lens-driver.rules DESTINATION lib/udev/rules.d)
 
 # --- The interface package -------------------------------------------------------------------------------------
 if(TARGET focusdepth_idl)
@@ -80,12 +85,16 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # The shared libraries' packages from dpkg-shlibdeps; then what the scripts run: focusdepth-demo's netns
 # (unshare from util-linux, ip from iproute2). The fake camera's GenICam description is inside libaravis.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "bash, util-linux, iproute2")
+# The postinst makes the services' user with systemd-sysusers (package systemd provides it) or adduser.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "bash, util-linux, iproute2, systemd-sysusers | adduser")
 if(EXISTS ${fd_pki})
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", openssl")
 endif()
 # A consumer building against the interface package (lib/cmake/focusdepth) needs the headers of its dependencies.
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfastrtps-dev, libfastcdr-dev, libopencv-dev, libeigen3-dev, libceres-dev, libyaml-cpp-dev")
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/conffiles)
+# Maintainer scripts: postinst makes the user and reloads udev and systemd, postrm reloads them (deploy/debian/).
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/conffiles ${PROJECT_SOURCE_DIR}/deploy/debian/postinst
+                                       ${PROJECT_SOURCE_DIR}/deploy/debian/postrm)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)  # 0755 scripts, 0644 conffiles, as dpkg wants them
 file(WRITE ${PROJECT_BINARY_DIR}/debian/conffiles "/etc/focusdepth/deployment.yaml\n")
 include(CPack)

@@ -44,7 +44,8 @@ int run_service(const std::string& name, int argc, char** argv, const std::vecto
     YamlSection deployment = load_deployment(given.at("--config"));
     YamlSection dds_section = deployment.section("dds", true);
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);
-    ServiceContext context{deployment, dds, given, stop_flag()};
+    ServiceNotifier notifier = ServiceNotifier::from_environment(name);
+    ServiceContext context{deployment, dds, given, stop_flag(), notifier};
     body(context);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "acquisition_node.hpp"
+#include "program/service_notifier.hpp"
 #include "program/standard_options.hpp"
 #include "program/version.hpp"
 
@@ -39,10 +40,15 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });
+    ServiceNotifier notifier = ServiceNotifier::from_environment("acquisition");
     AcquisitionNode node(config);
     std::cerr << "acquisition: running, " << config.plan.planes.size() << " planes a sweep, version " << kVersion
               << std::endl;
-    return node.run(g_stop);
+    // Ready once the camera is open and the DDS side exists (the node's constructor): a Type=notify start waits.
+    notifier.ready("sweeping, " + std::to_string(config.plan.planes.size()) + " planes a sweep");
+    const int code = node.run(g_stop);
+    notifier.stopping();
+    return code;
   } catch (const InputError& e) {
     std::cerr << "acquisition: " << e.what() << "\n";
     return 2;

@@ -142,7 +142,7 @@ void BrakeMonitorNode::publish(const BrakeVerdict& v, std::uint32_t sweep_id, co
   }
 }
 
-void BrakeMonitorNode::spin(const volatile std::sig_atomic_t& stop) {
+void BrakeMonitorNode::spin(const volatile std::sig_atomic_t& stop, WatchdogKicker& watchdog) {
   using Clock = BrakeMonitorCore::Clock;
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.check_period_s));
@@ -152,6 +152,11 @@ void BrakeMonitorNode::spin(const volatile std::sig_atomic_t& stop) {
       std::lock_guard lock(mutex_);
       if (const auto fault = core_.on_timer(now())) publish_fault(*fault);
     }
+    // The kick comes from this evaluation loop, after a pass through the core under the mutex the listeners take:
+    // while the deadline checks run, systemd hears of it; when they stop (a deadlock on mutex_, a listener stuck
+    // in the core, SIGSTOP), it does not, and restarts the service after WatchdogSec. A separate kicking thread
+    // would keep a hung decision-maker alive.
+    watchdog.alive();
     next += period;
     std::this_thread::sleep_until(next);
   }

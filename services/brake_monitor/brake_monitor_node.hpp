@@ -14,6 +14,7 @@
 #include "brake_monitor_core.hpp"
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
+#include "program/watchdog_kicker.hpp"
 
 namespace focusdepth {
 
@@ -24,8 +25,9 @@ class BrakeMonitorNode {
   BrakeMonitorNode(const BrakeMonitorNode&) = delete;
   BrakeMonitorNode& operator=(const BrakeMonitorNode&) = delete;
 
-  // Runs the deadline check until `stop` becomes non-zero.
-  void spin(const volatile std::sig_atomic_t& stop);
+  // Runs the deadline check until `stop` becomes non-zero; every pass tells `watchdog` it is alive (systemd's
+  // WatchdogSec: a pass that hangs, e.g. on mutex_ held by a stuck listener, stops the kicks).
+  void spin(const volatile std::sig_atomic_t& stop, WatchdogKicker& watchdog);
   double protected_speed_mps() const { return protected_speed_mps_; }
 
  private:

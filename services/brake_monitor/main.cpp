@@ -8,6 +8,7 @@
 #include "brake_monitor_node.hpp"
 #include "dds/service_main.hpp"
 #include "program/version.hpp"
+#include "program/watchdog_kicker.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;
@@ -19,6 +20,12 @@ int main(int argc, char** argv) {
                  "brake_monitor: ready, version %s, protected speed %.2f m/s (stopping distance within %.2f m: the sweep plan's "
                  "%zu planes, max_range_m %.3g; a map's own SweepInfo takes precedence)\n",
                  kVersion, node.protected_speed_mps(), range, config.plan_distances_m.size(), config.brake.obstacle.max_range_m);
-    node.spin(ctx.stop);
+    // Ready once its readers and writer exist (the node's constructor): a Type=notify start waits for this.
+    char status[64];
+    std::snprintf(status, sizeof status, "deciding, protected speed %.2f m/s", node.protected_speed_mps());
+    ctx.notifier.ready(status);
+    WatchdogKicker watchdog(ctx.notifier);  // WatchdogSec=: kicked by the deadline-check loop itself (spin)
+    node.spin(ctx.stop, watchdog);
+    ctx.notifier.stopping();
   });
 }

@@ -180,7 +180,7 @@ void DepthFitNode::write_pngs() {
   }
 }
 
-void DepthFitNode::spin(const volatile std::sig_atomic_t& stop) {
+void DepthFitNode::spin(const volatile std::sig_atomic_t& stop, WatchdogKicker& watchdog) {
   using Clock = DepthFitCore::Clock;
   while (stop == 0) {
     // A sweep's missing measures may be waiting in the inbox: time sweeps out only when it is empty, so a busy
@@ -196,6 +196,10 @@ void DepthFitNode::spin(const volatile std::sig_atomic_t& stop) {
       update_counters();
     }
     write_pngs();
+    // The kick comes from this loop, after write_pngs() took mutex_, which the fold thread holds while it folds and
+    // finishes a sweep: a fold that hangs (or deadlocks) holds it and stops the kicks, and systemd restarts the
+    // service after WatchdogSec. A separate kicking thread would keep a hung depth_fit alive.
+    watchdog.alive();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::lock_guard lock(mutex_);

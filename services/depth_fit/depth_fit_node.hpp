@@ -17,6 +17,7 @@
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 #include "depth_fit_core.hpp"
+#include "program/watchdog_kicker.hpp"
 
 namespace focusdepth {
 
@@ -27,8 +28,9 @@ class DepthFitNode {
   DepthFitNode(const DepthFitNode&) = delete;
   DepthFitNode& operator=(const DepthFitNode&) = delete;
 
-  // Checks sweep timeouts and writes PNGs until `stop` becomes non-zero.
-  void spin(const volatile std::sig_atomic_t& stop);
+  // Checks sweep timeouts and writes PNGs until `stop` becomes non-zero; every pass tells `watchdog` it is alive
+  // (systemd's WatchdogSec: a pass that hangs, e.g. on mutex_ held by a stuck fold, stops the kicks).
+  void spin(const volatile std::sig_atomic_t& stop, WatchdogKicker& watchdog);
 
  private:
   using InboxItem = std::variant<SweepPlanInfo, PlaneMeasure>;

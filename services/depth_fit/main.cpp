@@ -2,10 +2,12 @@
 // Sweeps of focus measures in, depth maps out. Exit 0 on SIGINT/SIGTERM, 2 on a bad command line or
 // configuration, 1 when DDS cannot start.
 #include <cstdio>
+#include <string>
 
 #include "depth_fit_node.hpp"
 #include "dds/service_main.hpp"
 #include "program/version.hpp"
+#include "program/watchdog_kicker.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;
@@ -15,8 +17,12 @@ int main(int argc, char** argv) {
     DepthFitConfig config = DepthFitConfig::from_deployment(ctx.deployment);
     if (ctx.options.count("--png-dir")) config.png_dir = ctx.options.at("--png-dir");  // e.g. the demo's out/
     DepthFitNode node(ctx.dds, config);
-    std::fprintf(stderr, "depth_fit: ready (method %s), version %s\n",
-                 config.method ? depth_method_name(*config.method).c_str() : "auto", kVersion);
-    node.spin(ctx.stop);
+    const std::string method = config.method ? depth_method_name(*config.method) : "auto";
+    std::fprintf(stderr, "depth_fit: ready (method %s), version %s\n", method.c_str(), kVersion);
+    // Ready once its readers, writer and fold thread exist (the node's constructor): a Type=notify start waits.
+    ctx.notifier.ready("fitting depth, method " + method);
+    WatchdogKicker watchdog(ctx.notifier);  // WatchdogSec=: kicked by the timeout/PNG loop itself (spin)
+    node.spin(ctx.stop, watchdog);
+    ctx.notifier.stopping();
   });
 }

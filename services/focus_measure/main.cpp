@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
     FocusMeasureNode node(ctx.dds, static_cast<std::uint32_t>(worker_id), config, focus.params);
     std::fprintf(stderr, "focus_measure %ld: ready%s%s, version %s\n", worker_id, focus.why.empty() ? "" : "; ",
                  focus.why.c_str(), kVersion);
+    // Ready once its reader, writer and operator exist (the node's constructor): a Type=notify start waits.
+    ctx.notifier.ready("measuring focus, worker " + std::to_string(worker_id));
     node.spin(ctx.stop);
+    ctx.notifier.stopping();
   });
 }

@@ -2,6 +2,7 @@
 // The lens driver's process: LensCommand in, LensState out. Exit 0 on SIGINT/SIGTERM, 2 on a bad command line or
 // configuration, 1 when DDS cannot start.
 #include <cstdio>
+#include <string>
 
 #include "dds/service_main.hpp"
 #include "lens/lens_discovery.hpp"
@@ -17,7 +18,12 @@ int main(int argc, char** argv) {
     LensSession lens(config.lens, [](const std::string& device) { return open_lens_transport(device); });
     LensControlNode node(ctx.dds, config, lens);
     std::fprintf(stderr, "lens_control: running, version %s\n", kVersion);
+    // Ready once its DDS side exists and the first connect was tried (the node's constructor), whether or not the
+    // lens answered: a missing lens is what this service reports (LensState NOT_CONNECTED, ServiceHealth FAILED)
+    // while it reconnects, so holding readiness back would only have systemd time the start out and restart it.
+    ctx.notifier.ready("driving the lens at " + config.lens.device);
     node.run(ctx.stop);
+    ctx.notifier.stopping();
     std::fprintf(stderr, "lens_control: stopped\n");
   });
 }
