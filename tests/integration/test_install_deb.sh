@@ -44,6 +44,17 @@ grep -q '^ExecStart=/usr/bin/depth_fit --config /etc/focusdepth/deployment.yaml'
   "$FD_TMP/root/usr/lib/systemd/system/depth_fit.service" || fd_fail "depth_fit.service: not /usr/bin"
 grep -q '^  profile_file: /usr/share/focusdepth/dds/local.xml' "$FD_TMP/root/etc/focusdepth/deployment.yaml" ||
   fd_fail "/etc/focusdepth/deployment.yaml does not name /usr/share/focusdepth/dds/local.xml"
+# The postinst on the unpacked tree (DPKG_ROOT, as dpkg gives it for a root elsewhere): systemd-sysusers makes the
+# services' user in that tree's etc/ from its usr/lib/sysusers.d, nothing on this machine. (/run/udev and
+# /run/systemd/system decide the reloads: absent in a container, they are skipped.)
+if command -v systemd-sysusers >/dev/null; then
+  printf 'root:x:0:0:root:/root:/bin/bash\n' >"$FD_TMP/root/etc/passwd"
+  printf 'root:x:0:\ndialout:x:20:\n' >"$FD_TMP/root/etc/group"
+  DPKG_ROOT=$FD_TMP/root sh "$FD_TMP/control/postinst" configure >"$FD_TMP/postinst.log" 2>&1 ||
+    fd_fail "postinst configure: $(cat "$FD_TMP/postinst.log")"
+  entry=$(grep '^focusdepth:' "$FD_TMP/root/etc/passwd") || fd_fail "postinst made no user: $(cat "$FD_TMP/postinst.log")"
+  fd_log "postinst (DPKG_ROOT): $entry"
+fi
 
 if [[ $(id -u) -ne 0 ]]; then
   fd_log "SKIP the dpkg -i part: not root (the package itself checked)"
