@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The services speak systemd's notify protocol to a $NOTIFY_SOCKET this test listens on (notify_listener.py: a real
-# AF_UNIX datagram socket, as systemd's; one a path, one in the abstract namespace): READY=1 only once each has printed its ready
-# line (brake_monitor, depth_fit, focus_measure, lens_control on the lens emulator with the lens open);
-# brake_monitor and depth_fit, given WATCHDOG_USEC, kick WATCHDOG=1 from their work loops at half the interval —
-# steadily, never more often, none while SIGSTOPped, again after SIGCONT —; the others, without it, never kick;
-# SIGTERM: STOPPING=1 last, then a clean exit. Without NOTIFY_SOCKET nothing is sent (every other test runs so).
+# AF_UNIX datagram socket, as systemd's; one a path, one in the abstract namespace): READY=1 only once each has
+# printed its ready line (brake_monitor, depth_fit, focus_measure, lens_control on the lens emulator with the lens
+# open, acquisition with fake_camera's camera open); brake_monitor and depth_fit, given WATCHDOG_USEC, kick
+# WATCHDOG=1 from their work loops at half the interval — steadily, never more often, none while SIGSTOPped, again
+# after SIGCONT —; the others, without it, never kick; SIGTERM: STOPPING=1 last, then a clean exit. Without
+# NOTIFY_SOCKET nothing is sent (every other test runs so).
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 
@@ -12,7 +13,8 @@ CONFIG=$FD_TMP/deploy.yaml
 fd_local_deployment "$CONFIG" -e "s|^(  file:) \.\./scenes/|\1 $FD_SOURCE/deploy/scenes/|"
 WATCHDOG_S=1  # WATCHDOG_USEC=1000000: kicks every 0.5 s
 for b in services/brake_monitor/brake_monitor services/depth_fit/depth_fit services/focus_measure/focus_measure \
-         services/lens_control/lens_control tools/lens_emulator/lens_emulator; do
+         services/lens_control/lens_control tools/lens_emulator/lens_emulator \
+         services/acquisition/acquisition tools/fake_camera/fake_camera; do
   [[ -x $FD_BUILD/$b ]] || fd_fail "missing $FD_BUILD/$b (build it first)"
 done
 
@@ -49,8 +51,13 @@ pty=$(fd_wait_line "$FD_TMP/lens_emulator.out" '^/dev/' 10) || fd_fail "lens_emu
 # The lens opened (its firmware line) before READY=1: the ready regex is that line, printed before "running".
 notify_start lens_control "$FD_TMP/lens_control.sock" "lens_control: lens $pty firmware" - \
   "$FD_BUILD/services/lens_control/lens_control" --config "$CONFIG" --device "$pty"
+# acquisition (its own main, not run_service's): ready once the camera is open; no focus worker needed for that.
+fd_start fake_camera "$FD_BUILD/tools/fake_camera/fake_camera" --config "$CONFIG"
+fd_wait_line "$FD_TMP/fake_camera.out" '^ready 127\.0\.0\.1 ' 30 >/dev/null || fd_fail "fake_camera not ready"
+notify_start acquisition "$FD_TMP/acquisition.sock" 'acquisition: running' - \
+  "$FD_BUILD/services/acquisition/acquisition" --config "$CONFIG"
 
-for name in brake depth_fit fm0 lens_control; do
+for name in brake depth_fit fm0 lens_control acquisition; do
   fd_wait_line "$FD_TMP/$name.notify" 'READY=1' 60 >/dev/null || fd_fail "$name sent no READY=1"
   grep -qx 'ready-line-before-READY yes' "$FD_TMP/$name.notify" ||
     fd_fail "$name: READY=1 came before its ready line: $(cat "$FD_TMP/$name.notify")"
@@ -84,16 +91,17 @@ while (($(kicks brake | wc -l) == before)) && ((SECONDS < end)); do sleep 0.1; d
 (($(kicks brake | wc -l) > before)) || fd_fail "brake_monitor did not kick again after SIGCONT"
 fd_log "brake_monitor: no kick in 2 s SIGSTOPped, kicking again after SIGCONT"
 
-for name in fm0 lens_control; do
+for name in fm0 lens_control acquisition; do
   ! grep -q 'WATCHDOG=1' "$FD_TMP/$name.notify" || fd_fail "$name kicked a watchdog it was not given"
 done
 
-for name in brake depth_fit fm0 lens_control; do
+for name in acquisition brake depth_fit fm0 lens_control; do
   fd_stop "$name" 15 || fd_fail "$name did not exit 0 on SIGTERM"
   sleep 0.2  # the listener has logged the last datagram
   last=$(awk '$2 != "" && $1 ~ /^[0-9.]+$/ { m = $2 } END { print m }' "$FD_TMP/$name.notify")
   [[ $last == STOPPING=1 ]] || fd_fail "$name: last message '$last', not STOPPING=1: $(tail -n 3 "$FD_TMP/$name.notify")"
 done
 fd_log "every service: STOPPING=1 last, exit 0"
+fd_stop fake_camera 5 || true
 fd_stop lens_emulator 5 || true
 fd_log "PASS"
