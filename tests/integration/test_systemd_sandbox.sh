@@ -4,10 +4,10 @@
 # groups or capabilities, umask 077: ProtectSystem=strict, PrivateTmp, ProtectHome, User=, NoNewPrivileges,
 # UMask= approximated without systemd) publish BrakeDecisions over Fast DDS shared memory as unconfined ones do;
 # what Fast DDS made in /dev/shm for them is the user's, writable by it alone; each exits 0 on SIGTERM, and none
-# was refused a file. Root only (mounts).
+# was refused a file. Secured (DDS Security), the identities' keys readable by the service group only, as README
+# "Install" sets them. Root only (mounts).
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
-FD_SECURITY=off  # the test PKI's keys are root's 0600 (README "Install": the services' keys are group focusdepth's)
 # A domain no earlier process left Fast DDS port files of in /dev/shm: those are root's, 0644, and a port user
 # nobody cannot write is a peer it cannot reach (docs/platform-notes.md). Ports of domain D: 7400 + 250 D + 0..249.
 for d in $(seq 220 230); do
@@ -22,10 +22,28 @@ fd_init "$@"
 command -v setpriv >/dev/null || { fd_log "SKIP: no setpriv (util-linux)"; exit 0; }
 
 SANDBOX=("$FD_LIB_DIR/sandbox_run.sh" "$FD_TMP:$FD_BUILD:$FD_SOURCE")
+setpriv --reuid=65534 --regid=65534 --clear-groups -- test -x "$FD_BUILD/services/brake_monitor/brake_monitor" -a \
+  -r "$FD_SOURCE/deploy/dds/local.xml" || { fd_log "SKIP: user nobody cannot reach $FD_BUILD or $FD_SOURCE"; exit 0; }
+# Secured, with README "Install"'s recipe for the identities' keys (root's 0600 as focusdepth-pki makes them):
+# a copy of the test PKI whose identities are the service group's (here nogroup), group-readable.
+ROOT_PKI=$FOCUSDEPTH_DDS_SECURITY_DIR
+cp -a "$ROOT_PKI" "$FD_TMP/pki"
+chgrp -R nogroup "$FD_TMP/pki/identities"
+chmod -R g+rX "$FD_TMP/pki/identities"
+export FOCUSDEPTH_DDS_SECURITY_DIR=$FD_TMP/pki
 brake_setup
 brake_render "$FD_TMP/sweep" 0.8 20
-chmod -R a+rX "$FD_TMP"  # read by user nobody (read-only inside the sandbox)
+chmod a+rx "$FD_TMP" "$FD_TMP/pki"
+chmod -R a+rX "$FD_TMP/sweep" "$CONFIG"  # read by user nobody (read-only inside the sandbox)
 shm_before=$(find /dev/shm -maxdepth 1 -user nobody | wc -l)
+
+# Without the recipe the service cannot read its key: exit 2, the file named (what the journal would show).
+rc=0
+FOCUSDEPTH_DDS_SECURITY_DIR=$ROOT_PKI "${SANDBOX[@]}" "$FD_BUILD/services/brake_monitor/brake_monitor" \
+  --config "$CONFIG" >"$FD_TMP/unreadable.out" 2>"$FD_TMP/unreadable.err" || rc=$?
+[[ $rc -eq 2 ]] && grep -q 'key.pem' "$FD_TMP/unreadable.err" ||
+  fd_fail "brake_monitor with a key it cannot read: exit $rc: $(cat "$FD_TMP/unreadable.err")"
+fd_log "key unreadable by the service user: exit 2, $(grep -m1 key.pem "$FD_TMP/unreadable.err")"
 
 fd_start fm0 "${SANDBOX[@]}" "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG" --worker-id 0
 fd_start depth_fit "${SANDBOX[@]}" "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
@@ -50,6 +68,7 @@ fd_log "${#shm[@]} Fast DDS files in /dev/shm of user nobody (before: $shm_befor
 
 fd_stop replay || true  # its report is not waited for
 for name in brake depth_fit fm0; do fd_stop "$name" || fd_fail "$name did not exit cleanly in the sandbox"; done
+! grep -q 'DDS Security disabled' "$FD_TMP"/{fm0,depth_fit,brake}.err || fd_fail "a service ran unsecured"
 ! grep -Eiq 'read-only file system|permission denied' "$FD_TMP"/{fm0,depth_fit,brake}.err ||
   fd_fail "a service was refused a file: $(grep -Ehi 'read-only file system|permission denied' "$FD_TMP"/*.err)"
 fd_log "PASS"
