@@ -4,13 +4,18 @@
 # printed its ready line (brake_monitor, depth_fit, focus_measure, lens_control on the lens emulator with the lens
 # open, acquisition with fake_camera's camera open); brake_monitor and depth_fit, given WATCHDOG_USEC, kick
 # WATCHDOG=1 from their work loops at half the interval — steadily, never more often, none while SIGSTOPped, again
-# after SIGCONT —; the others, without it, never kick; SIGTERM: STOPPING=1 last, then a clean exit. Without
+# after SIGCONT —, and one with a 0.9 s loop kicks no more often than the loop passes (the kick is the loop's); the
+# others, without it, never kick; SIGTERM: STOPPING=1 last, then a clean exit. Without
 # NOTIFY_SOCKET nothing is sent (every other test runs so).
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 
 CONFIG=$FD_TMP/deploy.yaml
 fd_local_deployment "$CONFIG" -e "s|^(  file:) \.\./scenes/|\1 $FD_SOURCE/deploy/scenes/|"
+# A brake_monitor whose deadline-check loop passes every 0.9 s: its kicks follow that loop, not a timer of their own.
+SLOW=$FD_TMP/slow.yaml
+fd_local_deployment "$SLOW" -e "s|^(  file:) \.\./scenes/|\1 $FD_SOURCE/deploy/scenes/|" -e 's/^(  check_period_s:) .*/\1 0.9/'
+grep -q '^  check_period_s: 0.9$' "$SLOW" || fd_fail "no check_period_s in local.yaml"
 WATCHDOG_S=1  # WATCHDOG_USEC=1000000: kicks every 0.5 s
 for b in services/brake_monitor/brake_monitor services/depth_fit/depth_fit services/focus_measure/focus_measure \
          services/lens_control/lens_control tools/lens_emulator/lens_emulator \
@@ -42,6 +47,8 @@ last_stamp() { awk '$1 ~ /^[0-9.]+$/ { t = $1 } END { print t + 0 }' "$FD_TMP/$1
 
 notify_start brake "$FD_TMP/brake.sock" 'brake_monitor: ready' 1000000 \
   "$FD_BUILD/services/brake_monitor/brake_monitor" --config "$CONFIG"
+notify_start brake_slow "$FD_TMP/brake_slow.sock" 'brake_monitor: ready' 1000000 \
+  "$FD_BUILD/services/brake_monitor/brake_monitor" --config "$SLOW"
 notify_start depth_fit "@fd-notify-$$-depth_fit" 'depth_fit: ready' 1000000 \
   "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
 notify_start fm0 "$FD_TMP/fm0.sock" 'focus_measure 0: ready' - \
@@ -57,7 +64,7 @@ fd_wait_line "$FD_TMP/fake_camera.out" '^ready 127\.0\.0\.1 ' 30 >/dev/null || f
 notify_start acquisition "$FD_TMP/acquisition.sock" 'acquisition: running' - \
   "$FD_BUILD/services/acquisition/acquisition" --config "$CONFIG"
 
-for name in brake depth_fit fm0 lens_control acquisition; do
+for name in brake brake_slow depth_fit fm0 lens_control acquisition; do
   fd_wait_line "$FD_TMP/$name.notify" 'READY=1' 60 >/dev/null || fd_fail "$name sent no READY=1"
   grep -qx 'ready-line-before-READY yes' "$FD_TMP/$name.notify" ||
     fd_fail "$name: READY=1 came before its ready line: $(cat "$FD_TMP/$name.notify")"
@@ -77,6 +84,18 @@ for name in brake depth_fit; do
   fd_log "$name: $count WATCHDOG=1 so far (at most $most at one a half interval of ${WATCHDOG_S} s)"
 done
 
+# The kick comes from the work loop: brake_slow's loop passes every 0.9 s, so its kicks (due every 0.5 s) come at
+# most one a pass — a kicking timer of its own would send one every 0.5 s. Counted from READY=1 to the last kick in
+# listener time: pass k never comes before k × 0.9 s after the first (sleep_until a fixed schedule), so at most
+# span / 0.9 + 1 kicks, +3 for a READY=1 the listener received late (up to 2.7 s) — load only delays passes.
+ready_at=$(awk '$2 ~ /^READY=1/ { print $1; exit }' "$FD_TMP/brake_slow.notify")
+mapfile -t slow < <(kicks brake_slow "$ready_at")
+((${#slow[@]} >= 2)) || fd_fail "brake_slow: ${#slow[@]} WATCHDOG=1: $(cat "$FD_TMP/brake_slow.notify")"
+span=$(awk -v a="$ready_at" -v b="${slow[-1]}" 'BEGIN { printf "%.2f", b - a }')
+awk -v n="${#slow[@]}" -v s="$span" 'BEGIN { exit !(n <= s / 0.9 + 4) }' ||
+  fd_fail "brake_slow: ${#slow[@]} kicks in $span s, more than its 0.9 s loop passes: not from the loop"
+fd_log "brake_slow (loop every 0.9 s): ${#slow[@]} kicks in $span s (a 0.5 s timer: $(awk -v s="$span" 'BEGIN { printf "%d", s / 0.5 + 1 }'))"
+
 # A stopped process kicks no more; resumed, it kicks again (systemd would have restarted it after the interval).
 kill -STOP "$(fd_pid brake)"
 sleep 0.5  # a datagram sent just before the stop is received by now
@@ -95,7 +114,7 @@ for name in fm0 lens_control acquisition; do
   ! grep -q 'WATCHDOG=1' "$FD_TMP/$name.notify" || fd_fail "$name kicked a watchdog it was not given"
 done
 
-for name in acquisition brake depth_fit fm0 lens_control; do
+for name in acquisition brake brake_slow depth_fit fm0 lens_control; do
   fd_stop "$name" 15 || fd_fail "$name did not exit 0 on SIGTERM"
   sleep 0.2  # the listener has logged the last datagram
   last=$(awk '$2 != "" && $1 ~ /^[0-9.]+$/ { m = $2 } END { print m }' "$FD_TMP/$name.notify")
