@@ -1,6 +1,7 @@
 // brake_monitor --config deploy/config/local.yaml
 // Depth maps and vehicle state in, brake decisions out (and one line per decision on stdout). Exit 0 on
 // SIGINT/SIGTERM, 2 on a bad command line or configuration, 1 when DDS cannot start.
+#include <chrono>
 #include <cstdio>
 
 #include "brake/stopping_model.hpp"
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
     std::snprintf(status, sizeof status, "deciding, protected speed %.2f m/s", node.protected_speed_mps());
     ctx.notifier.ready(status);
     WatchdogKicker watchdog(ctx.notifier);  // WatchdogSec=: kicked by the deadline-check loop itself (spin)
+    // A loop slower than half the interval kicks late: systemd would restart a healthy service.
+    if (watchdog.period() && std::chrono::duration<double>(*watchdog.period()).count() < config.check_period_s)
+      std::fprintf(stderr, "brake_monitor: warning: check_period_s %.3g s exceeds half of WatchdogSec\n",
+                   config.check_period_s);
     node.spin(ctx.stop, watchdog);
     ctx.notifier.stopping();
   });

@@ -94,6 +94,9 @@ mapfile -t slow < <(kicks brake_slow "$ready_at")
 span=$(awk -v a="$ready_at" -v b="${slow[-1]}" 'BEGIN { printf "%.2f", b - a }')
 awk -v n="${#slow[@]}" -v s="$span" 'BEGIN { exit !(n <= s / 0.9 + 4) }' ||
   fd_fail "brake_slow: ${#slow[@]} kicks in $span s, more than its 0.9 s loop passes: not from the loop"
+grep -q 'warning: check_period_s 0.9 s exceeds half of WatchdogSec' "$FD_TMP/brake_slow.err" ||
+  fd_fail "brake_slow did not warn of its slow loop: $(cat "$FD_TMP/brake_slow.err")"
+! grep -q 'exceeds half of WatchdogSec' "$FD_TMP/brake.err" || fd_fail "brake_monitor warned at check_period_s 0.02"
 fd_log "brake_slow (loop every 0.9 s): ${#slow[@]} kicks in $span s (a 0.5 s timer: $(awk -v s="$span" 'BEGIN { printf "%d", s / 0.5 + 1 }'))"
 
 # A stopped process kicks no more; resumed, it kicks again (systemd would have restarted it after the interval).
