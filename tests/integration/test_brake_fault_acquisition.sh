@@ -10,7 +10,7 @@ source "$(dirname "$0")/acquisition_setup.sh"
 fd_init "$@"
 acq_deployment 15 "sweeps: 0"
 DEADLINE_S=6.0
-SWEEP_TIMEOUT_S=2.0
+SWEEP_TIMEOUT_S=4.0  # 2 s: at load 17 a sweep's first measure came later and every sweep was cut
 cat >>"$FD_TMP/deploy.yaml" <<YAML
 focus:
   first_level: auto

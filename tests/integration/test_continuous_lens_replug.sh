@@ -23,7 +23,8 @@ grep -q 'reconnect_period_s: 0.2' "$FD_TMP/deploy.yaml" && grep -q 'trigger: fre
 acq_start_lens_link
 acq_start_camera
 acq_start_sink sink1 1
-fd_start acquisition timeout 90 "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
+# timeout: a bound on the whole run (30 sweeps at 2 a second, two pauses); 90 s ran out at load 17.
+fd_start acquisition timeout 300 "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
 fd_wait_line "$FD_TMP/acquisition.out" '^sweep [0-9]+: [0-9]+/[0-9]+ frames \(rising ramp' 30 >/dev/null ||
   fd_fail "no sweep completed"
 
