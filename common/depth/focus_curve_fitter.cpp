@@ -13,6 +13,7 @@
 #include "config/config_error.hpp"
 #include "config/yaml_section.hpp"
 #include "depth/gaussian_peak.hpp"
+#include "depth/parallel_rows.hpp"
 
 namespace focusdepth {
 namespace {
@@ -113,6 +114,7 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
   o.nodes_per_width = section.get<int>("nodes_per_width", o.nodes_per_width,
                                        {static_cast<int>(FocusCurveProfile::kSearchStride), 1000});
   o.width_sample_cells = section.get<int>("width_sample_cells", o.width_sample_cells, {0, 100000000});
+  o.threads = section.get<int>("threads", o.threads, {1, 64});
   section.finish();
   return o;
 }
@@ -388,11 +390,12 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
   out.accepted = cv::Mat::zeros(size, CV_8U);
   out.bump_samples = cv::Mat::zeros(size, CV_8U);
   const int n = static_cast<int>(fm.size());
-  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+  const int threads = std::clamp(std::min(options_.threads, cv::getNumThreads()), 1, 64);
+  parallel_rows(size.height, threads, [&](int first_row, int end_row) {
     Workspace ws;
     std::vector<double> curve(static_cast<std::size_t>(n));
     std::vector<const float*> src(static_cast<std::size_t>(n));
-    for (int y = rows.start; y < rows.end; ++y) {
+    for (int y = first_row; y < end_row; ++y) {
       for (int k = 0; k < n; ++k) src[k] = fm[k].ptr<float>(y);
       const float* init = initial_dpt.ptr<float>(y);
       float* u = out.inverse_distance_dpt.ptr<float>(y);

@@ -83,9 +83,13 @@ struct FocusCurveFitOptions {
   // projected with shared_width: the free-width first pass, which only has to give the median width, fits an even
   // sample of at most this many of the candidate cells instead of all of them (0 = all).
   int width_sample_cells = 1024;
+  // Threads a map's fit (fit_map) runs on, the caller's included; at most OpenCV's thread count (cv::getNumThreads,
+  // so a caller that runs many sweeps in parallel with cv::setNumThreads(1) gets one). Each cell is fitted alone,
+  // so the map does not depend on it. 2: both cores of the target (bench_model_fit, BM_ModelMap320x240).
+  int threads = 2;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
   // max_stderr_dof, shared_width, cap_unmeasured_width, reject_end_peaks, solver (projected|full), nodes_per_width,
-  // width_sample_cells (all optional, range-checked). Calls section.finish().
+  // width_sample_cells, threads (all optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
 
@@ -133,7 +137,7 @@ class FocusCurveFitter {
   double initial_inverse_distance(std::span<const double> fm) const;
 
   // Every cell of `fm` (one CV_32F map per plane, same size) where initial_dpt (CV_32F, that size) is finite;
-  // parallel over rows (cv::parallel_for_).
+  // parallel over rows on options().threads threads (parallel_rows.hpp).
   FocusCurveFitMap fit_map(const std::vector<cv::Mat>& fm, const cv::Mat& initial_dpt) const;
 
  private:

@@ -45,6 +45,26 @@ FocusCurveProfile::FocusCurveProfile(const FocusCurveModel& model, const std::ve
     mean_g_[j] = mean;
     inv_cgg_[j] = cgg > 1e-300 ? 1.0 / cgg : 0.0;
   }
+  search_.resize(centred_.size());
+  std::size_t offset = 0;
+  for (std::size_t p = 0; p < kSearchStride; ++p) {
+    const std::size_t nodes = p < node_u_.size() ? (node_u_.size() - 1 - p) / kSearchStride + 1 : 0;
+    phase_offset_[p] = offset;
+    phase_nodes_[p] = nodes;
+    for (std::size_t i = 0; i < nodes; ++i)
+      for (std::size_t k = 0; k < n_; ++k) search_[offset + k * nodes + i] = centred_[(p + i * kSearchStride) * n_ + k];
+    offset += nodes * n_;
+  }
+}
+
+void FocusCurveProfile::search_cgy(const double* y, std::size_t first, std::size_t count, double* cgy) const {
+  const std::size_t p = first % kSearchStride, nodes = phase_nodes_[p];
+  const double* c = &search_[phase_offset_[p] + first / kSearchStride];
+  for (std::size_t i = 0; i < count; ++i) cgy[i] = 0;
+  for (std::size_t k = 0; k < n_; ++k, c += nodes) {
+    const double yk = y[k];
+    for (std::size_t i = 0; i < count; ++i) cgy[i] += c[i] * yk;
+  }
 }
 
 std::size_t FocusCurveProfile::node_at_or_below(double u) const {
@@ -101,21 +121,26 @@ FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::siz
   double explained[3] = {-1, -1, -1};  // at best − 1, best, best + 1
   std::size_t best = last + 1;
   double best_explained = -1, prev_explained = -1;
-  for (std::size_t j = first; j <= last; j += kSearchStride) {
-    const double* c = &centred_[j * n_];
-    double cgy = 0;
-    for (std::size_t k = 0; k < n_; ++k) cgy += c[k] * y[k];
-    const double e = cgy > 0 ? cgy * cgy * inv_cgg_[j] : -1.0;
-    if (e > best_explained) {
-      best = j;
-      best_explained = e;
-      explained[0] = prev_explained;
-      explained[1] = e;
-      explained[2] = -1;
-    } else if (j == best + kSearchStride) {
-      explained[2] = e;
+  constexpr std::size_t kBlock = 64;  // searched nodes whose Cgy are accumulated together
+  double block_cgy[kBlock];
+  for (std::size_t block = first; block <= last; block += kBlock * kSearchStride) {
+    const std::size_t count = std::min(kBlock, (last - block) / kSearchStride + 1);
+    search_cgy(y, block, count, block_cgy);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t j = block + i * kSearchStride;
+      const double cgy = block_cgy[i];
+      const double e = cgy > 0 ? cgy * cgy * inv_cgg_[j] : -1.0;
+      if (e > best_explained) {
+        best = j;
+        best_explained = e;
+        explained[0] = prev_explained;
+        explained[1] = e;
+        explained[2] = -1;
+      } else if (j == best + kSearchStride) {
+        explained[2] = e;
+      }
+      prev_explained = e;
     }
-    prev_explained = e;
   }
   if (best > last || !(cyy > 0) || !(best_explained > 1e-12 * cyy)) return {};  // flat: Cgy is rounding only
   double u = node_u_[best];

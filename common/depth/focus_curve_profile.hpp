@@ -23,6 +23,7 @@
 // Off the nodes, kernel() gives g and ∂g/∂u from the table too: the cubic Hermite interpolant of the tabulated g and
 // ∂g/∂u on the node interval around u (error O(h⁴) in the node spacing h; tested against the model). So a pixel's
 // fit evaluates no log or exp at all, which is what the per-pixel cost of the full path is mostly made of.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -62,6 +63,8 @@ class FocusCurveProfile {
 
  private:
   std::size_t node_at_or_below(double u) const;
+  // Cgy = Σ_k c_k·y_k at the searched nodes first, first + kSearchStride, … (count of them) into cgy.
+  void search_cgy(const double* y, std::size_t first, std::size_t count, double* cgy) const;
 
   std::size_t n_;  // planes
   double width_px_;
@@ -72,6 +75,11 @@ class FocusCurveProfile {
   std::vector<double> centred_;     // node-major: c_k = g_k − ḡ for each node
   std::vector<double> mean_g_;      // ḡ per node
   std::vector<double> inv_cgg_;     // 1 / Cgg per node (0 where the kernel is flat over the planes)
+  // centred_ again, split by node phase j mod kSearchStride and plane-major within a phase: the search's nodes of one
+  // phase are adjacent for each plane, so the Cgy of several nodes accumulate side by side (SIMD, no dependency
+  // chain through the n terms of one node) in the same order of k as a node's own sum, so with the same result.
+  std::vector<double> search_;
+  std::array<std::size_t, kSearchStride> phase_offset_{}, phase_nodes_{};
 };
 
 }  // namespace focusdepth

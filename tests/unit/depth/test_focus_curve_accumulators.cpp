@@ -1,13 +1,19 @@
 // ModelFitAccumulator and LogParabolaAccumulator: the streaming depth estimators for few-frame sweeps.
 #include <gtest/gtest.h>
 
+#include <opencv2/core/utility.hpp>
+
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
+#include <stdexcept>
 
 #include "config/config_error.hpp"
 #include "depth/log_parabola_accumulator.hpp"
 #include "depth/model_fit_accumulator.hpp"
+#include "depth/parallel_rows.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;
@@ -71,6 +77,79 @@ TEST(ModelFitAccumulator, RecoversBothSurfacesInAnyPlaneOrder) {
       EXPECT_GE(planes[static_cast<std::size_t>(k)], truth * 0.99);
     }
   }
+}
+
+// A 64×48 sweep, many row blocks: surfaces at random depths of the sweep with random widths, a third of the cells
+// noise only, so that both passes, the pre-screen and rejected fits all occur.
+std::vector<cv::Mat> mixed_maps(const std::vector<double>& planes) {
+  const FocusCurveModel model(BlurProfile::from_optics(TwoLensOptics()), FocusCurveKernel::lognormal);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.11, 1.9), w(0.6, 3.0), pick(0, 1);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<cv::Mat> maps(planes.size());
+  for (auto& m : maps) m.create(48, 64, CV_32F);
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const FocusCurveParams p{u(rng), w(rng), pick(rng) < 0.66 ? 1.0 : 0.0, 0.3};
+      for (std::size_t k = 0; k < planes.size(); ++k)
+        maps[k].at<float>(y, x) = static_cast<float>(std::max(0.0, model.evaluate(1.0 / planes[k], p) + noise(rng)));
+    }
+  }
+  return maps;
+}
+
+bool same_bits(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+TEST(ModelFitAccumulator, ThreadedFinishGivesTheOneThreadMap) {
+  const int opencv_threads = cv::getNumThreads();
+  if (opencv_threads < 2) cv::setNumThreads(2);  // model.threads is capped by OpenCV's count: let 2 threads run
+  for (const auto& planes :
+       {ten_frames(),
+        FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(30).distances_m()}) {
+    const auto maps = mixed_maps(planes);
+    std::vector<DepthMap> results;
+    std::vector<FocusCurveFitMap> fits;
+    for (int threads : {1, 2, 3}) {
+      FocusCurveFitOptions o;
+      o.threads = threads;
+      ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
+      for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
+      results.push_back(acc.finish(DepthThreshold{}));
+      fits.push_back(acc.last_fits());
+    }
+    ASSERT_GT(results[0].coverage, 0.2);  // a map with something in it
+    ASSERT_LT(results[0].coverage, 0.9);  // and cells rejected
+    for (std::size_t t = 1; t < results.size(); ++t) {
+      SCOPED_TRACE(std::to_string(planes.size()) + " planes, " + std::to_string(t + 1) + " threads");
+      EXPECT_TRUE(same_bits(results[0].depth, results[t].depth));
+      EXPECT_TRUE(same_bits(results[0].confidence, results[t].confidence));
+      EXPECT_TRUE(same_bits(results[0].peak_index, results[t].peak_index));
+      EXPECT_EQ(results[0].coverage, results[t].coverage);
+      for (auto m : {&FocusCurveFitMap::inverse_distance_dpt, &FocusCurveFitMap::width_px, &FocusCurveFitMap::explained,
+                     &FocusCurveFitMap::stderr_dpt, &FocusCurveFitMap::confidence, &FocusCurveFitMap::accepted,
+                     &FocusCurveFitMap::bump_samples})
+        EXPECT_TRUE(same_bits(fits[0].*m, fits[t].*m));
+    }
+  }
+  cv::setNumThreads(opencv_threads);
+}
+
+TEST(ParallelRows, EveryRowOnceAndTheFirstFailureIsRethrown) {
+  for (int threads : {1, 2, 5}) {
+    std::vector<std::atomic<int>> visits(37);
+    parallel_rows(37, threads, [&](int first, int end) {
+      for (int r = first; r < end; ++r) ++visits[static_cast<std::size_t>(r)];
+    });
+    for (const auto& v : visits) EXPECT_EQ(v.load(), 1) << threads << " threads";
+  }
+  EXPECT_THROW(parallel_rows(400, 2,
+                             [&](int first, int) {
+                               if (first == 8) throw std::runtime_error("row 8");
+                             }),
+               std::runtime_error);
 }
 
 TEST(ModelFitAccumulator, SharedWidthIsTheMedianOfTheFreeFits) {
