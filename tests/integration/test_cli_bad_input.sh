@@ -16,6 +16,14 @@ expect_input_error missing_frame "$d/sweep.yaml" "frame_004.png" "does not exist
 d=$(variant unreadable_frame); echo "not a png" > "$d/frame_005.png"
 expect_input_error unreadable_frame "frame_005.png" "cannot decode" -- "$FD" depth "$d/sweep.yaml"
 
+# Frames are decoded ahead of the measure: with two bad frames, the first is the one reported (the sequential order),
+# never the later one the decoder reached first; the last frame bad still stops the run before any output.
+d=$(variant two_bad_frames); echo "not a png" > "$d/frame_003.png"; echo "not a png either" > "$d/frame_004.png"
+expect_input_error two_bad_frames "frame_003.png" "cannot decode" -- "$FD" depth "$d/sweep.yaml"
+grep -qF "frame_004" "$T/err_two_bad_frames" && cli_fail "two_bad_frames: names the later frame: $(cat "$T/err_two_bad_frames")"
+d=$(variant last_frame_bad); echo "not a png" > "$d/frame_008.png"
+expect_input_error last_frame_bad "frame_008.png" "cannot decode" -- "$FD" depth "$d/sweep.yaml"
+
 d=$(variant frame_size); "$PY" -c "import cv2, numpy as np; cv2.imwrite('$d/frame_006.png', np.zeros((60, 80), np.uint8))"
 expect_input_error frame_size "frame_006.png" "80×60" "160×120" "frame_001.png" -- "$FD" depth "$d/sweep.yaml"
 

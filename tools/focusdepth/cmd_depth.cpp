@@ -5,6 +5,7 @@
 #include "command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "depth_outputs.hpp"
+#include "frame_read_ahead.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 
@@ -19,6 +20,10 @@ const char* const kUsage =
     "depth.yaml. DIR appears whole or not at all.\n\n"
     "options:\n"
     "  -o DIR                         output folder (required)\n";
+
+// Frames decoded ahead of the measure: one keeps the decoder busy while a frame is measured, a second absorbs the
+// variation of decode time between frames.
+constexpr int kDecodeAheadFrames = 2;
 
 int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
@@ -44,8 +49,11 @@ int run(const std::vector<std::string>& args) {
     sizes.check(frame, path);
     return frame;
   };
-  const SweepDepth result =
-      estimate_sweep_depth(static_cast<int>(sweep.frames.size()), source, sweep.distances_m(), options);
+  // The next frames decode on a thread of their own while the current one is measured (a bad file is still
+  // reported when its plane is reached, as in a sequential run).
+  const int planes = static_cast<int>(sweep.frames.size());
+  FrameReadAhead ahead(source, planes, kDecodeAheadFrames);
+  const SweepDepth result = estimate_sweep_depth(planes, ahead.source(), sweep.distances_m(), options);
   stage_depth_outputs(out, result, options, sweep.path);
   out.commit();
 
