@@ -172,7 +172,31 @@ FocusCurveFit FocusCurveFitter::fit(std::span<const double> fm, double initial_d
   return fit_with(ws, fm.data(), initial_dpt);
 }
 
-FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double initial_dpt) const {
+// The pre-screen's median M (rank m = n/2) and MAD D are bracketed by counts: #{y < t1} <= m gives M >= t1,
+// #{y <= t2} > m gives M <= t2; then every y within d of M lies in (t1 − d, t2 + d), so when at most m do, D >= d.
+// With d = (1 − t1)/c (c = 1.4826·min_snr/2, and a margin far above rounding) that is c·D > 1 − t1 >= 1 − M: the
+// exact test would reject. t1, t2 straddle the mean: for a noise curve the median is near it and the MAD a quarter
+// of the range, far more than the (1 − M)/7.4 a rejection needs, so the bracket can be loose.
+bool FocusCurveFitter::prescreen_rejects_surely(const double* y, double mean) const {
+  const double c = 0.5 * options_.min_snr * 1.4826;
+  const std::size_t n = plane_dpt_.size(), m = n / 2;
+  const double half = 0.1 * (1.0 - mean);
+  const double t1 = mean - half, t2 = mean + half;
+  if (!(c > 0) || !(half > 0)) return false;
+  constexpr double kMargin = 1 + 1e-6;
+  const double d = (1.0 - t1) / c * kMargin * kMargin;
+  const double lo = t1 - d, hi = t2 + d;
+  std::size_t below_t1 = 0, up_to_t2 = 0, near = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    below_t1 += y[k] < t1 ? 1 : 0;
+    up_to_t2 += y[k] <= t2 ? 1 : 0;
+    near += y[k] > lo && y[k] < hi ? 1 : 0;
+  }
+  return below_t1 <= m && up_to_t2 > m && near <= m;
+}
+
+FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double initial_dpt,
+                                         bool exact_prescreen_snr) const {
   const int n = static_cast<int>(plane_dpt_.size());
   FocusCurveFit out;
   const double peak = *std::max_element(fm, fm + n);
@@ -189,6 +213,10 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   // Pre-screen: the peak's height over the median, in robust noise units (1.4826·MAD). Most samples of a few-frame
   // curve are floor, so for a surface this is close to the fit's snr; a noise curve's maximum stands ~1.5 units
   // high. Curves below half the acceptance snr are rejected without a fit (they are most cells of a road scene).
+  if (!exact_prescreen_snr && prescreen_rejects_surely(ws.y.data(), mean)) {
+    out.params.inverse_distance_dpt = kNaN;
+    return out;
+  }
   ws.sorted.assign(ws.y.begin(), ws.y.end());
   const auto [median, abs_dev] = median_and_mad(ws.sorted);
   const double mad = 1.4826 * abs_dev;
@@ -412,7 +440,7 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
           continue;
         }
         for (int k = 0; k < n; ++k) curve[k] = src[k][x];
-        const FocusCurveFit f = fit_with(ws, curve.data(), init[x]);
+        const FocusCurveFit f = fit_with(ws, curve.data(), init[x], false);
         u[x] = static_cast<float>(f.params.inverse_distance_dpt);
         w[x] = static_cast<float>(f.params.width_px);
         ex[x] = static_cast<float>(f.explained);

@@ -142,7 +142,12 @@ class FocusCurveFitter {
 
  private:
   struct Workspace;
-  FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt) const;
+  // exact_prescreen_snr: a curve the pre-screen rejects reports its robust peak-over-noise as snr (fit()); without,
+  // (fit_map, which does not keep snr) most noise curves are rejected by prescreen_rejects_surely, no sort.
+  FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt, bool exact_prescreen_snr = true) const;
+  // True only if the pre-screen (peak over the median below half min_snr robust noise units) surely rejects the
+  // normalised curve y (its mean given), from three counts instead of the median and MAD; false: undecided.
+  bool prescreen_rejects_surely(const double* y, double mean) const;
   // One LM run on the normalised curve in ws.y (peak, mean, floor of it known) from initial_dpt.
   // gain_offset: the start's a and b (normalised), else 1 − floor and floor.
   FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt,

@@ -116,6 +116,55 @@ TEST(FocusCurveFitter, MapFitEqualsCurveFits) {
   }
 }
 
+// fit_map rejects most noise curves from counts, without the pre-screen's median and MAD: never one the pre-screen
+// would pass. Noise curves, bumps from invisible to clear over noise (the pre-screen's threshold lies in between),
+// curves of few distinct values (ties at the median), for 10 and 30 planes: every cell as fit() fits it.
+TEST(FocusCurveFitter, MapFitRejectsEarlyOnlyWhatThePreScreenRejects) {
+  for (int planes : {10, 30}) {
+    const auto distances =
+        FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(planes).distances_m();
+    FocusCurveFitOptions o;
+    o.fixed_width_px = 1.5;  // the shared-width pass (projected), as most cells of a map are fitted
+    const FocusCurveFitter fitter(TwoLensOptics(), distances, o);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.11, 1.9), uniform(0, 1), height(0, 1.5);
+    std::uniform_int_distribution<int> level(0, 3);
+    const cv::Size size(40, 30);
+    std::vector<cv::Mat> maps(fitter.num_planes());
+    for (auto& m : maps) m.create(size, CV_32F);
+    cv::Mat init(size, CV_32F);
+    int prescreened = 0;
+    for (int i = 0; i < size.area(); ++i) {
+      const int kind = i % 3;  // 0: uniform noise, 1: a bump of random height over noise, 2: four levels only
+      const FocusCurveParams p{u(rng), 1.5, kind == 1 ? height(rng) : 0.0, 0.3};
+      std::vector<double> y;
+      for (double x : fitter.plane_dpt()) {
+        const double noise = kind == 2 ? 0.1 * level(rng) : 0.2 * uniform(rng);
+        y.push_back(static_cast<float>(fitter.model().evaluate(x, p) + noise));
+      }
+      for (std::size_t k = 0; k < y.size(); ++k)
+        maps[k].at<float>(i / size.width, i % size.width) = static_cast<float>(y[k]);
+      init.at<float>(i / size.width, i % size.width) = static_cast<float>(fitter.initial_inverse_distance(y));
+    }
+    const FocusCurveFitMap map = fitter.fit_map(maps, init);
+    for (int i = 0; i < size.area(); ++i) {
+      const int r = i / size.width, c = i % size.width;
+      std::vector<double> y;
+      for (const auto& m : maps) y.push_back(m.at<float>(r, c));
+      const FocusCurveFit f = fitter.fit(y, init.at<float>(r, c));
+      prescreened += std::isnan(f.params.inverse_distance_dpt) ? 1 : 0;
+      const float want = static_cast<float>(f.params.inverse_distance_dpt);
+      const float got = map.inverse_distance_dpt.at<float>(r, c);
+      EXPECT_TRUE(std::isnan(want) ? std::isnan(got) : got == want) << planes << " planes, cell " << i;
+      EXPECT_EQ(map.accepted.at<std::uint8_t>(r, c), f.accepted ? 1 : 0) << planes << " planes, cell " << i;
+      EXPECT_EQ(map.explained.at<float>(r, c), static_cast<float>(f.explained)) << planes << " planes, cell " << i;
+    }
+    // Both kinds of cell occur: rejected without a fit, and fitted.
+    EXPECT_GT(prescreened, size.area() / 3) << planes << " planes";
+    EXPECT_LT(prescreened, size.area()) << planes << " planes";
+  }
+}
+
 TEST(FocusCurveFitter, BadSweepsAreInputErrors) {
   const TwoLensOptics optics;
   const auto expect_error = [&](std::vector<double> d, const std::string& needle) {
