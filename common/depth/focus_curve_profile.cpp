@@ -1,6 +1,7 @@
 #include "depth/focus_curve_profile.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "depth/gaussian_peak.hpp"
@@ -45,7 +46,7 @@ FocusCurveProfile::FocusCurveProfile(const FocusCurveModel& model, const std::ve
     mean_g_[j] = mean;
     inv_cgg_[j] = cgg > 1e-300 ? 1.0 / cgg : 0.0;
   }
-  search_.resize(centred_.size());
+  search_.assign(centred_.size() + kSearchLanes, 0.0);  // padded for search_cgy's last block
   std::size_t offset = 0;
   for (std::size_t p = 0; p < kSearchStride; ++p) {
     const std::size_t nodes = p < node_u_.size() ? (node_u_.size() - 1 - p) / kSearchStride + 1 : 0;
@@ -57,13 +58,39 @@ FocusCurveProfile::FocusCurveProfile(const FocusCurveModel& model, const std::ve
   }
 }
 
+namespace {
+
+// Two doubles side by side (GCC/Clang vector extension: SSE2 on the baseline x86-64, NEON on arm64). Lane-wise
+// multiply then add, as the scalar code, so the sums are the same.
+using Pair = double __attribute__((vector_size(16)));
+Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+}  // namespace
+
 void FocusCurveProfile::search_cgy(const double* y, std::size_t first, std::size_t count, double* cgy) const {
   const std::size_t p = first % kSearchStride, nodes = phase_nodes_[p];
-  const double* c = &search_[phase_offset_[p] + first / kSearchStride];
-  for (std::size_t i = 0; i < count; ++i) cgy[i] = 0;
-  for (std::size_t k = 0; k < n_; ++k, c += nodes) {
-    const double yk = y[k];
-    for (std::size_t i = 0; i < count; ++i) cgy[i] += c[i] * yk;
+  const double* block = &search_[phase_offset_[p] + first / kSearchStride];
+  // kSearchLanes nodes at a time, their sums held in registers over the n planes; the lanes past count read into
+  // the next row or the padding and are not used.
+  static_assert(kSearchLanes == 8);
+  for (std::size_t i = 0; i < count; i += kSearchLanes, block += kSearchLanes, cgy += kSearchLanes) {
+    Pair a0{}, a1{}, a2{}, a3{};
+    const double* c = block;
+    for (std::size_t k = 0; k < n_; ++k, c += nodes) {
+      const Pair yk{y[k], y[k]};
+      a0 += load_pair(c) * yk;
+      a1 += load_pair(c + 2) * yk;
+      a2 += load_pair(c + 4) * yk;
+      a3 += load_pair(c + 6) * yk;
+    }
+    std::memcpy(cgy, &a0, sizeof a0);
+    std::memcpy(cgy + 2, &a1, sizeof a1);
+    std::memcpy(cgy + 4, &a2, sizeof a2);
+    std::memcpy(cgy + 6, &a3, sizeof a3);
   }
 }
 
@@ -121,7 +148,7 @@ FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::siz
   double explained[3] = {-1, -1, -1};  // at best − 1, best, best + 1
   std::size_t best = last + 1;
   double best_explained = -1, prev_explained = -1;
-  constexpr std::size_t kBlock = 64;  // searched nodes whose Cgy are accumulated together
+  constexpr std::size_t kBlock = 8 * kSearchLanes;  // searched nodes whose Cgy are computed together
   double block_cgy[kBlock];
   for (std::size_t block = first; block <= last; block += kBlock * kSearchStride) {
     const std::size_t count = std::min(kBlock, (last - block) / kSearchStride + 1);

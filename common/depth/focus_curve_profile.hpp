@@ -63,7 +63,9 @@ class FocusCurveProfile {
 
  private:
   std::size_t node_at_or_below(double u) const;
-  // Cgy = Σ_k c_k·y_k at the searched nodes first, first + kSearchStride, … (count of them) into cgy.
+  // Cgy = Σ_k c_k·y_k at the searched nodes first, first + kSearchStride, … (count of them) into cgy, which has room
+  // for count rounded up to kSearchLanes.
+  static constexpr std::size_t kSearchLanes = 8;
   void search_cgy(const double* y, std::size_t first, std::size_t count, double* cgy) const;
 
   std::size_t n_;  // planes
