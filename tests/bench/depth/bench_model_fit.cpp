@@ -1,7 +1,7 @@
 // Speed of the few-frame depth methods (issue 4): one per-pixel model fit on one core, and a 320×240 map from a
 // 10-frame depth-of-field-stepped sweep on 2 threads (goal < 50 ms, to keep pace with a 10-frame sweep at 751 fps
-// once pipelined), the projected solver (default) against the full 4-parameter path and the closed-form
-// log-parabola baseline, in the same run:
+// once pipelined; issue 12: <= 15 ms), the projected solver (default) against the full 4-parameter path and the
+// closed-form log-parabola baseline, in the same run (the threads are FocusCurveFitOptions::threads):
 //   bench_depth --benchmark_filter='FitOneCurve|Map320' --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
@@ -95,6 +95,7 @@ void BM_ModelMap320x240(benchmark::State& state) {
   FocusCurveFitOptions o;
   o.kernel = kernel;
   o.solver = solver;
+  o.threads = static_cast<int>(state.range(1));  // model.threads (capped by OpenCV's count, set above)
   ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
   for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
   for (auto _ : state) {

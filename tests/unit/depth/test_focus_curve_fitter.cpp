@@ -184,11 +184,15 @@ TEST(FocusCurveFitter, BadSweepsAreInputErrors) {
 }
 
 TEST(FocusCurveFitter, OptionsFromYaml) {
-  auto y = YamlSection::from_string("kernel: lognormal\nmin_snr: 6\nmax_width_px: 8\n", "model.yaml");
+  auto y = YamlSection::from_string("kernel: lognormal\nmin_snr: 6\nmax_width_px: 8\nthreads: 1\n", "model.yaml");
   const auto o = FocusCurveFitOptions::from_yaml(y);
   EXPECT_EQ(o.kernel, FocusCurveKernel::lognormal);
   EXPECT_EQ(o.min_snr, 6.0);
   EXPECT_EQ(o.max_width_px, 8.0);
+  EXPECT_EQ(o.threads, 1);
+  EXPECT_EQ(FocusCurveFitOptions{}.threads, 2);
+  auto no_threads = YamlSection::from_string("threads: 0\n", "model.yaml");
+  EXPECT_THROW(FocusCurveFitOptions::from_yaml(no_threads), ConfigError);
   auto bad = YamlSection::from_string("kernel: cauchy\n", "model.yaml");
   EXPECT_THROW(FocusCurveFitOptions::from_yaml(bad), ConfigError);
   auto unknown = YamlSection::from_string("kernal: normal\n", "model.yaml");
