@@ -8,13 +8,15 @@ namespace focusdepth {
 
 DepthEstimator::DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes,
                                const std::vector<double>& distances_m, const std::optional<OpticsParams>& optics,
-                               const FocusCurveFitOptions& model, bool refine, bool reject_end_peaks)
+                               const FocusCurveFitOptions& model, bool refine, bool reject_end_peaks, int stride,
+                               cv::Size frame_size)
     : method_(method),
       impl_(make(method, fm_size, num_planes, distances_m, optics, model)),
       num_planes_(num_planes),
       distances_m_(distances_m),
       refine_(refine),
-      reject_end_peaks_(reject_end_peaks) {}
+      reject_end_peaks_(reject_end_peaks),
+      breathing_(optics, distances_m, fm_size, stride, frame_size) {}
 
 DepthEstimator::Impl DepthEstimator::make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
                                           const std::optional<OpticsParams>& optics,
@@ -32,7 +34,9 @@ DepthEstimator::Impl DepthEstimator::make(DepthMethod method, cv::Size fm_size, 
 }
 
 void DepthEstimator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
-  std::visit([&](auto& a) { a.add(plane, fm, frame); }, impl_);
+  const cv::Mat& fm_first = breathing_.measure(plane, fm);
+  const cv::Mat& frame_first = breathing_.frame(plane, frame);
+  std::visit([&](auto& a) { a.add(plane, fm_first, frame_first); }, impl_);
 }
 
 DepthMap DepthEstimator::finish(const DepthThreshold& t) const {

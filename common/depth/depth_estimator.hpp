@@ -11,6 +11,7 @@
 #include "depth/depth_map.hpp"
 #include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
+#include "depth/focus_breathing.hpp"
 #include "depth/focus_curve_fitter.hpp"
 #include "depth/heisenberg_accumulator.hpp"
 #include "depth/log_parabola_accumulator.hpp"
@@ -25,16 +26,20 @@ class DepthEstimator {
   // reject_end_peaks: with a threshold, finish() also applies the end-peak rule (end_peaks.hpp), whatever the
   // method: cells peaking at the near end are unknown (NaN), localised ones peaking at the far end +inf (beyond the
   // sweep) when the planes have distances.
+  // Focus breathing (focus_breathing.hpp): when the optics say the camera breathes and the planes have distances,
+  // every map (and frame) is first resampled to plane 1's geometry, so the outputs are in plane 1's geometry.
+  // stride and frame_size place the optical centre on the grid (frame_size empty: fm_size·stride).
   DepthEstimator(DepthMethod method, cv::Size fm_size, int num_planes, const std::vector<double>& distances_m,
                  const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model, bool refine,
-                 bool reject_end_peaks);
+                 bool reject_end_peaks, int stride = 1, cv::Size frame_size = {});
 
-  // As HeisenbergAccumulator::add (the same checks and messages for every method).
+  // As HeisenbergAccumulator::add (the same checks and messages for every method), after the breathing correction.
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
   // The planes received so far (model needs at least 5, gauss 3, else InputError).
   DepthMap finish(const DepthThreshold& threshold) const;
   cv::Mat all_in_focus() const;
   DepthMethod method() const { return method_; }
+  const FocusBreathingCorrection& breathing() const { return breathing_; }
 
  private:
   using Impl = std::variant<HeisenbergAccumulator, ModelFitAccumulator, LogParabolaAccumulator>;
@@ -45,6 +50,7 @@ class DepthEstimator {
   int num_planes_;
   std::vector<double> distances_m_;
   bool refine_, reject_end_peaks_;
+  FocusBreathingCorrection breathing_;
 };
 
 }  // namespace focusdepth

@@ -12,6 +12,12 @@ OpticsParams OpticsParams::from_yaml(YamlSection& section) {
   p.aperture_radius_mm = section.get<double>("aperture_radius_mm", p.aperture_radius_mm, {0.01, 200.0});
   p.pixel_pitch_um = section.get<double>("pixel_pitch_um", p.pixel_pitch_um, {0.1, 100.0});
   p.blur_floor_px = section.get<double>("blur_floor_px", p.blur_floor_px, {0.0, 100.0});
+  p.breathing = section.get<bool>("breathing", p.breathing);
+  if (section.has("optical_center_px")) {
+    const auto c = section.list<double>("optical_center_px", {-100000.0, 100000.0});
+    if (c.size() != 2) section.fail("optical_center_px", "expected [x, y] in pixels");
+    p.optical_center_px = std::array<double, 2>{c[0], c[1]};
+  }
   section.finish();
 
   if (p.sensor_distance_mm <= p.focal_length_mm) {
@@ -40,6 +46,11 @@ void OpticsParams::write_yaml(YAML::Emitter& out) const {
   out << YAML::Key << "aperture_radius_mm" << YAML::Value << aperture_radius_mm;
   out << YAML::Key << "pixel_pitch_um" << YAML::Value << pixel_pitch_um;
   out << YAML::Key << "blur_floor_px" << YAML::Value << blur_floor_px;
+  if (breathing) out << YAML::Key << "breathing" << YAML::Value << "on";
+  if (optical_center_px) {
+    out << YAML::Key << "optical_center_px" << YAML::Value << YAML::Flow << YAML::BeginSeq << (*optical_center_px)[0]
+        << (*optical_center_px)[1] << YAML::EndSeq;
+  }
   out << YAML::EndMap;
 }
 

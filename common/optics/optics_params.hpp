@@ -8,6 +8,9 @@
 // ~40 planes from 0.5 m to 10 m, as the thesis's 40 variable-interval frames (fig. 3-26).
 #include <yaml-cpp/yaml.h>
 
+#include <array>
+#include <optional>
+
 #include "config/yaml_section.hpp"
 
 namespace focusdepth {
@@ -19,13 +22,21 @@ struct OpticsParams {
   double aperture_radius_mm = 3.2;   // R, aperture radius at the ordinary lens (assumption)
   double pixel_pitch_um = 4.8;       // d, Basler acA640-750um
   double blur_floor_px = 0.8;        // blur left in focus (diffraction, pixel integration), a Gaussian sigma
+  // Focus breathing (depth/focus_breathing.hpp): whether the frames' image scale follows the active lens's power,
+  // so that the depth pipeline brings every frame's focus measure to the sweep's first frame's geometry. Off by
+  // default: the simulator renders without breathing unless its scene says `breathing: on` (and then `focusdepth
+  // render` writes `breathing: on` here); a real two-lens camera's deployment sets it on.
+  bool breathing = false;
+  // The optical axis on the sensor, pixels (x right, y down, pixel centres at integers); absent = the image centre.
+  std::optional<std::array<double, 2>> optical_center_px;
 
-  // The `optics:` block: each of the six keys optional (default above), range-checked, and physically consistent:
+  // The `optics:` block: each key optional (default above), range-checked, and physically consistent:
   // D1 > f1 (a real image on the sensor) and D2 > D1·f1/(D1−f1) (the active lens's image lies between the lenses,
   // so β of eq. 3.11 is finite and positive). Throws ConfigError naming the key. Calls section.finish().
   static OpticsParams from_yaml(YamlSection& section);
 
-  // Emits a map with exactly the six keys, so a manifest written with it reads back through from_yaml.
+  // Emits a map with the six lens keys (and breathing / optical_center_px when not the default), so a manifest
+  // written with it reads back through from_yaml.
   void write_yaml(YAML::Emitter& out) const;
 
   bool operator==(const OpticsParams&) const = default;

@@ -138,7 +138,9 @@ void parse_rendering(YamlSection& root, const std::string& base_dir, Scene& s) {
   } else if (root.has("psf_table")) {
     root.fail("psf_table", "is only used with psf: measured");
   }
-  s.breathing = root.get<bool>("breathing", false);
+  // The optics block's `breathing` (what the depth pipeline corrects) and the scene's are one switch.
+  s.breathing = root.get<bool>("breathing", s.optics && s.optics->breathing);
+  if (s.optics) s.optics->breathing = s.breathing;
   if (s.breathing && s.depth_map) root.fail("breathing", "is only supported for `layers` scenes");
 }
 

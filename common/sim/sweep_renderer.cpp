@@ -397,12 +397,12 @@ cv::Mat SweepRenderer::render(double plane_m, std::uint64_t seed, double time_s)
   return render_at_power(optics_.focal_power_dpt(plane_m), seed, time_s);
 }
 
-cv::Mat SweepRenderer::ground_truth_depth(double time_s) const {
+cv::Mat SweepRenderer::ground_truth_depth(double time_s, std::optional<double> power_dpt) const {
   if (scene_.depth_map) return scene_.depth_map->depth.clone();
   const cv::Rect image(0, 0, scene_.image_size.width, scene_.image_size.height);
   cv::Mat depth(scene_.image_size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   std::vector<Sprite> scratch;
-  for (const Sprite* s : surfaces_at(time_s, std::nullopt, scratch)) {
+  for (const Sprite* s : surfaces_at(time_s, power_dpt, scratch)) {
     const cv::Rect visible = s->rect & image;
     for (int y = visible.y; y < visible.y + visible.height; ++y) {
       float* d = depth.ptr<float>(y);

@@ -35,8 +35,9 @@ class SweepRenderer {
   cv::Mat render_at_power(double power_dpt, std::uint64_t seed, double time_s = 0.0) const;
   cv::Mat render_irradiance_at_power(double power_dpt, double time_s = 0.0) const;
   // CV_32F metres: the nearest surface's distance per pixel (where its coverage exceeds half), NaN where none. With
-  // breathing, in the in-focus geometry (each surface at the scale it has when focused on).
-  cv::Mat ground_truth_depth(double time_s = 0.0) const;
+  // breathing, in the in-focus geometry (each surface at the scale it has when focused on), or with power_dpt in the
+  // geometry of the frame at that power (the first plane's: what the depth pipeline's breathing correction outputs).
+  cv::Mat ground_truth_depth(double time_s = 0.0, std::optional<double> power_dpt = std::nullopt) const;
 
  private:
   // A surface on a rectangle of the image plane: premultiplied irradiance and coverage (alpha) as 2 channels.

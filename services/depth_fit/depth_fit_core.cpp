@@ -188,9 +188,9 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   if (!s.acc) {
     s.fm_size = m.fm.size();
     try {
-      s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, s.plan->distance_m,
-                                               config_.optics, config_.model, config_.refine,
-                                               config_.reject_end_peaks);
+      s.acc =
+          std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, s.plan->distance_m, config_.optics,
+                                           config_.model, config_.refine, config_.reject_end_peaks, m.stride);
     } catch (const InputError& e) {
       reject(where + ": " + e.what());
     }

@@ -80,6 +80,7 @@ struct PlaneMeasure {
   int plane_index = 0;             // 1-based
   cv::Mat fm;                      // CV_32F
   std::uint64_t frame_stamp_ns = 0;
+  int stride = 1;  // full-resolution pixels per cell (places the optical centre for breathing)
 };
 
 struct SweepResult {

@@ -34,6 +34,7 @@ PlaneMeasure plane_measure_from_sample(const msg::FocusMeasure& m) {
                   const_cast<float*>(m.values().data()))
               .clone();
   pm.frame_stamp_ns = m.frame_stamp_ns();
+  pm.stride = std::max(1, saturated(m.stride()));  // 0 (unset) reads as 1: only the breathing centre uses it
   return pm;
 }
 

@@ -20,7 +20,8 @@ const char* const kUsage =
     "usage: focusdepth render SCENE.yaml -o DIR [options]\n"
     "Renders a focal sweep of SCENE.yaml through the two-lens optics (the scene's optics block, else the defaults):\n"
     "DIR/frame_001.png ... (8-bit grey), DIR/sweep.yaml (focus distances and the optics block) and DIR/gt_depth.tiff\n"
-    "(float32 metres, NaN = no surface). DIR appears whole or not at all.\n\n"
+    "(float32 metres, NaN = no surface; with the scene's breathing in the first frame's geometry, as `focusdepth\n"
+    "depth` outputs it). DIR appears whole or not at all.\n\n"
     "options:\n"
     "  -o DIR                                    output folder (required)\n";
 
@@ -41,6 +42,7 @@ int run(const std::vector<std::string>& args) {
   AtomicOutputDir out(out_dir);
   SweepManifest manifest;
   manifest.optics = renderer.optics().params();
+  manifest.optics->breathing = renderer.scene().breathing;  // so `focusdepth depth` corrects what was rendered
   const int digits = plan.size() >= 1000 ? 4 : 3;
   for (const auto& p : plan.planes) {
     char name[32];
@@ -57,7 +59,9 @@ int run(const std::vector<std::string>& args) {
     }
   });
   manifest.save(out.staged_path("sweep.yaml"));
-  out.write_image("gt_depth.tiff", renderer.ground_truth_depth(time_s));
+  // In the first frame's geometry, as `focusdepth depth` outputs a breathing sweep (the same without breathing).
+  out.write_image("gt_depth.tiff", renderer.ground_truth_depth(
+                                       time_s, renderer.optics().focal_power_dpt(plan.planes.front().distance_m)));
   out.commit();
 
   std::cout << "focusdepth render: " << plan.size() << " frames " << renderer.image_size().width << "×"

@@ -97,6 +97,15 @@ void stage_depth_outputs(AtomicOutputDir& out, const SweepDepth& r, const SweepD
     y << YAML::Key << "depth_max" << YAML::Value << range.max;
   }
   y << YAML::Key << "method" << YAML::Value << describe(options);
+  // Which frame's geometry the images are in: with the focus breathing corrected, the first plane's (each frame's
+  // measure scaled about the optical centre to it); otherwise each frame's own, which are then all the same.
+  y << YAML::Key << "geometry" << YAML::Value << (r.breathing_center_px ? "first_frame" : "as_recorded");
+  if (r.breathing_center_px) {
+    y << YAML::Key << "breathing" << YAML::Value << YAML::BeginMap << YAML::Key << "corrected" << YAML::Value << true
+      << YAML::Key << "reference_plane" << YAML::Value << 1 << YAML::Key << "optical_center_px" << YAML::Value
+      << YAML::Flow << YAML::BeginSeq << r.breathing_center_px->x << r.breathing_center_px->y << YAML::EndSeq
+      << YAML::EndMap;
+  }
   y << YAML::EndMap;
   out.write_text("depth.yaml", std::string(y.c_str()) + "\n");
 }

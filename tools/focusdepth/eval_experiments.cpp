@@ -62,14 +62,18 @@ SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan,
   const SweepRenderer renderer(scene);
   SweepDepthOptions o = options;
   if (!o.optics) o.optics = renderer.optics().params();  // the simulated camera is known exactly
+  o.optics->breathing = scene.breathing;  // the estimate corrects the breathing the frames are rendered with
   FrameSource frames;
   frames.load = [&](int plane) {
     const auto& p = plan.planes.at(static_cast<std::size_t>(plane - 1));
     return renderer.render(p.distance_m, frame_seed(seed, p.index));
   };
   frames.name = [&](int plane) { return scene.path + ": rendered plane " + std::to_string(plane); };
+  // The truth in the outputs' geometry: the first plane's (the same as every frame's without breathing).
+  std::optional<double> first_power;
+  if (!plan.planes.empty()) first_power = renderer.optics().focal_power_dpt(plan.planes.front().distance_m);
   SimulatedRun run{estimate_sweep_depth(static_cast<int>(plan.size()), frames, plan.distances_m(), o),
-                   renderer.ground_truth_depth(), renderer.optics()};
+                   renderer.ground_truth_depth(0.0, first_power), renderer.optics()};
   return run;
 }
 

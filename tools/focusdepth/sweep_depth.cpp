@@ -77,7 +77,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
       if (!acc) {
         out.frame_size = frame.size();
         acc.emplace(method, fm.size(), num_planes, distances_m, options.optics, options.model, options.refine,
-                    options.reject_end_peaks);
+                    options.reject_end_peaks, options.focus.stride, frame.size());
       }
       acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
       acc_ms += ms_since(t0);
@@ -91,6 +91,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);
   if (options.all_in_focus) out.all_in_focus = acc->all_in_focus();
+  if (acc->breathing().active()) out.breathing_center_px = acc->breathing().optical_center_px();
   out.timings.load_per_frame = load_ms / num_planes;
   out.timings.focus_per_frame = focus_ms / num_planes;
   out.timings.accumulate_per_frame = acc_ms / num_planes;

@@ -48,6 +48,9 @@ struct SweepDepth {
   cv::Mat confidence;      // frame resolution
   cv::Mat all_in_focus;    // frame type; empty unless asked for
   cv::Size frame_size;
+  // Set when the focus breathing was corrected (focus_breathing.hpp): every output is then in the first plane's
+  // geometry, scaled about this optical centre.
+  std::optional<cv::Point2d> breathing_center_px;
   int num_planes = 0;
   int stride = 1;
   SweepDepthTimings timings;
