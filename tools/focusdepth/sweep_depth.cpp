@@ -6,6 +6,7 @@
 
 #include "config/config_error.hpp"
 #include "depth/depth_estimator.hpp"
+#include "depth/focus_breathing.hpp"
 
 namespace focusdepth {
 namespace {
@@ -64,20 +65,30 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   out.stride = options.focus.stride;
   out.num_planes = num_planes;
   cv::Mat fm;
+  // Focus breathing (focus_breathing.hpp): each frame is brought to the first plane's geometry before its measure,
+  // so the measure's window covers the same scene in every frame (resampling the measure instead, as depth_fit
+  // does, leaves the windowed measure's response to the texture's scale: a 2 m checkerboard 5 % too near on
+  // optics B). The estimator then gets maps already in that geometry.
+  std::optional<OpticsParams> estimator_optics = options.optics;
+  if (estimator_optics) estimator_optics->breathing = false;
+  FocusBreathingCorrection breathing;
   double load_ms = 0, focus_ms = 0, acc_ms = 0;
   for (int plane = 1; plane <= num_planes; ++plane) {
     auto t0 = Clock::now();
-    const cv::Mat frame = frames.load(plane);
+    const cv::Mat loaded = frames.load(plane);
     load_ms += ms_since(t0);
     try {
       t0 = Clock::now();
+      if (plane == 1 && !loaded.empty())
+        breathing = FocusBreathingCorrection(options.optics, distances_m, loaded.size(), 1, loaded.size());
+      const cv::Mat& frame = breathing.frame(plane, loaded);
       measure->compute(frame, fm);
       focus_ms += ms_since(t0);
       t0 = Clock::now();
       if (!acc) {
         out.frame_size = frame.size();
-        acc.emplace(method, fm.size(), num_planes, distances_m, options.optics, options.model, options.refine,
-                    options.reject_end_peaks, options.focus.stride, frame.size());
+        acc.emplace(method, fm.size(), num_planes, distances_m, estimator_optics, options.model, options.refine,
+                    options.reject_end_peaks);
       }
       acc->add(plane, fm, options.all_in_focus ? frame : cv::Mat());
       acc_ms += ms_since(t0);
@@ -91,7 +102,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);
   if (options.all_in_focus) out.all_in_focus = acc->all_in_focus();
-  if (acc->breathing().active()) out.breathing_center_px = acc->breathing().optical_center_px();
+  if (breathing.active()) out.breathing_center_px = breathing.optical_center_px();
   out.timings.load_per_frame = load_ms / num_planes;
   out.timings.focus_per_frame = focus_ms / num_planes;
   out.timings.accumulate_per_frame = acc_ms / num_planes;
