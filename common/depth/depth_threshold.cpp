@@ -13,7 +13,7 @@ namespace {
 
 [[noreturn]] void bad_spec(const std::string& spec, const std::string& why) {
   throw InputError("depth threshold '" + spec + "': " + why +
-                   " (expected \"none\", \"fixed:V\" or \"variable:SLOPE,SHIFT\")");
+                   " (expected \"none\", \"auto\", \"fixed:V\" or \"variable:SLOPE,SHIFT\")");
 }
 
 // The whole of `text` must be one finite decimal number.
@@ -32,6 +32,10 @@ double parse_number(const std::string& spec, const std::string& text, const char
 DepthThreshold DepthThreshold::parse(const std::string& spec) {
   DepthThreshold t;
   if (spec == "none") return t;
+  if (spec == "auto") {
+    t.kind = Kind::automatic;
+    return t;
+  }
   const auto colon = spec.find(':');
   if (colon == std::string::npos) bad_spec(spec, "unknown kind");
   const std::string kind = spec.substr(0, colon), args = spec.substr(colon + 1);
@@ -66,6 +70,7 @@ std::string DepthThreshold::to_string() const {
   switch (kind) {
     case Kind::none:
       return "none";
+    case Kind::automatic: return "auto";
     case Kind::fixed:
       out << "fixed:" << value;
       break;

@@ -4,19 +4,44 @@
 //
 // σ² here is always the NORMALISED uncertainty of HeisenbergAccumulator (N · eq. 3.13, a flat curve gives 1), so a
 // threshold means the same for a 40-plane and a 200-plane sweep.
+//
+// "auto" derives the acceptance from each cell's curve instead of a bound on σ². Why: σ² is measured in plane
+// index, so a true peak's σ² depends on how many planes its response spans — 40 at 8 m on a 5 cm sweep, two at
+// 1 m — and that width changes with the aperture, the PSF and the blur floor; the same fixed bound keeps 96 % of a
+// board on one optics and nothing on another (README, "Robustness"). auto asks two questions that are ratios, so
+// gain, exposure, optics, PSF and plane spacing cancel:
+//   1. Is there a peak above the floor? max ≥ kAutoMinPeakToFloor × the curve's minimum (its most defocused value,
+//      the noise floor of that cell). A variance measure of a textureless cell varies by tens of percent over the
+//      sweep; a focused surface rises many times above its defocused floor.
+//   2. Is it ONE compact peak? On the diopter axis (PeakMoments: the curve relative to its maximum to the 8th
+//      power, spacing-weighted) a single peak of any width and shape has spread ≈ 0.3–0.4 × its width (flat top
+//      0.29, Gaussian 0.40); noise spreads its mass over the sweep, and the defocus spread of an edge into a flat
+//      region has a bump on each side of the focus, both of which give a spread of several widths. Accept ≤
+//      kAutoMaxSpreadRatio, with room above a Gaussian for noise on the peak.
+// Both constants were chosen on all of gaussian, pillbox and pillbox_gaussian PSFs × two optics (eval --psf
+// --optics) and checked on a second noise seed; the figures are in the README.
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "depth/peak_moments.hpp"
 
 namespace focusdepth {
 
 class YamlSection;
 
+// The automatic rule's two constants (see above). kAutoMaxSpreadRatio: 0.5 loses coverage (the objects at 4 m on
+// optics B fall below the thesis's), 0.7 lets edge spread through (pillbox, 1 m: 3.8 % error).
+inline constexpr double kAutoMinPeakToFloor = 4.0;
+inline constexpr double kAutoMaxSpreadRatio = 0.6;
+
 struct DepthThreshold {
-  enum class Kind { none, fixed, variable } kind = Kind::none;
+  enum class Kind { none, fixed, variable, automatic } kind = Kind::none;
   double value = 0;             // fixed: accept σ² <= value
   double slope = 0, shift = 0;  // variable: accept σ² <= slope * depth + shift (depth in the map's units)
 
-  // "none" | "fixed:V" | "variable:A,B" (V, A, B decimal numbers, V >= 0). Throws InputError quoting the spec.
+  // "none" | "fixed:V" | "variable:A,B" | "auto" (V, A, B decimal numbers, V >= 0). Throws InputError quoting the
+  // spec.
   static DepthThreshold parse(const std::string& spec);
   // The spec string at `key` of a config section (absent → `fallback`); a bad spec throws ConfigError naming the
   // file, line and key.
@@ -34,8 +59,15 @@ struct DepthThreshold {
         return sigma2 <= value;
       case Kind::variable:
         return sigma2 <= slope * depth + shift;  // §3.2.3: far surfaces are less localised, so allow more
+      case Kind::automatic: return !std::isnan(sigma2);  // decided by accepts_peak() where the curve's peak is known
     }
     return false;
+  }
+
+  // The automatic rule (Kind::automatic) on one cell's curve: its maximum, its floor (the curve's minimum) and its
+  // peak moments. Both tests are ratios, so gain, exposure, optics and the sweep's spacing cancel.
+  static bool accepts_peak(double max, double floor, const PeakMoments& peak) {
+    return max >= kAutoMinPeakToFloor * std::max(floor, 0.0) && max > 0 && peak.spread_ratio() <= kAutoMaxSpreadRatio;
   }
 
   // The spec again, in the form parse() reads (round-trips).

@@ -72,7 +72,10 @@ inline void mark_sweep_end_peaks(DepthMap& map, int num_planes, const std::vecto
     for (int x = 0; x < map.depth.cols; ++x) {
       if (!is_end_peak(p[x], n)) continue;
       const bool at_far_end = far_is_last ? p[x] >= static_cast<float>(n) : p[x] <= 1.0f;
-      if (at_far_end && threshold.accepts(s2[x], far_m)) {
+      // The automatic rule needs the curve, which only the estimator had: its verdict is the depth it left.
+      const bool accepted =
+          threshold.kind == DepthThreshold::Kind::automatic ? !std::isnan(d[x]) : threshold.accepts(s2[x], far_m);
+      if (at_far_end && accepted) {
         d[x] = std::numeric_limits<float>::infinity();
         c[x] = static_cast<float>(std::clamp(1.0 - std::sqrt(static_cast<double>(s2[x])), 0.0, 1.0));
       } else {

@@ -12,12 +12,17 @@
 
 #include "config/config_error.hpp"
 #include "depth/gaussian_peak.hpp"
+#include "depth/plane_position.hpp"
 
 namespace focusdepth {
 namespace {
 
 constexpr float kUnset = -1.0f;  // focus values are >= 0, so −1 marks "not received"
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// A peak narrower than this many planes is refined by the three-point Gaussian, which is exact for a sampled
+// Gaussian; from here the centroid, unbiased for any symmetric shape (chosen on all PSFs and both optics of eval).
+constexpr double kCentroidPlanes = 3.0;
+bool auto_accepts(float max, float floor, const PeakMoments& m) { return DepthThreshold::accepts_peak(max, floor, m); }
 
 // One row of the running state, folded with one plane's row of focus values. GCC 12 does not if-convert these
 // selects, so the body uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM ECUs) and a scalar tail does
@@ -33,19 +38,42 @@ struct FoldRow {
   float* s1;
   float* s2;
   float* last;
+  float* p0;  // peak moments, see State
+  float* p1;
+  float* p2;
+  float* low;
+};
+
+// One plane's place on the diopter axis: its spacing weight w and the centred abscissa x (PeakMoments).
+struct PlaneAbscissa {
+  float w, wx, wx2;
 };
 
 template <bool kPrevIsNeighbour>
-void fold_row(const FoldRow& r, int width, float plane, float c) {
+void fold_row(const FoldRow& r, int width, float plane, float c, PlaneAbscissa ax) {
   const float c2 = c * c;
   const float before = plane - 1;
   int x = 0;
 #if CV_SIMD128
   const cv::v_float32x4 vc = cv::v_setall_f32(c), vc2 = cv::v_setall_f32(c2), vplane = cv::v_setall_f32(plane),
                         vbefore = cv::v_setall_f32(before), vunset = cv::v_setall_f32(kUnset);
+  const cv::v_float32x4 vw = cv::v_setall_f32(ax.w), vwx = cv::v_setall_f32(ax.wx), vwx2 = cv::v_setall_f32(ax.wx2),
+                        vzero = cv::v_setzero_f32(), vtiny = cv::v_setall_f32(FLT_MIN);
   for (; x + 4 <= width; x += 4) {
     const cv::v_float32x4 v = cv::v_load(r.fm + x), m = cv::v_load(r.max_fm + x), a = cv::v_load(r.arg + x);
     const cv::v_float32x4 v2 = v * v;
+    {
+      // Peak moments relative to the running maximum: q = (smaller / larger)⁸ either rescales the sums to a new
+      // maximum or is this plane's relative weight.
+      const cv::v_float32x4 q1 = cv::v_max(cv::v_min(v, m), vzero) / cv::v_max(cv::v_max(v, m), vtiny);
+      const cv::v_float32x4 q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
+      const cv::v_float32x4 new_max = v > m;
+      const cv::v_float32x4 p0 = cv::v_load(r.p0 + x), p1 = cv::v_load(r.p1 + x), p2 = cv::v_load(r.p2 + x);
+      cv::v_store(r.p0 + x, cv::v_select(new_max, p0 * q8 + vw, p0 + vw * q8));
+      cv::v_store(r.p1 + x, cv::v_select(new_max, p1 * q8 + vwx, p1 + vwx * q8));
+      cv::v_store(r.p2 + x, cv::v_select(new_max, p2 * q8 + vwx2, p2 + vwx2 * q8));
+      cv::v_store(r.low + x, cv::v_min(cv::v_load(r.low + x), v));
+    }
     cv::v_store(r.s0 + x, cv::v_load(r.s0 + x) + v2);
     cv::v_store(r.s1 + x, cv::v_load(r.s1 + x) + vc * v2);
     cv::v_store(r.s2 + x, cv::v_load(r.s2 + x) + vc2 * v2);
@@ -62,6 +90,16 @@ void fold_row(const FoldRow& r, int width, float plane, float c) {
   for (; x < width; ++x) {
     const float v = r.fm[x];
     const float v2 = v * v;
+    {
+      const float m = r.max_fm[x];
+      const float q1 = std::max(std::min(v, m), 0.0f) / std::max(std::max(v, m), FLT_MIN);
+      const float q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
+      const bool new_max = v > m;
+      r.p0[x] = new_max ? r.p0[x] * q8 + ax.w : r.p0[x] + ax.w * q8;
+      r.p1[x] = new_max ? r.p1[x] * q8 + ax.wx : r.p1[x] + ax.wx * q8;
+      r.p2[x] = new_max ? r.p2[x] * q8 + ax.wx2 : r.p2[x] + ax.wx2 * q8;
+      r.low[x] = std::min(r.low[x], v);
+    }
     r.s0[x] += v2;
     r.s1[x] += c * v2;
     r.s2[x] += c2 * v2;
@@ -147,6 +185,7 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
     }
   }
   centre_ = 0.5 * (num_planes_ + 1);
+  set_peak_axis();
   // S2 <= n · (N/2)² · FM²max must stay finite in float, with a factor 4 to spare.
   const double half = 0.5 * num_planes_ + 1;
   max_focus_value_ = static_cast<float>(std::sqrt(FLT_MAX / (4.0 * num_planes_ * half * half)));
@@ -177,6 +216,11 @@ void HeisenbergAccumulator::init_state(State& s) const {
   s.s0 = cv::Mat::zeros(fm_size_, CV_32F);
   s.s1 = cv::Mat::zeros(fm_size_, CV_32F);
   s.s2 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.p0 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.p1 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.p2 = cv::Mat::zeros(fm_size_, CV_32F);
+  s.low.create(fm_size_, CV_32F);
+  s.low.setTo(FLT_MAX);
   s.last_fm.create(fm_size_, CV_32F);
   s.aif.release();
   s.last_plane = 0;
@@ -262,14 +306,18 @@ void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fra
 void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const {
   const float c = static_cast<float>(plane - centre_);
   const bool prev_is_neighbour = s.last_plane == plane - 1 && plane > 1;
+  const auto i = static_cast<std::size_t>(plane - 1);
+  const float w = static_cast<float>(weight_[i]), xc = static_cast<float>(abscissa_[i]);
+  const PlaneAbscissa ax{w, w * xc, w * xc * xc};
   for (int y = 0; y < fm_size_.height; ++y) {
-    const FoldRow row{fm.ptr<float>(y),      s.max_fm.ptr<float>(y), s.arg.ptr<float>(y),
-                      s.below.ptr<float>(y), s.above.ptr<float>(y),  s.s0.ptr<float>(y),
-                      s.s1.ptr<float>(y),    s.s2.ptr<float>(y),     s.last_fm.ptr<float>(y)};
+    const FoldRow row{fm.ptr<float>(y),        s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y),
+                      s.above.ptr<float>(y),   s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),
+                      s.last_fm.ptr<float>(y), s.p0.ptr<float>(y),     s.p1.ptr<float>(y),  s.p2.ptr<float>(y),
+                      s.low.ptr<float>(y)};
     if (prev_is_neighbour) {
-      fold_row<true>(row, fm_size_.width, static_cast<float>(plane), c);
+      fold_row<true>(row, fm_size_.width, static_cast<float>(plane), c, ax);
     } else {
-      fold_row<false>(row, fm_size_.width, static_cast<float>(plane), c);
+      fold_row<false>(row, fm_size_.width, static_cast<float>(plane), c, ax);
     }
   }
   s.last_plane = plane;
@@ -316,6 +364,10 @@ const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& sc
   scratch.s0 = state_.s0.clone();
   scratch.s1 = state_.s1.clone();
   scratch.s2 = state_.s2.clone();
+  scratch.p0 = state_.p0.clone();
+  scratch.p1 = state_.p1.clone();
+  scratch.p2 = state_.p2.clone();
+  scratch.low = state_.low.clone();
   scratch.last_fm = state_.last_fm.clone();
   scratch.aif = state_.aif.clone();
   scratch.last_plane = state_.last_plane;
@@ -386,6 +438,10 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     float* peak = out.peak_index.ptr<float>(y);
     const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
     const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
+    const float* p0 = s.p0.ptr<float>(y);
+    const float* p1 = s.p1.ptr<float>(y);
+    const float* p2 = s.p2.ptr<float>(y);
+    const float* low = s.low.ptr<float>(y);
     for (int x = 0; x < fm_size_.width; ++x) {
       if (!(mx[x] > 0)) {  // all-zero curve: nothing to localise
         depth[x] = sig[x] = peak[x] = kNaN;
@@ -401,7 +457,13 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
 
       double d = out.metric ? distance_m_[static_cast<std::size_t>(k - 1)] : k;
       double p = k;
-      if (refine && k > 1 && k < num_planes_ && below[x] > 0 && above[x] > 0) {
+      const PeakMoments peak_moments{p0[x], p1[x], p2[x]};
+      if (refine && k > 1 && k < num_planes_ &&
+          peak_moments.planes_wide(weight_[static_cast<std::size_t>(k - 1)]) >= kCentroidPlanes) {
+        const double u = peak_moments.centroid() + axis_mid_;
+        p = fractional_plane_index_near(peak_axis_, u, k);
+        d = out.metric ? 1.0 / u : p;
+      } else if (refine && k > 1 && k < num_planes_ && below[x] > 0 && above[x] > 0) {
         if (out.metric) {
           const double xk = diopters_[static_cast<std::size_t>(k - 1)];
           const double xl = diopters_[static_cast<std::size_t>(k - 2)];
@@ -422,7 +484,9 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
       sig[x] = static_cast<float>(sigma2);
       peak[x] = static_cast<float>(p);
       // Selects rather than branches: whether a cell passes is as good as random to the branch predictor.
-      const bool keep = threshold.accepts(sigma2, d);
+      const bool keep = threshold.kind == DepthThreshold::Kind::automatic
+                            ? auto_accepts(mx[x], low[x], peak_moments) && !std::isnan(d)
+                            : threshold.accepts(sigma2, d);
       const double c = std::clamp(1.0 - std::sqrt(sigma2), 0.0, 1.0);
       depth[x] = keep ? static_cast<float>(d) : kNaN;
       conf[x] = keep ? static_cast<float>(c) : 0.0f;
@@ -430,6 +494,21 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     }
   }
   out.coverage = static_cast<double>(known) / static_cast<double>(fm_size_.area());
+}
+
+void HeisenbergAccumulator::set_peak_axis() {
+  const int n = num_planes_;
+  peak_axis_.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) peak_axis_[static_cast<std::size_t>(i)] = metric() ? diopters_[i] : i + 1;
+  axis_mid_ = 0.5 * (peak_axis_.front() + peak_axis_.back());
+  abscissa_.resize(peak_axis_.size());
+  weight_.resize(peak_axis_.size());
+  for (int i = 0; i < n; ++i) {
+    const auto at = [&](int j) { return peak_axis_[static_cast<std::size_t>(std::clamp(j, 0, n - 1))]; };
+    abscissa_[static_cast<std::size_t>(i)] = at(i) - axis_mid_;
+    // Half the gap to each neighbour: the span of the axis this plane samples (a trapezoid rule on the axis).
+    weight_[static_cast<std::size_t>(i)] = n == 1 ? 1.0 : 0.5 * std::abs(at(i + 1) - at(i - 1));
+  }
 }
 
 cv::Mat HeisenbergAccumulator::all_in_focus() const {

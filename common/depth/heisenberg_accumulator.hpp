@@ -22,10 +22,17 @@
 // finish() on a sweep with holes folds the held maps past each hole, in plane order, into a copy of the state (so
 // it costs one fold per held map), and the result depends only on the set of maps received, never on their order.
 //
-// Depth: the argmax plane (ties go to the lowest index). With refinement, a Gaussian through the peak and its two
-// neighbours (gaussian_peak.hpp). Blur is symmetric in diopters, not metres, so with focus distances the abscissae are
-// 1/distance and the vertex is converted back to metres; in index units they are plane indices. No refinement at the
-// sweep's ends, or when a neighbour is missing or not positive.
+// Depth: the argmax plane (ties go to the lowest index). With refinement: when the peak spans at least
+// kCentroidPlanes planes (PeakMoments::planes_wide), the spacing-weighted centroid of the peak (peak_moments.hpp),
+// which is unbiased for a flat-topped curve (a pillbox PSF) and on non-uniform diopter spacing, where the argmax is
+// anywhere on the top; otherwise (a peak one or two planes wide, which a centroid would pull onto the sampled plane)
+// a Gaussian through the peak and its two neighbours (gaussian_peak.hpp). Blur is symmetric in diopters, not metres,
+// so with focus distances the abscissae are 1/distance and the result is converted back to metres; in index units
+// they are plane indices. No refinement at the sweep's ends (the end-peak rule needs to see them), nor the Gaussian
+// when a neighbour is missing or not positive. A peak cut off by the sweep's end pulls the centroid inward.
+// The peak moments use each plane's spacing in the full sweep, also when planes are missing.
+//
+// Threshold auto (DepthThreshold): decided here per cell from its maximum, its minimum and its peak moments.
 //
 // Confidence: 1 − sqrt(σ²), clamped to [0,1] — sqrt(σ²) is the width of the focus peak relative to the width of a flat
 // curve, so a sharp peak is near 1 and a flat or noise curve near 0. It is 0 wherever depth is unknown.
@@ -42,6 +49,7 @@
 
 #include "depth/depth_map.hpp"
 #include "depth/depth_threshold.hpp"
+#include "depth/peak_moments.hpp"
 
 namespace focusdepth {
 
@@ -98,6 +106,8 @@ class HeisenbergAccumulator {
     cv::Mat below;    // CV_32F, FM(arg−1), −1 when that plane was not received
     cv::Mat above;    // CV_32F, FM(arg+1), −1 until that plane is folded
     cv::Mat s0, s1, s2;  // CV_32F, Σ FM², Σ c·FM², Σ c²·FM² with c = i − centre (smaller terms, less cancellation)
+    cv::Mat p0, p1, p2;  // CV_32F, PeakMoments relative to max_fm (peak_moments.hpp)
+    cv::Mat low;         // CV_32F, running minimum: the curve's floor (FLT_MAX before any plane)
     cv::Mat aif;      // full-resolution all-in-focus, empty without frames
     cv::Mat last_fm;  // the last folded map (its plane is last_plane)
     int last_plane = 0;
@@ -110,12 +120,16 @@ class HeisenbergAccumulator {
   void fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const;
   // The state with every held map folded in (a copy only when maps are held).
   const State& folded_view(State& scratch) const;
+  void set_peak_axis();
 
   cv::Size fm_size_;
   int num_planes_;
   std::vector<double> distance_m_;
   std::vector<double> diopters_;  // 1 / distance, the abscissa of refinement
   double centre_;                 // (N + 1) / 2
+  std::vector<double> peak_axis_;  // the axis of PeakMoments: diopters, or plane index without distances
+  double axis_mid_ = 0;            // its middle; abscissa_ = peak_axis_ − axis_mid_
+  std::vector<double> abscissa_, weight_;
   float max_focus_value_;
 
   State state_;

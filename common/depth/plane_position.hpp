@@ -1,6 +1,7 @@
 #pragma once
 // Where a fitted inverse distance falls among a sweep's planes, as a fractional 1-based plane index (linear in
 // diopters between the two planes around it): DepthMap::peak_index for the methods that fit a continuous depth.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -16,6 +17,25 @@ inline double fractional_plane_index(const std::vector<double>& plane_dpt, doubl
   }
   return std::abs(u - plane_dpt.front()) < std::abs(u - plane_dpt.back()) ? 1.0
                                                                          : static_cast<double>(plane_dpt.size());
+}
+
+// The same, searching outward from plane `near` (1-based), where u is expected: a refined peak lies near its argmax,
+// so this costs a few steps instead of a scan of the sweep.
+inline double fractional_plane_index_near(const std::vector<double>& plane_dpt, double u, int near) {
+  const int n = static_cast<int>(plane_dpt.size());
+  if (n < 2) return 1.0;
+  const auto between = [&](int k) {  // u within planes k, k+1 (0-based)
+    return (u - plane_dpt[static_cast<std::size_t>(k)]) * (u - plane_dpt[static_cast<std::size_t>(k + 1)]) <= 0;
+  };
+  const int start = std::clamp(near - 1, 0, n - 2);
+  for (int step = 0; step < n; ++step) {
+    for (const int k : {start + step, start - step}) {
+      if (k < 0 || k > n - 2 || !between(k)) continue;
+      const double a = plane_dpt[static_cast<std::size_t>(k)], b = plane_dpt[static_cast<std::size_t>(k + 1)];
+      return a == b ? k + 1.0 : static_cast<double>(k + 1) + (u - a) / (b - a);
+    }
+  }
+  return fractional_plane_index(plane_dpt, u);
 }
 
 }  // namespace focusdepth

@@ -37,8 +37,11 @@ depth_fit:
                                      # heisenberg (argmax + σ², §3.2.1). An explicit model/gauss on a sweep without
                                      # distances refuses that sweep (counted, last_error, no DepthMap)
   # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
-  threshold: fixed:0.3               # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1); any
-                                     # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
+  threshold: auto                    # auto (the default: each curve needs one compact peak well above its floor,
+                                     # a rule without constants per optics, PSF or exposure; heisenberg only, the
+                                     # model fits every cell) | none | fixed:V | variable:A,B on the normalised σ²
+                                     # (flat curve = 1); any threshold also rejects end-plane peaks (cut-off
+                                     # curves: beyond the sweep)
   reject_end_peaks: true             # with a threshold (the model also before fitting: model.reject_end_peaks)
   refine: true                       # sub-plane Gaussian peak in diopters
   sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete

@@ -35,7 +35,7 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
     c.model = FocusCurveFitOptions::from_yaml(model);
   }
   c.optics = std::move(optics);
-  const std::string threshold = s.get<std::string>("threshold", "none");
+  const std::string threshold = s.get<std::string>("threshold", "auto");  // the sweep's own rule (DepthThreshold)
   try {
     c.threshold = DepthThreshold::parse(threshold);
   } catch (const InputError& e) {

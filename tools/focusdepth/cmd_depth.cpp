@@ -33,6 +33,9 @@ int run(const std::vector<std::string>& args) {
   const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
   options.optics = sweep.optics;  // the model method's camera (absent: only heisenberg and gauss can run)
   options.method = options.method_for(static_cast<int>(sweep.frames.size()), sweep.has_distances());
+  if (!cl.value("--threshold") && options.method == DepthMethod::heisenberg) {
+    options.threshold = DepthThreshold::parse(kDefaultHeisenbergThreshold);
+  }
   apply_few_frame_focus_defaults(given_focus_options(cl), sweep.distances_m(), options);
   AtomicOutputDir out(out_dir);
   FrameSizeCheck sizes;

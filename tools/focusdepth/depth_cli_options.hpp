@@ -9,8 +9,10 @@
 
 namespace focusdepth {
 
-// The Heisenberg rejection `depth` uses unless told otherwise (normalised σ², flat curve = 1; see DepthThreshold).
+// The rejection `depth` uses unless told otherwise: for the Heisenberg method the sweep's own rule (auto, see
+// DepthThreshold), which holds across optics, PSFs and exposure; the few-frame methods fit every cell.
 inline constexpr const char* kDefaultThreshold = "none";
+inline constexpr const char* kDefaultHeisenbergThreshold = "auto";
 
 std::vector<OptionSpec> depth_option_specs();
 extern const char* const kDepthOptionsUsage;  // the usage lines for these options

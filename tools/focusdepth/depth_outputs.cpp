@@ -47,6 +47,7 @@ std::string threshold_text(const DepthThreshold& t) {
   switch (t.kind) {
     case DepthThreshold::Kind::fixed: std::snprintf(b, sizeof b, "fixed:%g", t.value); return b;
     case DepthThreshold::Kind::variable: std::snprintf(b, sizeof b, "variable:%g,%g", t.slope, t.shift); return b;
+    case DepthThreshold::Kind::automatic: return "auto";
     case DepthThreshold::Kind::none: break;
   }
   return "none";

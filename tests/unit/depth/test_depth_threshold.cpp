@@ -9,7 +9,7 @@
 
 using namespace focusdepth;
 
-TEST(DepthThreshold, ParsesTheThreeKinds) {
+TEST(DepthThreshold, ParsesTheKinds) {
   EXPECT_EQ(DepthThreshold::parse("none").kind, DepthThreshold::Kind::none);
   const auto f = DepthThreshold::parse("fixed:0.25");
   EXPECT_EQ(f.kind, DepthThreshold::Kind::fixed);
@@ -80,4 +80,28 @@ TEST(DepthThreshold, ReadsItsConfigKeyAndNamesFileAndLineOnError) {
     EXPECT_NE(msg.find("threshold"), std::string::npos) << msg;
     EXPECT_NE(msg.find("value must be >= 0"), std::string::npos) << msg;
   }
+}
+
+TEST(DepthThreshold, AutoParsesRoundTripsAndLeavesTheVerdictToThePeak) {
+  const auto a = DepthThreshold::parse("auto");
+  EXPECT_EQ(a.kind, DepthThreshold::Kind::automatic);
+  EXPECT_EQ(DepthThreshold::parse(a.to_string()).kind, DepthThreshold::Kind::automatic);
+  EXPECT_TRUE(a.accepts(0.9, 3.0));  // σ² and depth alone do not decide
+  EXPECT_FALSE(a.accepts(NAN, 3.0));
+}
+
+TEST(DepthThreshold, AutoPeakRuleIsScaleFreeAndWantsOneCompactPeak) {
+  // A flat top of width L on the axis: mass L, spread L/√12, whatever L.
+  for (const double width : {1e-3, 0.05, 30.0}) {
+    const double at = 0.3;  // its centre on the (centred) axis
+    const PeakMoments top{width, at * width, (at * at + width * width / 12) * width};
+    EXPECT_NEAR(top.spread_ratio(), 1 / std::sqrt(12.0), 1e-9);
+    EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, top)) << width;
+    EXPECT_TRUE(DepthThreshold::accepts_peak(1e-6, 1e-7, top)) << width;  // the gain cancels
+    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 5.0, top)) << width;  // barely above its floor
+    // Two narrow peaks 10 widths apart: the same mass, spread 5 widths.
+    const PeakMoments two{width, 0, 25 * width * width * width};
+    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, two)) << width;
+  }
+  EXPECT_FALSE(DepthThreshold::accepts_peak(0.0, 0.0, PeakMoments{1, 0, 0.01}));  // nothing at all
 }

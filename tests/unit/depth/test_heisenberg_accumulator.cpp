@@ -118,6 +118,26 @@ std::optional<Reference> reference_cell(const Stack& stack, const std::vector<in
   auto abscissa = [&](int p) { return metric ? 1.0 / dist[static_cast<std::size_t>(p - 1)] : double(p); };
   r.depth = metric ? dist[static_cast<std::size_t>(k - 1)] : k;
   r.peak = k;
+  // A peak several planes wide: the centroid of (FM / max)^8 on the axis, each plane weighted by half the gap to
+  // each neighbour in the full sweep.
+  auto weight = [&](int p) { return 0.5 * std::abs(abscissa(std::min(p + 1, n_all)) - abscissa(std::max(p - 1, 1))); };
+  double mass = 0, first = 0;
+  for (int p : planes) {
+    const double q = std::pow(fm(p) / best, 8);
+    mass += weight(p) * q;
+    first += weight(p) * abscissa(p) * q;
+  }
+  if (refine && k > 1 && k < n_all && mass >= 3 * weight(k)) {
+    const double u = first / mass;
+    r.depth = metric ? 1.0 / u : u;
+    for (int p = 1; p < n_all; ++p) {
+      if ((u - abscissa(p)) * (u - abscissa(p + 1)) <= 0) {
+        r.peak = p + (u - abscissa(p)) / (abscissa(p + 1) - abscissa(p));
+        break;
+      }
+    }
+    return r;
+  }
   if (refine && k > 1 && k < n_all && have[static_cast<std::size_t>(k - 1)] && have[static_cast<std::size_t>(k + 1)] &&
       fm(k - 1) > 0 && fm(k + 1) > 0) {
     cv::Matx33d a;
@@ -638,4 +658,129 @@ TEST(HeisenbergAccumulator, TheLargestAcceptedFocusValueStillGivesFiniteResults)
   EXPECT_TRUE(std::isfinite(d.sigma2.at<float>(0, 1)));
   EXPECT_LT(d.sigma2.at<float>(0, 1), 0.01);
   EXPECT_EQ(d.depth.at<float>(0, 1), 1.0f);
+}
+
+namespace {
+
+// The eval's sweep: every 5 cm from 0.5 to 10 m, so 8 m is sampled forty times as densely in diopters as 1 m.
+std::vector<double> five_cm_sweep() {
+  std::vector<double> d;
+  for (int i = 0; i <= 190; ++i) d.push_back(0.5 + 0.05 * i);
+  return d;
+}
+
+// A pillbox-like focus response in diopters: flat within `half_top` of the focus u0, then falling as a Gaussian.
+double flat_top(double u, double u0, double half_top, double shoulder) {
+  const double e = std::max(0.0, std::abs(u - u0) - half_top);
+  return std::exp(-e * e / (2 * shoulder * shoulder));
+}
+
+// One row of `cells` curves per entry of truth_m (truth_m.size() rows), value = gain · (response + floor · noise).
+Stack curves_on_sweep(const std::vector<double>& dist, const std::vector<double>& truth_m, int cells, double gain,
+                      double floor, std::uint32_t seed, double half_top = 0.02, double shoulder = 0.01) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(0.0, 1.0);
+  Stack stack(dist.size());
+  for (auto& m : stack) m.create(static_cast<int>(truth_m.size()), cells, CV_32F);
+  for (std::size_t r = 0; r < truth_m.size(); ++r) {
+    for (int c = 0; c < cells; ++c) {
+      for (std::size_t p = 0; p < dist.size(); ++p) {
+        const double v = flat_top(1.0 / dist[p], 1.0 / truth_m[r], half_top, shoulder) * (1 + 0.03 * noise(rng)) +
+                         floor * noise(rng);
+        stack[p].at<float>(static_cast<int>(r), c) = static_cast<float>(gain * v);
+      }
+    }
+  }
+  return stack;
+}
+
+double mean_of_row(const cv::Mat& m, int row) {
+  double sum = 0;
+  int n = 0;
+  for (int c = 0; c < m.cols; ++c) {
+    if (std::isfinite(m.at<float>(row, c))) sum += m.at<float>(row, c), ++n;
+  }
+  return n ? sum / n : NAN;
+}
+
+}  // namespace
+
+// A flat-topped curve (the pillbox's) on the 5 cm sweep: its argmax falls anywhere on the top, which spans many more
+// planes on the far side of the focus than on the near side, so the argmax and the three-point vertex average far.
+// The spacing-weighted centroid of the peak is the focus.
+TEST(HeisenbergAccumulator, FlatTopOnANonUniformDiopterSweepGivesTheFocusUnbiased) {
+  const auto dist = five_cm_sweep();
+  const std::vector<double> truth_m = {1.0, 2.0, 4.0, 6.0, 8.0};
+  const Stack stack = curves_on_sweep(dist, truth_m, 256, 1.0, 0.01, 5);
+  const auto acc = accumulate(stack, in_order(static_cast<int>(dist.size())), dist);
+  const DepthMap refined = acc.finish(DepthThreshold{});
+  const DepthMap argmax = acc.finish(DepthThreshold{}, false);
+  for (std::size_t r = 0; r < truth_m.size(); ++r) {
+    const int row = static_cast<int>(r);
+    const double got = mean_of_row(refined.depth, row), coarse = mean_of_row(argmax.depth, row);
+    EXPECT_NEAR(got, truth_m[r], 0.005 * truth_m[r]) << truth_m[r] << " m";
+    // At 8 m the top spans 6.9-9.5 m: the argmax's mean is 8.2 m (the centroid's tolerance is half a percent).
+    if (truth_m[r] == 8.0) {
+      EXPECT_GT(coarse - truth_m[r], 0.01 * truth_m[r]);
+    }
+    for (int c = 0; c < refined.depth.cols; ++c) {  // and each cell, not only the mean, is near the focus
+      EXPECT_NEAR(refined.depth.at<float>(row, c), truth_m[r], 0.02 * truth_m[r]) << truth_m[r] << " m, " << c;
+    }
+  }
+}
+
+// auto derives its acceptance from the curve itself (peak over floor, compactness of the peak on the diopter axis):
+// one setting keeps clear peaks and rejects noise, whatever the gain, the noise level and the response's width.
+TEST(HeisenbergAccumulator, AutoKeepsClearPeaksAndRejectsNoiseAtAnyGainAndNoiseLevel) {
+  const auto dist = five_cm_sweep();
+  const int n = static_cast<int>(dist.size());
+  const auto automatic = DepthThreshold::parse("auto");
+  // (A peak cut by the sweep's end pulls the centroid inward: these responses end inside the sweep at 6 m.)
+  const std::vector<double> truth_m = {1.0, 3.0, 6.0};
+  for (const double gain : {1e-3, 1.0, 1e4}) {
+    for (const double floor : {0.0, 0.02, 0.1}) {
+      for (const double half_top : {0.0, 0.03}) {  // a Gaussian-like and a flat-topped response
+        const Stack peaks = curves_on_sweep(dist, truth_m, 16, gain, floor, 7, half_top, 0.02);
+        const DepthMap m = accumulate(peaks, in_order(n), dist).finish(automatic);
+        // Noise of a tenth of the peak riding on it makes a few peaks look less compact: rejection grows with the
+        // noise, the depths kept stay right.
+        EXPECT_GE(m.coverage, floor < 0.1 ? 1.0 : 0.9) << "gain " << gain << " floor " << floor << " top " << half_top;
+        for (std::size_t r = 0; r < truth_m.size(); ++r) {
+          EXPECT_NEAR(mean_of_row(m.depth, static_cast<int>(r)), truth_m[r], 0.01 * truth_m[r]);
+        }
+      }
+    }
+    // Pure noise (uniform, and squared Gaussian like a variance measure of a flat region) and a flat curve.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Stack noise(dist.size());
+    for (auto& p : noise) {
+      p.create(3, 64, CV_32F);
+      for (int c = 0; c < 64; ++c) {
+        p.at<float>(0, c) = static_cast<float>(gain * u(rng));
+        const double z = g(rng);
+        p.at<float>(1, c) = static_cast<float>(gain * (1 + 0.1 * z * z));
+        p.at<float>(2, c) = static_cast<float>(gain);
+      }
+    }
+    const DepthMap none = accumulate(noise, in_order(n), dist).finish(automatic);
+    EXPECT_EQ(none.coverage, 0.0) << "gain " << gain;
+  }
+}
+
+// The defocus spread of an edge into a flat region: the curve is low at focus and has a bump on each side of it.
+// Its argmax is one bump, far from the surface; auto rejects it as not one compact peak.
+TEST(HeisenbergAccumulator, AutoRejectsTwoSeparatePeaks) {
+  const auto dist = five_cm_sweep();
+  Stack stack(dist.size());
+  for (std::size_t p = 0; p < dist.size(); ++p) {
+    stack[p].create(1, 1, CV_32F);
+    const double u = 1.0 / dist[p];
+    stack[p].at<float>(0, 0) =
+        static_cast<float>(0.01 + flat_top(u, 1.0 - 0.4, 0.0, 0.05) + 0.8 * flat_top(u, 1.0 + 0.4, 0.0, 0.05));
+  }
+  const auto acc = accumulate(stack, in_order(static_cast<int>(dist.size())), dist);
+  EXPECT_TRUE(std::isfinite(acc.finish(DepthThreshold{}).depth.at<float>(0, 0)));
+  EXPECT_TRUE(std::isnan(acc.finish(DepthThreshold::parse("auto")).depth.at<float>(0, 0)));
 }
