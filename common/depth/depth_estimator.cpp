@@ -35,9 +35,11 @@ void DepthEstimator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
   std::visit([&](auto& a) { a.add(plane, fm, frame); }, impl_);
 }
 
-DepthMap DepthEstimator::finish(const DepthThreshold& t) const {
+DepthMap DepthEstimator::finish(const DepthThreshold& given) const {
   DepthMap map;
-  if (const auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) {
+  const auto* h = std::get_if<HeisenbergAccumulator>(&impl_);
+  const DepthThreshold t = h ? given : given.for_sigma2_only();  // only Heisenberg applies auto's peak rule
+  if (h) {
     map = h->finish(t, refine_);
   } else if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) {
     map = m->finish(t);

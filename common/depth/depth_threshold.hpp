@@ -34,6 +34,7 @@ class YamlSection;
 // optics B fall below the thesis's), 0.7 lets edge spread through (pillbox, 1 m: 3.8 % error).
 inline constexpr double kAutoMinPeakToFloor = 4.0;
 inline constexpr double kAutoMaxSpreadRatio = 0.6;
+inline constexpr double kAutoSigma2Only = 0.3;  // DepthThreshold::for_sigma2_only()
 
 struct DepthThreshold {
   enum class Kind { none, fixed, variable, automatic } kind = Kind::none;
@@ -68,6 +69,17 @@ struct DepthThreshold {
   // peak moments. Both tests are ratios, so gain, exposure, optics and the sweep's spacing cancel.
   static bool accepts_peak(double max, double floor, const PeakMoments& peak) {
     return max >= kAutoMinPeakToFloor * std::max(floor, 0.0) && max > 0 && peak.spread_ratio() <= kAutoMaxSpreadRatio;
+  }
+
+  // What a method that sees only σ² and depth (the model's and gauss's pre-selection) applies: this threshold, or
+  // for auto the σ² bound kAutoSigma2Only. Their sweeps have 5–40 planes, too few samples for the peak moments to
+  // say much, and that bound is what the deployment ran them with before auto existed.
+  DepthThreshold for_sigma2_only() const {
+    if (kind != Kind::automatic) return *this;
+    DepthThreshold t;
+    t.kind = Kind::fixed;
+    t.value = kAutoSigma2Only;
+    return t;
   }
 
   // The spec again, in the form parse() reads (round-trips).

@@ -38,8 +38,8 @@ depth_fit:
                                      # distances refuses that sweep (counted, last_error, no DepthMap)
   # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
   threshold: auto                    # auto (the default: each curve needs one compact peak well above its floor,
-                                     # a rule without constants per optics, PSF or exposure; heisenberg only, the
-                                     # model fits every cell) | none | fixed:V | variable:A,B on the normalised σ²
+                                     # a rule without constants per optics, PSF or exposure; the model and gauss
+                                     # pre-select by σ² <= 0.3 under it) | none | fixed:V | variable:A,B on the σ²
                                      # (flat curve = 1); any threshold also rejects end-plane peaks (cut-off
                                      # curves: beyond the sweep)
   reject_end_peaks: true             # with a threshold (the model also before fitting: model.reject_end_peaks)

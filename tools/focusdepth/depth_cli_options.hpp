@@ -10,7 +10,7 @@
 namespace focusdepth {
 
 // The rejection `depth` uses unless told otherwise: for the Heisenberg method the sweep's own rule (auto, see
-// DepthThreshold), which holds across optics, PSFs and exposure; the few-frame methods fit every cell.
+// DepthThreshold), which holds across optics, PSFs and exposure; the few-frame methods fit every cell (none).
 inline constexpr const char* kDefaultThreshold = "none";
 inline constexpr const char* kDefaultHeisenbergThreshold = "auto";
 

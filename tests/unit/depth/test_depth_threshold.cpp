@@ -88,6 +88,12 @@ TEST(DepthThreshold, AutoParsesRoundTripsAndLeavesTheVerdictToThePeak) {
   EXPECT_EQ(DepthThreshold::parse(a.to_string()).kind, DepthThreshold::Kind::automatic);
   EXPECT_TRUE(a.accepts(0.9, 3.0));  // σ² and depth alone do not decide
   EXPECT_FALSE(a.accepts(NAN, 3.0));
+  // Methods that see only σ² get the σ² bound the deployment used before auto; the others are themselves.
+  const auto sigma2_only = a.for_sigma2_only();
+  EXPECT_EQ(sigma2_only.kind, DepthThreshold::Kind::fixed);
+  EXPECT_TRUE(sigma2_only.accepts(0.3, 3.0));
+  EXPECT_FALSE(sigma2_only.accepts(0.31, 3.0));
+  EXPECT_EQ(DepthThreshold::parse("fixed:0.05").for_sigma2_only().value, 0.05);
 }
 
 TEST(DepthThreshold, AutoPeakRuleIsScaleFreeAndWantsOneCompactPeak) {
