@@ -19,23 +19,21 @@ inline double fractional_plane_index(const std::vector<double>& plane_dpt, doubl
                                                                          : static_cast<double>(plane_dpt.size());
 }
 
-// The same, searching outward from plane `near` (1-based), where u is expected: a refined peak lies near its argmax,
-// so this costs a few steps instead of a scan of the sweep.
+// The same, walking from plane `near` (1-based), where u is expected: a refined peak lies near its argmax, so this
+// costs a few steps instead of a scan of the sweep (finish() asks once per cell).
 inline double fractional_plane_index_near(const std::vector<double>& plane_dpt, double u, int near) {
   const int n = static_cast<int>(plane_dpt.size());
   if (n < 2) return 1.0;
-  const auto between = [&](int k) {  // u within planes k, k+1 (0-based)
-    return (u - plane_dpt[static_cast<std::size_t>(k)]) * (u - plane_dpt[static_cast<std::size_t>(k + 1)]) <= 0;
+  const bool rising = plane_dpt.back() > plane_dpt.front();
+  const auto before = [&](int k) {  // u lies before plane k (0-based) along the sweep
+    const double a = plane_dpt[static_cast<std::size_t>(k)];
+    return rising ? u < a : u > a;
   };
-  const int start = std::clamp(near - 1, 0, n - 2);
-  for (int step = 0; step < n; ++step) {
-    for (const int k : {start + step, start - step}) {
-      if (k < 0 || k > n - 2 || !between(k)) continue;
-      const double a = plane_dpt[static_cast<std::size_t>(k)], b = plane_dpt[static_cast<std::size_t>(k + 1)];
-      return a == b ? k + 1.0 : static_cast<double>(k + 1) + (u - a) / (b - a);
-    }
-  }
-  return fractional_plane_index(plane_dpt, u);
+  int k = std::clamp(near - 1, 0, n - 2);  // the interval between planes k and k+1
+  while (k > 0 && before(k)) --k;
+  while (k < n - 2 && !before(k + 1)) ++k;
+  const double a = plane_dpt[static_cast<std::size_t>(k)], b = plane_dpt[static_cast<std::size_t>(k + 1)];
+  return static_cast<double>(k + 1) + std::clamp((u - a) / (b - a), 0.0, 1.0);
 }
 
 }  // namespace focusdepth

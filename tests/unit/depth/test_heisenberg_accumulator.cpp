@@ -14,6 +14,7 @@
 #include "../error_of.hpp"
 #include "config/config_error.hpp"
 #include "depth/heisenberg_accumulator.hpp"
+#include "depth/plane_position.hpp"
 
 using namespace focusdepth;
 
@@ -783,4 +784,21 @@ TEST(HeisenbergAccumulator, AutoRejectsTwoSeparatePeaks) {
   const auto acc = accumulate(stack, in_order(static_cast<int>(dist.size())), dist);
   EXPECT_TRUE(std::isfinite(acc.finish(DepthThreshold{}).depth.at<float>(0, 0)));
   EXPECT_TRUE(std::isnan(acc.finish(DepthThreshold::parse("auto")).depth.at<float>(0, 0)));
+}
+
+TEST(PlanePosition, TheWalkFromANearPlaneAgreesWithTheScan) {
+  std::mt19937 rng(13);
+  for (const bool reverse : {false, true}) {
+    std::vector<double> dpt;
+    for (double d : uneven_distances(40, 2)) dpt.push_back(1.0 / d);
+    if (reverse) std::reverse(dpt.begin(), dpt.end());
+    const double lo = std::min(dpt.front(), dpt.back()), hi = std::max(dpt.front(), dpt.back());
+    std::uniform_real_distribution<double> u(lo - 0.1, hi + 0.1);
+    std::uniform_int_distribution<int> near(1, 40);
+    for (int i = 0; i < 2000; ++i) {
+      const double x = u(rng);
+      EXPECT_NEAR(fractional_plane_index_near(dpt, x, near(rng)), fractional_plane_index(dpt, x), 1e-12) << x;
+    }
+    EXPECT_DOUBLE_EQ(fractional_plane_index_near(dpt, dpt[7], 30), 8.0);
+  }
 }
