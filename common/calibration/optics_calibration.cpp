@@ -5,19 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <opencv2/imgproc.hpp>
 
+#include "calibration/target_cells.hpp"
 #include "config/config_error.hpp"
 #include "depth/blur_profile.hpp"
 
 namespace focusdepth {
 namespace {
-
-constexpr int kMinFrames = 5;
-
-[[noreturn]] void fail(std::size_t sweep, const std::string& why) {
-  throw InputError("calibration sweep " + std::to_string(sweep + 1) + ": " + why);
-}
 
 // The fixed optics: f1, D1 (and the pixel pitch, inside R/d) from the data sheets.
 struct FixedOptics {
@@ -52,60 +46,13 @@ struct Cell {
   double params[2];       // a, b
 };
 
-void validate(const std::vector<TargetSweep>& sweeps) {
-  if (sweeps.size() < 2) {
-    throw InputError("calibration: " + std::to_string(sweeps.size()) +
-                     " target sweeps; β and R/d need targets at two distances at least");
-  }
-  for (std::size_t j = 0; j < sweeps.size(); ++j) {
-    const TargetSweep& s = sweeps[j];
-    if (!(s.target_distance_m > 0) || !std::isfinite(s.target_distance_m)) fail(j, "target distance is not positive");
-    if (s.focus_maps.size() < static_cast<std::size_t>(kMinFrames)) {
-      fail(j, std::to_string(s.focus_maps.size()) + " frames, at least " + std::to_string(kMinFrames) + " needed");
-    }
-    if (s.lens_power_dpt.size() != s.focus_maps.size()) {
-      fail(j, std::to_string(s.lens_power_dpt.size()) + " lens powers for " + std::to_string(s.focus_maps.size()) +
-                  " focus maps");
-    }
-    for (std::size_t k = 0; k < s.focus_maps.size(); ++k) {
-      if (s.focus_maps[k].type() != CV_32FC1 || s.focus_maps[k].size() != s.focus_maps[0].size()) {
-        fail(j, "frame " + std::to_string(k + 1) + ": focus map is not CV_32FC1 of the first frame's size");
-      }
-      if (!std::isfinite(s.lens_power_dpt[k])) fail(j, "frame " + std::to_string(k + 1) + ": lens power not finite");
-    }
-    if (s.target_mask.type() != CV_8UC1 || s.target_mask.size() != s.focus_maps[0].size()) {
-      fail(j, "target mask is not CV_8UC1 of the focus maps' size");
-    }
-  }
-}
-
-// The most textured cells of the target, away from its outline (cells there also see what is behind).
-std::vector<Cell> select_cells(const TargetSweep& s, std::size_t sweep, int count) {
-  cv::Mat inner;
-  cv::erode(s.target_mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
-  cv::Mat peak = cv::Mat::zeros(s.target_mask.size(), CV_32F);
-  for (const auto& m : s.focus_maps) cv::max(peak, m, peak);
-  std::vector<std::pair<float, cv::Point>> ranked;
-  for (int y = 0; y < inner.rows; ++y) {
-    for (int x = 0; x < inner.cols; ++x) {
-      if (inner.at<std::uint8_t>(y, x) && peak.at<float>(y, x) > 0) ranked.push_back({peak.at<float>(y, x), {x, y}});
-    }
-  }
-  if (ranked.empty()) fail(sweep, "no textured cell inside the target mask");
-  const std::size_t n = std::min(ranked.size(), static_cast<std::size_t>(count));
-  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(n), ranked.end(),
-                    [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<Cell> cells;
-  for (std::size_t i = 0; i < n; ++i) {
-    Cell c{sweep, ranked[i].second, {}, {1.0, 0.0}};
-    const double top = ranked[i].first;
-    for (const auto& m : s.focus_maps) c.y.push_back(m.at<float>(c.at) / top);
-    const double floor = *std::min_element(c.y.begin(), c.y.end());
-    c.params[0] = 1.0 - floor;
-    c.params[1] = floor;
-    cells.push_back(std::move(c));
-  }
-  return cells;
+// A target cell with its nuisance gain and offset (a, b), started at the curve's range.
+Cell make_cell(TargetCell t) {
+  Cell c{t.sweep, t.at, std::move(t.y), {1.0, 0.0}};
+  const double floor = *std::min_element(c.y.begin(), c.y.end());
+  c.params[0] = 1.0 - floor;
+  c.params[1] = floor;
+  return c;
 }
 
 // β from where each sweep peaks: the power of the largest mean curve value is ≈ β + 1/o (median over sweeps).
@@ -129,7 +76,7 @@ double initial_beta(const std::vector<TargetSweep>& sweeps, const std::vector<Ce
 
 OpticsCalibration calibrate_optics(const std::vector<TargetSweep>& sweeps, const OpticsParams& initial,
                                    const OpticsCalibrationOptions& options) {
-  validate(sweeps);
+  validate_target_sweeps(sweeps);
   const TwoLensOptics start(initial);  // validates the fixed parameters
   const double f1 = initial.focal_length_mm * 1e-3, d1 = initial.sensor_distance_mm * 1e-3;
   const FixedOptics fixed{d1, d1 * f1 / (d1 - f1)};
@@ -137,8 +84,8 @@ OpticsCalibration calibrate_optics(const std::vector<TargetSweep>& sweeps, const
 
   std::vector<Cell> cells;
   for (std::size_t j = 0; j < sweeps.size(); ++j) {
-    auto c = select_cells(sweeps[j], j, options.cells_per_sweep);
-    cells.insert(cells.end(), std::make_move_iterator(c.begin()), std::make_move_iterator(c.end()));
+    for (TargetCell& t : select_target_cells(sweeps[j], j, options.cells_per_sweep))
+      cells.push_back(make_cell(std::move(t)));
   }
   double global[2] = {initial_beta(sweeps, cells), BlurProfile::from_optics(start).scale_px_per_dpt / width_px};
 

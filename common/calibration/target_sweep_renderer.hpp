@@ -17,4 +17,12 @@ std::vector<TargetSweep> render_target_sweeps(const Scene& scene, std::size_t ta
                                               const std::vector<double>& lens_power_dpt, const OpticsParams& optics,
                                               const FocusMeasureParams& focus, std::uint64_t seed);
 
+// The same frames scored by each of several focus measures: one list of sweeps per measure (rendered once).
+std::vector<std::vector<TargetSweep>> render_target_sweeps(const Scene& scene, std::size_t target_layer,
+                                                           const std::vector<double>& distances_m,
+                                                           const std::vector<double>& lens_power_dpt,
+                                                           const OpticsParams& optics,
+                                                           const std::vector<FocusMeasureParams>& focus,
+                                                           std::uint64_t seed);
+
 }  // namespace focusdepth

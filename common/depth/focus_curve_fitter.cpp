@@ -121,9 +121,15 @@ FocusCurveFitter::FocusCurveFitter(const TwoLensOptics& optics, std::vector<doub
                                    FocusCurveFitOptions options)
     : FocusCurveFitter(BlurProfile::from_optics(optics), std::move(plane_distances_m), options) {}
 
+FocusCurveFitOptions with_known_width(FocusCurveFitOptions options) {
+  if (options.response && !(options.fixed_width_px > 0)) options.fixed_width_px = options.response->half_width_px();
+  return options;
+}
+
 FocusCurveFitter::FocusCurveFitter(BlurProfile blur, std::vector<double> plane_distances_m,
                                    FocusCurveFitOptions options)
-    : model_(blur, options.kernel), options_(options) {
+    : model_(options.response ? FocusCurveModel(blur, options.response) : FocusCurveModel(blur, options.kernel)),
+      options_(with_known_width(std::move(options))) {
   if (plane_distances_m.empty()) fail("the sweep has no focus distances (a model fit needs them)");
   if (plane_distances_m.size() < static_cast<std::size_t>(kParameters + 1)) {
     fail(std::to_string(plane_distances_m.size()) + " planes, but the model has " + std::to_string(kParameters) +

@@ -25,6 +25,7 @@
 // [0, 1], 0 when rejected.
 #include <opencv2/core.hpp>
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -77,6 +78,10 @@ struct FocusCurveFitOptions {
   // edge with such a wall — the rule of Heisenberg's end peaks (sweep_depth), applied before the fit.
   bool reject_end_peaks = true;
   FocusCurveSolver solver = FocusCurveSolver::projected;
+  // A measured focus response (`focusdepth calibrate`'s focus_response:, depth --calibration): when set, it is the
+  // kernel instead of `kernel`, and w is fixed to its half width unless fixed_width_px says otherwise — the table
+  // is the response's shape and scale both, so there is no width to fit or share (with_known_width).
+  std::shared_ptr<const FocusResponseTable> response;
   // projected: table nodes per kernel width w/s (focus_curve_profile.hpp). At 12 the tabulated kernel is within
   // ~1e-5 of the model's (tested); the search visits every 4th node.
   int nodes_per_width = 12;
@@ -88,6 +93,10 @@ struct FocusCurveFitOptions {
   // width_sample_cells (all optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
+
+// The options with fixed_width_px set to the measured response's half width when there is a response and no fixed
+// width: what FocusCurveFitter and ModelFitAccumulator run with.
+FocusCurveFitOptions with_known_width(FocusCurveFitOptions options);
 
 struct FocusCurveFit {
   FocusCurveParams params;

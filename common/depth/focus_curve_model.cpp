@@ -23,6 +23,12 @@ FocusCurveModel::KernelValue FocusCurveModel::kernel(double plane_dpt, double u,
   // dq/du = −(dσ²/dΔ)/w² (dΔ/du = −1); dq/dw = −2q/w.
   const double dq_du = -blur_.squared_derivative(delta) * inv_w2;
   const double dq_dw = -2.0 * q / w;
+  if (response_) {  // G(q·w_½²): dg/dq = G'·w_½²
+    const double half2 = response_->half_width_px() * response_->half_width_px();
+    const FocusResponseTable::Value v = response_->at_squared(q * half2);
+    const double dg_dq = v.dg_dsigma2 * half2;
+    return {v.g, dg_dq * dq_du, dg_dq * dq_dw};
+  }
   const double g = kernel_of_q(kernel_, q);
   const double dg_dq = kernel_ == FocusCurveKernel::normal ? -g * g : -g * std::log1p(q) / (1.0 + q);
   return {g, dg_dq * dq_du, dg_dq * dq_dw};

@@ -13,13 +13,19 @@
 //                                                   focus g ≈ 1 − q²/2, flatter than normal's 1 − q (the smoother
 //                                                   transition at the maximum of fig. 3-22); far from focus it falls
 //                                                   faster than any power of σ.
+//   measured:  g = G(σ²·(w_½/w)²)                : a measured response G (FocusResponseTable, `focusdepth calibrate`)
+//                                                   of half width w_½, stretched to the width w; at w = w_½ it is the
+//                                                   measured response itself, which is how the fit uses it (the width
+//                                                   fixed: the table already holds the response's shape and scale).
 // Both are asymmetric in distance and in diopters through σ (eq. 3.25's 1 + κΔ), not through the kernel.
 // Free parameters per pixel: inverse distance u = 1/o (diopters: blur is nearly symmetric there, so the fit is well
 // conditioned), w, a, b. The optics (s, κ) are fixed by calibration.
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "depth/blur_profile.hpp"
+#include "depth/focus_response_table.hpp"
 
 namespace focusdepth {
 
@@ -37,9 +43,13 @@ struct FocusCurveParams {
 class FocusCurveModel {
  public:
   FocusCurveModel(BlurProfile blur, FocusCurveKernel kernel) : blur_(blur), kernel_(kernel) {}
+  // The measured kernel: `kernel` is not used.
+  FocusCurveModel(BlurProfile blur, std::shared_ptr<const FocusResponseTable> response)
+      : blur_(blur), kernel_(FocusCurveKernel::lognormal), response_(std::move(response)) {}
 
   const BlurProfile& blur() const { return blur_; }
   FocusCurveKernel kernel() const { return kernel_; }
+  const FocusResponseTable* response() const { return response_.get(); }
 
   // g at a plane of inverse distance plane_dpt (1/i), and its partial derivatives in u and w.
   struct KernelValue {
@@ -47,7 +57,8 @@ class FocusCurveModel {
   };
   KernelValue kernel(double plane_dpt, double inverse_distance_dpt, double width_px) const;
 
-  // g as a function of q = σ²/w², templated so that the calibration's automatic derivatives go through it.
+  // g as a function of q = σ²/w² for the built-in kernels, templated so that the calibration's automatic derivatives go
+  // through it.
   template <typename T>
   static T kernel_of_q(FocusCurveKernel kernel, const T& q) {
     using std::exp;
@@ -65,6 +76,7 @@ class FocusCurveModel {
  private:
   BlurProfile blur_;
   FocusCurveKernel kernel_;
+  std::shared_ptr<const FocusResponseTable> response_;  // set: the measured kernel
 };
 
 }  // namespace focusdepth

@@ -53,7 +53,7 @@ ModelFitAccumulator::ModelFitAccumulator(cv::Size fm_size, int num_planes, std::
     : heisenberg_(fm_size, num_planes, checked_distances(focus_distance_m, num_planes)),
       distance_m_(std::move(focus_distance_m)),
       optics_(optics),
-      options_(options),
+      options_(with_known_width(std::move(options))),
       fm_(static_cast<std::size_t>(num_planes)) {
   static_cast<void>(FocusCurveFitter{optics_, distance_m_, options_});  // validates the options and distances up front
 }

@@ -1,7 +1,8 @@
 # Pure core (sweep bookkeeping around the depth accumulator), unit-tested without DDS (tests/unit/depth_fit);
 # then the DDS node and its main.
 # (focusdepth_acquisition: the deployment's acquisition block, read to check the sweep timeout against it.)
-fd_library(depth_fit SOURCES depth_fit_core.cpp DEPS focusdepth_depth focusdepth_config focusdepth_acquisition)
+fd_library(depth_fit SOURCES depth_fit_core.cpp DEPS focusdepth_depth focusdepth_config focusdepth_acquisition
+           focusdepth_calibration)
 target_include_directories(focusdepth_depth_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET focusdepth_idl)
   # The received samples → the core's types (the node and tests/fuzz use it).

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "acquisition_params.hpp"
 #include "config/config_error.hpp"
 #include "optics/focal_sweep_plan.hpp"
+#include "depth/sweep_focus_level.hpp"
 #include "optics/two_lens_optics.hpp"
 
 namespace focusdepth {
@@ -35,6 +37,16 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
     c.model = FocusCurveFitOptions::from_yaml(model);
   }
   c.optics = std::move(optics);
+  if (const auto file = s.optional<std::string>("calibration_file")) {
+    const std::filesystem::path path(*file);
+    const std::string resolved =
+        path.is_absolute() ? *file : (std::filesystem::path(s.file()).parent_path() / path).string();
+    try {
+      c.calibration = std::make_shared<const CalibrationFile>(CalibrationFile::load(resolved));
+    } catch (const InputError& e) {
+      s.fail("calibration_file", e.what());
+    }
+  }
   const std::string threshold = s.get<std::string>("threshold", "none");
   try {
     c.threshold = DepthThreshold::parse(threshold);
@@ -179,6 +191,21 @@ void DepthFitCore::check_budget(const Sweep& s, std::size_t bytes, const std::st
   }
 }
 
+void DepthFitCore::calibrate(DepthMethod method, std::optional<OpticsParams>& optics, std::vector<double>& distances,
+                             FocusCurveFitOptions& model) const {
+  const CalibrationFile& c = *config_.calibration;
+  if (!distances.empty()) distances = calibrated_distances(distances, optics.value_or(OpticsParams{}), c.optics);
+  optics = c.optics;
+  if (method != DepthMethod::model) return;
+  const int level = focus_first_level_for_sweep(BlurProfile::from_optics(TwoLensOptics(c.optics)), distances);
+  const FocusResponse* r = c.response_for_level(level);
+  if (!r) {
+    throw InputError(c.path + ": focus_response: no response for first wavelet level " + std::to_string(level) +
+                     " (the file has: " + c.response_settings() + ")");
+  }
+  model.response = r->table();
+}
+
 void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
   if (m.plane_index < 1 || m.plane_index > s.plan->plane_count) {
@@ -188,9 +215,12 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   if (!s.acc) {
     s.fm_size = m.fm.size();
     try {
-      s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, s.plan->distance_m,
-                                               config_.optics, config_.model, config_.refine,
-                                               config_.reject_end_peaks);
+      std::optional<OpticsParams> optics = config_.optics;
+      std::vector<double> distances = s.plan->distance_m;
+      FocusCurveFitOptions model = config_.model;
+      if (config_.calibration) calibrate(s.method, optics, distances, model);
+      s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, distances, optics, model,
+                                               config_.refine, config_.reject_end_peaks);
     } catch (const InputError& e) {
       reject(where + ": " + e.what());
     }

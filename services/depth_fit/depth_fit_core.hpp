@@ -13,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "calibration/calibration_file.hpp"
 #include "config/yaml_section.hpp"
 #include "depth/depth_estimator.hpp"
 #include "depth/depth_map.hpp"
@@ -35,6 +36,11 @@ struct DepthFitConfig {
   std::optional<DepthMethod> method;
   FocusCurveFitOptions model;               // the `model:` block of the section (model method only)
   std::optional<OpticsParams> optics;       // the deployment's optics (acquisition's); model needs them
+  // `calibration_file:` (a `focusdepth calibrate` file, relative to the configuration file): its optics replace
+  // `optics` for the estimate (the SweepInfo's distances, computed by acquisition with the deployment's optics,
+  // are converted to the calibrated planes), and the model fits its measured focus response for the sweep's first
+  // wavelet level (sweep_focus_level.hpp, as the focus workers' `first_level: auto`).
+  std::shared_ptr<const CalibrationFile> calibration;
   DepthThreshold threshold;                 // Heisenberg rejection
   bool refine = true;                       // sub-plane peak refinement
   // With a threshold, cells peaking at the first or last plane are rejected too (end_peaks.hpp), as by
@@ -153,6 +159,9 @@ class DepthFitCore {
 
   [[noreturn]] void reject(const std::string& message);
   void accept(Sweep& s, const PlaneMeasure& m);
+  // config_.calibration for one sweep's estimator: its optics and planes, and the model's measured response.
+  void calibrate(DepthMethod method, std::optional<OpticsParams>& optics, std::vector<double>& distances,
+                 FocusCurveFitOptions& model) const;
   // Throws (counted) when holding `bytes` for sweep `s` instead of what it holds now would pass a budget.
   void check_budget(const Sweep& s, std::size_t bytes, const std::string& where);
   SweepResult finish_sweep(std::uint32_t id, const std::string& reason);

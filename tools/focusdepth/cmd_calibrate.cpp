@@ -1,17 +1,22 @@
-// focusdepth calibrate -o OPTICS.yaml: the optics the model needs, from checkerboard sweeps at known distances
+// focusdepth calibrate -o CAL.yaml: the optics the model needs, from checkerboard sweeps at known distances
 // (the thesis's rail experiment of §3.4.1: recorded sweeps, or simulated ones with known true optics), one Ceres
-// problem.
+// problem; then, with those optics, the focus response of the few-frame focus measures (focus_response.hpp), which
+// `depth --calibration` fits instead of the built-in kernel.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
 #include <utility>
 
+#include "calibration/calibration_file.hpp"
 #include "calibration/optics_calibration.hpp"
 #include "calibration/recorded_target_sweep.hpp"
 #include "calibration/target_sweep_renderer.hpp"
 #include "command.hpp"
 #include "command_line.hpp"
+#include "depth_cli_options.hpp"
+#include "eval_experiments.hpp"
 #include "io/atomic_output.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "program/data_dir.hpp"
@@ -20,28 +25,40 @@
 namespace focusdepth {
 namespace {
 
+constexpr double kTargetStepPx = 0.5;  // the target sweeps' depth-of-field step (FocalSweepPlan)
+
 const char* const kUsage =
     "usage: focusdepth calibrate -o OPTICS.yaml [options]\n"
     "Renders a checkerboard target at known distances through the lens powers of the initial optics'\n"
-    "depth-of-field-stepped sweep (0.5-10 m), scores each frame with the focus measure, and fits beta (eq. 3.11,\n"
+    "depth-of-field-stepped sweep (0.5-10 m, 0.5 px steps), scores each frame with the focus measure, and fits beta "
+    "(eq. 3.11,\n"
     "written as lens_separation_mm) and the blur scale s/w with one robust Ceres problem over all target cells and\n"
     "frames. Writes an `optics:` block (every other key from the initial optics) that render, depth and the\n"
     "services read; prints the parameters, their standard errors and the residuals per sweep.\n"
     "With --recorded, the target sweeps are recorded ones (focusdepth record / camera grab): each frame's lens\n"
     "power comes back from its focus_distance_m through the optics the recording used (its manifest's optics:\n"
-    "block, else --recording-optics, else the initial optics).\n\n"
+    "block, else --recording-optics, else the initial optics).\n"
+    "Then, with the fitted optics, measures the focus response g(sigma) of the focus measure the model method\n"
+    "uses for sweeps of each --response-levels first wavelet level (the few-frame settings of `depth`: level 1 for\n"
+    "dense sweeps, 3 for sparse ones): a monotone table over the blur sigma (px) with its uncertainty (jackknife\n"
+    "over the target distances), written as `focus_response:` beside `optics:`. `depth --calibration FILE` uses "
+    "both.\n\n"
     "options:\n"
     "  -o FILE                        output YAML (written atomically)\n"
     "  --recorded D=SWEEP.yaml,...    recorded target sweeps, each with its target distance D in metres\n"
     "  --roi X,Y,W,H                  with --recorded: the target's pixels (default: the whole frame)\n"
     "  --recording-optics FILE        with --recorded: optics the recordings converted powers with\n"
     "  --scene FILE                   target scene (default deploy/scenes/checkerboard.yaml), layer `board`\n"
-    "  --distances A,B,...            target distances in metres (default 0.8,1.5,3)\n"
+    "  --distances A,B,...            target distances in metres (default 0.8,1,1.25,1.5,2,3,4: each distance\n"
+    "                                 samples the response at other blurs)\n"
     "  --true-optics FILE             the optics the frames are rendered with (a YAML file with an optics: block;\n"
     "                                 default: the scene's optics block, else the defaults)\n"
     "  --initial FILE                 the optics to start from and keep f1, D1, d, R, blur floor of (default: the\n"
     "                                 built-in defaults)\n"
-    "  --kernel normal|lognormal      focus-curve kernel (default lognormal)\n"
+    "  --kernel normal|lognormal      focus-curve kernel of the optics fit (default lognormal)\n"
+    "  --response-levels L,...        first wavelet levels to measure the focus response for (default 1,3; 0 =\n"
+    "                                 none: an optics-only file)\n"
+    "  --psf gaussian|pillbox|pillbox_gaussian|measured:FILE  the rendered defocus PSF (default: the scene's)\n"
     "  --seed N                       noise seed (default 1)\n";
 
 OpticsParams optics_from_file(const std::string& path) {
@@ -117,18 +134,53 @@ void print_calibration(const OpticsCalibration& c, const std::vector<double>& di
   std::printf("\n  %s\n", c.solver_report.c_str());
 }
 
-void write_optics(const std::string& out_path, const OpticsParams& optics) {
-  YAML::Emitter y;
-  y << YAML::BeginMap << YAML::Key << "optics" << YAML::Value;
-  optics.write_yaml(y);
-  y << YAML::EndMap;
-  write_file_atomically(out_path, std::string(y.c_str()) + "\n");
+// "1,3" -> the few-frame focus measures of those first levels; "0" -> none.
+std::vector<FocusMeasureParams> parse_response_levels(const std::string& text) {
+  std::vector<FocusMeasureParams> out;
+  if (text == "0") return out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const long level = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || level < 1 || level > FocusMeasureParams::kMaxFirstLevel) {
+      throw UsageError("--response-levels: '" + item + "' is not a wavelet level 1-" +
+                       std::to_string(FocusMeasureParams::kMaxFirstLevel));
+    }
+    out.push_back(few_frame_focus(static_cast<int>(level)));
+  }
+  if (out.empty()) throw UsageError("--response-levels: no level given");
+  return out;
+}
+
+void print_response(const FocusResponse& r) {
+  const auto table = r.table();
+  double worst = 0;
+  for (double u : r.uncertainty) worst = std::max(worst, u);
+  std::printf(
+      "  focus response (%s): half width %.3f px, %zu nodes to %.1f px, %zu cells, rms %.4f, "
+      "uncertainty <= %.4f\n    g at 0.5/1/2/4 px: %.3f %.3f %.3f %.3f\n",
+      focus_settings_text(r.focus).c_str(), table->half_width_px(), r.sigma_px.size(), r.sigma_px.back(), r.cells,
+      r.rms_residual, worst, table->at(0.5), table->at(1.0), table->at(2.0), table->at(4.0));
+}
+
+// The responses of `focus` (one list of sweeps per measure), with the calibrated optics.
+std::vector<FocusResponse> measure_responses(const std::vector<std::vector<TargetSweep>>& sweeps,
+                                             const std::vector<FocusMeasureParams>& focus, const OpticsParams& optics) {
+  std::vector<FocusResponse> out;
+  for (std::size_t m = 0; m < focus.size(); ++m) out.push_back(measure_focus_response(sweeps[m], optics, focus[m]));
+  return out;
+}
+
+void write_calibration(const std::string& out_path, const OpticsParams& optics,
+                       const std::vector<FocusResponse>& responses) {
+  write_file_atomically(out_path, calibration_yaml(optics, responses));
 }
 
 // --recorded: calibration from sweeps on disk.
 int run_recorded(const CommandLine& cl, const std::string& out_path, const OpticsParams& initial,
-                 const OpticsCalibrationOptions& options) {
-  for (const char* flag : {"--scene", "--distances", "--true-optics", "--seed"}) {
+                 const OpticsCalibrationOptions& options, const std::vector<FocusMeasureParams>& response_focus) {
+  for (const char* flag : {"--scene", "--distances", "--true-optics", "--seed", "--psf"}) {
     if (cl.value(flag)) throw UsageError(std::string(flag) + " is for simulated targets; it cannot go with --recorded");
   }
   std::optional<cv::Rect> roi;
@@ -136,38 +188,54 @@ int run_recorded(const CommandLine& cl, const std::string& out_path, const Optic
   std::optional<OpticsParams> recording_optics;
   if (const auto file = cl.value("--recording-optics")) recording_optics = optics_from_file(*file);
   std::vector<TargetSweep> sweeps;
+  std::vector<std::vector<TargetSweep>> response_sweeps(response_focus.size());
   std::vector<double> distances;
   for (const auto& [distance, path] : parse_recorded(*cl.value("--recorded"))) {
     const SweepManifest manifest = SweepManifest::load(path);
     const OpticsParams used = manifest.optics.value_or(recording_optics.value_or(initial));
     sweeps.push_back(load_target_sweep(manifest, distance, used, FocusMeasureParams{}, roi));
+    for (std::size_t m = 0; m < response_focus.size(); ++m)
+      response_sweeps[m].push_back(load_target_sweep(manifest, distance, used, response_focus[m], roi));
     distances.push_back(distance);
   }
   const OpticsCalibration c = calibrate_optics(sweeps, initial, options);
-  write_optics(out_path, c.optics);
+  const std::vector<FocusResponse> responses = measure_responses(response_sweeps, response_focus, c.optics);
+  write_calibration(out_path, c.optics, responses);
   print_calibration(c, distances, sweeps.front().lens_power_dpt.size(), options, initial, std::nullopt);
+  for (const FocusResponse& r : responses) print_response(r);
   std::printf("wrote %s\n", out_path.c_str());
   return 0;
 }
 
 int run(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {{"-o", true}, {"--scene", true}, {"--distances", true}, {"--true-optics", true},
-                              {"--initial", true}, {"--kernel", true}, {"--seed", true}, {"--recorded", true},
-                              {"--roi", true}, {"--recording-optics", true}});
+  const CommandLine cl(args, {{"-o", true},
+                              {"--scene", true},
+                              {"--distances", true},
+                              {"--true-optics", true},
+                              {"--initial", true},
+                              {"--kernel", true},
+                              {"--seed", true},
+                              {"--recorded", true},
+                              {"--roi", true},
+                              {"--recording-optics", true},
+                              {"--response-levels", true},
+                              {"--psf", true}});
   cl.expect_positional(0, "");
   const std::string out_path = cl.required("-o");
   OpticsCalibrationOptions options;
   options.kernel = parse_focus_curve_kernel(cl.choice("--kernel", {"normal", "lognormal"}, "lognormal"));
   const OpticsParams initial = cl.value("--initial") ? optics_from_file(*cl.value("--initial")) : OpticsParams{};
-  if (cl.value("--recorded")) return run_recorded(cl, out_path, initial, options);
+  const std::vector<FocusMeasureParams> response_focus = parse_response_levels(cl.value_or("--response-levels", "1,3"));
+  if (cl.value("--recorded")) return run_recorded(cl, out_path, initial, options, response_focus);
   for (const char* flag : {"--roi", "--recording-optics"}) {
     if (cl.value(flag)) throw UsageError(std::string(flag) + " goes with --recorded");
   }
   const std::string scene_path = cl.value_or("--scene", data_file("scenes/checkerboard.yaml"));
-  const std::vector<double> distances = parse_distances(cl.value_or("--distances", "0.8,1.5,3"));
+  const std::vector<double> distances = parse_distances(cl.value_or("--distances", "0.8,1,1.25,1.5,2,3,4"));
   const std::uint64_t seed = cl.uint64_value("--seed", 1);
 
-  const Scene scene = Scene::load(scene_path);
+  Scene scene = Scene::load(scene_path);
+  if (const auto psf = cl.value("--psf")) scene.psf = parse_psf_option(*psf);
   std::size_t board = 0;
   try {
     board = scene.layer_index("board");
@@ -179,19 +247,30 @@ int run(const std::vector<std::string>& args) {
 
   // The powers a calibration drives the lens through: the initial optics' sweep (the true β is unknown).
   std::vector<double> powers;
-  for (const auto& p : FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(initial), kSweepNearM, kSweepFarM).planes)
+  // Planes 1 px of blur apart (a 0.5 px depth-of-field step, 80 planes for the defaults): the focus response must be
+  // sampled near focus, which a 2 px-spaced sweep only sees at its few closest planes (measured on synthetic curves:
+  // a flat-topped response comes back 0.19 off from 2 px spacing, 0.008 from 1 px).
+  for (const auto& p :
+       FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(initial), kSweepNearM, kSweepFarM, kTargetStepPx).planes)
     powers.push_back(p.power_dpt);
-  const auto sweeps = render_target_sweeps(scene, board, distances, powers, truth, FocusMeasureParams{}, seed);
-  const OpticsCalibration c = calibrate_optics(sweeps, initial, options);
-  write_optics(out_path, c.optics);
+  // Rendered once, scored by the optics fit's measure and each response's.
+  std::vector<FocusMeasureParams> focus{FocusMeasureParams{}};
+  focus.insert(focus.end(), response_focus.begin(), response_focus.end());
+  auto sweeps = render_target_sweeps(scene, board, distances, powers, truth, focus, seed);
+  const OpticsCalibration c = calibrate_optics(sweeps.front(), initial, options);
+  sweeps.erase(sweeps.begin());
+  const std::vector<FocusResponse> responses = measure_responses(sweeps, response_focus, c.optics);
+  write_calibration(out_path, c.optics, responses);
   print_calibration(c, distances, powers.size(), options, initial, truth);
+  for (const FocusResponse& r : responses) print_response(r);
   std::printf("wrote %s\n", out_path.c_str());
   return 0;
 }
 
 const RegisterCommand kRegister{
-    {"calibrate", "optics (beta, blur scale) from checkerboard sweeps (recorded or simulated) -> an optics: block",
-     kUsage, run}};
+    {"calibrate",
+     "optics and focus response from checkerboard sweeps (recorded or simulated) -> optics:, focus_response:", kUsage,
+     run}};
 
 }  // namespace
 }  // namespace focusdepth

@@ -31,9 +31,13 @@ int run(const std::vector<std::string>& args) {
   SweepDepthOptions options = depth_options_from(cl, defaults);
 
   const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
-  options.optics = sweep.optics;  // the model method's camera (absent: only heisenberg and gauss can run)
+  // The model method's camera (absent: only heisenberg and gauss can run); --calibration's optics override it.
+  if (!options.calibration) options.optics = sweep.optics;
   options.method = options.method_for(static_cast<int>(sweep.frames.size()), sweep.has_distances());
-  apply_few_frame_focus_defaults(given_focus_options(cl), sweep.distances_m(), options);
+  std::vector<double> distances = sweep.distances_m();
+  if (options.calibration && !distances.empty())  // the recorded powers focus where the calibrated optics say
+    distances = calibrated_distances(distances, sweep.optics.value_or(OpticsParams{}), options.calibration->optics);
+  apply_few_frame_focus_defaults(given_focus_options(cl), distances, options);
   AtomicOutputDir out(out_dir);
   FrameSizeCheck sizes;
   FrameSource source;
@@ -44,8 +48,7 @@ int run(const std::vector<std::string>& args) {
     sizes.check(frame, path);
     return frame;
   };
-  const SweepDepth result =
-      estimate_sweep_depth(static_cast<int>(sweep.frames.size()), source, sweep.distances_m(), options);
+  const SweepDepth result = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), source, distances, options);
   stage_depth_outputs(out, result, options, sweep.path);
   out.commit();
 

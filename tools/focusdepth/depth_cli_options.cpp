@@ -8,10 +8,10 @@
 namespace focusdepth {
 
 std::vector<OptionSpec> depth_option_specs() {
-  return {{"--measure", true}, {"--levels", true},    {"--window", true},
-          {"--stride", true},  {"--wavelet", true},   {"--threshold", true},
-          {"--no-refine", false}, {"--keep-end-peaks", false}, {"--method", true}, {"--kernel", true},
-          {"--level2-weight", true}, {"--first-level", true}};
+  return {{"--measure", true},    {"--levels", true},    {"--window", true},        {"--stride", true},
+          {"--wavelet", true},    {"--threshold", true}, {"--no-refine", false},    {"--keep-end-peaks", false},
+          {"--method", true},     {"--kernel", true},    {"--level2-weight", true}, {"--first-level", true},
+          {"--calibration", true}};
 }
 
 const char* const kDepthOptionsUsage =
@@ -31,6 +31,9 @@ const char* const kDepthOptionsUsage =
     "                                 curve model (3.3.4, needs focus distances and the sweep's optics block);\n"
     "                                 gauss = closed-form weighted log-parabola over all frames (needs distances)\n"
     "  --kernel normal|lognormal      focus-curve kernel of the model method (default lognormal)\n"
+    "  --calibration CAL.yaml         a `focusdepth calibrate` file: its optics replace the sweep's (every method),\n"
+    "                                 and the model fits its measured focus_response for the focus measure in use\n"
+    "                                 instead of the built-in kernel (no response for that measure: exit 2)\n"
     "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
     "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
     "                                 default they are rejected: the curve is cut off by the sweep)\n";
@@ -68,6 +71,10 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   if (auto k = cl.value("--kernel")) {
     o.model.kernel = parse_focus_curve_kernel(cl.choice("--kernel", {"normal", "lognormal"}, *k));
   }
+  if (auto file = cl.value("--calibration")) {
+    o.calibration = std::make_shared<const CalibrationFile>(CalibrationFile::load(*file));
+    o.optics = o.calibration->optics;
+  }
   if (cl.flag("--no-refine")) o.refine = false;
   if (cl.flag("--keep-end-peaks")) o.reject_end_peaks = false;
   try {
@@ -100,6 +107,24 @@ void apply_few_frame_focus_defaults(const GivenFocusOptions& given, const std::v
   } catch (const ConfigError& e) {
     throw UsageError(std::string("focus measure options: ") + e.what());
   }
+  if (options.calibration && *options.method == DepthMethod::model) {
+    const FocusResponse* r = options.calibration->response_for(options.focus);
+    if (!r) {
+      throw InputError(options.calibration->path + ": focus_response: no response measured with " +
+                       focus_settings_text(options.focus) + " (the file has: " +
+                       options.calibration->response_settings() + "); calibrate with --response-levels " +
+                       std::to_string(options.focus.first_level) + " and the same focus options");
+    }
+    options.model.response = r->table();
+  }
+}
+
+FocusMeasureParams few_frame_focus(int first_level) {
+  SweepDepthOptions o;
+  o.method = DepthMethod::model;
+  o.focus.first_level = first_level;
+  apply_few_frame_focus_defaults(GivenFocusOptions{false, false, true}, {}, o);
+  return o.focus;
 }
 
 }  // namespace focusdepth

@@ -35,7 +35,11 @@ struct GivenFocusOptions {
 GivenFocusOptions given_focus_options(const CommandLine& cl);
 // For the model and gauss methods, the focus settings above unless given; the first level from the sweep's plane
 // distances and options.optics (none: level 1).
+// With options.calibration, the model's kernel is then the calibration's response for the resulting focus measure
+// (InputError naming the file and focus_response when it has none).
 void apply_few_frame_focus_defaults(const GivenFocusOptions& given, const std::vector<double>& distances_m,
                                     SweepDepthOptions& options);
+// The few-frame focus measure starting at `first_level` with nothing given: what `calibrate` measures responses of.
+FocusMeasureParams few_frame_focus(int first_level);
 
 }  // namespace focusdepth

@@ -56,7 +56,9 @@ std::string threshold_text(const DepthThreshold& t) {
 std::string describe(const SweepDepthOptions& o) {
   std::ostringstream s;
   s << (o.method ? depth_method_name(*o.method) : std::string("default method"));
-  if (o.method == DepthMethod::model) s << " (" << focus_curve_kernel_name(o.model.kernel) << ")";
+  if (o.method == DepthMethod::model)
+    s << " (" << (o.model.response ? "measured" : focus_curve_kernel_name(o.model.kernel)) << ")";
+  if (o.calibration) s << ", calibration " << o.calibration->path;
   s << ", " << focus_measure_kind_name(o.focus.kind);
   if (o.focus.kind == FocusMeasureKind::vwc) {
     s << " levels ";

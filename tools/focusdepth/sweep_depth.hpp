@@ -5,10 +5,12 @@
 #include <opencv2/core.hpp>
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "calibration/calibration_file.hpp"
 #include "depth/depth_map.hpp"
 #include "depth/end_peaks.hpp"
 #include "depth/depth_method.hpp"
@@ -33,6 +35,9 @@ struct SweepDepthOptions {
   std::optional<DepthMethod> method;
   FocusCurveFitOptions model;
   std::optional<OpticsParams> optics;
+  // --calibration FILE (calibration_file.hpp): its optics are `optics`, and the model's kernel is its response for
+  // the focus measure the sweep runs with (apply_few_frame_focus_defaults picks it).
+  std::shared_ptr<const CalibrationFile> calibration;
   DepthMethod method_for(int num_planes, bool has_distances) const {
     return choose_depth_method(method, num_planes, has_distances, optics.has_value());
   }

@@ -1,7 +1,12 @@
 // The few-frame focus defaults of `focusdepth depth` and `eval`: a model sweep's focus settings follow its spacing.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
 #include "command.hpp"
+#include "config/config_error.hpp"
 #include "depth_cli_options.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
@@ -69,4 +74,78 @@ TEST(FewFrameFocusDefaults, HeisenbergAndSweepsWithoutOpticsAreLeftAlone) {
   o.optics.reset();
   apply_few_frame_focus_defaults({}, stepped(10), o);
   EXPECT_EQ(o.focus.first_level, 1);
+}
+
+namespace {
+
+std::string write_calibration(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Optics 0.4 mm off the defaults in D2, and a response for the 10-frame focus measure (first level 3).
+std::string calibration_text() {
+  return "optics: {lens_separation_mm: 110.4}\n"
+         "focus_response:\n"
+         "  - focus: {levels: 2, first_level: 3, window: 32, wavelet: db3, level2_weight: 0.25}\n"
+         "    sigma_px: [0, 0.5, 1, 2, 4, 8, 16]\n"
+         "    response: [1, 0.98, 0.9, 0.6, 0.3, 0.05, 0]\n"
+         "    uncertainty: [0, 0.01, 0.01, 0.01, 0.01, 0.01, 0]\n";
+}
+
+}  // namespace
+
+TEST(CalibrationOption, ReplacesTheOpticsAndGivesTheModelItsMeasuredResponse) {
+  const std::string path = write_calibration("fd_cli_calibration.yaml", calibration_text());
+  const std::vector<std::string> args{"--method", "model", "--calibration", path};
+  const CommandLine cl(args, depth_option_specs());
+  SweepDepthOptions o = depth_options_from(cl, {});
+  ASSERT_TRUE(o.optics.has_value());
+  EXPECT_DOUBLE_EQ(o.optics->lens_separation_mm, 110.4);  // not the defaults (110), nor any sweep's
+  apply_few_frame_focus_defaults(given_focus_options(cl), stepped(10), o);
+  ASSERT_NE(o.model.response, nullptr);
+  EXPECT_NEAR(o.model.response->at(1.0), 0.9, 1e-12);
+  EXPECT_NEAR(o.model.response->at(o.model.response->half_width_px()), 0.5, 1e-9);
+  EXPECT_GT(o.model.response->half_width_px(), 2.0);  // between the nodes at 0.6 and 0.3
+  EXPECT_LT(o.model.response->half_width_px(), 4.0);
+  // The recorded planes move to where the calibrated optics focus the same lens powers.
+  const std::vector<double> d = stepped(10);
+  const std::vector<double> moved = calibrated_distances(d, OpticsParams{}, *o.optics);
+  const TwoLensOptics truth(*o.optics), recorded{};
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    EXPECT_NEAR(truth.focal_power_dpt(moved[k]), recorded.focal_power_dpt(d[k]), 1e-9);
+    EXPECT_GT(std::abs(moved[k] - d[k]), 1e-4 * d[k]);
+  }
+}
+
+TEST(CalibrationOption, NoResponseForTheSweepsMeasureIsAnErrorNamingFileAndKey) {
+  const std::string path = write_calibration("fd_cli_calibration_l3.yaml", calibration_text());
+  const std::vector<std::string> args{"--method", "model", "--calibration", path};
+  const CommandLine cl(args, depth_option_specs());
+  SweepDepthOptions o = depth_options_from(cl, {});
+  try {
+    apply_few_frame_focus_defaults(given_focus_options(cl), stepped(40), o);  // level 1: not in the file
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("focus_response"), std::string::npos) << e.what();
+  }
+  // Heisenberg does not need one.
+  const std::vector<std::string> h{"--method", "heisenberg", "--calibration", path};
+  SweepDepthOptions ho = depth_options_from(CommandLine(h, depth_option_specs()), {});
+  EXPECT_NO_THROW(
+      apply_few_frame_focus_defaults(given_focus_options(CommandLine(h, depth_option_specs())), stepped(40), ho));
+}
+
+TEST(CalibrationOption, AMalformedFileIsAConfigErrorNamingFileAndKey) {
+  const std::string path = write_calibration("fd_cli_calibration_bad.yaml", "optics: {lens_separation_mm: -3}\n");
+  const std::vector<std::string> args{"--calibration", path};
+  try {
+    depth_options_from(CommandLine(args, depth_option_specs()), {});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fd_cli_calibration_bad.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lens_separation_mm"), std::string::npos) << e.what();
+  }
 }

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "config/config_error.hpp"
 #include "depth_fit_core.hpp"
@@ -180,5 +182,32 @@ TEST(DepthFitCore, ConfigFromYamlRejectsUnknownKeysAndBadThreshold) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("threshold"), std::string::npos);
+  }
+}
+
+TEST(DepthFitCore, CalibrationFileIsLoadedRelativeToTheConfiguration) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fd_depth_fit_calibration";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "cal.yaml") << "optics: {lens_separation_mm: 110.4}\n"
+                                     "focus_response:\n"
+                                     "  - focus: {first_level: 3, window: 32}\n"
+                                     "    sigma_px: [0, 1, 2, 4]\n    response: [1, 0.9, 0.4, 0]\n"
+                                     "    uncertainty: [0, 0.01, 0.01, 0]\n";
+  std::ofstream(dir / "bad.yaml") << "optics: {lens_separation_mm: 110.4}\nfocus_response: [{sigma_px: [0, 1]}]\n";
+  auto good = YamlSection::from_string("method: model\ncalibration_file: cal.yaml\n", (dir / "d.yaml").string());
+  const DepthFitConfig c = DepthFitConfig::from_yaml(good, OpticsParams{});
+  ASSERT_NE(c.calibration, nullptr);
+  EXPECT_DOUBLE_EQ(c.calibration->optics.lens_separation_mm, 110.4);
+  ASSERT_EQ(c.calibration->responses.size(), 1u);
+  EXPECT_NE(c.calibration->response_for_level(3), nullptr);
+  EXPECT_EQ(c.calibration->response_for_level(1), nullptr);
+  for (const char* bad : {"calibration_file: bad.yaml\n", "calibration_file: nowhere.yaml\n"}) {
+    auto section = YamlSection::from_string(bad, (dir / "d.yaml").string());
+    try {
+      DepthFitConfig::from_yaml(section);
+      FAIL() << "no error for " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("calibration_file"), std::string::npos) << e.what();
+    }
   }
 }
