@@ -37,6 +37,8 @@ depth_fit:
                                      # heisenberg (argmax + σ², §3.2.1). An explicit model/gauss on a sweep without
                                      # distances refuses that sweep (counted, last_error, no DepthMap)
   # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
+  # calibration_file: cal.yaml       # `focusdepth calibrate` output (relative to this file): its optics and,
+                                     # for the model, its measured focus_response replace the built-in kernel
   threshold: fixed:0.3               # none | fixed:V | variable:A,B on the normalised σ² (flat curve = 1); any
                                      # threshold also rejects end-plane peaks (cut-off curves: beyond the sweep)
   reject_end_peaks: true             # with a threshold (the model also before fitting: model.reject_end_peaks)
