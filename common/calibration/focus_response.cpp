@@ -242,7 +242,10 @@ FocusResponse measure_focus_response(const std::vector<TargetSweep>& sweeps, con
   std::size_t cells = 0;
   double sigma_max = 0;
   for (std::size_t j = 0; j < sweeps.size(); ++j) {
-    for (const TargetCell& c : select_target_cells(sweeps[j], j, options.cells_per_sweep)) {
+    // Cells whose whole focus window is on the target: the response's window (32 px for levels 3–4) reaches
+    // farther than the optics fit's (measured, optics B level 3: rms 0.089 with the optics fit's 2-cell margin).
+    const int margin = std::max(2, (focus.window + 2 * focus.stride - 1) / (2 * focus.stride));
+    for (const TargetCell& c : select_target_cells(sweeps[j], j, options.cells_per_sweep, margin)) {
       for (std::size_t k = 0; k < c.y.size(); ++k) {
         const double delta = (sweeps[j].lens_power_dpt[k] - beta) - 1.0 / sweeps[j].target_distance_m;
         const double sigma = std::sqrt(blur.squared_px(delta));

@@ -45,9 +45,10 @@ void validate_target_sweeps(const std::vector<TargetSweep>& sweeps) {
   }
 }
 
-std::vector<TargetCell> select_target_cells(const TargetSweep& s, std::size_t sweep, int count) {
+std::vector<TargetCell> select_target_cells(const TargetSweep& s, std::size_t sweep, int count, int margin_cells) {
   cv::Mat inner;
-  cv::erode(s.target_mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
+  const int side = 2 * std::max(0, margin_cells) + 1;
+  cv::erode(s.target_mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
   cv::Mat peak = cv::Mat::zeros(s.target_mask.size(), CV_32F);
   for (const auto& m : s.focus_maps) cv::max(peak, m, peak);
   std::vector<std::pair<float, cv::Point>> ranked;

@@ -20,8 +20,9 @@ struct TargetCell {
 // positive.
 void validate_target_sweeps(const std::vector<TargetSweep>& sweeps);
 
-// At most `count` cells of `s` (index `sweep`), the largest focus-curve maxima first. Throws InputError naming the
-// sweep when no cell inside the (eroded) target mask has texture.
-std::vector<TargetCell> select_target_cells(const TargetSweep& s, std::size_t sweep, int count);
+// At most `count` cells of `s` (index `sweep`), the largest focus-curve maxima first, at least `margin_cells` cells
+// inside the target's outline (a cell's focus window reaches window/2 pixels out: window / (2·stride) cells).
+// Throws InputError naming the sweep when no cell inside the eroded target mask has texture.
+std::vector<TargetCell> select_target_cells(const TargetSweep& s, std::size_t sweep, int count, int margin_cells = 2);
 
 }  // namespace focusdepth
