@@ -122,7 +122,10 @@ FocusCurveFitter::FocusCurveFitter(const TwoLensOptics& optics, std::vector<doub
     : FocusCurveFitter(BlurProfile::from_optics(optics), std::move(plane_distances_m), options) {}
 
 FocusCurveFitOptions with_known_width(FocusCurveFitOptions options) {
-  if (options.response && !(options.fixed_width_px > 0)) options.fixed_width_px = options.response->half_width_px();
+  if (!options.response) return options;
+  if (!(options.fixed_width_px > 0) && !options.shared_width)
+    options.fixed_width_px = options.response->half_width_px();
+  options.cap_unmeasured_width = false;  // the blur floor is no bound on a measured response's width
   return options;
 }
 

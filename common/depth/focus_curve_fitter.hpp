@@ -79,8 +79,11 @@ struct FocusCurveFitOptions {
   bool reject_end_peaks = true;
   FocusCurveSolver solver = FocusCurveSolver::projected;
   // A measured focus response (`focusdepth calibrate`'s focus_response:, depth --calibration): when set, it is the
-  // kernel instead of `kernel`, and w is fixed to its half width unless fixed_width_px says otherwise — the table
-  // is the response's shape and scale both, so there is no width to fit or share (with_known_width).
+  // kernel instead of `kernel` (its shape), stretched to the width w (focus_curve_model.hpp). With shared_width the
+  // width is still the map's shared one: a response's width depends on the texture's frequencies, which a
+  // checkerboard target does not share with a scene (measured, pillbox, optics B, 40 frames: board at 6 m 5.1 %
+  // error with w fixed to the target's half width, 1.6 % shared; three objects at 4 m 3.0 % / 2.1 %); without, w is
+  // the response's own half width (with_known_width). cap_unmeasured_width does not apply to it.
   std::shared_ptr<const FocusResponseTable> response;
   // projected: table nodes per kernel width w/s (focus_curve_profile.hpp). At 12 the tabulated kernel is within
   // ~1e-5 of the model's (tested); the search visits every 4th node.
@@ -94,8 +97,8 @@ struct FocusCurveFitOptions {
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
 
-// The options with fixed_width_px set to the measured response's half width when there is a response and no fixed
-// width: what FocusCurveFitter and ModelFitAccumulator run with.
+// The options FocusCurveFitter and ModelFitAccumulator run with: with a response, no fixed width and no shared
+// width, fixed_width_px is the response's half width; with a response, cap_unmeasured_width is off.
 FocusCurveFitOptions with_known_width(FocusCurveFitOptions options);
 
 struct FocusCurveFit {

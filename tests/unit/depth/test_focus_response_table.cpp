@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "config/config_error.hpp"
+#include "depth/focus_curve_fitter.hpp"
 #include "depth/focus_curve_model.hpp"
 #include "depth/focus_response_table.hpp"
 
@@ -77,4 +78,29 @@ TEST(FocusCurveModel, MeasuredKernelAtItsHalfWidthIsTheTable) {
   // Twice the width: the table stretched, g(σ) = G(σ/2).
   const double sigma = std::sqrt(blur.squared_px(0.55 - u));
   EXPECT_NEAR(model.kernel(0.55, u, 2 * table->half_width_px()).g, table->at(sigma / 2), 1e-12);
+}
+
+TEST(FocusCurveFitter, FitsWithTheMeasuredKernelWhenThereIsOne) {
+  const auto table = std::make_shared<const FocusResponseTable>(flat_topped());
+  const TwoLensOptics optics{};
+  const BlurProfile blur = BlurProfile::from_optics(optics);
+  std::vector<double> distances;
+  for (int k = 0; k < 20; ++k) distances.push_back(1.0 / (2.0 - 0.05 * k));  // 2 .. 1.05 dpt, 0.05 dpt apart
+  const double u_true = 1.37;                                                // a surface at 0.73 m
+  std::vector<double> curve;
+  for (double d : distances) curve.push_back(2.0 * table->at(std::sqrt(blur.squared_px(1.0 / d - u_true))) + 0.3);
+  FocusCurveFitOptions measured;
+  measured.response = table;
+  measured.shared_width = false;  // the table's own width
+  const FocusCurveFitter with_table(optics, distances, measured);
+  EXPECT_EQ(with_table.model().response(), table.get());
+  const FocusCurveFit f = with_table.fit(curve);
+  ASSERT_TRUE(f.accepted);
+  EXPECT_NEAR(f.params.width_px, table->half_width_px(), 1e-12);
+  EXPECT_NEAR(f.params.inverse_distance_dpt, u_true, 1e-3);
+  // The built-in lognormal at the same width does not fit that shape as well: the measured kernel is really used.
+  FocusCurveFitOptions lognormal;
+  lognormal.fixed_width_px = table->half_width_px();
+  const FocusCurveFit g = FocusCurveFitter(optics, distances, lognormal).fit(curve);
+  EXPECT_GT(g.rms_residual, 10 * f.rms_residual + 1e-6);
 }
