@@ -4,9 +4,10 @@
 fd_library(cli
   SOURCES command.cpp command_line.cpp sweep_depth.cpp depth_outputs.cpp depth_cli_options.cpp sweep_plan_options.cpp
           eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp
-  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim focusdepth_calibration
-       ${OpenCV_LIBS})
+  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# --calibration (depth_cli_options): the calibrate output's reader.
+target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)
 
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # The device tools (lens, camera) need the device stack (libusb, Aravis): added below only when it is built.
