@@ -37,6 +37,8 @@ depth_fit:
                                      # heisenberg (argmax + σ², §3.2.1). An explicit model/gauss on a sweep without
                                      # distances refuses that sweep (counted, last_error, no DepthMap)
   # model:                           # model method options (FocusCurveFitOptions), e.g. kernel: normal|lognormal
+  # calibration_file: cal.yaml       # `focusdepth calibrate` output (relative to this file): its optics and,
+                                     # for the model, its measured focus_response replace the built-in kernel
   threshold: auto                    # auto (the default: each curve needs one compact peak well above its floor,
                                      # a rule without constants per optics, PSF or exposure; the model and gauss
                                      # pre-select by σ² <= 0.3 under it) | none | fixed:V | variable:A,B on the σ²

@@ -36,12 +36,16 @@ int run(const std::vector<std::string>& args) {
   SweepDepthOptions options = depth_options_from(cl, defaults);
 
   const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
-  options.optics = sweep.optics;  // the model method's camera (absent: only heisenberg and gauss can run)
+  // The model method's camera (absent: only heisenberg and gauss can run); --calibration's optics override it.
+  if (!options.calibration) options.optics = sweep.optics;
   options.method = options.method_for(static_cast<int>(sweep.frames.size()), sweep.has_distances());
   if (!cl.value("--threshold") && options.method == DepthMethod::heisenberg) {
     options.threshold = DepthThreshold::parse(kDefaultHeisenbergThreshold);
   }
-  apply_few_frame_focus_defaults(given_focus_options(cl), sweep.distances_m(), options);
+  std::vector<double> distances = sweep.distances_m();
+  if (options.calibration && !distances.empty())  // the recorded powers focus where the calibrated optics say
+    distances = calibrated_distances(distances, sweep.optics.value_or(OpticsParams{}), options.calibration->optics);
+  apply_few_frame_focus_defaults(given_focus_options(cl), distances, options);
   AtomicOutputDir out(out_dir);
   FrameSizeCheck sizes;
   FrameSource source;
@@ -56,7 +60,7 @@ int run(const std::vector<std::string>& args) {
   // reported when its plane is reached, as in a sequential run).
   const int planes = static_cast<int>(sweep.frames.size());
   FrameReadAhead ahead(source, planes, kDecodeAheadFrames);
-  const SweepDepth result = estimate_sweep_depth(planes, ahead.source(), sweep.distances_m(), options);
+  const SweepDepth result = estimate_sweep_depth(planes, ahead.source(), distances, options);
   stage_depth_outputs(out, result, options, sweep.path);
   out.commit();
 
