@@ -18,8 +18,11 @@ namespace {
 void check(GError* error, const std::string& device, const std::string& what) {
   if (error == nullptr) return;
   std::string message = "camera " + device + ": " + what + ": " + error->message;
+  // GenICam's errors are the feature refusing the value (not an entry, out of range, not writable); the others
+  // (ArvDeviceError: timeouts, protocol, transfer) are the device's.
+  const bool refused = error->domain == arv_gc_error_quark();
   g_error_free(error);
-  throw CameraError(message);
+  throw CameraError(message, refused ? CameraError::Kind::refused : CameraError::Kind::fault);
 }
 
 std::string or_empty(const char* s) { return s ? s : ""; }
@@ -106,7 +109,8 @@ struct AravisCamera::Impl {
     GError* e = nullptr;
     if (!is_camera_format(settings.pixel_format)) {
       throw CameraError("camera " + dev() + ": " + std::string(encoding_name(settings.pixel_format)) +
-                        " is not a camera pixel format");
+                            " is not a camera pixel format",
+                        CameraError::Kind::refused);
     }
     const char* format = genicam_pixel_format(settings.pixel_format).data();
     arv_camera_set_pixel_format_from_string(camera, format, &e);
@@ -120,13 +124,16 @@ struct AravisCamera::Impl {
       arv_camera_set_gain(camera, settings.gain_db, &e);
       check(e, dev(), "set Gain " + std::to_string(settings.gain_db));
     } else if (settings.gain_db != 0.0) {
-      throw CameraError("camera " + dev() + ": gain_db " + std::to_string(settings.gain_db) + " asked, camera has no Gain");
+      throw CameraError(
+          "camera " + dev() + ": gain_db " + std::to_string(settings.gain_db) + " asked, camera has no Gain",
+          CameraError::Kind::refused);
     }
     arv_camera_set_acquisition_mode(camera, ARV_ACQUISITION_MODE_CONTINUOUS, &e);
     check(e, dev(), "set AcquisitionMode Continuous");
     if (settings.trigger == TriggerMode::software) {
       if (!arv_camera_is_software_trigger_supported(camera, nullptr)) {
-        throw CameraError("camera " + dev() + ": trigger software asked, camera has no software trigger");
+        throw CameraError("camera " + dev() + ": trigger software asked, camera has no software trigger",
+                          CameraError::Kind::refused);
       }
       arv_camera_set_trigger(camera, "Software", &e);
       check(e, dev(), "set TriggerSource Software");
@@ -145,7 +152,8 @@ struct AravisCamera::Impl {
     }
     if (settings.frame_rate_hz) {
       if (!arv_camera_is_frame_rate_available(camera, nullptr)) {
-        throw CameraError("camera " + dev() + ": frame_rate_hz asked, camera has no AcquisitionFrameRate");
+        throw CameraError("camera " + dev() + ": frame_rate_hz asked, camera has no AcquisitionFrameRate",
+                          CameraError::Kind::refused);
       }
       arv_camera_set_frame_rate(camera, *settings.frame_rate_hz, &e);
       check(e, dev(), "set AcquisitionFrameRate " + std::to_string(*settings.frame_rate_hz));
@@ -175,7 +183,8 @@ struct AravisCamera::Impl {
       arv_camera_set_binning(camera, bx, by, &e);
       check(e, dev(), "set binning " + binning);
     } else if (bx != 1 || by != 1) {
-      throw CameraError("camera " + dev() + ": binning " + binning + " asked, camera has no binning");
+      throw CameraError("camera " + dev() + ": binning " + binning + " asked, camera has no binning",
+                        CameraError::Kind::refused);
     }
     int sensor_w = 0, sensor_h = 0;
     arv_camera_get_sensor_size(camera, &sensor_w, &sensor_h, &e);
@@ -185,8 +194,9 @@ struct AravisCamera::Impl {
                                std::to_string(settings.offset_x) + "," + std::to_string(settings.offset_y) + ")";
     if (settings.offset_x + settings.width > max_w || settings.offset_y + settings.height > max_h) {
       throw CameraError("camera " + dev() + ": region " + region + " does not fit the sensor " +
-                        std::to_string(sensor_w) + "x" + std::to_string(sensor_h) + " (" + std::to_string(max_w) +
-                        "x" + std::to_string(max_h) + " at binning " + binning + ")");
+                            std::to_string(sensor_w) + "x" + std::to_string(sensor_h) + " (" + std::to_string(max_w) +
+                            "x" + std::to_string(max_h) + " at binning " + binning + ")",
+                        CameraError::Kind::refused);
     }
     arv_camera_set_region(camera, settings.offset_x, settings.offset_y, settings.width, settings.height, &e);
     check(e, dev(), "set region " + region);
@@ -194,8 +204,9 @@ struct AravisCamera::Impl {
     arv_camera_get_region(camera, &x, &y, &w, &h, &e);
     check(e, dev(), "read region back");
     if (x != settings.offset_x || y != settings.offset_y || w != settings.width || h != settings.height) {
-      throw CameraError("camera " + dev() + ": asked for region " + region + ", camera set " + std::to_string(w) +
-                        "x" + std::to_string(h) + " at (" + std::to_string(x) + "," + std::to_string(y) + ")");
+      throw CameraError("camera " + dev() + ": asked for region " + region + ", camera set " + std::to_string(w) + "x" +
+                            std::to_string(h) + " at (" + std::to_string(x) + "," + std::to_string(y) + ")",
+                        CameraError::Kind::refused);
     }
   }
 
@@ -215,7 +226,8 @@ struct AravisCamera::Impl {
     check(e, dev(), "read GevSCPSPacketSize back");
     if (settings.packet_size && packet_size != *settings.packet_size) {
       throw CameraError("camera " + dev() + ": asked for packet size " + std::to_string(*settings.packet_size) +
-                        ", camera set " + std::to_string(packet_size));
+                            ", camera set " + std::to_string(packet_size),
+                        CameraError::Kind::refused);
     }
   }
 

@@ -22,9 +22,17 @@
 namespace focusdepth {
 
 // The camera could not be opened or configured, or stopped answering: the message names the device and the feature.
-class CameraError : public InputError {
+// A fault of the device (absent, silent, failing: exit 3), or a setting it refuses (a region beyond its sensor, a
+// feature or value it does not have: the configuration's fault for this camera, exit 2 as bad input).
+class CameraError : public DeviceError {
  public:
-  using InputError::InputError;
+  enum class Kind { fault, refused };
+  explicit CameraError(const std::string& message, Kind kind = Kind::fault) : DeviceError(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+  ExitStatus exit_status() const override { return kind_ == Kind::refused ? kExitBadInput : kExitDeviceFault; }
+
+ private:
+  Kind kind_;
 };
 
 struct GrabbedFrame {

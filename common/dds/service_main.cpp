@@ -46,9 +46,9 @@ int run_service(const std::string& name, int argc, char** argv, const std::vecto
     const DdsSettings dds = DdsSettings::from_yaml(dds_section);
     ServiceContext context{deployment, dds, given, stop_flag()};
     body(context);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {  // bad input 2, a device fault 3 (program/error.hpp)
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 1;

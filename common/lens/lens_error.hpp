@@ -1,9 +1,9 @@
 #pragma once
-// What can go wrong talking to the lens. A device's reply is input like any other: LensError is an InputError,
-// and its kind maps one to one to the LensStatus a service reports.
+// What can go wrong talking to the lens: a DeviceError (exit 3), except a value the lens cannot take, which is the
+// request's fault (exit 2, as bad input). Its kind maps one to one to the LensStatus a service reports.
 #include <string>
 
-#include "config/config_error.hpp"
+#include "program/error.hpp"
 
 namespace focusdepth {
 
@@ -18,10 +18,13 @@ enum class LensErrorKind {
 
 const char* to_string(LensErrorKind kind);
 
-class LensError : public InputError {
+class LensError : public DeviceError {
  public:
-  LensError(LensErrorKind kind, const std::string& message) : InputError(message), kind_(kind) {}
+  LensError(LensErrorKind kind, const std::string& message) : DeviceError(message), kind_(kind) {}
   LensErrorKind kind() const { return kind_; }
+  ExitStatus exit_status() const override {
+    return kind_ == LensErrorKind::out_of_range ? kExitBadInput : kExitDeviceFault;
+  }
 
  private:
   LensErrorKind kind_;

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "program/error.hpp"
 #include "program/version.hpp"
 
 namespace focusdepth {
@@ -16,7 +17,7 @@ std::optional<int> answer_standard_option(const std::string& name, int argc, cha
       return 0;
     }
     if (a == "--help" || a == "-h") {
-      std::cout << usage << (usage.empty() || usage.back() != '\n' ? "\n" : "");
+      std::cout << usage << (usage.empty() || usage.back() != '\n' ? "\n" : "") << exit_status_help();
       return 0;
     }
   }

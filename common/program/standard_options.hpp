@@ -1,6 +1,7 @@
 #pragma once
-// --help (-h) and --version, answered alike by every executable before its own parsing: the usage, or
-// "NAME VERSION", on stdout and exit 0, so that scripts and packagers can ask any binary without side effects.
+// --help (-h) and --version, answered alike by every executable before its own parsing: the usage (ending with the
+// exit statuses, program/error.hpp), or "NAME VERSION", on stdout and exit 0, so that scripts and packagers can ask
+// any binary without side effects.
 #include <optional>
 #include <string>
 

@@ -243,7 +243,7 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
     std::optional<GrabbedFrame> frame;
     try {
       frame = camera_->grab();  // free-running: drained while paused too, so no stale frame is taken on resume
-    } catch (const InputError& e) {
+    } catch (const Error& e) {  // a camera fault or a bad buffer: counted, the run goes on
       if (!camera_->lost()) error(std::string("grab: ") + e.what());  // a lost camera is reported by camera_lost
       continue;
     }

@@ -259,7 +259,7 @@ GrabResult AcquisitionNode::trigger_and_grab(const AcquisitionAction& a) {
     result.frame = true;
     result.frame_id = frame->frame_id;
     result.dropped_before = frame->dropped_before;
-  } catch (const InputError& e) {
+  } catch (const Error& e) {  // the camera's fault (CameraError) or its bytes' (InputError)
     if (!camera_->lost()) error(where + ": " + e.what());  // a lost camera is reported once, by camera_lost
   }
   return result;
@@ -354,7 +354,7 @@ bool AcquisitionNode::try_reopen_camera() {
   if (reopening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
   try {
     camera_ = reopening_.get();
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     reopen_delay_ms_ = std::min(2 * reopen_delay_ms_, config_.camera.reopen_max_period_ms);
     next_reopen_at_ = Clock::now() + std::chrono::milliseconds(reopen_delay_ms_);
     if (reopen_attempts_ == 1) std::cerr << "acquisition: camera not back yet (" << e.what() << ")" << std::endl;

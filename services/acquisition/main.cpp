@@ -43,9 +43,9 @@ int main(int argc, char** argv) {
     std::cerr << "acquisition: running, " << config.plan.planes.size() << " planes a sweep, version " << kVersion
               << std::endl;
     return node.run(g_stop);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {  // bad input 2, a device fault (no camera, the lens) 3
     std::cerr << "acquisition: " << e.what() << "\n";
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "acquisition: " << e.what() << "\n";
     return 1;

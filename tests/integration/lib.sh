@@ -111,10 +111,13 @@ fd_stop() {
 fd_alive() { local pid; pid=$(fd_pid "$1") && kill -0 "$pid" 2>/dev/null; }
 
 # fd_expect_fail NAME REGEX CMD...: CMD exits 2 and its stderr is one line matching REGEX (a tool's bad-input contract).
-fd_expect_fail() {
-  local name=$1 regex=$2 rc=0; shift 2
+fd_expect_fail() { fd_expect_exit 2 "$@"; }
+# fd_expect_fault NAME REGEX CMD...: the same with exit 3, a device fault (a lens or camera absent, silent, failing).
+fd_expect_fault() { fd_expect_exit 3 "$@"; }
+fd_expect_exit() {
+  local want=$1 name=$2 regex=$3 rc=0; shift 3
   "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" || rc=$?
-  [[ $rc -eq 2 ]] || fd_fail "$name: exit $rc, expected 2: $(cat "$FD_TMP/$name.err")"
+  [[ $rc -eq $want ]] || fd_fail "$name: exit $rc, expected $want: $(cat "$FD_TMP/$name.err")"
   [[ $(wc -l <"$FD_TMP/$name.err") -eq 1 ]] || fd_fail "$name: not one message: $(cat "$FD_TMP/$name.err")"
   grep -Eq -- "$regex" "$FD_TMP/$name.err" || fd_fail "$name: message '$(cat "$FD_TMP/$name.err")' !~ $regex"
   fd_log "$name: $(cat "$FD_TMP/$name.err")"

@@ -2,7 +2,7 @@
 # No lens answers (lens_control is not running): acquisition commands the first plane, times out, commands it
 # again, then aborts the sweep and reports it — on stdout, in its summary and exit status (1), and as errors in its
 # ServiceHealth; no frame goes out for an unset lens. Then a lens that fails a command (out of range)
-# aborts the sweep at once with the lens's message. First of all: no camera at all is a start-up error (exit 2).
+# aborts the sweep at once with the lens's message. First of all: no camera at all is a start-up device fault (exit 3).
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 source "$FD_LIB_DIR/acquisition_setup.sh"
@@ -10,7 +10,7 @@ source "$FD_LIB_DIR/acquisition_setup.sh"
 acq_deployment 4
 sed -i 's/^  sweeps: 3$/  sweeps: 2/; s/^  lens_timeout_ms: 400$/  lens_timeout_ms: 150/' "$FD_TMP/deploy.yaml"
 acq_run 30
-[[ $acq_status -eq 2 ]] || fd_fail "acquisition without a camera exited $acq_status, not 2"
+[[ $acq_status -eq 3 ]] || fd_fail "acquisition without a camera exited $acq_status, not 3 (device fault)"
 grep -q '^acquisition: camera 127.0.0.1: ' "$FD_TMP/acquisition.err" || fd_fail "the missing camera is not named"
 
 acq_start_camera

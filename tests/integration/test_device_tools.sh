@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The device tools against simulators, in a loopback-only namespace:
 #   focusdepth lens   against tools/lens_emulator (a pty) on firmware A and B: info, set + read-back, get, a
-#                     stepped sweep with per-plane times; out of range, wrong firmware, a hung device, no device
-#                     → exit 2 with one message naming the device;
+#                     stepped sweep with per-plane times; out of range → exit 2 (bad input), wrong firmware, a
+#                     hung device, no device → exit 3 (device fault), each with one message naming the device;
 #   focusdepth camera against Aravis' fake GigE Vision camera (arv-fake-gv-camera-0.8 -i 127.0.0.1): info, grab of
 #                     software-triggered and free-running frames into frames + sweep.yaml that `focusdepth depth`
 #                     reads; ROI offset + binning 2, open by serial:ARV01, hardware trigger on Line0 (and the
-#                     fake's refusal of Line1 / FallingEdge); too few frames and an absent camera → exit 2 and no
-#                     output folder.
+#                     fake's refusal of Line1 / FallingEdge: exit 2, what was asked of it); too few frames (exit 2)
+#                     and an absent or silent camera (exit 3) → no output folder.
 source "$(dirname "$0")/lib.sh"
 fd_init "$@"
 
@@ -51,15 +51,15 @@ PY
   fd_expect_fail "range_$firmware" "^focusdepth lens: lens serial $dev: focal power 25\.0+ dpt outside the lens's range" \
     "$FD" lens --device "$dev" set 25
   other=$([[ $firmware == A ]] && echo B || echo A)
-  fd_expect_fail "firmware_$firmware" "lens serial $dev: firmware type $firmware, configured $other" \
+  fd_expect_fault "firmware_$firmware" "lens serial $dev: firmware type $firmware, configured $other" \
     "$FD" lens --device "$dev" --firmware "$other" info
   kill -USR1 "$(fd_pid "emu_$firmware")"  # the device hangs
   sleep 0.2
-  fd_expect_fail "hung_$firmware" "lens serial $dev: handshake 'Start' not answered" \
+  fd_expect_fault "hung_$firmware" "lens serial $dev: handshake 'Start' not answered" \
     "$FD" lens --device "$dev" --timeout-ms 30 get
   fd_stop "emu_$firmware" 5 || fd_fail "lens_emulator did not exit 0"
 done
-fd_expect_fail no_device "lens serial /nonexistent/ttyACM9: cannot open: No such file" \
+fd_expect_fault no_device "lens serial /nonexistent/ttyACM9: cannot open: No such file" \
   "$FD" lens --device /nonexistent/ttyACM9 info
 fd_expect_fail bad_steps "sweep STEPS: '1' is not a whole number of planes" "$FD" lens --device auto sweep 9 10 1
 
@@ -124,7 +124,7 @@ fd_expect_fail roi_outside "region 600x480 at \(1500,0\) does not fit the sensor
 # Open by serial: discovery (broadcast; only loopback here) finds the fake's id; an unknown serial lists what was seen.
 "$FD" camera --id serial:ARV01 info >"$FD_TMP/serial_info" 2>&1 || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
 grep -Eq "serial +ARV01" "$FD_TMP/serial_info" || fd_fail "open by serial: $(cat "$FD_TMP/serial_info")"
-fd_expect_fail no_serial "no camera with serial NOPE found; discovery saw .*serial ARV01, 127\.0\.0\.1" \
+fd_expect_fault no_serial "no camera with serial NOPE found; discovery saw .*serial ARV01, 127\.0\.0\.1" \
   "$FD" camera --id serial:NOPE info
 # Hardware trigger: the fake's TriggerSource offers Software and Line0 only, TriggerActivation RisingEdge only.
 "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-activation rising info >"$FD_TMP/hw_info" 2>&1 ||
@@ -132,7 +132,7 @@ fd_expect_fail no_serial "no camera with serial NOPE found; discovery saw .*seri
 grep -Eq "trigger +hardware \(source Line0\) \(activation RisingEdge\)" "$FD_TMP/hw_info" ||
   fd_fail "info: hardware trigger: $(cat "$FD_TMP/hw_info")"
 # No line fires on the fake: TriggerMode On took effect when no frame comes (a free-running camera would send some).
-fd_expect_fail hw_no_edge "frame 1 of 3 did not come within 500 ms" \
+fd_expect_fault hw_no_edge "frame 1 of 3 did not come within 500 ms" \
   "$FD" camera --id 127.0.0.1 --trigger hardware --timeout-ms 500 grab 3 -o "$FD_TMP/hw_none"
 fd_expect_fail hw_line1 "set TriggerSource Line1: .*'Line1' not an entry" \
   "$FD" camera --id 127.0.0.1 --trigger hardware --trigger-source Line1 info
@@ -141,6 +141,6 @@ fd_expect_fail hw_falling "set TriggerActivation FallingEdge" \
 fd_expect_fail source_without_hw "--trigger-source and --trigger-activation need --trigger hardware" \
   "$FD" camera --id 127.0.0.1 --trigger-source Line0 info
 fd_stop arv || true  # Aravis' tool has no SIGTERM handler: 143 is its normal end
-fd_expect_fail no_camera "camera 127\.0\.0\.1: " "$FD" camera --id 127.0.0.1 --timeout-ms 500 grab 3 -o "$FD_TMP/none"
+fd_expect_fault no_camera "camera 127\.0\.0\.1: " "$FD" camera --id 127.0.0.1 --timeout-ms 500 grab 3 -o "$FD_TMP/none"
 [[ ! -e $FD_TMP/none ]] || fd_fail "an absent camera left an output folder"
 fd_log "PASS"

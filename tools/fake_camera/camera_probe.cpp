@@ -148,9 +148,9 @@ int main(int argc, char** argv) {
     for (const auto& [name, value] : c.stream_info) std::cout << " " << name << "=" << value;
     std::cout << std::endl;
     return received == o.frames ? 0 : 1;
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     std::cerr << e.what() << std::endl;
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "camera_probe: " << e.what() << std::endl;
     return 1;

@@ -77,9 +77,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     return serve(o, camera);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     std::cerr << e.what() << std::endl;
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "fake_camera: " << e.what() << std::endl;
     return 1;

@@ -32,7 +32,7 @@ std::vector<const Command*> CommandRegistry::all() const {
 int run_command(const Command& command, const std::vector<std::string>& args) {
   for (const auto& a : args)
     if (a == "--help" || a == "-h") {
-      std::cout << command.usage;
+      std::cout << command.usage << exit_status_help();
       return 0;
     }
   try {
@@ -41,9 +41,9 @@ int run_command(const Command& command, const std::vector<std::string>& args) {
     std::cerr << "focusdepth " << command.name << ": " << e.what() << " (see focusdepth " << command.name
               << " --help)\n";
     return 2;
-  } catch (const InputError& e) {
+  } catch (const Error& e) {  // bad input 2, a device fault 3 (program/error.hpp)
     std::cerr << "focusdepth " << command.name << ": " << e.what() << "\n";
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "focusdepth " << command.name << ": internal error: " << e.what() << "\n";
     return 1;

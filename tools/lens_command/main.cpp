@@ -178,9 +178,9 @@ int main(int argc, char** argv) {
       if (answer->status() != msg::LENS_OK) status = 1;
     }
     return status;
-  } catch (const InputError& e) {  // e.g. a DDS Security file or grant that cannot be used
+  } catch (const Error& e) {  // e.g. a DDS Security file or grant that cannot be used
     std::cerr << "lens_command: " << e.what() << "\n";
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "lens_command: " << e.what() << "\n";
     return 1;

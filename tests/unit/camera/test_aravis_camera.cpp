@@ -106,13 +106,31 @@ TEST_F(AravisCameraFake, UnknownDeviceNamesTheDevice) {
     FAIL() << "opened a camera that does not exist";
   } catch (const CameraError& e) {
     EXPECT_NE(std::string(e.what()).find("camera NoSuchCamera"), std::string::npos) << e.what();
+    EXPECT_EQ(e.exit_status(), kExitDeviceFault);  // the device is missing: not the configuration's fault
   }
 }
 
 TEST_F(AravisCameraFake, UnsupportedRegionIsRejected) {
   CameraSettings s = fake_settings();
   s.width = 16384;  // beyond the fake's 2048-pixel sensor
-  EXPECT_THROW(AravisCamera camera(s), CameraError);
+  try {
+    AravisCamera camera(s);
+    FAIL() << "a region beyond the sensor was taken";
+  } catch (const CameraError& e) {
+    EXPECT_EQ(e.kind(), CameraError::Kind::refused) << e.what();
+    EXPECT_EQ(e.exit_status(), kExitBadInput);  // what the configuration asks of this camera, not a fault
+  }
+}
+
+TEST_F(AravisCameraFake, AFeatureValueTheCameraLacksIsARefusalNotAFault) {
+  CameraSettings s = fake_settings();
+  s.pixel_format = PixelEncoding::mono12;  // the fake offers Mono8, Mono16 and Bayer: GenICam says "not an entry"
+  try {
+    AravisCamera camera(s);
+    FAIL() << "the fake took Mono12";
+  } catch (const CameraError& e) {
+    EXPECT_EQ(e.exit_status(), kExitBadInput) << e.what();
+  }
 }
 
 }  // namespace

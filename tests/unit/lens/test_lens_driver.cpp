@@ -316,5 +316,16 @@ TEST(SerialTransportOnPty, MissingDeviceIsNotConnected) {
   EXPECT_NE(error_of([] { SerialTransport t("/dev/null"); }).find("not a serial port"), std::string::npos);
 }
 
+TEST(LensErrorStatus, AValueTheLensCannotTakeIsBadInputTheRestAreDeviceFaults) {
+  // The request's fault (exit 2) against the device's (exit 3): a lens timeout is not "bad input".
+  EXPECT_EQ(LensError(LensErrorKind::out_of_range, "25 dpt outside").exit_status(), kExitBadInput);
+  for (const LensErrorKind k : {LensErrorKind::timeout, LensErrorKind::bad_reply, LensErrorKind::temperature,
+                                LensErrorKind::not_connected, LensErrorKind::device_error}) {
+    const LensError e(k, "lens");
+    EXPECT_EQ(e.exit_status(), kExitDeviceFault) << to_string(k);
+    EXPECT_NE(dynamic_cast<const DeviceError*>(&e), nullptr);
+  }
+}
+
 }  // namespace
 }  // namespace focusdepth

@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "config/config_error.hpp"
 #include "program/data_dir.hpp"
+#include "program/error.hpp"
 #include "program/standard_options.hpp"
 #include "program/version.hpp"
 
@@ -31,11 +33,26 @@ TEST(StandardOptions, VersionIsNameAndProjectVersionOnStdout) {
   EXPECT_EQ(version_line("depth_fit"), std::string("depth_fit ") + kVersion);
 }
 
-TEST(StandardOptions, HelpPrintsTheUsageWithOneNewline) {
+TEST(StandardOptions, HelpPrintsTheUsageWithOneNewlineThenTheExitStatuses) {
   for (const std::string flag : {"--help", "-h"}) {
     testing::internal::CaptureStdout();
     EXPECT_EQ(answer({flag}, "usage: tool --x N"), 0);
-    EXPECT_EQ(testing::internal::GetCapturedStdout(), "usage: tool --x N\n");
+    EXPECT_EQ(testing::internal::GetCapturedStdout(), "usage: tool --x N\n" + exit_status_help());
+  }
+  EXPECT_NE(exit_status_help().find("3 device fault"), std::string::npos);
+}
+
+TEST(Error, EachKindHasItsExitStatus) {
+  EXPECT_EQ(exit_status_of(InputError("bad file")), kExitBadInput);
+  EXPECT_EQ(exit_status_of(ConfigError("deploy.yaml:3: x")), kExitBadInput);
+  EXPECT_EQ(exit_status_of(DeviceError("lens: no reply")), kExitDeviceFault);
+  EXPECT_EQ(exit_status_of(std::runtime_error("bug")), kExitFailure);
+  EXPECT_EQ(exit_status_of(Error("other")), kExitFailure);
+  // Caught as the base, a throw keeps its own status (a service's one handler serves every kind).
+  try {
+    throw DeviceError("camera: gone");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_status(), kExitDeviceFault);
   }
 }
 
