@@ -47,9 +47,9 @@ int run_service(const std::string& name, int argc, char** argv, const std::vecto
     ServiceNotifier notifier = ServiceNotifier::from_environment(name);
     ServiceContext context{deployment, dds, given, stop_flag(), notifier};
     body(context);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {  // bad input 2, a device fault 3 (program/error.hpp)
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return 2;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 1;
