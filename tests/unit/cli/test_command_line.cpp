@@ -67,22 +67,26 @@ namespace {
 int ok_command(const std::vector<std::string>&) { return 0; }
 int bad_input_command(const std::vector<std::string>&) { throw InputError("scene.yaml:3: layers: wrong"); }
 int failing_command(const std::vector<std::string>&) { throw std::runtime_error("out of memory"); }
+int device_command(const std::vector<std::string>&) { throw DeviceError("lens /dev/ttyACM0: no reply"); }
 }  // namespace
 
 TEST(RunCommand, ExitCodesFollowTheKindOfFailure) {
   const Command ok{"ok", "", "usage: ok\n", ok_command};
   const Command bad{"bad", "", "usage: bad\n", bad_input_command};
   const Command fail{"fail", "", "usage: fail\n", failing_command};
+  const Command device{"device", "", "usage: device\n", device_command};
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(run_command(ok, {}), 0);
   EXPECT_EQ(run_command(bad, {}), 2);
   EXPECT_EQ(run_command(fail, {}), 1);
+  EXPECT_EQ(run_command(device, {}), 3);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("focusdepth bad: scene.yaml:3: layers: wrong"), std::string::npos) << err;
   EXPECT_NE(err.find("focusdepth fail: internal error: out of memory"), std::string::npos) << err;
+  EXPECT_NE(err.find("focusdepth device: lens /dev/ttyACM0: no reply"), std::string::npos) << err;
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_command(bad, {"--help"}), 0);  // help never runs the command
-  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "usage: bad\n");
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "usage: bad\n" + exit_status_help());
 }
 
 TEST(CommandRegistry, RejectsADuplicateName) {
