@@ -1,6 +1,7 @@
 #pragma once
-// What the fuzz targets share: bad input may be refused (InputError, ConfigError) and nothing else may happen —
-// any other exception escapes LLVMFuzzerTestOneInput, aborts, and libFuzzer keeps the input as a crash.
+// What the fuzz targets share: bad input may be refused (InputError, ConfigError; for a device's reply, the
+// DeviceError that names it, e.g. a LensError bad_reply) and nothing else may happen — any other exception escapes
+// LLVMFuzzerTestOneInput, aborts, and libFuzzer keeps the input as a crash.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -21,12 +22,14 @@ inline std::string_view text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
-// Runs `f`; a refusal (InputError, which ConfigError is) is the expected answer to bad input.
+// Runs `f`; a refusal (InputError, which ConfigError is, or a DeviceError: a lens reply is the device's input) is
+// the expected answer to bad input.
 template <class F>
 void refuse_or_accept(F&& f) {
   try {
     f();
   } catch (const InputError&) {
+  } catch (const DeviceError&) {
   }
 }
 
