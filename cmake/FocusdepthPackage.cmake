@@ -55,7 +55,8 @@ if(TARGET focusdepth_idl)
     install(FILES ${headers} DESTINATION ${fd_include_dir}/${module})
   endforeach()
   install(FILES common/dds/topics.hpp DESTINATION ${fd_include_dir}/dds)
-  install(FILES ${PROJECT_BINARY_DIR}/common/program/generated/program/version.hpp DESTINATION ${fd_include_dir}/program)
+  install(FILES ${PROJECT_BINARY_DIR}/common/program/generated/program/version.hpp common/program/error.hpp
+          DESTINATION ${fd_include_dir}/program)  # error.hpp: config_error.hpp's base (InputError)
   install(FILES ${PROJECT_BINARY_DIR}/idl/generated/focusdepth.h ${PROJECT_BINARY_DIR}/idl/generated/focusdepthPubSubTypes.h
           DESTINATION ${fd_include_dir}/idl)
   install(FILES idl/focusdepth.idl DESTINATION ${FOCUSDEPTH_DATADIR}/idl)
