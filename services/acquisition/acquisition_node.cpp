@@ -304,6 +304,12 @@ void AcquisitionNode::publish_camera_counters() {
   health_.set_counter("camera_dropped", s.dropped);
   health_.set_counter("camera_losses", camera_losses_);
   health_.set_counter("camera_reopens", camera_reopens_);
+  // One meaning in both modes: sweeps sent whole, and sweeps (continuous: ramps) given up.
+  if (continuous_) {
+    health_.set_counter("sweeps_completed", continuous_->counters().sweeps);
+    health_.set_counter("sweeps_aborted", continuous_->counters().ramps_aborted);
+    return;
+  }
   const AcquisitionCounters& c = core_.counters();
   health_.set_counter("sweeps_completed", c.sweeps_completed);
   health_.set_counter("sweeps_aborted", c.sweeps_aborted);

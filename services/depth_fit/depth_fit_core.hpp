@@ -41,7 +41,7 @@ struct DepthFitConfig {
   // are converted to the calibrated planes), and the model fits its measured focus response for the sweep's first
   // wavelet level (sweep_focus_level.hpp, as the focus workers' `first_level: auto`).
   std::shared_ptr<const CalibrationFile> calibration;
-  DepthThreshold threshold;                 // Heisenberg rejection
+  DepthThreshold threshold;  // Heisenberg rejection; none here (tests, benches), auto when read from YAML
   bool refine = true;                       // sub-plane peak refinement
   // With a threshold, cells peaking at the first or last plane are rejected too (end_peaks.hpp), as by
   // `focusdepth depth`: their curve is cut off by the sweep.

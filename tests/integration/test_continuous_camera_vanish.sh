@@ -15,7 +15,7 @@ sed -i -e 's/^  sweeps: 3$/  sweeps: 0/' \
 grep -q '^  reopen_max_period_ms: 400' "$FD_TMP/deploy.yaml" || fd_fail "deployment edit failed"
 acq_start_lens
 acq_start_arv_fake arv1
-acq_start_sink sink1 1
+acq_start_sink sink1 1 --health acquisition
 fd_start acquisition timeout 120 "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
 SWEEP='^sweep [0-9]+: ([0-9]+)/\1 frames \(rising ramp'
 fd_wait_line "$FD_TMP/acquisition.out" "$SWEEP" 60 >/dev/null || fd_fail "no sweep completed"
@@ -27,6 +27,9 @@ grep -E '^ramp -?[0-9]+ \(rising\): [0-9]+ frames collected, ABORTED: camera los
 grep -Eq 'camera lost \(camera 127\.0\.0\.1: .*\); sweeps paused|continuous: camera lost \(' "$FD_TMP/acquisition.err" ||
   fd_fail "the loss is not said"
 [[ $SUMMARY == *"camera pauses 1 (losses 1, reopens 1)"* ]] || fd_fail "summary: not one loss and one reopen"
+# ServiceHealth counts continuous sweeps as it counts stepped ones (they stayed 0 once).
+fd_wait_line "$FD_TMP/sink1.out" '^health_counters service=acquisition .* sweeps_completed=[1-9]' 10 >/dev/null ||
+  fd_fail "ServiceHealth: no sweeps_completed > 0 ($(grep '^health_counters service=acquisition' "$FD_TMP/sink1.out" | tail -n 1))"
 # The triangle was not asked for again: the lens ran on while the camera was away.
 origins=$(grep -oE 'origin [0-9.]+ s' "$FD_TMP/acquisition.err" | sort -u | wc -l)
 ((origins == 1)) || fd_fail "the triangle was asked for again for a camera loss ($origins waveform origins)"
