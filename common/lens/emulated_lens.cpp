@@ -56,6 +56,16 @@ double EmulatedLens::applied_power_dpt() const {
   return now_() - set_at_ >= config_.settle ? target_dpt_ : previous_dpt_;
 }
 
+EmulatedLensOptics EmulatedLens::optical_state() const {
+  EmulatedLensOptics o;
+  o.previous_dpt = previous_dpt_;
+  o.target_dpt = target_dpt_;
+  o.set_at = set_at_;
+  o.settle = config_.settle;
+  o.waveform = triangle_.has_value();
+  return o;
+}
+
 bool EmulatedLens::start_triangle() {
   if (!limits_c_ || !swing_upper_dpt_ || !swing_lower_dpt_ || frequency_mhz_ == 0) return false;
   const double lo = *swing_lower_dpt_, hi = *swing_upper_dpt_;

@@ -17,6 +17,7 @@
 #include <span>
 #include <string>
 
+#include "lens/emulated_lens_optics.hpp"
 #include "lens/lens_protocol.hpp"
 #include "lens/triangle_sweep.hpp"
 
@@ -49,6 +50,7 @@ class EmulatedLens {
   void set_temperature_c(double c) { config_.temperature_c = c; }
 
   double applied_power_dpt() const;  // what the lens is at now (the old value until the settle time passed)
+  EmulatedLensOptics optical_state() const;  // the same as state, for the simulated camera (emulated_lens_optics.hpp)
   bool focal_power_mode() const { return focal_power_mode_; }
   // The waveform running now (nullopt outside triangle mode); its origin is in seconds of Clock's epoch.
   const std::optional<TriangleSweep>& triangle() const { return triangle_; }

@@ -58,6 +58,8 @@ export FOCUSDEPTH_DDS_DOMAIN=${FOCUSDEPTH_DDS_DOMAIN:-$((100 + RANDOM % 120))}
 # depth-of-field sweep when it names no sweep plan, so that a sweep takes about a second on an idle machine.
 rm -rf "$OUT"
 mkdir -p "$OUT/config" "$OUT/logs" "$OUT/depth"
+# The simulated camera sees the emulated lens itself (common/lens/emulated_lens_optics.hpp).
+export FOCUSDEPTH_SIM_LENS_STATE=$OUT/emulated_lens_optics
 ln -s "$DATA/dds" "$OUT/dds"
 # The scene, slowed down: at 10 m/s its obstacle goes from 12 m to 0.5 m in 1.15 s, within the first sweep of a
 # shared 2-core machine (~1 s a sweep). At 2 m/s, stopping at 1.5 m, the demo shows it come into range (CLEAR),

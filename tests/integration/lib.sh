@@ -20,6 +20,13 @@ fd_init() {
   FD_SOURCE=$(cd "$2" && pwd)
   FD_TMP=$(mktemp -d "${TMPDIR:-/tmp}/fd_$(basename "$0" .sh).XXXXXX")
   export FOCUSDEPTH_DDS_DOMAIN=${FOCUSDEPTH_DDS_DOMAIN:-$((100 + RANDOM % 120))}
+  # The simulated camera sees the emulated lens itself, not the LensState acquisition triggers on
+  # (common/lens/emulated_lens_optics.hpp); set FD_LENS_OPTICS=dds to follow DDS only.
+  if [[ ${FD_LENS_OPTICS:-shared} == shared ]]; then
+    export FOCUSDEPTH_SIM_LENS_STATE=$FD_TMP/emulated_lens_optics
+  else
+    unset FOCUSDEPTH_SIM_LENS_STATE
+  fi
   FD_PIDS=()
   FD_NAMES=()
   trap fd_cleanup EXIT

@@ -63,6 +63,8 @@ fd_stop acquisition_forever || fd_fail "acquisition did not exit 0 on SIGTERM (s
 grep -q ' sweeps complete, ' "$FD_TMP/acquisition_forever.err" || fd_fail "no summary after SIGTERM"
 
 fd_stop fake_camera || fd_fail "fake_camera did not stop cleanly"
-grep -Eq 'stopping after [0-9]+ frames, [0-9]+ lens states applied, 0 ignored$' "$FD_TMP/fake_camera.err" ||
+# Every frame was rendered where the emulated lens was at its exposure (emulated_lens_optics.hpp), none while it moved.
+grep -Eq "stopping after ([0-9]+) frames, [0-9]+ lens states applied, 0 ignored, \\1 at the emulated lens's power$" \
+  "$FD_TMP/fake_camera.err" ||
   fd_fail "fake_camera: $(tail -n 1 "$FD_TMP/fake_camera.err")"
 fd_log "PASS"

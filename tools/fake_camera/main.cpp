@@ -1,6 +1,7 @@
 // fake_camera: a GigE Vision camera on 127.0.0.1 whose frames are the simulator's rendering of a scene at the lens's
 // current focal power. Exit 0 on SIGINT/SIGTERM, 2 on bad input.
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -53,6 +54,8 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
     std::cerr << ", " << link->lens_states_applied() << " lens states applied, " << link->lens_states_ignored()
               << " ignored";
   }
+  if (camera.frames_from_lens_optics() > 0)
+    std::cerr << ", " << camera.frames_from_lens_optics() << " at the emulated lens's power";
   if (camera.frames_while_moving() > 0) std::cerr << ", " << camera.frames_while_moving() << " with the lens moving";
   if (host.fill_errors() > 0) std::cerr << ", " << host.fill_errors() << " frames not rendered";
   if (o.malformed_every > 0) std::cerr << ", " << host.malformed_sent() << " sent malformed";
@@ -68,6 +71,9 @@ int main(int argc, char** argv) {
     const FakeCameraOptions o = FakeCameraOptions::parse(std::vector<std::string>(argv + 1, argv + argc));
     SceneCamera camera(make_renderer(o), o.clock, o.fixed_seed);
     camera.set_lens_lag(o.lens_lag_s);
+    // Following the lens (DDS), the emulated lens's own state on this host comes first (emulated_lens_optics.hpp).
+    if (const char* path = std::getenv(kEmulatedLensOpticsEnv); o.dds && path && *path)
+      camera.set_lens_optics_source(path);
     if (o.focal_power_dpt) camera.set_focal_power(*o.focal_power_dpt);
     if (o.focus_m) camera.set_focal_power(camera.renderer().optics().focal_power_dpt(*o.focus_m));
     if (!o.render_only.empty()) {

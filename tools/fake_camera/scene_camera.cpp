@@ -54,6 +54,10 @@ double SceneCamera::scene_time_s(std::chrono::steady_clock::time_point now) {
   return std::chrono::duration<double>(now - *origin_).count();
 }
 
+void SceneCamera::set_lens_optics_source(const std::string& path) {
+  lens_optics_ = std::make_unique<EmulatedLensOpticsReader>(path);
+}
+
 void SceneCamera::set_waveform(std::optional<TriangleSweep> waveform) {
   {
     std::lock_guard lock(lens_mutex_);
@@ -78,6 +82,10 @@ cv::Mat SceneCamera::next_frame(std::chrono::steady_clock::time_point now, doubl
     std::unique_lock lock(lens_mutex_);
     if (waveform_) {
       power = waveform_->frame_power(exposure_start_s, exposure_s, lens_lag_s_);
+    } else if (const std::optional<EmulatedLensOptics> optics = lens_optics_ ? lens_optics_->read() : std::nullopt;
+               optics && !optics->waveform) {
+      power = optics->power_at(now);  // where the lens is at the exposure, whatever DDS has delivered
+      ++frames_from_lens_optics_;
     } else {
       if (!lens_settled_.wait_for(lock, lens_wait_, [this] { return !moving_; })) ++frames_while_moving_;
       power = power_dpt_;

@@ -15,12 +15,15 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include <opencv2/core.hpp>
 
+#include "lens/emulated_lens_optics.hpp"
 #include "lens/triangle_sweep.hpp"
 #include "sim/sweep_renderer.hpp"
 
@@ -49,6 +52,10 @@ class SceneCamera {
   // The triangle the lens runs now (origin in system-clock seconds), or nullopt: back to following lens_state.
   void set_waveform(std::optional<TriangleSweep> waveform);
   void set_lens_lag(double lag_s) { lens_lag_s_ = lag_s; }
+  // Stepped drive: read the emulated lens's power at each exposure from this channel (lens/emulated_lens_optics.hpp)
+  // instead of LensState, whenever the channel has a state and the lens is not running its triangle.
+  void set_lens_optics_source(const std::string& path);
+  std::uint64_t frames_from_lens_optics() const { return frames_from_lens_optics_.load(); }
   std::uint64_t frames_while_moving() const { return frames_while_moving_.load(); }
   // The focal plane of a focal power. At or below β (focus at or past infinity) the plane is kFarPlane_m: the
   // renderer needs a finite plane, and beyond that distance nothing in a scene changes.
@@ -85,6 +92,8 @@ class SceneCamera {
   double lens_lag_s_ = 0.0;  // the command whose LensState is awaited
   std::chrono::milliseconds lens_wait_{100};
   std::atomic<std::uint64_t> frames_{0};
+  std::unique_ptr<EmulatedLensOpticsReader> lens_optics_;  // used by the frame thread only
+  std::atomic<std::uint64_t> frames_from_lens_optics_{0};
   std::atomic<std::uint64_t> frames_while_moving_{0};  // exposed after the wait, with the lens still moving
   std::optional<std::chrono::steady_clock::time_point> origin_;
 };

@@ -161,6 +161,17 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
 
   focusdepth::EmulatedLens lens(config);
+  // The simulated camera on this host reads the lens's power here (emulated_lens_optics.hpp), when asked to.
+  std::optional<focusdepth::EmulatedLensOpticsWriter> optics_out;
+  if (const char* path = std::getenv(focusdepth::kEmulatedLensOpticsEnv); path && *path) {
+    try {
+      optics_out.emplace(path);
+      optics_out->publish(lens.optical_state());
+    } catch (const std::exception& e) {
+      std::cerr << "lens_emulator: " << e.what() << "\n";
+      return 1;
+    }
+  }
   std::cerr << "lens_emulator: firmware " << focusdepth::to_letter(config.firmware) << ", " << config.min_dpt
             << ".." << config.max_dpt << " dpt, serving on " << pty.name << std::endl;
   std::uint8_t buf[512];
@@ -191,6 +202,7 @@ int main(int argc, char** argv) {
     const ssize_t n = read(pty.master, buf, sizeof buf);
     if (n <= 0) continue;
     const focusdepth::LensBytes reply = lens.receive(std::span(buf, static_cast<std::size_t>(n)));
+    if (optics_out) optics_out->publish(lens.optical_state());  // before the reply: the host acts on the reply
     std::size_t done = 0;
     while (done < reply.size()) {
       const ssize_t w = write(pty.master, reply.data() + done, reply.size() - done);
