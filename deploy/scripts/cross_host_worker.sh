@@ -2,7 +2,8 @@
 # cross_host_worker.sh BUILD_DIR [SWEEPS]: one focus worker on "another ECU" — a second network namespace joined to
 # this one by a veth pair — processing frames that cross the link over UDP (deploy/dds/cross_host.xml, discovery
 # through fast-discovery-server). Host side: the discovery server, depth_fit and the frame source (`focusdepth
-# replay` of a rendered sweep). Prints how many frames the far worker processed. Everything happens in namespaces
+# replay` of a rendered sweep). Prints how many frames the far worker processed, and the replay's figures as a
+# RESULT line (frames/s, lost, latency; see tests/bench/pipeline/run_throughput.sh). Everything happens in namespaces
 # this script makes: the outer one has only loopback and the veth; addresses are from 198.18.0.0/15 (RFC 2544,
 # benchmarking), which exist only inside them. Needs root (ip netns).
 # DDS Security: on by default. Fast DDS 2.9.1's discovery server cannot serve secured participants (README "DDS
@@ -87,7 +88,11 @@ echo "cross-host: worker 0 in namespace $NS ($ECU_IP), depth_fit and replay here
      "discovery $DISCOVERY, security ${FOCUSDEPTH_DDS_SECURITY:-on}"
 status=0
 "$BUILD/tools/focusdepth/focusdepth" replay "$TMP/sweep/sweep.yaml" --workers 1 --sweeps "$SWEEPS" \
-  --discovery-timeout 30 --wait 10 | sed 's/^/cross-host: /' || status=$?
+  --discovery-timeout 30 --wait 10 >"$TMP/replay.out" || status=$?
+grep -v '^replay: result ' "$TMP/replay.out" | sed 's/^/cross-host: /'
+# The same figures as the pipeline benchmark's RESULT lines (tests/bench/pipeline/result_line.sh reads them).
+sed -nE "s/^replay: result workers=[0-9]+ rate=[^ ]+ (.*)/RESULT method=auto workers=1 rate=full \1 host=cross_host discovery=$DISCOVERY security=${FOCUSDEPTH_DDS_SECURITY:-on}/p" \
+  "$TMP/replay.out"
 kill -TERM "$WORKER"
 wait "$WORKER" || true
 processed=$(sed -nE 's/^focus_measure 0: ([0-9]+) frames received, ([0-9]+) processed.*/\2/p' "$TMP/worker.err")

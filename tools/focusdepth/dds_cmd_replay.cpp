@@ -266,6 +266,13 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
+// --rate as the result line gives it: "751", "12.5".
+std::string format_rate(double rate) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", rate);
+  return text;
+}
+
 int run(const std::vector<std::string>& args) {
   if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
@@ -476,6 +483,17 @@ int run(const std::vector<std::string>& args) {
               "DepthMap median %.1f ms\n",
               percentile(last_to_map, 0.5), percentile(last_to_map, 0.95), percentile(last_to_map, 1.0),
               percentile(first_to_map, 0.5));
+  // The same, one key=value line for scripts (tests/bench/pipeline/run_throughput.sh prefixes "RESULT method=…"):
+  // frames/s first frame -> last map; lost frames; sweeps without a complete map (incomplete or missing).
+  std::printf(
+      "replay: result workers=%d rate=%s fps=%.1f lost=%llu incomplete=%zu latency_median_ms=%.2f "
+      "latency_p95_ms=%.2f\n",
+      workers,
+      rate > 0        ? format_rate(rate).c_str()
+      : original_rate ? "original"
+                      : "full",
+      end_to_end_s > 0 ? static_cast<double>(sent) / end_to_end_s : 0.0, static_cast<unsigned long long>(frames_lost),
+      incomplete + missing, percentile(last_to_map, 0.5), percentile(last_to_map, 0.95));
   std::fflush(stdout);
   if (cl.flag("--require-complete") && (complete != outcomes.size() || out_of_workers)) return 1;
   return 0;

@@ -7,7 +7,14 @@
 # per DDS Security mode (SECURITY, default "off on": on = the governance of focusdepth-pki, every topic
 # encrypted; "signed" = FocalFrame and FocusMeasure only signed, focusdepth-pki init --sign-frames). Start-up is
 # the time from launching the services to their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
-# METHODS and WORKERS (default "1 2") pick the depth_fit methods and worker counts.
+# METHODS (default "heisenberg model") and WORKERS (default "1 2") pick the depth_fit methods and worker counts;
+# every run is at full speed, and the runs with PACED_WORKERS (default "2") workers once more paced at PACED_RATE
+# frames/s (default 751, the thesis camera's; PACED_RATE="" for none). STAGES=0 skips the per-stage benchmarks.
+# Each run ends with one line for scripts (parse_result_line in result_line.sh reads it):
+#   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y profile=P security=S
+# rate=full or the paced rate; fps: frames sent per second from the first frame to the last DepthMap; lost: frames
+# the maps did not use; incomplete: sweeps without a complete map (incomplete or missing); latency: last frame of a
+# sweep -> its DepthMap.
 set -euo pipefail
 if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
   exec "$(dirname "$0")/../../integration/in_loopback_netns.sh" bash "$0" "$@"
@@ -33,9 +40,11 @@ echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 # depth_fit's method: the deployment's (auto: the model fit for 30 frames) and the streaming Heisenberg argmax, each
 # with 1 and 2 workers (METHODS="auto" to run one). The deployment is copied with its DDS profile path made absolute.
 PKI_TOOL=$SOURCE/deploy/security/focusdepth-pki
-"$PKI_TOOL" services "$TMP/pki" --workers 2 2>/dev/null
-"$PKI_TOOL" init "$TMP/pki_signed" --sign-frames 2>/dev/null
-"$PKI_TOOL" services "$TMP/pki_signed" --workers 2 2>/dev/null
+if [[ " ${SECURITY:-off on} " == *" on "* ]]; then "$PKI_TOOL" services "$TMP/pki" --workers 2 2>/dev/null; fi
+if [[ " ${SECURITY:-off on} " == *" signed "* ]]; then
+  "$PKI_TOOL" init "$TMP/pki_signed" --sign-frames 2>/dev/null
+  "$PKI_TOOL" services "$TMP/pki_signed" --workers 2 2>/dev/null
+fi
 now() { date +%s.%N; }
 wait_ready() {  # wait_ready FILE...: until each has a "ready" line (30 s at most)
   local f end=$((SECONDS + 30))
@@ -52,11 +61,16 @@ case $security in
   signed) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki_signed ;;
   *) echo "SECURITY: off, on or signed, not '$security'" >&2; exit 2 ;;
 esac
-for method in ${METHODS:-auto heisenberg}; do
+for method in ${METHODS:-heisenberg model}; do
 sed -E -e "s|^(  profile_file:) \.\./dds/local.xml|\1 $SOURCE/deploy/dds/$profile.xml|" \
   -e "/^depth_fit:/,/^[a-z]/s/^(  method:) *[a-z]+/\1 $method/" "$SOURCE/deploy/config/local.yaml" >"$TMP/deploy.yaml"
 CONFIG=$TMP/deploy.yaml
 for workers in ${WORKERS:-1 2}; do
+rates=full
+[[ " ${PACED_WORKERS-2} " == *" $workers "* && -n ${PACED_RATE-751} ]] && rates="full ${PACED_RATE-751}"
+for rate in $rates; do
+  rate_args=()
+  [[ $rate == full ]] || rate_args=(--rate "$rate")
   PIDS=()
   started=$(now)
   logs=()
@@ -69,11 +83,13 @@ for workers in ${WORKERS:-1 2}; do
   PIDS+=("$!")
   wait_ready "${logs[@]}" "$TMP/df.err"
   ready=$(now)
-  echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s)"
+  echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s), rate $rate"
   "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 --discovery-timeout 30 \
-    >"$TMP/replay.out" 2>"$TMP/replay.err" || { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
+    "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" || { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
-  sed 's/^replay: /  /' "$TMP/replay.out" | grep -v '^sweep ' || true
+  grep -v -e '^sweep ' -e '^replay: result ' "$TMP/replay.out" | sed 's/^replay: /  /' || true
+  sed -nE "s/^replay: result workers=[0-9]+ rate=[^ ]+ (.*)/RESULT method=$method workers=$workers rate=$rate \1 profile=$profile security=$security/p" \
+    "$TMP/replay.out"
   sent_s=$(sed -nE 's/.* sent in ([0-9.]+) s .*/\1/p' "$TMP/replay.out")
   awk -v s="$started" -v r="$ready" -v d="$done_at" -v t="${sent_s:-0}" 'BEGIN {
     printf "  start-up (launch -> ready) %.0f ms; replay wall %.2f s, of which sending %.2f s\n", (r - s) * 1e3, d - r, t }'
@@ -85,7 +101,9 @@ done
 done
 done
 done
+done
 unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR FOCUSDEPTH_DDS_PROFILE
+[[ ${STAGES:-1} == 0 ]] && exit 0
 echo "--- where the time goes (each stage alone, one core)"
 if [[ -x $BUILD/tests/bench/bench_focus ]]; then
   "$BUILD/tests/bench/bench_focus" --benchmark_filter='BM_Vwc_L1L2$' 2>/dev/null | grep -E '^BM_' | sed 's/^/  /' || true
