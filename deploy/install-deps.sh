@@ -14,6 +14,7 @@ packages=(
   clang libclang-rt-14-dev
   python3-numpy python3-opencv python3-pywt python3-yaml
   iproute2 util-linux procps
+  linux-perf  # tests/bench/pipeline: run_throughput.sh PERF_DIR=..., perf_groups.py
   cyclonedds-dev cyclonedds-tools
   nodejs  # with its npm: tests/interop/mcap (the MCAP project's reader, npm ci by test_record_mcap.sh)
 )

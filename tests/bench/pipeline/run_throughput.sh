@@ -14,7 +14,10 @@
 #   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y profile=P security=S
 # rate=full or the paced rate; fps: frames sent per second from the first frame to the last DepthMap; lost: frames
 # the maps did not use; incomplete: sweeps without a complete map (incomplete or missing); latency: last frame of a
-# sweep -> its DepthMap.
+# sweep -> its DepthMap. Each run also prints the CPU time per frame of replay, the workers and depth_fit.
+# PERF_DIR=DIR records each run with perf (linux-perf; PERF_FREQ Hz, default 999; PERF_CALL_GRAPH, default
+# dwarf,16384) into DIR/<method>_w<workers>_<rate>.{services,replay}.data; perf_groups.py sums them up by process and
+# function group (docs/performance.md).
 set -euo pipefail
 if [[ "${FOCUSDEPTH_IN_NETNS:-}" != 1 ]]; then
   exec "$(dirname "$0")/../../integration/in_loopback_netns.sh" bash "$0" "$@"
@@ -46,6 +49,12 @@ if [[ " ${SECURITY:-off on} " == *" signed "* ]]; then
   "$PKI_TOOL" services "$TMP/pki_signed" --workers 2 2>/dev/null
 fi
 now() { date +%s.%N; }
+# CPU clock ticks (user + system) of each process given, in order; of this shell's waited-for children.
+service_cpu_ticks() {
+  local p
+  for p in "$@"; do awk '{ sub(/.*\) /, ""); printf "%d ", $12 + $13 }' "/proc/$p/stat"; done
+}
+children_cpu_ticks() { awk '{ sub(/.*\) /, ""); print $14 + $15 }' /proc/$$/stat; }
 wait_ready() {  # wait_ready FILE...: until each has a "ready" line (30 s at most)
   local f end=$((SECONDS + 30))
   for f in "$@"; do
@@ -84,9 +93,34 @@ for rate in $rates; do
   wait_ready "${logs[@]}" "$TMP/df.err"
   ready=$(now)
   echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s), rate $rate"
-  "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 --discovery-timeout 30 \
-    "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" || { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
+  run_name=${method}_w${workers}_$rate
+  perf_cmd=()
+  if [[ -n ${PERF_DIR:-} ]]; then
+    mkdir -p "$PERF_DIR"
+    perf record -F "${PERF_FREQ:-999}" --call-graph "${PERF_CALL_GRAPH:-dwarf,16384}" -o "$PERF_DIR/$run_name.services.data" -p "$(IFS=,; echo "${PIDS[*]}")" \
+      >/dev/null 2>"$PERF_DIR/$run_name.services.log" &
+    perf_pid=$!
+    perf_cmd=(perf record -F "${PERF_FREQ:-999}" --call-graph "${PERF_CALL_GRAPH:-dwarf,16384}" -o "$PERF_DIR/$run_name.replay.data" --)
+  fi
+  cpu_before=$(service_cpu_ticks "${PIDS[@]}")
+  children_before=$(children_cpu_ticks)
+  "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 \
+    --discovery-timeout 30 "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" ||
+    { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
+  cpu_after=$(service_cpu_ticks "${PIDS[@]}")
+  children_after=$(children_cpu_ticks)
+  if [[ -n ${PERF_DIR:-} ]]; then kill -INT "$perf_pid"; wait "$perf_pid" || true; fi
+  # CPU time per frame sent, each process over the whole replay (discovery included): load-independent, unlike
+  # frames/s. The replay's own is its share of this shell's children's CPU time.
+  frames_sent=$(sed -nE 's/.* ([0-9]+) of [0-9]+ frames sent .*/\1/p' "$TMP/replay.out")
+  awk -v b="$cpu_before" -v a="$cpu_after" -v rb="$children_before" -v ra="$children_after" -v n="${frames_sent:-0}" \
+    -v w="$workers" -v hz="$(getconf CLK_TCK)" 'BEGIN {
+    if (n == 0) exit
+    split(b, x, " "); split(a, y, " ")
+    fm = 0; for (k = 1; k <= w; ++k) fm += y[k] - x[k]
+    printf "  CPU per frame: replay %.2f ms, focus_measure %.2f ms (%d workers), depth_fit %.2f ms\n",
+      (ra - rb) * 1e3 / hz / n, fm * 1e3 / hz / n, w, (y[w + 1] - x[w + 1]) * 1e3 / hz / n }'
   grep -v -e '^sweep ' -e '^replay: result ' "$TMP/replay.out" | sed 's/^replay: /  /' || true
   sed -nE "s/^replay: result workers=[0-9]+ rate=[^ ]+ (.*)/RESULT method=$method workers=$workers rate=$rate \1 profile=$profile security=$security/p" \
     "$TMP/replay.out"
