@@ -17,6 +17,10 @@ constexpr std::size_t kFinishedMemory = 64;
 constexpr double kMiB = 1024.0 * 1024.0;
 
 std::string sweep_name(std::uint32_t id) { return "sweep " + std::to_string(id); }
+// Made only for a message: "sweep 12 plane 30" is past the short-string buffer, an allocation for every plane.
+std::string plane_name(const PlaneMeasure& m) {
+  return sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
+}
 
 std::string mib(std::size_t bytes) {
   char text[32];
@@ -180,12 +184,12 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   return out;
 }
 
-void DepthFitCore::check_budget(const Sweep& s, std::size_t bytes, const std::string& where) {
+void DepthFitCore::check_budget(const Sweep& s, std::size_t bytes, const PlaneMeasure& m) {
   if (bytes <= s.held_bytes) return;  // holding no more than before passes whatever the budgets
   const std::size_t total = held_total_ - s.held_bytes + bytes;
   if (bytes > config_.max_sweep_bytes || total > config_.max_held_bytes) {
     ++counters_.measures_over_budget;
-    reject(where + ": refused, the sweep would hold " + mib(bytes) + " of focus maps (depth_fit.max_sweep_mb " +
+    reject(plane_name(m) + ": refused, the sweep would hold " + mib(bytes) + " of focus maps (depth_fit.max_sweep_mb " +
            mib(config_.max_sweep_bytes) + "), all sweeps " + mib(total) + " (depth_fit.max_held_mb " +
            mib(config_.max_held_bytes) + ")");
   }
@@ -207,11 +211,10 @@ void DepthFitCore::calibrate(DepthMethod method, std::optional<OpticsParams>& op
 }
 
 void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
-  const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
   if (m.plane_index < 1 || m.plane_index > s.plan->plane_count) {
-    reject(where + ": outside the plan's 1.." + std::to_string(s.plan->plane_count));
+    reject(plane_name(m) + ": outside the plan's 1.." + std::to_string(s.plan->plane_count));
   }
-  if (s.received[static_cast<std::size_t>(m.plane_index - 1)]) reject(where + ": received twice");
+  if (s.received[static_cast<std::size_t>(m.plane_index - 1)]) reject(plane_name(m) + ": received twice");
   if (!s.acc) {
     s.fm_size = m.fm.size();
     try {
@@ -222,10 +225,10 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
       s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, distances, optics, model,
                                                config_.refine, config_.reject_end_peaks, m.stride);
     } catch (const InputError& e) {
-      reject(where + ": " + e.what());
+      reject(plane_name(m) + ": " + e.what());
     }
   } else if (m.fm.size() != s.fm_size) {
-    reject(where + ": focus measure " + std::to_string(m.fm.cols) + "x" + std::to_string(m.fm.rows) +
+    reject(plane_name(m) + ": focus measure " + std::to_string(m.fm.cols) + "x" + std::to_string(m.fm.rows) +
            " differs from the sweep's " + std::to_string(s.fm_size.width) + "x" + std::to_string(s.fm_size.height));
   }
   // What the estimator holds with this map: a model fit every map, the in-order folds those past a missing plane.
@@ -236,11 +239,11 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   }
   const int held_maps = s.method == DepthMethod::model ? s.frames + 1 : s.frames + 1 - folded;
   const std::size_t held = static_cast<std::size_t>(held_maps) * map_bytes(m.fm);
-  check_budget(s, held, where);
+  check_budget(s, held, m);
   try {
     s.acc->add(m.plane_index, m.fm);
   } catch (const InputError& e) {
-    reject(where + ": " + e.what());
+    reject(plane_name(m) + ": " + e.what());
   }
   s.received[static_cast<std::size_t>(m.plane_index - 1)] = true;
   ++s.frames;
@@ -253,14 +256,13 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
 }
 
 std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::time_point now) {
-  const std::string where = sweep_name(m.sweep_id) + " plane " + std::to_string(m.plane_index);
-  if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(where + ": focus measure must be a non-empty CV_32F map");
+  if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(plane_name(m) + ": focus measure must be a non-empty CV_32F map");
   std::vector<SweepResult> out;
   if (refused(m.sweep_id)) {
     ++counters_.measures_dropped;  // its SweepInfo was reported; one error per sweep, not per plane
     return out;
   }
-  if (recently_finished(m.sweep_id)) reject(where + ": arrived after the sweep was finished");
+  if (recently_finished(m.sweep_id)) reject(plane_name(m) + ": arrived after the sweep was finished");
   auto it = sweeps_.find(m.sweep_id);
   if (it == sweeps_.end()) {
     evict_if_full(out);
@@ -271,9 +273,9 @@ std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::
   Sweep& s = it->second;
   if (!s.plan) {
     if (static_cast<int>(pending_total_) >= config_.max_pending_measures) {
-      reject(where + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
+      reject(plane_name(m) + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
     }
-    check_budget(s, s.held_bytes + map_bytes(m.fm), where);
+    check_budget(s, s.held_bytes + map_bytes(m.fm), m);
     PlaneMeasure held = m;
     held.fm = m.fm.clone();  // the caller's map may be a view into a sample it reuses
     s.pending.push_back(std::move(held));

@@ -163,8 +163,9 @@ class DepthFitCore {
   // config_.calibration for one sweep's estimator: its optics and planes, and the model's measured response.
   void calibrate(DepthMethod method, std::optional<OpticsParams>& optics, std::vector<double>& distances,
                  FocusCurveFitOptions& model) const;
-  // Throws (counted) when holding `bytes` for sweep `s` instead of what it holds now would pass a budget.
-  void check_budget(const Sweep& s, std::size_t bytes, const std::string& where);
+  // Throws (counted, naming m's sweep and plane) when holding `bytes` for sweep `s` instead of what it holds now
+  // would pass a budget.
+  void check_budget(const Sweep& s, std::size_t bytes, const PlaneMeasure& m);
   SweepResult finish_sweep(std::uint32_t id, const std::string& reason);
   void evict_if_full(std::vector<SweepResult>& out);
   bool recently_finished(std::uint32_t id) const;

@@ -1,0 +1,9 @@
+# test_hot_path_allocations: the per-frame hot paths (frame decode -> VWC focus measure; depth_fit's per-plane fold)
+# allocate nothing once warm. Its own executable: it replaces malloc and operator new to count allocations, which
+# would count every other test's too.
+include(GoogleTest)
+add_executable(test_hot_path_allocations counting_allocator.cpp test_hot_path_allocations.cpp)
+target_compile_options(test_hot_path_allocations PRIVATE ${FOCUSDEPTH_WARNINGS})
+target_link_libraries(test_hot_path_allocations PRIVATE focusdepth_camera focusdepth_focus_measure focusdepth_depth_fit
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_hot_path_allocations DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
