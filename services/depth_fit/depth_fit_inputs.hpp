@@ -15,5 +15,8 @@ SweepPlanInfo sweep_plan_from_sample(const msg::SweepInfo& info);
 // Throws InputError naming the sweep and plane when width × height is not the number of values (or there are none).
 // The map is a copy: the reader reuses the sample's buffer once its callback returns.
 PlaneMeasure plane_measure_from_sample(const msg::FocusMeasure& m);
+// The same into `out`, whose map buffer is reused when it has the sample's size (no allocation, whose page faults
+// cost more than the copy): a node recycles the maps its core is done with.
+void plane_measure_from_sample(const msg::FocusMeasure& m, PlaneMeasure& out);
 
 }  // namespace focusdepth

@@ -18,6 +18,7 @@ namespace {
 constexpr const char* kService = "depth_fit";
 constexpr std::size_t kMaxPngBacklog = 4;  // a slow disk drops pictures, never holds depth back
 constexpr std::size_t kInboxCapacity = 512;  // samples waiting to be folded; beyond, the listener waits (and DDS)
+constexpr std::size_t kSpareMaps = 16;       // map buffers kept for reuse: a few workers' worth in flight
 
 DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
 
@@ -68,10 +69,29 @@ void DepthFitNode::on_sweep_info(const msg::SweepInfo& info) {
   post(sweep_plan_from_sample(info));
 }
 
+cv::Mat DepthFitNode::spare_map() {
+  std::lock_guard lock(inbox_mutex_);
+  if (spare_maps_.empty()) return {};
+  cv::Mat map = std::move(spare_maps_.back());
+  spare_maps_.pop_back();
+  return map;
+}
+
+void DepthFitNode::recycle(cv::Mat&& map) {
+  // Only a buffer nothing else refers to: the core and its estimators copy what they keep, but a shared one would
+  // be overwritten under its holder.
+  if (map.empty() || !map.u || map.u->refcount != 1) return;
+  std::lock_guard lock(inbox_mutex_);
+  if (spare_maps_.size() < kSpareMaps) spare_maps_.push_back(std::move(map));
+}
+
 void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
   health_.count_received();
   try {
-    post(plane_measure_from_sample(m));
+    PlaneMeasure pm;
+    pm.fm = spare_map();
+    plane_measure_from_sample(m, pm);
+    post(std::move(pm));
   } catch (const InputError& e) {
     health_.error(e.what());
     std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", e.what());
@@ -90,6 +110,7 @@ void DepthFitNode::fold() {
     }
     inbox_cv_.notify_all();
     handle(item);
+    if (auto* measure = std::get_if<PlaneMeasure>(&item)) recycle(std::move(measure->fm));
   }
 }
 
@@ -111,15 +132,22 @@ void DepthFitNode::handle(const InboxItem& item) {
 
 void DepthFitNode::update_counters() {
   // The methods' share of the maps and the refusals, in every heartbeat (ServiceHealth.counters).
+  // Once per measure: the names are made once (two are past the short-string buffer).
+  static const std::string kMapsBy[] = {"maps_" + depth_method_name(DepthMethod::heisenberg),
+                                        "maps_" + depth_method_name(DepthMethod::model),
+                                        "maps_" + depth_method_name(DepthMethod::gauss)};
+  static const std::string kSweepsRefused = "sweeps_refused", kMeasuresDropped = "measures_dropped",
+                           kFinishErrors = "finish_errors", kOverBudget = "measures_over_budget",
+                           kHeldBytes = "held_bytes";
   const DepthFitCounters& c = core_.counters();
   for (DepthMethod m : {DepthMethod::heisenberg, DepthMethod::model, DepthMethod::gauss}) {
-    health_.set_counter("maps_" + depth_method_name(m), c.sweeps_by_method[static_cast<int>(m)]);
+    health_.set_counter(kMapsBy[static_cast<int>(m)], c.sweeps_by_method[static_cast<int>(m)]);
   }
-  health_.set_counter("sweeps_refused", c.sweeps_refused);
-  health_.set_counter("measures_dropped", c.measures_dropped);
-  health_.set_counter("finish_errors", c.finish_errors);
-  health_.set_counter("measures_over_budget", c.measures_over_budget);
-  health_.set_counter("held_bytes", core_.held_bytes());
+  health_.set_counter(kSweepsRefused, c.sweeps_refused);
+  health_.set_counter(kMeasuresDropped, c.measures_dropped);
+  health_.set_counter(kFinishErrors, c.finish_errors);
+  health_.set_counter(kOverBudget, c.measures_over_budget);
+  health_.set_counter(kHeldBytes, core_.held_bytes());
 }
 
 void DepthFitNode::publish(std::vector<SweepResult> results) {

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 #include <variant>
+#include <vector>
 
 #include <focusdepth.h>
 
@@ -39,6 +40,8 @@ class DepthFitNode {
   void post(InboxItem item);
   void fold();                                     // the inbox's consumer thread
   void handle(const InboxItem& item);
+  cv::Mat spare_map();                             // a map buffer the core is done with, or an empty Mat
+  void recycle(cv::Mat&& map);                     // after handle(): keep the buffer for a later measure
   void publish(std::vector<SweepResult> results);  // called with mutex_ held
   void update_counters();                          // called with mutex_ held
   void write_pngs();
@@ -56,6 +59,7 @@ class DepthFitNode {
   std::mutex inbox_mutex_;  // guards inbox_ and stopping_
   std::condition_variable inbox_cv_;
   std::deque<InboxItem> inbox_;
+  std::vector<cv::Mat> spare_maps_;  // buffers of folded measures, reused (a fresh 300 KB map costs page faults)
   bool stopping_ = false;
   std::thread fold_thread_;
 

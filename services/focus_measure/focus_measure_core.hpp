@@ -54,6 +54,8 @@ class FocusWorkerCore {
   // zero size, unknown encoding…). Counted as received and as an error.
   void count_error(const std::string& message);
 
+  // The size of the map process() makes of a frame of this size (a caller may hand it a buffer of that size).
+  cv::Size output_size(cv::Size frame) const { return measure_->output_size(frame); }
   const FocusWorkerCounters& counters() const { return counters_; }
   const FocusMeasureParams& params() const { return params_; }
   int stride() const { return params_.stride; }

@@ -50,12 +50,22 @@ FocusMeasureNode::~FocusMeasureNode() {
 }
 
 void FocusMeasureNode::on_frame(const msg::FocalFrame& frame) {
+  msg::FocalFrame copy;
   {
     std::unique_lock lock(mutex_);
     // A full queue holds the listener, and through reliable flow control the writer: frames wait, they are not lost.
+    // (One listener at a time delivers, ReaderBase::deliver: the room seen here is still there below.)
     queue_cv_.wait(lock, [&] { return stopping_ || static_cast<int>(queue_.size()) < config_.queue_capacity; });
     if (stopping_) return;
-    queue_.push_back(frame);
+    if (!spare_frames_.empty()) {
+      copy = std::move(spare_frames_.back());
+      spare_frames_.pop_back();
+    }
+  }
+  copy = frame;  // into a spare frame's buffer (no allocation once warm), while the operator goes on
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(copy));
   }
   health_.count_received();
   queue_cv_.notify_all();
@@ -76,6 +86,8 @@ void FocusMeasureNode::work() {
     process(frame);
     busy_ = false;
     publish_status();
+    std::lock_guard lock(mutex_);
+    if (static_cast<int>(spare_frames_.size()) < config_.queue_capacity) spare_frames_.push_back(std::move(frame));
   }
 }
 
@@ -83,11 +95,21 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
   const std::string label = "sweep " + std::to_string(frame.sweep_id()) + " plane " +
                             std::to_string(frame.plane_index());
   std::optional<std::string> error;
+  cv::Mat fm;
   {
-    std::lock_guard lock(mutex_);  // the operator runs on this thread only; the lock covers the counters
+    std::lock_guard lock(core_mutex_);  // the operator runs on this thread only; the lock covers the counters
     try {
       const cv::Mat image = decode_focal_frame(frame);  // a view into `frame`, which outlives it
-      error = core_.process(image, label, fm_);
+      // The map is made in the sample's own buffer: no copy between the measure and the message.
+      const cv::Size size = core_.output_size(image.size());
+      out_.values().resize(static_cast<std::size_t>(size.area()));
+      fm = cv::Mat(size, CV_32F, out_.values().data());
+      error = core_.process(image, label, fm);
+      if (!error && fm.data != reinterpret_cast<const uchar*>(out_.values().data())) {
+        // A measure that made its map elsewhere (another size or type than asked): copied in, as before.
+        out_.values().resize(fm.total());
+        fm.copyTo(cv::Mat(fm.size(), CV_32F, out_.values().data()));
+      }
     } catch (const InputError& e) {
       error = std::string(e.what());
       core_.count_error(*error);
@@ -104,16 +126,9 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
   out_.worker_id(worker_id_);
   out_.frame_stamp_ns(frame.stamp_ns());
   out_.focus_distance_m(frame.focus_distance_m());
-  out_.width(static_cast<std::uint32_t>(fm_.cols));
-  out_.height(static_cast<std::uint32_t>(fm_.rows));
+  out_.width(static_cast<std::uint32_t>(fm.cols));
+  out_.height(static_cast<std::uint32_t>(fm.rows));
   out_.stride(static_cast<std::uint32_t>(core_.stride()));
-  std::vector<float>& values = out_.values();
-  values.resize(fm_.total());
-  if (fm_.isContinuous()) {
-    std::copy(fm_.ptr<float>(), fm_.ptr<float>() + fm_.total(), values.begin());
-  } else {
-    for (int r = 0; r < fm_.rows; ++r) std::copy(fm_.ptr<float>(r), fm_.ptr<float>(r) + fm_.cols, &values[r * fm_.cols]);
-  }
   if (measure_writer_->publish(out_)) {
     health_.count_published();
     // Backpressure: FocusMeasure's writer keeps its last history_depth samples only, so a depth_fit that falls that
@@ -136,10 +151,13 @@ void FocusMeasureNode::publish_status() {
   msg::WorkerStatus s;
   s.worker_id(worker_id_);
   s.stamp_ns(stamp_now_ns());
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(mutex_);  // also keeps the worker's and spin()'s publishing apart
   s.backlog(static_cast<std::uint32_t>(queue_.size() + (busy_ ? 1 : 0)));
-  s.processed(core_.counters().processed);
-  s.errors(core_.counters().errors);
+  {
+    std::lock_guard core_lock(core_mutex_);  // always taken after mutex_
+    s.processed(core_.counters().processed);
+    s.errors(core_.counters().errors);
+  }
   status_writer_->publish(s);
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include <focusdepth.h>
 
@@ -42,16 +43,19 @@ class FocusMeasureNode {
   std::unique_ptr<Writer<msg::WorkerStatus>> status_writer_;
   HealthReporter health_;
 
-  std::mutex mutex_;            // guards queue_, core_, stopping_
+  std::mutex mutex_;  // guards queue_, spare_frames_, stopping_
   std::condition_variable queue_cv_;
   std::deque<msg::FocalFrame> queue_;
+  std::vector<msg::FocalFrame> spare_frames_;  // frames done with, whose pixel buffers the next copies reuse
   bool stopping_ = false;
+  // Guards core_ (the operator runs on the worker thread; publish_status reads the counters). Apart from mutex_ so
+  // that the listener queues the next frame while the operator runs.
+  std::mutex core_mutex_;
   FocusWorkerCore core_;
   std::atomic<bool> busy_{false};  // a frame is being computed (counts in the backlog)
 
-  msg::FocusMeasure out_;       // reused: the map is large
-  int unacknowledged_ = 0;      // measures published since the last wait for acknowledgments (operator thread)
-  cv::Mat fm_;
+  msg::FocusMeasure out_;   // reused: the map is large; the operator writes into its values
+  int unacknowledged_ = 0;  // measures published since the last wait for acknowledgments (operator thread)
   std::thread worker_;
   std::unique_ptr<Reader<msg::FocalFrame>> frame_reader_;  // last: no callback before the rest exists
 };
