@@ -2,9 +2,10 @@
 # the build tree from project(VERSION)), the --help/--version answer every executable gives, its stop on SIGINT/SIGTERM
 # (stop_signal.hpp), where its data files are (data_dir.hpp: share/focusdepth of its install prefix, else deploy/
 # of the source tree), and what it tells systemd (service_notifier.hpp: readiness, stop; watchdog_kicker.hpp: the
-# watchdog kicks of a work loop).
+# watchdog kicks of a work loop), and the progress line of a long command on a terminal (progress.hpp).
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/program/version.hpp @ONLY)
-fd_library(program SOURCES data_dir.cpp service_notifier.cpp standard_options.cpp stop_signal.cpp watchdog_kicker.cpp)
+fd_library(program SOURCES data_dir.cpp progress.cpp service_notifier.cpp standard_options.cpp stop_signal.cpp
+                    watchdog_kicker.cpp)
 target_include_directories(focusdepth_program PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 # The build tree's fallback only: an installed program finds its files beside itself.
 target_compile_definitions(focusdepth_program PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
