@@ -54,6 +54,11 @@ DepthMap DepthEstimator::finish(const DepthThreshold& given) const {
   return map;
 }
 
+const FocusCurveFitMap* DepthEstimator::model_fits() const {
+  const auto* m = std::get_if<ModelFitAccumulator>(&impl_);
+  return m ? &m->last_fits() : nullptr;
+}
+
 cv::Mat DepthEstimator::all_in_focus() const {
   return std::visit([](const auto& a) { return a.all_in_focus(); }, impl_);
 }

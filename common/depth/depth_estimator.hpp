@@ -38,6 +38,8 @@ class DepthEstimator {
   // The planes received so far (model needs at least 5, gauss 3, else InputError).
   DepthMap finish(const DepthThreshold& threshold) const;
   cv::Mat all_in_focus() const;
+  // The model method's per-cell fits of the last finish() (ModelFitAccumulator::last_fits); nullptr for the others.
+  const FocusCurveFitMap* model_fits() const;
   DepthMethod method() const { return method_; }
   const FocusBreathingCorrection& breathing() const { return breathing_; }
 

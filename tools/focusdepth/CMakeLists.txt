@@ -4,7 +4,8 @@
 fd_library(cli
   SOURCES command.cpp command_line.cpp sweep_depth.cpp frame_read_ahead.cpp depth_outputs.cpp depth_cli_options.cpp
           sweep_plan_options.cpp eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp
-  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
+          eval_csv.cpp eval_plot.cpp plot_canvas.cpp probe_plot.cpp
+  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim focusdepth_program ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # --calibration (depth_cli_options): the calibrate output's reader.
 target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)

@@ -20,6 +20,7 @@
 #include "io/atomic_output.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "program/data_dir.hpp"
+#include "program/progress.hpp"
 #include "sweep_plan_options.hpp"
 
 namespace focusdepth {
@@ -42,7 +43,8 @@ const char* const kUsage =
     "uses for sweeps of each --response-levels first wavelet level (the few-frame settings of `depth`: level 1 for\n"
     "dense sweeps, 3 for sparse ones): a monotone table over the blur sigma (px) with its uncertainty (jackknife\n"
     "over the target distances), written as `focus_response:` beside `optics:`. `depth --calibration FILE` uses "
-    "both.\n\n"
+    "both.\n"
+    "Progress on stderr on a terminal only (FOCUSDEPTH_PROGRESS=1 forces it on, 0 off).\n\n"
     "options:\n"
     "  -o FILE                        output YAML (written atomically)\n"
     "  --recorded D=SWEEP.yaml,...    recorded target sweeps, each with its target distance D in metres\n"
@@ -177,6 +179,23 @@ void write_calibration(const std::string& out_path, const OpticsParams& optics,
   write_file_atomically(out_path, calibration_yaml(optics, responses));
 }
 
+// render_target_sweeps one distance at a time, for the progress line: it seeds distance j's frame k with
+// seed + 1000·j + k, so distance j alone from seed + 1000·j renders the same frames.
+std::vector<std::vector<TargetSweep>> render_target_sweeps_shown(const Scene& scene, std::size_t board,
+                                                                 const std::vector<double>& distances,
+                                                                 const std::vector<double>& powers,
+                                                                 const OpticsParams& truth,
+                                                                 const std::vector<FocusMeasureParams>& focus,
+                                                                 std::uint64_t seed, ProgressDisplay& progress) {
+  std::vector<std::vector<TargetSweep>> out(focus.size());
+  for (std::size_t j = 0; j < distances.size(); ++j) {
+    auto one = render_target_sweeps(scene, board, {distances[j]}, powers, truth, focus, seed + 1000 * j);
+    for (std::size_t m = 0; m < focus.size(); ++m) out[m].push_back(std::move(one[m].front()));
+    progress.advance();
+  }
+  return out;
+}
+
 // --recorded: calibration from sweeps on disk.
 int run_recorded(const CommandLine& cl, const std::string& out_path, const OpticsParams& initial,
                  const OpticsCalibrationOptions& options, const std::vector<FocusMeasureParams>& response_focus) {
@@ -190,16 +209,23 @@ int run_recorded(const CommandLine& cl, const std::string& out_path, const Optic
   std::vector<TargetSweep> sweeps;
   std::vector<std::vector<TargetSweep>> response_sweeps(response_focus.size());
   std::vector<double> distances;
-  for (const auto& [distance, path] : parse_recorded(*cl.value("--recorded"))) {
+  const auto recorded = parse_recorded(*cl.value("--recorded"));
+  ProgressDisplay progress("calibrate: sweeps loaded, optics fitted, responses",
+                           recorded.size() + 1 + response_focus.size());
+  for (const auto& [distance, path] : recorded) {
     const SweepManifest manifest = SweepManifest::load(path);
     const OpticsParams used = manifest.optics.value_or(recording_optics.value_or(initial));
     sweeps.push_back(load_target_sweep(manifest, distance, used, FocusMeasureParams{}, roi));
     for (std::size_t m = 0; m < response_focus.size(); ++m)
       response_sweeps[m].push_back(load_target_sweep(manifest, distance, used, response_focus[m], roi));
     distances.push_back(distance);
+    progress.advance();
   }
   const OpticsCalibration c = calibrate_optics(sweeps, initial, options);
+  progress.advance();
   const std::vector<FocusResponse> responses = measure_responses(response_sweeps, response_focus, c.optics);
+  progress.advance(response_focus.size());
+  progress.finish();
   write_calibration(out_path, c.optics, responses);
   print_calibration(c, distances, sweeps.front().lens_power_dpt.size(), options, initial, std::nullopt);
   for (const FocusResponse& r : responses) print_response(r);
@@ -256,10 +282,15 @@ int run(const std::vector<std::string>& args) {
   // Rendered once, scored by the optics fit's measure and each response's.
   std::vector<FocusMeasureParams> focus{FocusMeasureParams{}};
   focus.insert(focus.end(), response_focus.begin(), response_focus.end());
-  auto sweeps = render_target_sweeps(scene, board, distances, powers, truth, focus, seed);
+  ProgressDisplay progress("calibrate: sweeps rendered, optics fitted, responses",
+                           distances.size() + 1 + response_focus.size());
+  auto sweeps = render_target_sweeps_shown(scene, board, distances, powers, truth, focus, seed, progress);
   const OpticsCalibration c = calibrate_optics(sweeps.front(), initial, options);
+  progress.advance();
   sweeps.erase(sweeps.begin());
   const std::vector<FocusResponse> responses = measure_responses(sweeps, response_focus, c.optics);
+  progress.advance(response_focus.size());
+  progress.finish();
   write_calibration(out_path, c.optics, responses);
   print_calibration(c, distances, powers.size(), options, initial, truth);
   for (const FocusResponse& r : responses) print_response(r);

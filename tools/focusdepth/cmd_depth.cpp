@@ -1,5 +1,6 @@
 // focusdepth depth SWEEP.yaml -o DIR: depth from a recorded or rendered sweep, frame by frame.
 #include <iostream>
+#include <optional>
 
 #include "command.hpp"
 #include "command_line.hpp"
@@ -8,6 +9,7 @@
 #include "frame_read_ahead.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
+#include "probe_plot.hpp"
 
 namespace focusdepth {
 namespace {
@@ -15,11 +17,16 @@ namespace {
 const char* const kUsage =
     "usage: focusdepth depth SWEEP.yaml -o DIR [options]\n"
     "Estimates depth from the focal sweep SWEEP.yaml, loading one frame at a time (focus measure, then the\n"
-    "chosen --method: Heisenberg accumulator, per-pixel model fit, or log-parabola). Writes DIR/depth.tiff (float32, metres, NaN = unknown, +inf = beyond the sweep; frame-index units when the\n"
-    "sweep has no focus distances), confidence.tiff, sigma2.tiff (normalised sigma^2, flat curve = 1), depth.png (colour with a scale bar), all_in_focus.png and\n"
+    "chosen --method: Heisenberg accumulator, per-pixel model fit, or log-parabola). Writes DIR/depth.tiff (float32, "
+    "metres, NaN = unknown, +inf = beyond the sweep; frame-index units when the\n"
+    "sweep has no focus distances), confidence.tiff, sigma2.tiff (normalised sigma^2, flat curve = 1), depth.png "
+    "(colour with a scale bar), all_in_focus.png and\n"
     "depth.yaml. DIR appears whole or not at all.\n\n"
     "options:\n"
-    "  -o DIR                         output folder (required)\n";
+    "  -o DIR                         output folder (required)\n"
+    "  --probe X,Y                    also DIR/probe_X_Y.png: pixel (X,Y)'s focus curve over the planes (x in\n"
+    "                                 diopters; plane index without distances), the method's fit, the chosen\n"
+    "                                 depth, and the rule that rejected it if rejected (also printed)\n";
 
 // Frames decoded ahead of the measure: one keeps the decoder busy while a frame is measured, a second absorbs the
 // variation of decode time between frames.
@@ -28,6 +35,7 @@ constexpr int kDecodeAheadFrames = 2;
 int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
   specs.push_back({"-o", true});
+  specs.push_back({"--probe", true});
   const CommandLine cl(args, specs);
   cl.expect_positional(1, "SWEEP.yaml");
   const std::string out_dir = cl.required("-o");
@@ -46,6 +54,11 @@ int run(const std::vector<std::string>& args) {
   if (options.calibration && !distances.empty())  // the recorded powers focus where the calibrated optics say
     distances = calibrated_distances(distances, sweep.optics.value_or(OpticsParams{}), options.calibration->optics);
   apply_few_frame_focus_defaults(given_focus_options(cl), distances, options);
+  std::optional<FocusCurveProbe> probe;
+  if (const auto pixel = cl.value("--probe")) {
+    probe.emplace(parse_probe_pixel(*pixel), options.focus.stride);
+    options.observe_focus_map = probe->observer();
+  }
   AtomicOutputDir out(out_dir);
   FrameSizeCheck sizes;
   FrameSource source;
@@ -62,13 +75,23 @@ int run(const std::vector<std::string>& args) {
   FrameReadAhead ahead(source, planes, kDecodeAheadFrames);
   const SweepDepth result = estimate_sweep_depth(planes, ahead.source(), distances, options);
   stage_depth_outputs(out, result, options, sweep.path);
+  std::optional<ProbeReport> probed;
+  if (probe) {
+    probed = probe->report(result, distances, options);
+    out.write_image("probe_" + std::to_string(probed->pixel.x) + "_" + std::to_string(probed->pixel.y) + ".png",
+                    draw_probe_plot(*probed));
+  }
   out.commit();
 
   std::cout << "focusdepth depth: " << sweep.frames.size() << " frames " << size_text(result.frame_size) << " from "
             << sweep.path << "; " << describe(options) << "\n";
   print_depth_summary(std::cout, result);
   std::cout << "wrote " << out.dir() << "/{depth.tiff, confidence.tiff, sigma2.tiff, depth.png, "
-            << (result.all_in_focus.empty() ? "" : "all_in_focus.png, ") << "depth.yaml}\n";
+            << (result.all_in_focus.empty() ? "" : "all_in_focus.png, ") << "depth.yaml"
+            << (probed ? ", probe_" + std::to_string(probed->pixel.x) + "_" + std::to_string(probed->pixel.y) + ".png"
+                       : "")
+            << "}\n";
+  if (probed) std::cout << probe_summary(*probed) << "\n";
   return 0;
 }
 

@@ -5,16 +5,21 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "command.hpp"
 #include "command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "depth_outputs.hpp"
+#include "eval_csv.hpp"
 #include "eval_experiments.hpp"
+#include "eval_plot.hpp"
 #include "eval_report.hpp"
+#include "io/atomic_output.hpp"
 #include "parallel_indices.hpp"
 #include "program/data_dir.hpp"
+#include "program/progress.hpp"
 #include "sim/scene.hpp"
 #include "sweep_plan_options.hpp"
 #include "thesis_results.hpp"
@@ -59,7 +64,12 @@ const char* const kUsage =
     "                                 table, common/sim/defocus_psf.hpp)\n"
     "  --optics FILE                  render and estimate with these optics (a YAML file holding the optics\n"
     "                                 block's keys) instead of the scenes' own; the sweeps' planes follow them\n"
-    "  --breathing on|off             focus breathing in the rendered frames (default: the scenes', off)\n";
+    "  --breathing on|off             focus breathing in the rendered frames (default: the scenes', off)\n"
+    "  --out DIR                      also write the tables as CSV (checkerboard.csv, three_objects.csv,\n"
+    "                                 hci14.csv: ours and the published figures in columns) and accuracy.png\n"
+    "                                 (error and coverage against distance beside the thesis's); DIR appears\n"
+    "                                 whole or not at all (default: nothing written)\n"
+    "Progress (done/total, rate, ETA) goes to stderr on a terminal only; FOCUSDEPTH_PROGRESS=1 forces it on, 0 off.\n";
 
 // HCI14 is not shipped: it is looked for beside the source tree (or the working directory) only.
 std::string find_repository_dir(const std::string& relative) {
@@ -104,6 +114,18 @@ SweepDepthOptions options_for_plan(SweepDepthOptions o, const GivenFocusOptions&
   return o;
 }
 
+// What --out DIR gets: the tables as CSV and the accuracy plot's data, filled in as the parts run.
+struct EvalOutputs {
+  std::vector<CsvTable> tables;
+  AccuracyPlotData plot;
+};
+
+void write_eval_outputs(AtomicOutputDir& out, const EvalOutputs& outputs, bool thesis) {
+  for (const CsvTable& t : outputs.tables) out.write_text(t.name + ".csv", t.text());
+  if (thesis) out.write_image("accuracy.png", draw_accuracy_plot(outputs.plot));
+  for (const std::string& path : out.commit()) std::printf("wrote %s\n", path.c_str());
+}
+
 Scene load_scene(const std::string& scenes, const char* file, const SimulatorOverrides& simulator) {
   Scene scene = Scene::load((fs::path(scenes) / file).string());
   simulator.apply(scene);
@@ -112,7 +134,7 @@ Scene load_scene(const std::string& scenes, const char* file, const SimulatorOve
 
 void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_options, const GivenFocusOptions& given,
                       const std::vector<double>& distances, unsigned threads, std::uint64_t seed,
-                      const SimulatorOverrides& simulator) {
+                      const SimulatorOverrides& simulator, EvalOutputs& outputs) {
   const Scene scene = load_scene(scenes, "checkerboard.yaml", simulator);
   std::printf("simulator: %s\n", describe_simulator(scene).c_str());
   const std::size_t board = scene.layer_index("board");
@@ -122,17 +144,23 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressDisplay progress("eval: checkerboard distances", distances.size());
   parallel_indices(distances.size(), threads, [&](std::size_t i) {
     results[i] = run_target_at_distance(scene, board, distances[i], plan, options, seed);
+    progress.advance();
   });
-  print_checkerboard_table(stdout, results, {describe(options), plan.size(), seconds_since(t0)},
-                           few ? ThesisBoardTable::model_b2 : ThesisBoardTable::heisenberg_b1,
+  progress.finish();
+  const ThesisBoardTable table = few ? ThesisBoardTable::model_b2 : ThesisBoardTable::heisenberg_b1;
+  print_checkerboard_table(stdout, results, {describe(options), plan.size(), seconds_since(t0)}, table,
                            few ? "depth-of-field-stepped sweep" : "5 cm sweep");
+  outputs.tables.push_back(checkerboard_csv(results, table));
+  outputs.plot.board = results;
+  outputs.plot.board_table = table;
 }
 
 void run_three_objects(const std::string& scenes, const SweepDepthOptions& given_options,
                        const GivenFocusOptions& given, const SweepDepthOptions& dense_options, std::uint64_t seed,
-                       const SimulatorOverrides& simulator) {
+                       const SimulatorOverrides& simulator, EvalOutputs& outputs) {
   const Scene scene = load_scene(scenes, "three_objects.yaml", simulator);
   std::vector<double> distances;
   for (const auto& row : thesis_table_3_1()) distances.push_back(row.distance_m);
@@ -141,40 +169,59 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
     const SweepDepthOptions options = options_for_plan(given_options, given, scene, few_plan);
     SimulatedRun dense_run, few_run;
     double dense_s = 0, few_s = 0;
+    ProgressDisplay progress("eval: three-object sweeps", 2);
     std::thread dense_job([&] {
       const auto t = std::chrono::steady_clock::now();
       dense_run = run_simulated_sweep(scene, dense_plan, dense_options, seed);
       dense_s = seconds_since(t);
+      progress.advance();
     });
     const auto t = std::chrono::steady_clock::now();
     few_run = run_simulated_sweep(scene, few_plan, options, seed);
     few_s = seconds_since(t);
+    progress.advance();
     dense_job.join();
-    print_model_three_objects_table(stdout, object_stats(dense_run, distances),
-                                    {describe(dense_options), dense_plan.size(), dense_s},
-                                    object_stats(few_run, distances), {describe(options), few_plan.size(), few_s});
+    progress.finish();
+    const RunInfo dense_info{describe(dense_options), dense_plan.size(), dense_s};
+    const RunInfo few_info{describe(options), few_plan.size(), few_s};
+    const auto dense_stats = object_stats(dense_run, distances), few_stats = object_stats(few_run, distances);
+    print_model_three_objects_table(stdout, dense_stats, dense_info, few_stats, few_info);
+    outputs.tables.push_back(three_objects_csv(dense_stats, dense_info, few_stats, few_info));
+    outputs.plot.objects = few_stats;
+    outputs.plot.objects_few_frame = true;
     return;
   }
   const FocalSweepPlan plan = thesis_sweep(scene);
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   const auto t0 = std::chrono::steady_clock::now();
+  ProgressDisplay progress("eval: three-object sweep", 1);
   const SimulatedRun run = run_simulated_sweep(scene, plan, options, seed);
-  print_three_objects_table(stdout, object_stats(run, distances), run.result.grid.coverage,
-                            {describe(options), plan.size(), seconds_since(t0)});
+  progress.advance();
+  progress.finish();
+  const RunInfo info{describe(options), plan.size(), seconds_since(t0)};
+  const auto stats = object_stats(run, distances);
+  print_three_objects_table(stdout, stats, run.result.grid.coverage, info);
+  outputs.tables.push_back(three_objects_csv(stats, info));
+  outputs.plot.objects = stats;
 }
 
 void run_hci14(const std::string& root, const SweepDepthOptions& options, const DepthThreshold& rejection,
-               unsigned threads) {
+               unsigned threads, EvalOutputs& outputs) {
   const std::vector<std::string> dirs = hci14_scene_dirs(root);
   if (dirs.empty()) throw InputError(root + ": no HCI14 scene folders (with a sweep.yaml) in it");
   std::vector<Hci14Result> results(dirs.size());
   const auto t0 = std::chrono::steady_clock::now();
-  parallel_indices(dirs.size(), threads,
-                   [&](std::size_t i) { results[i] = run_hci14_scene(dirs[i], options, rejection); });
+  ProgressDisplay progress("eval: HCI14 scenes", dirs.size());
+  parallel_indices(dirs.size(), threads, [&](std::size_t i) {
+    results[i] = run_hci14_scene(dirs[i], options, rejection);
+    progress.advance();
+  });
+  progress.finish();
   SweepDepthOptions shown = options;  // as run: full coverage, then this rejection without the end-peak rule
   shown.threshold = rejection;
   shown.reject_end_peaks = false;
   print_hci14_table(stdout, root, results, {describe(shown), 0, seconds_since(t0)});
+  outputs.tables.push_back(hci14_csv(results));
 }
 
 SimulatorOverrides simulator_overrides(const CommandLine& cl) {
@@ -192,7 +239,7 @@ int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
   for (const char* f : {"--thesis", "--quick"}) specs.push_back({f, false});
   for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold", "--seed", "--psf", "--optics",
-                        "--breathing", "--board-distances"})
+                        "--breathing", "--board-distances", "--out"})
     specs.push_back({v, true});
   const CommandLine cl(args, specs);
   cl.expect_positional(0, "");
@@ -222,6 +269,9 @@ int run(const std::vector<std::string>& args) {
 
   // The sweeps run in parallel; each one single-threaded inside so that the threads do not oversubscribe.
   cv::setNumThreads(1);
+  EvalOutputs outputs;
+  std::optional<AtomicOutputDir> out;  // made now: a bad --out is reported before the sweeps, not after
+  if (const auto dir = cl.value("--out")) out.emplace(*dir);
   if (hci14 && !fs::is_directory(hci14_dir)) {
     if (!thesis) throw InputError(hci14_dir + ": HCI14 folder not found");
     std::printf("note: HCI14 folder %s not found; the HCI14 part is skipped (give it with --hci14 DIR)\n",
@@ -230,13 +280,14 @@ int run(const std::vector<std::string>& args) {
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
     const auto seed = static_cast<std::uint64_t>(cl.int_value("--seed", static_cast<int>(kEvalSeed), 0, 1 << 30));
-    run_checkerboard(scenes, options, given, checkerboard_distances(cl), threads, seed, simulator);
+    run_checkerboard(scenes, options, given, checkerboard_distances(cl), threads, seed, simulator, outputs);
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
-    run_three_objects(scenes, options, given, dense, seed, simulator);
+    run_three_objects(scenes, options, given, dense, seed, simulator, outputs);
   }
   apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
-  if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);
+  if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads, outputs);
+  if (out) write_eval_outputs(*out, outputs, thesis);
   std::fflush(stdout);
   return 0;
 }

@@ -9,6 +9,7 @@
 #include "io/atomic_output.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/focal_sweep_plan.hpp"
+#include "program/progress.hpp"
 #include "sim/scene.hpp"
 #include "sim/sweep_renderer.hpp"
 #include "sweep_plan_options.hpp"
@@ -21,7 +22,8 @@ const char* const kUsage =
     "Renders a focal sweep of SCENE.yaml through the two-lens optics (the scene's optics block, else the defaults):\n"
     "DIR/frame_001.png ... (8-bit grey), DIR/sweep.yaml (focus distances and the optics block) and DIR/gt_depth.tiff\n"
     "(float32 metres, NaN = no surface; with the scene's breathing in the first frame's geometry, as `focusdepth\n"
-    "depth` outputs it). DIR appears whole or not at all.\n\n"
+    "depth` outputs it). DIR appears whole or not at all. Progress on stderr on a terminal only\n"
+    "(FOCUSDEPTH_PROGRESS=1 forces it on, 0 off).\n\n"
     "options:\n"
     "  -o DIR                                    output folder (required)\n";
 
@@ -51,13 +53,16 @@ int run(const std::vector<std::string>& args) {
   }
   // Frames render and encode in parallel: render() is const and stateless, each file is its own.
   for (const auto& f : manifest.frames) out.staged_path(f.file);  // register every name before the threads start
+  ProgressDisplay progress("render: frames", plan.size());
   cv::parallel_for_(cv::Range(0, static_cast<int>(plan.size())), [&](const cv::Range& r) {
     for (int i = r.start; i < r.end; ++i) {
       const auto& p = plan.planes[static_cast<std::size_t>(i)];
       const cv::Mat frame = renderer.render(p.distance_m, frame_seed(seed, p.index), time_s);
       out.write_image(manifest.frames[static_cast<std::size_t>(i)].file, frame);
+      progress.advance();
     }
   });
+  progress.finish();
   manifest.save(out.staged_path("sweep.yaml"));
   // In the first frame's geometry, as `focusdepth depth` outputs a breathing sweep (the same without breathing).
   out.write_image("gt_depth.tiff", renderer.ground_truth_depth(

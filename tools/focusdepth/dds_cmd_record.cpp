@@ -32,6 +32,7 @@
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "program/progress.hpp"
 #include "program/stop_signal.hpp"
 
 namespace fs = std::filesystem;
@@ -61,6 +62,7 @@ const char* const kUsage =
     "  --max-sweep-mb M    frames held for one sweep, at most (default 320: 256 planes of the largest FocalFrame);\n"
     "                      all sweeps being collected hold at most twice that. A frame beyond, or of a plane\n"
     "                      outside 1..256 or its SweepInfo's plane_count, is refused (counted in the summary)\n"
+    "Progress (sweeps recorded) on stderr on a terminal only (FOCUSDEPTH_PROGRESS=1 forces it on, 0 off).\n"
     "exit: 0 done (also on Ctrl-C/SIGTERM), 1 fewer than --sweeps N by --timeout, 2 bad option, config or DIR\n"
     "\nfocusdepth record --mcap FILE [--config FILE] [--seconds S] [--sweeps N]: every topic instead, into one MCAP\n"
     "file (new; written whole at the end) for Foxglove; --sweeps counts whole sweeps (dds_cmd_record_mcap.cpp)\n";
@@ -364,7 +366,10 @@ int run(const std::vector<std::string>& args) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   int recorded = 0, skipped = 0, unseen = 0;
   std::uint64_t frames_written = 0;
+  ProgressDisplay progress("record: sweeps", static_cast<std::size_t>(target));  // 0: until stopped
   const auto handle = [&](std::vector<FinishedSweep> finished) {
+    if (!finished.empty()) progress.clear();  // the sweep lines below go to the same terminal
+    const int recorded_before = recorded;
     for (FinishedSweep& f : finished) {
       const std::size_t planes = f.sweep.info ? f.sweep.info->plane_count() : 0;
       if (!f.complete) {
@@ -405,6 +410,7 @@ int run(const std::vector<std::string>& args) {
                   span_s, prepared->manifest.optics ? ", optics" : "", out.c_str());
       std::fflush(stdout);
     }
+    progress.advance(static_cast<std::size_t>(recorded - recorded_before));  // redrawn below the sweep lines
   };
 
   const char* ended = "stopped (signal)";
@@ -424,6 +430,7 @@ int run(const std::vector<std::string>& args) {
   info_reader.reset();
   // Sweeps complete by now are kept (unless N were recorded already); the rest is discarded.
   handle(collector.take_finished(sweep_timeout, true));
+  progress.finish();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   std::printf("record: %d sweeps recorded (%llu frames) in %.1f s, %d skipped incomplete, %d announced without frames; "
               "%llu duplicate and %llu late frames ignored, %llu refused (outside the sweep or over --max-sweep-mb); "

@@ -83,6 +83,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
         breathing = FocusBreathingCorrection(options.optics, distances_m, loaded.size(), 1, loaded.size());
       const cv::Mat& frame = breathing.frame(plane, loaded);
       measure->compute(frame, fm);
+      if (options.observe_focus_map) options.observe_focus_map(plane, fm);
       focus_ms += ms_since(t0);
       t0 = Clock::now();
       if (!acc) {
@@ -102,6 +103,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);
   if (options.all_in_focus) out.all_in_focus = acc->all_in_focus();
+  if (const FocusCurveFitMap* fits = acc->model_fits()) out.model_fits = *fits;
   if (breathing.active()) out.breathing_center_px = breathing.optical_center_px();
   out.timings.load_per_frame = load_ms / num_planes;
   out.timings.focus_per_frame = focus_ms / num_planes;

@@ -38,6 +38,9 @@ struct SweepDepthOptions {
   // --calibration FILE (calibration_file.hpp): its optics are `optics`, and the model's kernel is its response for
   // the focus measure the sweep runs with (apply_few_frame_focus_defaults picks it).
   std::shared_ptr<const CalibrationFile> calibration;
+  // `depth --probe` (probe_plot.hpp): called with every focus map as measured (plane 1..N, the focus-measure grid,
+  // after the breathing correction), so one cell's focus curve can be shown without a second pass.
+  std::function<void(int plane, const cv::Mat& fm)> observe_focus_map;
   DepthMethod method_for(int num_planes, bool has_distances) const {
     return choose_depth_method(method, num_planes, has_distances, optics.has_value());
   }
@@ -58,6 +61,7 @@ struct SweepDepth {
   std::optional<cv::Point2d> breathing_center_px;
   int num_planes = 0;
   int stride = 1;
+  FocusCurveFitMap model_fits;  // the model method's per-cell fits (grid size); empty maps for the other methods
   SweepDepthTimings timings;
 };
 
