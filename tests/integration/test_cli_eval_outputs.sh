@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # `focusdepth eval --out DIR` on the smallest thesis run (the board at 2 and 4 m, the three objects): the tables as
 # CSV (header, one row per distance / object, the thesis's figures in their own columns, the same numbers as the
-# printed table) and accuracy.png (decodes, its size, drawn: ours in blue and the thesis in orange). Progress: none
-# on stderr when it is not a terminal; on a pty (script) and with FOCUSDEPTH_PROGRESS=1 through a pipe, the \r
-# line with done/total.
+# printed table) and accuracy.png (decodes, its size, drawn: ours in blue and the thesis in orange). Progress: eval's
+# (forced with FOCUSDEPTH_PROGRESS=1) counts every plane of its sweeps; render's is on a pty (script) and through a
+# pipe when forced, and none on stderr when it is not a terminal.
 source "$(dirname "$0")/cli_lib.sh"
 cli_init "$@"
 
-FOCUSDEPTH_PROGRESS= "$FD" eval --thesis --board-distances 2,4 --threads 2 --out "$T/e" >"$T/eval.txt" 2>"$T/eval.err" ||
-  { cat "$T/eval.err" >&2; cli_fail "eval --out failed"; exit 1; }
+FOCUSDEPTH_PROGRESS=1 "$FD" eval --thesis --board-distances 2,4 --threads 2 --out "$T/e" >"$T/eval.txt" \
+  2>"$T/eval.err" || { cat "$T/eval.err" >&2; cli_fail "eval --out failed"; exit 1; }
 cat "$T/eval.txt" >&2
-[[ ! -s "$T/eval.err" ]] || cli_fail "stderr is not a terminal, yet eval wrote to it: $(cat -A "$T/eval.err" | head -3)"
+# 2 distances x 191 planes, then the three objects' 191.
+grep -qa $'\reval: checkerboard, 2 distances: planes  382/382  100 %' "$T/eval.err" &&
+  grep -qa $'\reval: three objects: planes  191/191  100 %' "$T/eval.err" ||
+  cli_fail "eval's progress: $(tr '\r' '\n' < "$T/eval.err" | tail -4)"
+grep -q "planes" "$T/eval.txt" && grep -qa $'\r' "$T/eval.txt" && cli_fail "progress on stdout"
 ls "$T/e" >&2
 "$PY" - "$T" <<'PY' || cli_fail "eval CSV / plot checks"
 import csv, re, sys

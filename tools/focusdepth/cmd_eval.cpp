@@ -126,6 +126,13 @@ void write_eval_outputs(AtomicOutputDir& out, const EvalOutputs& outputs, bool t
   for (const std::string& path : out.commit()) std::printf("wrote %s\n", path.c_str());
 }
 
+// Each plane measured advances `progress`: a sweep takes seconds, so counting planes gives a rate and an ETA from the
+// start (ProgressDisplay is thread-safe: the parallel sweeps share it).
+SweepDepthOptions counting_planes(SweepDepthOptions o, ProgressDisplay& progress) {
+  o.observe_focus_map = [&progress](int, const cv::Mat&) { progress.advance(); };
+  return o;
+}
+
 Scene load_scene(const std::string& scenes, const char* file, const SimulatorOverrides& simulator) {
   Scene scene = Scene::load((fs::path(scenes) / file).string());
   simulator.apply(scene);
@@ -144,10 +151,11 @@ void run_checkerboard(const std::string& scenes, const SweepDepthOptions& given_
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   std::vector<TargetDistanceResult> results(distances.size());
   const auto t0 = std::chrono::steady_clock::now();
-  ProgressDisplay progress("eval: checkerboard distances", distances.size());
+  ProgressDisplay progress("eval: checkerboard, " + std::to_string(distances.size()) + " distances: planes",
+                           distances.size() * plan.size());
+  const SweepDepthOptions counted = counting_planes(options, progress);
   parallel_indices(distances.size(), threads, [&](std::size_t i) {
-    results[i] = run_target_at_distance(scene, board, distances[i], plan, options, seed);
-    progress.advance();
+    results[i] = run_target_at_distance(scene, board, distances[i], plan, counted, seed);
   });
   progress.finish();
   const ThesisBoardTable table = few ? ThesisBoardTable::model_b2 : ThesisBoardTable::heisenberg_b1;
@@ -169,17 +177,15 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
     const SweepDepthOptions options = options_for_plan(given_options, given, scene, few_plan);
     SimulatedRun dense_run, few_run;
     double dense_s = 0, few_s = 0;
-    ProgressDisplay progress("eval: three-object sweeps", 2);
+    ProgressDisplay progress("eval: three objects, 2 sweeps: planes", dense_plan.size() + few_plan.size());
     std::thread dense_job([&] {
       const auto t = std::chrono::steady_clock::now();
-      dense_run = run_simulated_sweep(scene, dense_plan, dense_options, seed);
+      dense_run = run_simulated_sweep(scene, dense_plan, counting_planes(dense_options, progress), seed);
       dense_s = seconds_since(t);
-      progress.advance();
     });
     const auto t = std::chrono::steady_clock::now();
-    few_run = run_simulated_sweep(scene, few_plan, options, seed);
+    few_run = run_simulated_sweep(scene, few_plan, counting_planes(options, progress), seed);
     few_s = seconds_since(t);
-    progress.advance();
     dense_job.join();
     progress.finish();
     const RunInfo dense_info{describe(dense_options), dense_plan.size(), dense_s};
@@ -194,9 +200,8 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
   const FocalSweepPlan plan = thesis_sweep(scene);
   const SweepDepthOptions options = options_for_plan(given_options, given, scene, plan);
   const auto t0 = std::chrono::steady_clock::now();
-  ProgressDisplay progress("eval: three-object sweep", 1);
-  const SimulatedRun run = run_simulated_sweep(scene, plan, options, seed);
-  progress.advance();
+  ProgressDisplay progress("eval: three objects: planes", plan.size());
+  const SimulatedRun run = run_simulated_sweep(scene, plan, counting_planes(options, progress), seed);
   progress.finish();
   const RunInfo info{describe(options), plan.size(), seconds_since(t0)};
   const auto stats = object_stats(run, distances);
