@@ -4,6 +4,7 @@
 fd_library(cli
   SOURCES command.cpp command_line.cpp sweep_depth.cpp frame_read_ahead.cpp depth_outputs.cpp depth_cli_options.cpp
           sweep_plan_options.cpp eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp
+          eval_hci14_loo.cpp eval_structure.cpp
   DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # --calibration (depth_cli_options): the calibrate output's reader.

@@ -12,7 +12,9 @@
 #include "depth_cli_options.hpp"
 #include "depth_outputs.hpp"
 #include "eval_experiments.hpp"
+#include "eval_hci14_loo.hpp"
 #include "eval_report.hpp"
+#include "eval_structure.hpp"
 #include "parallel_indices.hpp"
 #include "program/data_dir.hpp"
 #include "sim/scene.hpp"
@@ -34,7 +36,7 @@ constexpr const char* kHci14Threshold = "fixed:0.2";
 constexpr std::uint64_t kEvalSeed = 1;  // the published tables' noise seed (--seed)
 
 const char* const kUsage =
-    "usage: focusdepth eval [--thesis] [--hci14 DIR] [--quick] [options]\n"
+    "usage: focusdepth eval [--thesis] [--hci14 DIR] [--structure] [--quick] [options]\n"
     "Runs the accuracy experiments and prints each table beside the published figures.\n"
     "  thesis part (simulated, deploy/scenes): the 30 cm checkerboard at 1.0-8.0 m (thesis Appendix B, Table B.1:\n"
     "    every 10 cm to 6 m, then every 20 cm) and the three objects at 1, 2, 4 m (Table 3.1); 5 cm sweep 0.5-10 m,\n"
@@ -42,11 +44,16 @@ const char* const kUsage =
     "    frames beside Table B.2, and Table 3.1 as Heisenberg on the 5 cm sweep against the method on 10 frames.\n"
     "  HCI14 part: the 7 focal stacks, correlation / RMSE / affine RMSE against gt_index.tiff at full coverage and\n"
     "    with Heisenberg rejection, beside the peers' means.\n"
-    "With neither --thesis nor --hci14 both parts run (HCI14 from ../shared/data/hci14 beside the repository, skipped\n"
+    "  structure part: a real scene's measured depth (Middlebury Aloe from opencv-doc, 1.2-4 m) with its photograph,\n"
+    "    mean abs rel error and coverage for Heisenberg (191 planes; --threshold, default auto, and none) and the\n"
+    "    model (10 frames); --quick renders it 160 px wide instead of 320.\n"
+    "With none of --thesis, --hci14, --structure all parts run (HCI14 from ../shared/data/hci14 beside the repository, "
+    "skipped\n"
     "with a note when absent).\n\n"
     "options:\n"
     "  --thesis                       run the simulated thesis experiments\n"
     "  --hci14 DIR                    run HCI14 from DIR\n"
+    "  --structure                    run the real-structure scene\n"
     "  --quick                        checkerboard at 1, 1.5, 2, 3, 4, 5, 6, 7, 8 m only\n"
     "  --board-distances LIST         checkerboard at these distances only (metres, comma-separated, 0.6-9.5)\n"
     "  --scenes DIR                   scene folder (default: deploy/scenes, share/focusdepth/scenes installed)\n"
@@ -54,6 +61,9 @@ const char* const kUsage =
     "  --seed S                       sensor-noise seed of the simulated sweeps (default 1: the tables quoted in\n"
     "                                 the README; other seeds show how much of a figure is the noise's)\n"
     "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n"
+    "  --leave-one-out                HCI14 by leave-one-scene-out: the focus setting and rejection of each\n"
+    "                                 held-out stack chosen on the others from a grid (eval_hci14_loo.hpp); the\n"
+    "                                 focus options and --hci14-threshold are then the grid's, not given\n"
     "  --psf P                        render the thesis part's scenes with the defocus PSF P: gaussian (the\n"
     "                                 scenes' default), pillbox, pillbox_gaussian, measured:FILE (a profile\n"
     "                                 table, common/sim/defocus_psf.hpp)\n"
@@ -164,9 +174,16 @@ void run_three_objects(const std::string& scenes, const SweepDepthOptions& given
 }
 
 void run_hci14(const std::string& root, const SweepDepthOptions& options, const DepthThreshold& rejection,
-               unsigned threads) {
+               unsigned threads, bool leave_one_out) {
   const std::vector<std::string> dirs = hci14_scene_dirs(root);
   if (dirs.empty()) throw InputError(root + ": no HCI14 scene folders (with a sweep.yaml) in it");
+  if (leave_one_out) {
+    if (dirs.size() < 2) throw InputError(root + ": leave-one-out needs at least two HCI14 scene folders");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Hci14Grid grid = run_hci14_grid(dirs, options, threads);
+    print_hci14_leave_one_out(stdout, root, grid, hci14_leave_one_out(grid), seconds_since(t0));
+    return;
+  }
   std::vector<Hci14Result> results(dirs.size());
   const auto t0 = std::chrono::steady_clock::now();
   parallel_indices(dirs.size(), threads,
@@ -175,6 +192,37 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
   shown.threshold = rejection;
   shown.reject_end_peaks = false;
   print_hci14_table(stdout, root, results, {describe(shown), 0, seconds_since(t0)});
+}
+
+// The real-structure scene: Heisenberg on the 5 cm sweep with the rejection (default auto) and at full coverage, the
+// model on 10 frames; in parallel.
+void run_structure(const SweepDepthOptions& given_options, const GivenFocusOptions& given,
+                   const std::optional<DepthThreshold>& threshold, bool quick, unsigned threads, std::uint64_t seed,
+                   const SimulatorOverrides& simulator) {
+  StructureScene s = make_structure_scene(kStructurePhoto, kStructureDisparity, quick ? 160 : 320);
+  simulator.apply(s.scene);
+  if (s.scene.breathing) throw UsageError("--structure: the depth-map scene cannot render focus breathing");
+  const FocalSweepPlan dense_plan = thesis_sweep(s.scene), few_plan = few_frame_sweep(s.scene, 10);
+  SweepDepthOptions rejected = given_options, full = given_options, few = given_options;
+  rejected.method = full.method = DepthMethod::heisenberg;
+  rejected.threshold = threshold.value_or(DepthThreshold::parse("auto"));
+  full.threshold = DepthThreshold{};
+  few.method = DepthMethod::model;
+  if (!threshold) few.threshold = DepthThreshold{};
+  few = options_for_plan(few, given, s.scene, few_plan);
+  const struct {
+    const FocalSweepPlan& plan;
+    const SweepDepthOptions& options;
+  } runs[] = {{dense_plan, rejected}, {dense_plan, full}, {few_plan, few}};
+  std::vector<StructureResult> rows(std::size(runs));
+  parallel_indices(rows.size(), threads, [&](std::size_t i) {
+    rows[i] = run_structure_scene(s, runs[i].plan, runs[i].options, seed);
+    rows[i].label = describe(runs[i].options) + ", " + std::to_string(runs[i].plan.size()) + " planes";
+  });
+  print_structure_table(stdout,
+                        describe_simulator(s.scene) + ", " + std::to_string(s.scene.image_size.width) + "x" +
+                            std::to_string(s.scene.image_size.height) + " px",
+                        rows);
 }
 
 SimulatorOverrides simulator_overrides(const CommandLine& cl) {
@@ -190,7 +238,7 @@ SimulatorOverrides simulator_overrides(const CommandLine& cl) {
 
 int run(const std::vector<std::string>& args) {
   std::vector<OptionSpec> specs = depth_option_specs();
-  for (const char* f : {"--thesis", "--quick"}) specs.push_back({f, false});
+  for (const char* f : {"--thesis", "--quick", "--leave-one-out", "--structure"}) specs.push_back({f, false});
   for (const char* v : {"--hci14", "--scenes", "--threads", "--hci14-threshold", "--seed", "--psf", "--optics",
                         "--breathing", "--board-distances"})
     specs.push_back({v, true});
@@ -210,13 +258,19 @@ int run(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     throw UsageError(std::string("--hci14-threshold: ") + e.what());
   }
+  const bool leave_one_out = cl.flag("--leave-one-out");
+  for (const char* chosen : {"--measure", "--levels", "--window", "--wavelet", "--level2-weight", "--hci14-threshold"})
+    if (leave_one_out && cl.value(chosen))
+      throw UsageError(std::string("--leave-one-out chooses ") + chosen + " itself; do not give it");
   const SimulatorOverrides simulator = simulator_overrides(cl);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const unsigned threads = static_cast<unsigned>(cl.int_value("--threads", static_cast<int>(hw), 1, 64));
-  const bool thesis = cl.flag("--thesis") || !cl.value("--hci14");
+  const bool structure = cl.flag("--structure") || (!cl.flag("--thesis") && !cl.value("--hci14"));
+  const bool thesis = cl.flag("--thesis") || (!cl.value("--hci14") && !cl.flag("--structure"));
   // HCI14 has no focus distances: only Heisenberg runs there, so a few-frame method runs the thesis part only
   // unless --hci14 asks (and then fails with the method's message).
-  const bool hci14 = cl.value("--hci14") || (!cl.flag("--thesis") && !few_frame_method(options));
+  const bool hci14 =
+      cl.value("--hci14") || (!cl.flag("--thesis") && !cl.flag("--structure") && !few_frame_method(options));
   const std::string scenes = cl.value_or("--scenes", data_file("scenes"));
   const std::string hci14_dir = cl.value_or("--hci14", find_repository_dir("../shared/data/hci14"));
 
@@ -227,16 +281,21 @@ int run(const std::vector<std::string>& args) {
     std::printf("note: HCI14 folder %s not found; the HCI14 part is skipped (give it with --hci14 DIR)\n",
                 hci14_dir.c_str());
   }
+  const auto seed = static_cast<std::uint64_t>(cl.int_value("--seed", static_cast<int>(kEvalSeed), 0, 1 << 30));
   if (thesis) {
     if (!fs::is_directory(scenes)) throw InputError(scenes + ": scene folder not found (give it with --scenes DIR)");
-    const auto seed = static_cast<std::uint64_t>(cl.int_value("--seed", static_cast<int>(kEvalSeed), 0, 1 << 30));
     run_checkerboard(scenes, options, given, checkerboard_distances(cl), threads, seed, simulator);
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
     run_three_objects(scenes, options, given, dense, seed, simulator);
   }
+  if (structure) {
+    std::optional<DepthThreshold> threshold;
+    if (cl.value("--threshold")) threshold = options.threshold;
+    run_structure(options, given, threshold, cl.flag("--quick"), threads, seed, simulator);
+  }
   apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
-  if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);
+  if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads, leave_one_out);
   std::fflush(stdout);
   return 0;
 }

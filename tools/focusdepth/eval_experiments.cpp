@@ -98,8 +98,8 @@ std::vector<RoiStats> object_stats(const SimulatedRun& run, const std::vector<do
   return out;
 }
 
-Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,
-                            const DepthThreshold& rejection) {
+Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const SweepDepthOptions& options,
+                                           const std::vector<DepthThreshold>& rejections) {
   const SweepManifest sweep = SweepManifest::load((fs::path(scene_dir) / "sweep.yaml").string());
   const cv::Mat gt = read_float_tiff((fs::path(scene_dir) / "gt_index.tiff").string());
   FrameSizeCheck sizes;
@@ -110,22 +110,35 @@ Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOption
     sizes.check(f, frames.name(plane));
     return f;
   };
-  // One pass over the frames: the threshold only changes finish(), so run at full coverage and derive the
-  // rejected variant from its σ² and peak maps.
+  // One pass over the frames, with the automatic rule (decided in the accumulator, where the curve is known): without
+  // focus distances the depth is the refined peak index, so peak_index is the full-coverage map and the σ² rules
+  // are applied to it afterwards.
   SweepDepthOptions o = options;
-  o.threshold = DepthThreshold{};
+  o.threshold = DepthThreshold::parse("auto");
   o.all_in_focus = false;
-  const SweepDepth full = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), frames, {}, o);
-  // No end-peak rule here: gt_index is min-max normalised over the stack, so its nearest and farthest surfaces
-  // are in focus exactly at the first and last frames.
-  const cv::Mat kept_grid = rejected_depth(full.grid, rejection, full.num_planes, false);
+  const SweepDepth run = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), frames, {}, o);
+  DepthMap full = run.grid;
+  full.depth = run.grid.peak_index;
   const auto at_gt = [&](const cv::Mat& grid) {
-    cv::Mat m = upsample_nearest(grid, full.frame_size, full.stride);
+    cv::Mat m = upsample_nearest(grid, run.frame_size, run.stride);
     if (m.size() != gt.size()) cv::resize(m, m, gt.size(), 0, 0, cv::INTER_NEAREST);
     return m;
   };
-  return {fs::path(scene_dir).filename().string(), agreement(at_gt(full.grid.depth), gt),
-          agreement(at_gt(kept_grid), gt)};
+  Hci14Rejections out{fs::path(scene_dir).filename().string(), agreement(at_gt(full.depth), gt), {}};
+  // No end-peak rule here: gt_index is min-max normalised over the stack, so its nearest and farthest surfaces
+  // are in focus exactly at the first and last frames.
+  for (const auto& r : rejections) {
+    const bool automatic = r.kind == DepthThreshold::Kind::automatic;
+    const cv::Mat kept = automatic ? run.grid.depth : rejected_depth(full, r, run.num_planes, false);
+    out.kept.push_back(agreement(at_gt(kept), gt));
+  }
+  return out;
+}
+
+Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,
+                            const DepthThreshold& rejection) {
+  Hci14Rejections r = run_hci14_scene_rejections(scene_dir, options, {rejection});
+  return {r.scene, r.full, r.kept.front()};
 }
 
 std::vector<std::string> hci14_scene_dirs(const std::string& root) {

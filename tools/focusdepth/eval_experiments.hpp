@@ -64,6 +64,15 @@ struct Hci14Result {
 Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,
                             const DepthThreshold& rejection);
 
+// The same for several rejections from one pass over the frames (auto among them): kept[i] is rejections[i]'s.
+struct Hci14Rejections {
+  std::string scene;
+  Agreement full;
+  std::vector<Agreement> kept;
+};
+Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const SweepDepthOptions& options,
+                                           const std::vector<DepthThreshold>& rejections);
+
 // The HCI14 scene folders under `root` (those with a sweep.yaml), sorted by name.
 std::vector<std::string> hci14_scene_dirs(const std::string& root);
 

@@ -1,0 +1,77 @@
+// `focusdepth eval --hci14 DIR --leave-one-out`: the grid and the choice made without the held-out scene.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "eval_hci14_loo.hpp"
+
+using namespace focusdepth;
+
+namespace {
+
+Agreement figures(double affine_rmse, double coverage = 1.0) {
+  Agreement a;
+  a.compared = 100;
+  a.coverage = coverage;
+  a.correlation = 1.0 - affine_rmse / 10;
+  a.rmse = affine_rmse + 1;
+  a.affine_rmse = affine_rmse;
+  return a;
+}
+
+// Three scenes, two settings, two rejections. Setting 1 is better on scenes a and b, much worse on c; so the fold
+// that holds out c picks 1 (its training is a, b) and the folds holding out a or b pick 0 (c's error dominates).
+Hci14Grid three_scene_grid() {
+  Hci14Grid g;
+  g.scenes = {"a", "b", "c"};
+  g.settings = hci14_candidate_settings(FocusMeasureParams{});
+  g.settings.resize(2);
+  g.rejections = {DepthThreshold::parse("fixed:0.1"), DepthThreshold::parse("fixed:0.5")};
+  g.full = {{figures(3), figures(3), figures(3)}, {figures(2), figures(2), figures(9)}};
+  // Rejection 0 keeps too little (50 %) to be eligible, however good its error; 1 keeps 90 %.
+  const std::vector<Agreement> tight(3, figures(0.5, 0.5)), loose(3, figures(1.5, 0.9));
+  g.kept = {{tight, loose}, {tight, loose}};
+  return g;
+}
+
+}  // namespace
+
+TEST(EvalHci14Loo, EachFoldChoosesWithoutItsHeldOutScene) {
+  const Hci14Grid g = three_scene_grid();
+  const std::vector<Hci14Fold> folds = hci14_leave_one_out(g);
+  ASSERT_EQ(folds.size(), 3u);
+  EXPECT_EQ(folds[0].held_out, "a");
+  EXPECT_EQ(folds[0].setting, 0u);  // trained on b (2 vs 3) and c (9 vs 3): mean 5.5 vs 3
+  EXPECT_EQ(folds[1].setting, 0u);
+  EXPECT_EQ(folds[2].setting, 1u);                   // trained on a and b only: 2 vs 3
+  EXPECT_DOUBLE_EQ(folds[0].full.affine_rmse, 3.0);  // the held-out scene's own figure under that choice
+  EXPECT_DOUBLE_EQ(folds[2].full.affine_rmse, 9.0);
+  for (const auto& f : folds) EXPECT_EQ(f.rejection, 1u) << "below the coverage floor must not be chosen";
+  const Hci14Fold all = hci14_in_sample(g);
+  EXPECT_EQ(all.setting, 0u);  // mean 3 against 13/3
+  EXPECT_DOUBLE_EQ(all.full.affine_rmse, 3.0);
+  EXPECT_DOUBLE_EQ(all.kept.coverage, 0.9);
+}
+
+TEST(EvalHci14Loo, GridHoldsTheDefaultsAndDistinctSettings) {
+  const FocusMeasureParams defaults;
+  const auto settings = hci14_candidate_settings(defaults);
+  std::set<std::string> names;
+  bool has_default = false;
+  for (const auto& s : settings) {
+    EXPECT_NO_THROW(s.focus.validate()) << s.name;
+    names.insert(s.name);
+    has_default = has_default || (s.focus.kind == defaults.kind && s.focus.levels == defaults.levels &&
+                                  s.focus.window == defaults.window && s.focus.wavelet == defaults.wavelet &&
+                                  s.focus.level2_weight == defaults.level2_weight);
+  }
+  EXPECT_EQ(names.size(), settings.size()) << "two candidates with one name";
+  EXPECT_TRUE(has_default) << "the grid must contain the focus module's defaults";
+  const auto rejections = hci14_candidate_rejections();
+  bool has_fixed_02 = false, has_auto = false;
+  for (const auto& r : rejections) {
+    has_fixed_02 = has_fixed_02 || (r.kind == DepthThreshold::Kind::fixed && r.value == 0.2);
+    has_auto = has_auto || r.kind == DepthThreshold::Kind::automatic;
+  }
+  EXPECT_TRUE(has_fixed_02 && has_auto);
+}

@@ -1,0 +1,179 @@
+#include "eval_hci14_loo.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "eval_experiments.hpp"
+#include "parallel_indices.hpp"
+#include "thesis_results.hpp"
+
+namespace focusdepth {
+namespace {
+
+std::string vwc_name(const FocusMeasureParams& f) {
+  char b[64];
+  std::snprintf(b, sizeof b, "vwc L%d %s w%d l2w%g", f.levels, wavelet_name(f.wavelet).c_str(), f.window,
+                f.level2_weight);
+  return b;
+}
+
+// "fixed:0.2" (to_string's full precision would print 0.20000000000000001).
+std::string rejection_name(const DepthThreshold& t) {
+  if (t.kind != DepthThreshold::Kind::fixed) return t.to_string();
+  char b[32];
+  std::snprintf(b, sizeof b, "fixed:%g", t.value);
+  return b;
+}
+
+// Mean of `pick` over the scenes where `in` is true.
+template <class Pick>
+double mean_over(const std::vector<bool>& in, Pick pick) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in[i]) {
+      sum += pick(i);
+      ++n;
+    }
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The setting and rejection the rule picks from the scenes in `training`.
+std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training) {
+  std::size_t best = 0;
+  double best_rmse = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < g.settings.size(); ++s) {
+    const double e = mean_over(training, [&](std::size_t i) { return g.full[s][i].affine_rmse; });
+    if (e < best_rmse) best_rmse = e, best = s;  // NaN never wins
+  }
+  std::size_t rejection = 0;
+  double best_kept = std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < g.rejections.size(); ++r) {
+    const auto& k = g.kept[best][r];
+    if (mean_over(training, [&](std::size_t i) { return k[i].coverage; }) < kHci14LooMinCoverage) continue;
+    const double e = mean_over(training, [&](std::size_t i) { return k[i].affine_rmse; });
+    if (e < best_kept) best_kept = e, rejection = r;
+  }
+  return {best, rejection};
+}
+
+Agreement mean_agreement(const std::vector<Agreement>& v) {
+  Agreement m{0, 0, 0, 0, 0};
+  const double n = static_cast<double>(v.size());
+  for (const auto& a : v) {
+    m.coverage += a.coverage / n;
+    m.correlation += a.correlation / n;
+    m.rmse += a.rmse / n;
+    m.affine_rmse += a.affine_rmse / n;
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& base) {
+  std::vector<Hci14Candidate> out;
+  for (int levels : {1, 2})
+    for (Wavelet w : {Wavelet::db2, Wavelet::db3, Wavelet::db4})
+      for (int window : {8, 12, 16, 24})
+        for (double weight : {0.125, 0.25, 0.5, 1.0}) {
+          if (levels == 1 && weight != 0.25) continue;  // one level: no level-2 weight
+          FocusMeasureParams f = base;
+          f.kind = FocusMeasureKind::vwc;
+          f.first_level = 1;
+          f.levels = levels;
+          f.wavelet = w;
+          f.window = window;
+          f.level2_weight = weight;
+          out.push_back({vwc_name(f), f});
+        }
+  for (FocusMeasureKind kind : {FocusMeasureKind::lapm, FocusMeasureKind::teng, FocusMeasureKind::glva})
+    for (int window : {9, 15}) {
+      FocusMeasureParams f = base;
+      f.kind = kind;
+      f.window = window;
+      out.push_back({focus_measure_kind_name(kind) + " w" + std::to_string(window), f});
+    }
+  return out;
+}
+
+std::vector<DepthThreshold> hci14_candidate_rejections() {
+  std::vector<DepthThreshold> out;
+  for (const char* spec : {"fixed:0.1", "fixed:0.2", "fixed:0.3", "fixed:0.5", "auto"})
+    out.push_back(DepthThreshold::parse(spec));
+  return out;
+}
+
+Hci14Grid run_hci14_grid(const std::vector<std::string>& scene_dirs, const SweepDepthOptions& options,
+                         unsigned threads) {
+  Hci14Grid g;
+  g.settings = hci14_candidate_settings(options.focus);
+  g.rejections = hci14_candidate_rejections();
+  const std::size_t n = scene_dirs.size();
+  g.full.assign(g.settings.size(), std::vector<Agreement>(n));
+  g.kept.assign(g.settings.size(), std::vector<std::vector<Agreement>>(g.rejections.size(), std::vector<Agreement>(n)));
+  std::vector<std::string> names(n);
+  parallel_indices(g.settings.size() * n, threads, [&](std::size_t job) {
+    const std::size_t s = job / n, i = job % n;
+    SweepDepthOptions o = options;
+    o.focus = g.settings[s].focus;
+    const Hci14Rejections r = run_hci14_scene_rejections(scene_dirs[i], o, g.rejections);
+    g.full[s][i] = r.full;
+    for (std::size_t k = 0; k < r.kept.size(); ++k) g.kept[s][k][i] = r.kept[k];
+    if (s == 0) names[i] = r.scene;
+  });
+  g.scenes = names;
+  return g;
+}
+
+std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& g) {
+  std::vector<Hci14Fold> folds;
+  for (std::size_t held = 0; held < g.scenes.size(); ++held) {
+    std::vector<bool> training(g.scenes.size(), true);
+    training[held] = false;
+    const auto [s, r] = choose(g, training);
+    folds.push_back({g.scenes[held], s, r, g.full[s][held], g.kept[s][r][held]});
+  }
+  return folds;
+}
+
+Hci14Fold hci14_in_sample(const Hci14Grid& g) {
+  const auto [s, r] = choose(g, std::vector<bool>(g.scenes.size(), true));
+  return {"all (in-sample)", s, r, mean_agreement(g.full[s]), mean_agreement(g.kept[s][r])};
+}
+
+void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hci14Grid& g,
+                               const std::vector<Hci14Fold>& folds, double seconds) {
+  std::fprintf(out,
+               "\nHCI14 leave-one-scene-out (%s): %zu focus settings x %zu rejections; each held-out stack gets the\n"
+               "setting with the lowest mean affine RMSE (full coverage) on the other %zu, then the rejection with\n"
+               "the lowest kept affine RMSE among those keeping >= %.0f %% there\n",
+               root.c_str(), g.settings.size(), g.rejections.size(), g.scenes.size() - 1, 100 * kHci14LooMinCoverage);
+  std::fprintf(out, "%-16s | %-24s | full: %-6s %-6s %-7s | %-10s | kept: %-8s %-6s %-6s %-7s\n", "held out",
+               "setting (chosen)", "corr", "RMSE", "affine", "rejection", "coverage", "corr", "RMSE", "affine");
+  const auto row = [&](const Hci14Fold& f) {
+    std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
+                 f.held_out.c_str(), g.settings[f.setting].name.c_str(), f.full.correlation, f.full.rmse,
+                 f.full.affine_rmse, rejection_name(g.rejections[f.rejection]).c_str(), 100 * f.kept.coverage,
+                 f.kept.correlation, f.kept.rmse, f.kept.affine_rmse);
+  };
+  std::vector<Agreement> full, kept;
+  for (const auto& f : folds) {
+    row(f);
+    full.push_back(f.full);
+    kept.push_back(f.kept);
+  }
+  const Agreement mf = mean_agreement(full), mk = mean_agreement(kept);
+  std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
+               "mean held-out", "", mf.correlation, mf.rmse, mf.affine_rmse, "", 100 * mk.coverage, mk.correlation,
+               mk.rmse, mk.affine_rmse);
+  row(hci14_in_sample(g));
+  for (const auto& p : hci14_peers())
+    std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f |\n", "peer", p.name, p.correlation, p.rmse,
+                 p.affine_rmse);
+  std::fprintf(
+      out, "held-out mean at full coverage: correlation %.3f (target >= 0.85), affine RMSE %.2f (<= 3.40); %.1f s\n",
+      mf.correlation, mf.affine_rmse, seconds);
+}
+
+}  // namespace focusdepth

@@ -1,0 +1,54 @@
+#pragma once
+// HCI14 by leave-one-scene-out: every setting the HCI14 path could pick (focus measure, levels, window, wavelet,
+// level-2 weight; the rejection) is chosen on six of the seven stacks and measured on the seventh. Why: the focus
+// module's defaults and the eval's rejection were chosen on these same seven stacks, so their in-sample figure
+// (0.880 correlation) overstates what unseen stacks get (0.828, issue 11); the held-out mean is the honest proxy.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "eval_metrics.hpp"
+#include "sweep_depth.hpp"
+
+namespace focusdepth {
+
+struct Hci14Candidate {
+  std::string name;  // "vwc L2 db3 w12 l2w0.25"
+  FocusMeasureParams focus;
+};
+// The grid, declared in one place: the focus settings around the defaults (measure, levels, wavelet, window,
+// level-2 weight) and the rejections (fixed σ² bounds and auto).
+std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& base);
+std::vector<DepthThreshold> hci14_candidate_rejections();
+// The rejection is chosen by the lowest mean affine RMSE of the kept pixels among those keeping at least this
+// mean coverage on the training stacks (fewer kept pixels always look better; 0.75 is below fixed:0.2's 81 %).
+inline constexpr double kHci14LooMinCoverage = 0.75;
+
+// Every (setting, scene) figure, then the folds. full[s][i]: setting s on scene i; kept[s][r][i]: with rejection r.
+struct Hci14Grid {
+  std::vector<std::string> scenes;
+  std::vector<Hci14Candidate> settings;
+  std::vector<DepthThreshold> rejections;
+  std::vector<std::vector<Agreement>> full;
+  std::vector<std::vector<std::vector<Agreement>>> kept;
+};
+Hci14Grid run_hci14_grid(const std::vector<std::string>& scene_dirs, const SweepDepthOptions& options,
+                         unsigned threads);
+
+struct Hci14Fold {
+  std::string held_out;
+  std::size_t setting = 0, rejection = 0;  // chosen on the other scenes
+  Agreement full, kept;                    // on the held-out scene
+};
+// Fold i holds out scene i. Selection: the lowest mean affine RMSE at full coverage over the training scenes (ties:
+// the first in grid order), then the rejection by the rule above.
+std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& grid);
+// The same rule with all scenes in training: the in-sample choice and its mean over them (what tuning on the seven
+// stacks reports).
+Hci14Fold hci14_in_sample(const Hci14Grid& grid);
+
+// The table: each fold's choice and held-out figures, their mean, the in-sample choice, the peers.
+void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hci14Grid& grid,
+                               const std::vector<Hci14Fold>& folds, double seconds);
+
+}  // namespace focusdepth
