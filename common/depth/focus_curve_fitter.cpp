@@ -14,6 +14,7 @@
 #include "config/yaml_section.hpp"
 #include "depth/gaussian_peak.hpp"
 #include "depth/parallel_rows.hpp"
+#include "depth/plane_distances.hpp"
 
 namespace focusdepth {
 namespace {
@@ -143,16 +144,9 @@ FocusCurveFitter::FocusCurveFitter(BlurProfile blur, std::vector<double> plane_d
   if (!(options_.max_width_px > options_.min_width_px) || !(options_.min_width_px > 0)) {
     fail("width bounds must satisfy 0 < min_width_px < max_width_px");
   }
-  for (std::size_t i = 0; i < plane_distances_m.size(); ++i) {
-    const double d = plane_distances_m[i];
-    if (!(d > 0) || !std::isfinite(d)) {
-      fail("plane " + std::to_string(i + 1) + ": focus distance " + std::to_string(d) + " m is not positive");
-    }
-    plane_dpt_.push_back(1.0 / d);
-    if (i > 0 && (plane_dpt_[i] - plane_dpt_[i - 1]) * (plane_dpt_[1] - plane_dpt_[0]) <= 0) {
-      fail("plane " + std::to_string(i + 1) + ": focus distances are not strictly monotonic");
-    }
-  }
+  const int planes = static_cast<int>(plane_distances_m.size());
+  if (auto why = check_plane_distances(plane_distances_m, planes)) fail(*why);
+  for (double d : plane_distances_m) plane_dpt_.push_back(1.0 / d);
   const auto [lo, hi] = std::minmax_element(plane_dpt_.begin(), plane_dpt_.end());
   u_lo_ = *lo;
   u_hi_ = *hi;

@@ -12,6 +12,7 @@
 
 #include "config/config_error.hpp"
 #include "depth/gaussian_peak.hpp"
+#include "depth/plane_distances.hpp"
 #include "depth/plane_position.hpp"
 
 namespace focusdepth {
@@ -163,27 +164,8 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
     throw InputError("HeisenbergAccumulator: number of planes " + std::to_string(num_planes_) +
                      " is outside 1..65535");
   }
-  if (!distance_m_.empty()) {
-    if (distance_m_.size() != static_cast<std::size_t>(num_planes_)) {
-      throw InputError("HeisenbergAccumulator: " + std::to_string(distance_m_.size()) + " focus distances for " +
-                       std::to_string(num_planes_) + " planes");
-    }
-    for (std::size_t i = 0; i < distance_m_.size(); ++i) {
-      if (!(distance_m_[i] > 0) || !std::isfinite(distance_m_[i])) {
-        throw InputError("HeisenbergAccumulator: plane " + std::to_string(i + 1) + ": focus distance " +
-                         std::to_string(distance_m_[i]) + " m is not positive and finite");
-      }
-      diopters_.push_back(1.0 / distance_m_[i]);
-    }
-    // The plane index must order the focal planes, or neighbours in index are not neighbours in focus.
-    const bool rising = distance_m_.size() < 2 || distance_m_[1] > distance_m_[0];
-    for (std::size_t i = 1; i < distance_m_.size(); ++i) {
-      if (rising ? !(distance_m_[i] > distance_m_[i - 1]) : !(distance_m_[i] < distance_m_[i - 1])) {
-        throw InputError("HeisenbergAccumulator: plane " + std::to_string(i + 1) + ": focus distances are not " +
-                         "strictly monotonic in plane order");
-      }
-    }
-  }
+  if (auto why = check_plane_distances(distance_m_, num_planes_)) throw InputError("HeisenbergAccumulator: " + *why);
+  for (double d : distance_m_) diopters_.push_back(1.0 / d);
   centre_ = 0.5 * (num_planes_ + 1);
   set_peak_axis();
   // S2 <= n · (N/2)² · FM²max must stay finite in float, with a factor 4 to spare.

@@ -7,6 +7,7 @@
 #include "acquisition_params.hpp"
 #include "config/config_error.hpp"
 #include "optics/focal_sweep_plan.hpp"
+#include "depth/plane_distances.hpp"
 #include "depth/sweep_focus_level.hpp"
 #include "optics/two_lens_optics.hpp"
 
@@ -123,18 +124,10 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
     reject(where + ": plane_count " + std::to_string(info.plane_count) + " outside 1.." +
            std::to_string(config_.max_planes) + " (the deployment's plan; depth_fit.max_planes)");
   }
-  if (!info.distance_m.empty() && static_cast<int>(info.distance_m.size()) != info.plane_count) {
-    reject(where + ": " + std::to_string(info.distance_m.size()) + " distances for " +
-           std::to_string(info.plane_count) + " planes");
-  }
   if (recently_finished(info.sweep_id) || refused(info.sweep_id)) {
     reject(where + ": arrived after the sweep was finished");
   }
-  try {
-    HeisenbergAccumulator probe(cv::Size(1, 1), info.plane_count, info.distance_m);  // the accumulator's own checks
-  } catch (const InputError& e) {
-    reject(where + ": " + e.what());
-  }
+  if (auto why = check_plane_distances(info.distance_m, info.plane_count)) reject(where + ": " + *why);
   std::vector<SweepResult> out;
   auto it = sweeps_.find(info.sweep_id);
   if (it != sweeps_.end() && it->second.plan) reject(where + ": repeated for a sweep in flight");
