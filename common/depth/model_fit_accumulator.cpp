@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "config/config_error.hpp"
@@ -46,6 +47,88 @@ cv::Mat even_sample(const cv::Mat& init, std::size_t limit) {
   return out;
 }
 
+// Where each cell's fit starts: Heisenberg's refined argmax in diopters; NaN (no fit) where the threshold rejects its
+// σ² or, with reject_end_peaks, where its sampled maximum is an end plane.
+cv::Mat fit_starts(const DepthMap& heisenberg, const DepthThreshold& threshold, bool reject_end_peaks, int last_plane) {
+  cv::Mat init(heisenberg.depth.size(), CV_32F);
+  for (int y = 0; y < init.rows; ++y) {
+    const float* d = heisenberg.depth.ptr<float>(y);
+    const float* s2 = heisenberg.sigma2.ptr<float>(y);
+    const float* peak = heisenberg.peak_index.ptr<float>(y);
+    float* i = init.ptr<float>(y);
+    for (int x = 0; x < init.cols; ++x) {
+      const bool end_peak = reject_end_peaks && is_end_peak(peak[x], last_plane);
+      i[x] = threshold.accepts(s2[x], d[x]) && !end_peak ? static_cast<float>(1.0 / d[x]) : kNaN;
+    }
+  }
+  return init;
+}
+
+// The shared width of a first, free-width pass: the median over its accepted cells, capped at the blur floor when too
+// few of them measure w (FocusCurveFitOptions::cap_unmeasured_width: then the median is an upper bound). Nothing when
+// no cell was accepted.
+std::optional<double> shared_width_px(const FocusCurveFitMap& first, const TwoLensOptics& optics,
+                                      const FocusCurveFitOptions& options) {
+  std::vector<float> widths;
+  std::size_t measured = 0;  // accepted fits with the three samples on the bump that measure w
+  for (int y = 0; y < first.width_px.rows; ++y) {
+    const float* w = first.width_px.ptr<float>(y);
+    const std::uint8_t* ok = first.accepted.ptr<std::uint8_t>(y);
+    const std::uint8_t* bump = first.bump_samples.ptr<std::uint8_t>(y);
+    for (int x = 0; x < first.width_px.cols; ++x) {
+      if (!ok[x]) continue;
+      widths.push_back(w[x]);
+      measured += bump[x] >= 3 ? 1 : 0;
+    }
+  }
+  if (widths.empty()) return std::nullopt;
+  std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
+  double width = widths[widths.size() / 2];
+  const double floor_px = optics.params().blur_floor_px;
+  if (options.cap_unmeasured_width && 2 * measured < widths.size() && floor_px >= options.min_width_px)
+    width = std::min(width, floor_px);
+  return width;
+}
+
+// Two passes: a free-width one whose median width (shared_width_px) the second fixes for every cell. The projected
+// solver's first pass fits only an even sample of the candidates (the full solver, the reference, fits them all).
+FocusCurveFitMap fit_with_shared_width(const FocusCurveFitter& fitter, const TwoLensOptics& optics,
+                                       const std::vector<double>& distances, const FocusCurveFitOptions& options,
+                                       const std::vector<cv::Mat>& maps, const cv::Mat& init) {
+  const bool projected = options.solver == FocusCurveSolver::projected;
+  const std::size_t limit = projected ? static_cast<std::size_t>(options.width_sample_cells) : 0;
+  FocusCurveFitMap first = fitter.fit_map(maps, limit > 0 ? even_sample(init, limit) : init);
+  if (const auto width = shared_width_px(first, optics, options)) {
+    FocusCurveFitOptions shared = options;
+    shared.fixed_width_px = *width;
+    return FocusCurveFitter(optics, distances, shared).fit_map(maps, init);
+  }
+  // No cell of the first pass was accepted: the free-width fits are the result (all cells of them).
+  return limit > 0 ? fitter.fit_map(maps, init) : first;
+}
+
+// The accepted fits into Heisenberg's map: depth in metres (NaN where rejected), the fit's confidence, the fitted
+// depth as a fractional plane index, and the coverage.
+void take_fits(const FocusCurveFitMap& fits, const std::vector<double>& all_dpt, DepthMap& out) {
+  std::size_t known = 0;
+  for (int y = 0; y < out.depth.rows; ++y) {
+    const float* u = fits.inverse_distance_dpt.ptr<float>(y);
+    const float* c = fits.confidence.ptr<float>(y);
+    const std::uint8_t* ok = fits.accepted.ptr<std::uint8_t>(y);
+    float* depth = out.depth.ptr<float>(y);
+    float* conf = out.confidence.ptr<float>(y);
+    float* peak = out.peak_index.ptr<float>(y);
+    for (int x = 0; x < out.depth.cols; ++x) {
+      if (std::isfinite(u[x])) peak[x] = static_cast<float>(fractional_plane_index(all_dpt, u[x]));
+      depth[x] = ok[x] ? 1.0f / u[x] : kNaN;
+      conf[x] = ok[x] ? c[x] : 0.0f;
+      known += ok[x];
+    }
+  }
+  out.coverage = static_cast<double>(known) / static_cast<double>(out.depth.total());
+  out.metric = true;
+}
+
 }  // namespace
 
 ModelFitAccumulator::ModelFitAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m,
@@ -79,73 +162,13 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
   const FocusCurveFitter fitter(optics_, distances, options_);  // throws with fewer planes than it needs
 
   DepthMap out = heisenberg_.finish(DepthThreshold{}, true);
-  // Start each fit at the refined argmax, in diopters; NaN (no fit) where the threshold rejects the σ².
+  const cv::Mat init = fit_starts(out, threshold, options_.reject_end_peaks, heisenberg_.num_planes());
+  last_fits_ = options_.shared_width && options_.fixed_width_px <= 0
+                   ? fit_with_shared_width(fitter, optics_, distances, options_, maps, init)
+                   : fitter.fit_map(maps, init);
   std::vector<double> all_dpt;
   for (double d : distance_m_) all_dpt.push_back(1.0 / d);
-  cv::Mat init(out.depth.size(), CV_32F);
-  const int last = heisenberg_.num_planes();
-  for (int y = 0; y < init.rows; ++y) {
-    const float* d = out.depth.ptr<float>(y);
-    const float* s2 = out.sigma2.ptr<float>(y);
-    const float* peak = out.peak_index.ptr<float>(y);
-    float* i = init.ptr<float>(y);
-    for (int x = 0; x < init.cols; ++x) {
-      const bool end_peak = options_.reject_end_peaks && is_end_peak(peak[x], last);
-      i[x] = threshold.accepts(s2[x], d[x]) && !end_peak ? static_cast<float>(1.0 / d[x]) : kNaN;
-    }
-  }
-  const bool projected = options_.solver == FocusCurveSolver::projected;
-  if (options_.shared_width && options_.fixed_width_px <= 0) {
-    // First pass, free width: only its median over the accepted cells is used, so the projected solver fits an even
-    // sample of the candidates (the full solver, the reference, fits them all).
-    const std::size_t limit = projected ? static_cast<std::size_t>(options_.width_sample_cells) : 0;
-    const FocusCurveFitMap first = fitter.fit_map(maps, limit > 0 ? even_sample(init, limit) : init);
-    std::vector<float> widths;
-    std::size_t measured = 0;  // accepted fits with the three samples on the bump that measure w
-    for (int y = 0; y < init.rows; ++y) {
-      const float* w = first.width_px.ptr<float>(y);
-      const std::uint8_t* ok = first.accepted.ptr<std::uint8_t>(y);
-      const std::uint8_t* bump = first.bump_samples.ptr<std::uint8_t>(y);
-      for (int x = 0; x < init.cols; ++x) {
-        if (!ok[x]) continue;
-        widths.push_back(w[x]);
-        measured += bump[x] >= 3 ? 1 : 0;
-      }
-    }
-    if (!widths.empty()) {
-      std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
-      FocusCurveFitOptions shared = options_;
-      shared.fixed_width_px = widths[widths.size() / 2];
-      // Too sparse a sweep to measure w (FocusCurveFitOptions::cap_unmeasured_width): the median is an upper bound.
-      const double floor_px = optics_.params().blur_floor_px;
-      if (options_.cap_unmeasured_width && 2 * measured < widths.size() && floor_px >= options_.min_width_px)
-        shared.fixed_width_px = std::min(shared.fixed_width_px, floor_px);
-      last_fits_ = FocusCurveFitter(optics_, distances, shared).fit_map(maps, init);
-    } else {
-      // No cell of the first pass was accepted: the free-width fits are the result (all cells of them).
-      last_fits_ = limit > 0 ? fitter.fit_map(maps, init) : first;
-    }
-  } else {
-    last_fits_ = fitter.fit_map(maps, init);
-  }
-
-  std::size_t known = 0;
-  for (int y = 0; y < init.rows; ++y) {
-    const float* u = last_fits_.inverse_distance_dpt.ptr<float>(y);
-    const float* c = last_fits_.confidence.ptr<float>(y);
-    const std::uint8_t* ok = last_fits_.accepted.ptr<std::uint8_t>(y);
-    float* depth = out.depth.ptr<float>(y);
-    float* conf = out.confidence.ptr<float>(y);
-    float* peak = out.peak_index.ptr<float>(y);
-    for (int x = 0; x < init.cols; ++x) {
-      if (std::isfinite(u[x])) peak[x] = static_cast<float>(fractional_plane_index(all_dpt, u[x]));
-      depth[x] = ok[x] ? 1.0f / u[x] : kNaN;
-      conf[x] = ok[x] ? c[x] : 0.0f;
-      known += ok[x];
-    }
-  }
-  out.coverage = static_cast<double>(known) / static_cast<double>(init.total());
-  out.metric = true;
+  take_fits(last_fits_, all_dpt, out);
   return out;
 }
 
