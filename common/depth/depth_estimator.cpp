@@ -25,8 +25,7 @@ DepthEstimator::Impl DepthEstimator::make(DepthMethod method, cv::Size fm_size, 
   switch (method) {
     case DepthMethod::model:
       return Impl(std::in_place_type<ModelFitAccumulator>, fm_size, n, d, TwoLensOptics(*optics), model);
-    case DepthMethod::gauss:
-      return Impl(std::in_place_type<LogParabolaAccumulator>, fm_size, n, d);
+    case DepthMethod::gauss: return Impl(std::in_place_type<GaussAccumulator>, fm_size, n, d);
     case DepthMethod::heisenberg:
       break;
   }
@@ -48,7 +47,7 @@ DepthMap DepthEstimator::finish(const DepthThreshold& given) const {
   } else if (const auto* m = std::get_if<ModelFitAccumulator>(&impl_)) {
     map = m->finish(t);
   } else {
-    map = std::get<LogParabolaAccumulator>(impl_).finish(t);
+    map = std::get<GaussAccumulator>(impl_).finish(t);
   }
   if (reject_end_peaks_ && t.kind != DepthThreshold::Kind::none) mark_sweep_end_peaks(map, num_planes_, distances_m_, t);
   return map;

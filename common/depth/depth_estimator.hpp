@@ -1,6 +1,6 @@
 #pragma once
 // One sweep's depth by the method chosen for it (depth_method.hpp): HeisenbergAccumulator, ModelFitAccumulator or
-// LogParabolaAccumulator behind one streaming add / finish / all_in_focus, so `focusdepth depth` and the depth_fit
+// GaussAccumulator behind one streaming add / finish / all_in_focus, so `focusdepth depth` and the depth_fit
 // service run the same estimators the same way.
 #include <opencv2/core.hpp>
 
@@ -42,7 +42,7 @@ class DepthEstimator {
   const FocusBreathingCorrection& breathing() const { return breathing_; }
 
  private:
-  using Impl = std::variant<HeisenbergAccumulator, ModelFitAccumulator, LogParabolaAccumulator>;
+  using Impl = std::variant<HeisenbergAccumulator, ModelFitAccumulator, GaussAccumulator>;
   static Impl make(DepthMethod method, cv::Size fm_size, int n, const std::vector<double>& d,
                    const std::optional<OpticsParams>& optics, const FocusCurveFitOptions& model);
   DepthMethod method_;

@@ -2,7 +2,7 @@
 // Which estimator turns a sweep's focus curves into depth:
 //   heisenberg  argmax + Heisenberg uncertainty (§3.2.1), HeisenbergAccumulator: for dense sweeps;
 //   model       per-pixel fit of the focus-curve model (§3.3.4), ModelFitAccumulator: needs distances and optics;
-//   gauss       closed-form weighted log-parabola over all frames, LogParabolaAccumulator: needs distances.
+//   gauss       closed-form weighted log-parabola over all frames, GaussAccumulator: needs distances.
 // The default depends on the frame count: below kModelDefaultBelowPlanes planes the plane spacing is wider than the
 // focus response, so the argmax's quantisation dominates and the model wins (measured with `focusdepth eval
 // --method`, docs/decisions.md); with dense sweeps Heisenberg is as accurate and far cheaper. A sweep without

@@ -23,7 +23,7 @@ std::vector<double> checked(std::vector<double> d, int num_planes) {
 
 }  // namespace
 
-LogParabolaAccumulator::LogParabolaAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m)
+GaussAccumulator::GaussAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m)
     : heisenberg_(fm_size, num_planes, checked(focus_distance_m, num_planes)) {
   for (double d : focus_distance_m) dpt_.push_back(1.0 / d);
   const auto [lo, hi] = std::minmax_element(dpt_.begin(), dpt_.end());
@@ -33,12 +33,12 @@ LogParabolaAccumulator::LogParabolaAccumulator(cv::Size fm_size, int num_planes,
   reset();
 }
 
-void LogParabolaAccumulator::reset() {
+void GaussAccumulator::reset() {
   heisenberg_.reset();
   for (auto& s : sums_) s = cv::Mat::zeros(heisenberg_.fm_size(), CV_64F);
 }
 
-void LogParabolaAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
+void GaussAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
   heisenberg_.add(plane, fm, frame);  // validates first
   const double x = (dpt_[static_cast<std::size_t>(plane - 1)] - x_centre_) / x_half_;
   const double xp[5] = {1, x, x * x, x * x * x, x * x * x * x};
@@ -55,7 +55,7 @@ void LogParabolaAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fr
   }
 }
 
-DepthMap LogParabolaAccumulator::finish(const DepthThreshold& threshold) const {
+DepthMap GaussAccumulator::finish(const DepthThreshold& threshold) const {
   if (heisenberg_.planes_received() < 3) {
     throw InputError("gauss fit: " + std::to_string(heisenberg_.planes_received()) +
                      " planes received, a parabola needs 3");

@@ -1,8 +1,9 @@
 #pragma once
-// The fast closed-form baseline for few-frame sweeps: a Gaussian fitted to each cell's focus curve over the whole
-// sweep, as a weighted least-squares parabola through (x, ln FM) with x the plane's diopters and weights FM²
-// (the weighting that makes the log fit approximate a least-squares Gaussian fit in FM itself, so the peak's samples
-// dominate and the far tails, where ln FM is noise, hardly count). focus-stack fits its depth the same way.
+// Depth method `gauss` (depth_method.hpp), the fast closed-form baseline for few-frame sweeps: a Gaussian fitted to
+// each cell's focus curve over the whole sweep, as a weighted least-squares parabola through (x, ln FM) with x the
+// plane's diopters and weights FM² (the weighting that makes the log fit approximate a least-squares Gaussian fit in FM
+// itself, so the peak's samples dominate and the far tails, where ln FM is noise, hardly count). focus-stack fits its
+// depth the same way.
 //
 // Streaming with running sums only: per cell Σw·xʲ (j = 0..4) and Σw·xʲ·ln FM (j = 0..2), w = FM², in double, x
 // centred and scaled to [−1, 1] over the sweep (so x⁴ keeps its precision). finish() solves the 3×3 normal equations
@@ -21,11 +22,11 @@
 
 namespace focusdepth {
 
-class LogParabolaAccumulator {
+class GaussAccumulator {
  public:
   // focus_distance_m: one per plane (required: the fit is in diopters); num_planes >= 3. Throws InputError otherwise
   // and as HeisenbergAccumulator does.
-  LogParabolaAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m);
+  GaussAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m);
 
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
   int planes_received() const { return heisenberg_.planes_received(); }

@@ -117,10 +117,10 @@ BENCHMARK(BM_ModelMap320x240)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-void BM_LogParabolaMap320x240(benchmark::State& state) {
+void BM_GaussMap320x240(benchmark::State& state) {
   const auto planes = ten_frames();
   const auto maps = synthetic_sweep(planes, FocusCurveKernel::normal);
-  LogParabolaAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes);
+  GaussAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes);
   for (auto _ : state) {
     acc.reset();
     for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
@@ -128,6 +128,6 @@ void BM_LogParabolaMap320x240(benchmark::State& state) {
     benchmark::DoNotOptimize(m.coverage);
   }
 }
-BENCHMARK(BM_LogParabolaMap320x240)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GaussMap320x240)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

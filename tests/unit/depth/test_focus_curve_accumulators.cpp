@@ -1,4 +1,4 @@
-// ModelFitAccumulator and LogParabolaAccumulator: the streaming depth estimators for few-frame sweeps.
+// ModelFitAccumulator and GaussAccumulator: the streaming depth estimators for few-frame sweeps.
 #include <gtest/gtest.h>
 
 #include <opencv2/core/utility.hpp>
@@ -256,10 +256,10 @@ TEST(ModelFitAccumulator, ThresholdOnSigma2SkipsCellsAndBadSweepsAreInputErrors)
   EXPECT_THROW(ModelFitAccumulator(cv::Size(8, 6), 4, {0.5, 1, 2, 4}, TwoLensOptics()), InputError);
 }
 
-TEST(LogParabolaAccumulator, ExactForGaussianCurvesInDiopters) {
+TEST(GaussAccumulator, ExactForGaussianCurvesInDiopters) {
   const auto planes = ten_frames();
   const cv::Size size(4, 3);
-  LogParabolaAccumulator acc(size, static_cast<int>(planes.size()), planes);
+  GaussAccumulator acc(size, static_cast<int>(planes.size()), planes);
   const double mu[2] = {1.0 / 1.3, 1.0 / 4.5};  // diopters
   for (std::size_t k = planes.size(); k-- > 0;) {  // any order
     cv::Mat m(size, CV_32F);
@@ -280,9 +280,9 @@ TEST(LogParabolaAccumulator, ExactForGaussianCurvesInDiopters) {
   }
 }
 
-TEST(LogParabolaAccumulator, FlatOrDippingCurvesHaveNoDepthAndBadSweepsAreInputErrors) {
+TEST(GaussAccumulator, FlatOrDippingCurvesHaveNoDepthAndBadSweepsAreInputErrors) {
   const std::vector<double> planes = {0.5, 1, 2, 4, 8};
-  LogParabolaAccumulator acc(cv::Size(2, 1), 5, planes);
+  GaussAccumulator acc(cv::Size(2, 1), 5, planes);
   for (int k = 1; k <= 5; ++k) {
     cv::Mat m(1, 2, CV_32F);
     m.at<float>(0, 0) = 3.0f;                                         // flat: c2 = 0
@@ -293,6 +293,6 @@ TEST(LogParabolaAccumulator, FlatOrDippingCurvesHaveNoDepthAndBadSweepsAreInputE
   EXPECT_TRUE(std::isnan(map.depth.at<float>(0, 0)));
   EXPECT_TRUE(std::isnan(map.depth.at<float>(0, 1)));
   EXPECT_EQ(map.coverage, 0.0);
-  EXPECT_THROW(LogParabolaAccumulator(cv::Size(2, 1), 5, {}), InputError);
-  EXPECT_THROW(LogParabolaAccumulator(cv::Size(2, 1), 2, {1, 2}), InputError);
+  EXPECT_THROW(GaussAccumulator(cv::Size(2, 1), 5, {}), InputError);
+  EXPECT_THROW(GaussAccumulator(cv::Size(2, 1), 2, {1, 2}), InputError);
 }
