@@ -27,7 +27,7 @@
 
 #include "acquisition_params.hpp"
 #include "optics/focal_sweep_plan.hpp"
-#include "worker_pool.hpp"
+#include "workers/worker_pool.hpp"
 
 namespace focusdepth {
 

@@ -21,7 +21,7 @@
 #include "continuous_link.hpp"
 #include "optics/two_lens_optics.hpp"
 #include "ramp_sweeper.hpp"
-#include "worker_pool.hpp"
+#include "workers/worker_pool.hpp"
 
 namespace focusdepth {
 
