@@ -163,11 +163,25 @@ void PlotPanel::legend(const std::vector<Series>& series) {
     }
   if (rows == 0) return;
   const int x = plot_.x + plot_.width - widest - 44;
-  // On a white box: the legend may sit over the data.
-  const cv::Rect box(x - 6, plot_.y + 8, widest + 44, rows * 18 + 8);
+  // Top right, or bottom right when fewer points fall there; on a white box, as it may still cover some.
+  const auto box_at = [&](int top) { return cv::Rect(x - 6, top, widest + 44, rows * 18 + 8); };
+  const auto covered = [&](const cv::Rect& box) {
+    int n = 0;
+    for (const Series& s : series)
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        const cv::Point2d p = to_pixel(s.x[i], s.y[i]);
+        n += box.contains(p);
+        if (!s.line || i == 0) continue;
+        const cv::Point2d q = to_pixel(s.x[i - 1], s.y[i - 1]);  // the segment to it, sampled (NaN: none drawn)
+        for (double f = 0.1; f < 1; f += 0.1) n += box.contains(q + (p - q) * f);
+      }
+    return n;
+  };
+  const cv::Rect top = box_at(plot_.y + 8), bottom = box_at(plot_.y + plot_.height - 8 - (rows * 18 + 8));
+  const cv::Rect box = covered(bottom) < covered(top) ? bottom : top;
   cv::rectangle(image_, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(image_, box, kGrid, 1);
-  int y = plot_.y + 26;
+  int y = box.y + 18;
   for (const Series& s : series) {
     if (s.name.empty()) continue;
     const cv::Point2d a(x, y - 4), b(x + 26, y - 4);
