@@ -151,7 +151,7 @@ void PlotPanel::vertical_line(double x, const cv::Scalar& colour, bool dashed, c
   if (label.empty()) return;
   const int w = text_size(label).width;
   const int tx = px + 4 + w < plot_.x + plot_.width ? cvRound(px) + 4 : cvRound(px) - 4 - w;  // stay inside
-  text(image_, label, {tx, plot_.y + 16}, colour);
+  text(image_, label, {tx, plot_.y - 6}, colour);  // above the frame: no legend or curve under it
 }
 
 void PlotPanel::legend(const std::vector<Series>& series) {
@@ -162,9 +162,9 @@ void PlotPanel::legend(const std::vector<Series>& series) {
       ++rows;
     }
   if (rows == 0) return;
-  const int x = plot_.x + plot_.width - widest - 44;
-  // Top right, or bottom right when fewer points fall there; on a white box, as it may still cover some.
-  const auto box_at = [&](int top) { return cv::Rect(x - 6, top, widest + 44, rows * 18 + 8); };
+  // In the corner that covers the fewest points and line samples (top right first); on a white box, as it may
+  // still cover some.
+  const cv::Size size(widest + 44, rows * 18 + 8);
   const auto covered = [&](const cv::Rect& box) {
     int n = 0;
     for (const Series& s : series)
@@ -177,8 +177,16 @@ void PlotPanel::legend(const std::vector<Series>& series) {
       }
     return n;
   };
-  const cv::Rect top = box_at(plot_.y + 8), bottom = box_at(plot_.y + plot_.height - 8 - (rows * 18 + 8));
-  const cv::Rect box = covered(bottom) < covered(top) ? bottom : top;
+  const int left = plot_.x + 8, right = plot_.x + plot_.width - 8 - size.width;
+  const int top = plot_.y + 8, bottom = plot_.y + plot_.height - 8 - size.height;
+  cv::Rect box({right, top}, size);
+  int least = covered(box);
+  for (const cv::Point corner : {cv::Point(right, bottom), cv::Point(left, top), cv::Point(left, bottom)})
+    if (const int n = covered({corner, size}); n < least) {
+      least = n;
+      box = {corner, size};
+    }
+  const int x = box.x + 6;
   cv::rectangle(image_, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(image_, box, kGrid, 1);
   int y = box.y + 18;

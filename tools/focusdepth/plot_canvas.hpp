@@ -40,7 +40,7 @@ class PlotPanel {
   // Frame, grid, ticks and their values, the axis labels and a title above.
   void draw_axes(const std::string& title, const std::string& x_label, const std::string& y_label);
   void draw(const Series& s);
-  // A vertical line at x across the plot, with a label at its top.
+  // A vertical line at x across the plot, with a label above the plot's frame.
   void vertical_line(double x, const cv::Scalar& colour, bool dashed, const std::string& label);
   // The named series' swatches, top right inside the plot.
   void legend(const std::vector<Series>& series);

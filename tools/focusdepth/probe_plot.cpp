@@ -294,13 +294,14 @@ cv::Mat draw_probe_plot(const ProbeReport& r) {
                  : "rejected (peak " + depth_text(r.metric ? 1.0 / r.candidate : r.candidate, r.metric) + ")";
   if (r.method == DepthMethod::heisenberg && std::isfinite(r.candidate) && r.accepted)
     panel.vertical_line(r.candidate, fitted, true, "");  // the refined peak: centroid or Gaussian vertex
+  if (r.method == DepthMethod::heisenberg)  // its line is dashed: orange under the accepted depth, the rejected red
+    legend.push_back(
+        {"refined peak (centroid or Gaussian vertex)", {}, {}, r.accepted ? fitted : bad, Marker::none, true, true});
   if (std::isinf(r.depth))
     panel.vertical_line(*std::min_element(r.axis.begin(), r.axis.end()), ok, false, where);  // the far plane
   else
     panel.vertical_line(at, r.accepted ? ok : bad, !r.accepted, where);
   panel.legend(legend);
-  if (r.method == DepthMethod::heisenberg)
-    panel.note("dashed: Heisenberg refined peak (centroid or Gaussian vertex)", 0.02, 0.97, fitted);
   // The verdict under the plot, wrapped at its "; " between rules.
   std::vector<std::string> lines{""};
   for (std::size_t from = 0; from < r.verdict.size();) {
