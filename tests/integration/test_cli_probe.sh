@@ -8,20 +8,13 @@ source "$(dirname "$0")/cli_lib.sh"
 cli_init "$@"
 
 cat > "$T/scene.yaml" <<'YAML'
+layers:
+  - {name: wall, distance_m: 3.0, size_m: [2.0, 2.0], texture: {flat: {value: 0.5}}}
+  - {name: patch, distance_m: 1.5, size_m: [0.25, 0.25], center_m: [-0.15, 0.0], texture: {noise: {scale_px: 2, seed: 4}}}
 image: {width: 160, height: 120}
 camera: {hfov_deg: 23.7}
 noise: {full_well_e: 10000, read_noise_e: 6, exposure: 0.8}
 seed: 5
-layers:
-  - name: wall
-    distance_m: 3.0
-    size_m: [2.0, 2.0]
-    texture: {flat: {value: 0.5}}
-  - name: patch
-    distance_m: 1.5
-    size_m: [0.25, 0.25]
-    center_m: [-0.15, 0.0]
-    texture: {noise: {scale_px: 2, seed: 4}}
 YAML
 "$FD" render "$T/scene.yaml" -o "$T/r" --plan uniform_diopters --frames 40 >/dev/null
 
