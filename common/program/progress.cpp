@@ -48,6 +48,8 @@ std::string format_progress(const std::string& label, std::size_t done, std::siz
   if (total > 0) {
     const double left = done >= total ? 0.0 : static_cast<double>(total - done) / rate;
     line.append("  ETA ").append(timed || done >= total ? format_duration(left) : "-");
+  } else {
+    line.append("  ").append(format_duration(elapsed_s));  // no end to count down to: the time so far
   }
   return line;
 }

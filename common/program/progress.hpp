@@ -17,7 +17,8 @@
 namespace focusdepth {
 
 // "label  12/70  17 %  3.2/s  ETA 0:15" after `elapsed_s` seconds; before the first unit is done (or with no time
-// elapsed) the rate and ETA are "-". total 0: the count alone ("label  12  3.2/s"), for work of unknown size.
+// elapsed) the rate and ETA are "-". total 0, work of unknown size: the count, rate and time so far
+// ("label  12  3.2/s  0:04").
 std::string format_progress(const std::string& label, std::size_t done, std::size_t total, double elapsed_s);
 // "0:15", "12:05", "1:02:03"
 std::string format_duration(double seconds);

@@ -62,7 +62,7 @@ TEST(Progress, FormatBeforeAnyUnitHasNoRateNorEta) {
 }
 
 TEST(Progress, FormatOfUnknownTotalIsTheCountAndRate) {
-  EXPECT_EQ(format_progress("samples", 40, 0, 8.0), "samples  40  5/s");
+  EXPECT_EQ(format_progress("samples", 40, 0, 8.0), "samples  40  5/s  0:08");
 }
 
 TEST(Progress, FormatDuration) {
@@ -98,14 +98,14 @@ TEST(Progress, RedrawsInPlaceAtMostOncePerIntervalAndEndsWithANewline) {
 TEST(Progress, AShorterLineBlanksTheTailOfTheLongerOneBeforeIt) {
   CapturedStream out;
   FakeClock clock;
-  ProgressDisplay p("n", 0, settings(out, clock));  // "n  0  -/s"
+  ProgressDisplay p("n", 0, settings(out, clock));  // "n  0  -/s  0:00"
   clock.t += 1;
-  p.advance(100);  // "n  100  100/s"
+  p.advance(100);  // "n  100  100/s  0:01"
   clock.t += 99;
-  p.advance(1);  // "n  101  1/s": two characters shorter
+  p.advance(1);  // "n  101  1/s  1:40": two characters shorter
   const std::string text = out.text();
   const std::string last = text.substr(text.rfind('\r') + 1);
-  EXPECT_EQ(last, "n  101  1/s" + std::string(2, ' '));
+  EXPECT_EQ(last, "n  101  1/s  1:40" + std::string(2, ' '));
 }
 
 TEST(Progress, QuietWhenNotATerminal) {
@@ -168,6 +168,6 @@ TEST(Progress, ClearBlanksTheLineAndTheNextAdvanceRedrawsItAtOnce) {
   p.clear();     // another line is about to be printed
   p.advance(0);  // within the redraw interval, but the line was blanked: drawn again
   p.advance(0);  // now within the interval: not drawn
-  const std::string line = "record  0  -/s";
+  const std::string line = "record  0  -/s  0:00";
   EXPECT_EQ(out.text(), "\r" + line + "\r" + std::string(line.size(), ' ') + "\r" + "\r" + line);
 }
