@@ -6,6 +6,7 @@
 # pipe when forced, and none on stderr when it is not a terminal.
 source "$(dirname "$0")/cli_lib.sh"
 cli_init "$@"
+unset FOCUSDEPTH_PROGRESS  # each run below sets it as it needs
 
 FOCUSDEPTH_PROGRESS=1 "$FD" eval --thesis --board-distances 2,4 --threads 2 --out "$T/e" >"$T/eval.txt" \
   2>"$T/eval.err" || { cat "$T/eval.err" >&2; cli_fail "eval --out failed"; exit 1; }
@@ -66,7 +67,7 @@ rc=0; "$FD" eval --thesis --board-distances 2 --out "$T/file" >/dev/null 2>"$T/e
 
 # Progress on a terminal: script gives render a pty; the line is redrawn with \r and ends complete.
 cli_write_two_plane_scene "$T/scene.yaml"
-FOCUSDEPTH_PROGRESS= script -qec "'$FD' render '$T/scene.yaml' -o '$T/r' --plan uniform_diopters --frames 12" \
+script -qec "'$FD' render '$T/scene.yaml' -o '$T/r' --plan uniform_diopters --frames 12" \
   /dev/null >"$T/pty.txt" </dev/null || cli_fail "render on a pty failed: $(cat "$T/pty.txt")"
 grep -qa $'\rrender: frames  12/12  100 %' "$T/pty.txt" || cli_fail "no progress on the pty: $(cat -A "$T/pty.txt")"
 # Without a terminal: nothing on stderr; forced through a pipe: the same line.
