@@ -151,7 +151,7 @@ void PlotPanel::vertical_line(double x, const cv::Scalar& colour, bool dashed, c
   if (label.empty()) return;
   const int w = text_size(label).width;
   const int tx = px + 4 + w < plot_.x + plot_.width ? cvRound(px) + 4 : cvRound(px) - 4 - w;  // stay inside
-  text(image_, label, {tx, plot_.y + 16}, colour);
+  text(image_, label, {tx, plot_.y - 6}, colour);  // above the frame: no legend or curve under it
 }
 
 void PlotPanel::legend(const std::vector<Series>& series) {
@@ -162,12 +162,34 @@ void PlotPanel::legend(const std::vector<Series>& series) {
       ++rows;
     }
   if (rows == 0) return;
-  const int x = plot_.x + plot_.width - widest - 44;
-  // On a white box: the legend may sit over the data.
-  const cv::Rect box(x - 6, plot_.y + 8, widest + 44, rows * 18 + 8);
+  // In the corner that covers the fewest points and line samples (top right first); on a white box, as it may
+  // still cover some.
+  const cv::Size size(widest + 44, rows * 18 + 8);
+  const auto covered = [&](const cv::Rect& box) {
+    int n = 0;
+    for (const Series& s : series)
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        const cv::Point2d p = to_pixel(s.x[i], s.y[i]);
+        n += box.contains(p);
+        if (!s.line || i == 0) continue;
+        const cv::Point2d q = to_pixel(s.x[i - 1], s.y[i - 1]);  // the segment to it, sampled (NaN: none drawn)
+        for (double f = 0.1; f < 1; f += 0.1) n += box.contains(q + (p - q) * f);
+      }
+    return n;
+  };
+  const int left = plot_.x + 8, right = plot_.x + plot_.width - 8 - size.width;
+  const int top = plot_.y + 8, bottom = plot_.y + plot_.height - 8 - size.height;
+  cv::Rect box({right, top}, size);
+  int least = covered(box);
+  for (const cv::Point corner : {cv::Point(right, bottom), cv::Point(left, top), cv::Point(left, bottom)})
+    if (const int n = covered({corner, size}); n < least) {
+      least = n;
+      box = {corner, size};
+    }
+  const int x = box.x + 6;
   cv::rectangle(image_, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(image_, box, kGrid, 1);
-  int y = plot_.y + 26;
+  int y = box.y + 18;
   for (const Series& s : series) {
     if (s.name.empty()) continue;
     const cv::Point2d a(x, y - 4), b(x + 26, y - 4);
