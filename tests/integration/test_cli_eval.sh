@@ -33,6 +33,18 @@ corr=$(echo "$line" | awk -F'|' '{print $2}' | awk '{print $1}')
 grep -q "SML 9x9 argmax (peer)" "$T/eval.txt" || cli_fail "peer rows missing"
 grep -q "^Checkerboard" "$T/eval.txt" && cli_fail "--hci14 alone must not run the thesis part"
 
+# Leave-one-out: each held-out stack's setting chosen on the others (two copies here, so each fold trains on one).
+mkdir -p "$T/loo" && cp -r "$T/stacks/twoplanes" "$T/loo/a" && cp -r "$T/stacks/twoplanes" "$T/loo/b"
+"$FD" eval --hci14 "$T/loo" --leave-one-out --threads 2 > "$T/loo.txt" || cli_fail "--leave-one-out failed"
+line=$(grep "^mean held-out" "$T/loo.txt") || cli_fail "no held-out mean: $(cat "$T/loo.txt")"
+loo_corr=$(echo "$line" | awk -F'|' '{print $3}' | awk '{print $1}')
+"$PY" -c "import sys; sys.exit(0 if float('$loo_corr') > 0.9 else 1)" || cli_fail "held-out correlation $loo_corr"
+[[ $(grep -c "^[ab] " "$T/loo.txt") -eq 2 ]] || cli_fail "want one fold per stack: $(cat "$T/loo.txt")"
+rc=0; "$FD" eval --hci14 "$T/loo" --leave-one-out --window 9 >/dev/null 2>"$T/err" || rc=$?
+[[ $rc -eq 2 ]] && grep -q -- "--window" "$T/err" || cli_fail "--leave-one-out --window: exit $rc, $(cat "$T/err")"
+rc=0; "$FD" eval --hci14 "$T/stacks" --leave-one-out >/dev/null 2>"$T/err" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "at least two" "$T/err" || cli_fail "one stack: exit $rc, $(cat "$T/err")"
+
 rc=0; "$FD" eval --hci14 "$T/none" >/dev/null 2>"$T/err" || rc=$?
 [[ $rc -eq 2 && $(wc -l < "$T/err") -eq 1 ]] || cli_fail "missing HCI14 folder: exit $rc, $(cat "$T/err")"
 grep -qF "$T/none: HCI14 folder not found" "$T/err" || cli_fail "missing HCI14 folder: message $(cat "$T/err")"

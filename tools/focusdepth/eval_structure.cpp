@@ -103,6 +103,7 @@ StructureResult run_structure_scene(const StructureScene& s, const FocalSweepPla
       if (std::isfinite(d)) rel.push_back(std::abs(d - t) / t);
     }
   StructureResult r;
+  r.compared = static_cast<double>(compared) / static_cast<double>(s.truth.total());
   r.coverage = compared ? static_cast<double>(rel.size()) / static_cast<double>(compared) : 0.0;
   r.mean_abs_rel = r.median_abs_rel = std::numeric_limits<double>::quiet_NaN();
   if (!rel.empty()) {
@@ -123,6 +124,7 @@ int print_structure_table(std::FILE* out, const std::string& simulator, const st
                kStructureNearM, kStructureFarM, simulator.c_str());
   std::fprintf(out, "%-44s | %-8s | %-13s | %-15s | %s\n", "estimator", "coverage", "mean abs rel", "median abs rel",
                "target: <= 10 % at >= 70 %");
+  if (!rows.empty()) std::fprintf(out, "compared: the %.1f %% of pixels with a known disparity\n", 100 * rows[0].compared);
   int met = 0;
   for (const auto& r : rows) {
     const bool ok = r.coverage >= 0.70 && r.mean_abs_rel <= 0.10;  // NaN (nothing kept) does not meet it

@@ -32,7 +32,8 @@ StructureScene make_structure_scene(const std::string& photo, const std::string&
 
 struct StructureResult {
   std::string label;        // "heisenberg 191 planes, auto"
-  double coverage = 0;      // kept / compared pixels (those with a known truth)
+  double compared = 0;      // pixels with a known truth / all pixels
+  double coverage = 0;      // kept / compared pixels
   double mean_abs_rel = 0;  // mean |depth − truth| / truth over the kept ones (NaN if none)
   double median_abs_rel = 0;
   double seconds = 0;

@@ -22,7 +22,7 @@ TEST(EvalStructure, DisparityBecomesDepthInTheRange) {
   EXPECT_NEAR(lo, kStructureNearM, 1e-4);
   EXPECT_NEAR(hi, kStructureFarM, 1e-3);
   const double known_fraction = cv::countNonZero(known) / static_cast<double>(known.total());
-  EXPECT_GT(known_fraction, 0.6);  // Aloe's unknown pixels are its occlusions: a minority
+  EXPECT_GT(known_fraction, 0.9);  // Aloe's unknown pixels are its occlusions: a few percent
   EXPECT_LT(known_fraction, 1.0);  // ... but some: they must stay out of the comparison
   // The rendered surface has no holes; where the truth is known, it is the truth.
   const cv::Mat& d = s.scene.depth_map->depth;
@@ -51,6 +51,7 @@ TEST(EvalStructure, HeisenbergMeetsTheTargetOnASmallRender) {
   SweepDepthOptions o;
   o.method = DepthMethod::heisenberg;
   const StructureResult r = run_structure_scene(s, plan, o, 1);
+  EXPECT_NEAR(r.compared, 0.968, 0.01);  // Aloe's known disparity at this size: the unknown 3 % are not compared
   EXPECT_GE(r.coverage, 0.70);
   EXPECT_LE(r.mean_abs_rel, 0.10);
   EXPECT_LE(r.median_abs_rel, 0.04);  // measured 2.3 %: most of the map is right, the mean is its edges
