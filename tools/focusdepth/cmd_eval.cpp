@@ -47,9 +47,8 @@ const char* const kUsage =
     "  structure part: a real scene's measured depth (Middlebury Aloe from opencv-doc, 1.2-4 m) with its photograph,\n"
     "    mean abs rel error and coverage for Heisenberg (191 planes; --threshold, default auto, and none) and the\n"
     "    model (10 frames); --quick renders it 160 px wide instead of 320.\n"
-    "With none of --thesis, --hci14, --structure all parts run (HCI14 from ../shared/data/hci14 beside the repository, "
-    "skipped\n"
-    "with a note when absent).\n\n"
+    "With none of --thesis, --hci14, --structure all parts run (HCI14 from ../shared/data/hci14 beside the\n"
+    "repository, skipped with a note when absent).\n\n"
     "options:\n"
     "  --thesis                       run the simulated thesis experiments\n"
     "  --hci14 DIR                    run HCI14 from DIR\n"
@@ -269,8 +268,8 @@ int run(const std::vector<std::string>& args) {
   const bool thesis = cl.flag("--thesis") || (!cl.value("--hci14") && !cl.flag("--structure"));
   // HCI14 has no focus distances: only Heisenberg runs there, so a few-frame method runs the thesis part only
   // unless --hci14 asks (and then fails with the method's message).
-  const bool hci14 =
-      cl.value("--hci14") || (!cl.flag("--thesis") && !cl.flag("--structure") && !few_frame_method(options));
+  const bool hci14 = cl.value("--hci14") || leave_one_out ||
+                     (!cl.flag("--thesis") && !cl.flag("--structure") && !few_frame_method(options));
   const std::string scenes = cl.value_or("--scenes", data_file("scenes"));
   const std::string hci14_dir = cl.value_or("--hci14", find_repository_dir("../shared/data/hci14"));
 
@@ -302,7 +301,9 @@ int run(const std::vector<std::string>& args) {
 
 const RegisterCommand kRegister{
     {"eval", "accuracy vs the thesis's tables (simulated) and the HCI14 focal stacks",
-     kUsage + std::string(kDepthOptionsUsage) + "  (--threshold applies to the thesis part; default fixed:0.05)\n", run}};
+     kUsage + std::string(kDepthOptionsUsage) +
+         "  (--threshold applies to the thesis part, default fixed:0.05, and to the structure part, default auto)\n",
+     run}};
 
 }  // namespace
 }  // namespace focusdepth
