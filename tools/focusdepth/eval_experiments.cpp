@@ -115,6 +115,7 @@ Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const S
   // are applied to it afterwards.
   SweepDepthOptions o = options;
   o.threshold = DepthThreshold::parse("auto");
+  o.reject_end_peaks = false;  // see below
   o.all_in_focus = false;
   const SweepDepth run = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), frames, {}, o);
   DepthMap full = run.grid;
