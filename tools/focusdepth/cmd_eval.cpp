@@ -32,6 +32,8 @@ namespace {
 // curves are wide in index units (the depth of field spans ~40 planes of 5 cm there). The variable form of
 // section 3.2.3 cannot help: those false peaks claim far depths, where it is most lenient.
 constexpr const char* kThesisThreshold = "fixed:0.05";
+// HCI14's was chosen on the same 7 stacks it reports (in-sample): --leave-one-out chooses it (and the focus
+// settings) without the stack measured, and is the figure the README quotes.
 constexpr const char* kHci14Threshold = "fixed:0.2";
 constexpr std::uint64_t kEvalSeed = 1;  // the published tables' noise seed (--seed)
 
