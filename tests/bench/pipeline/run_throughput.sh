@@ -93,6 +93,14 @@ for rate in $rates; do
   wait_ready "${logs[@]}" "$TMP/df.err"
   ready=$(now)
   echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s), rate $rate"
+  dead=""
+  for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null || dead=$p; done
+  if [[ -n $dead ]]; then  # no RESULT line for a run that did not happen
+    echo "  a service exited before the run: $(tail -q -n 1 "${logs[@]}" "$TMP/df.err" | grep -v '^warning' | head -n 1)"
+    for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
+    PIDS=()
+    continue
+  fi
   run_name=${method}_w${workers}_$rate
   perf_cmd=()
   if [[ -n ${PERF_DIR:-} ]]; then
