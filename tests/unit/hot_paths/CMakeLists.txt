@@ -6,4 +6,9 @@ add_executable(test_hot_path_allocations counting_allocator.cpp test_hot_path_al
 target_compile_options(test_hot_path_allocations PRIVATE ${FOCUSDEPTH_WARNINGS})
 target_link_libraries(test_hot_path_allocations PRIVATE focusdepth_camera focusdepth_focus_measure focusdepth_depth_fit
                       GTest::gtest GTest::gtest_main)
+if(TARGET focusdepth_camera_msg AND TARGET focusdepth_depth_fit_inputs)
+  # The received samples too: decode_focal_frame of a FocalFrame, a FocusMeasure into a recycled PlaneMeasure.
+  target_sources(test_hot_path_allocations PRIVATE test_sample_allocations.cpp)
+  target_link_libraries(test_hot_path_allocations PRIVATE focusdepth_camera_msg focusdepth_depth_fit_inputs)
+endif()
 gtest_discover_tests(test_hot_path_allocations DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
