@@ -99,6 +99,7 @@ for rate in $rates; do
     echo "  a service exited before the run: $(tail -q -n 1 "${logs[@]}" "$TMP/df.err" | grep -v '^warning' | head -n 1)"
     for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
     PIDS=()
+    export FOCUSDEPTH_DDS_DOMAIN=$(((FOCUSDEPTH_DDS_DOMAIN - 99) % 120 + 100))
     continue
   fi
   run_name=${method}_w${workers}_$rate
