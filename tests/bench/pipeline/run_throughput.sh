@@ -9,7 +9,8 @@
 # the time from launching the services to their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
 # METHODS (default "heisenberg model") and WORKERS (default "1 2") pick the depth_fit methods and worker counts;
 # every run is at full speed, and the runs with PACED_WORKERS (default "2") workers once more paced at PACED_RATE
-# frames/s (default 751, the thesis camera's; PACED_RATE="" for none). STAGES=0 skips the per-stage benchmarks.
+# frames/s (default 751, the thesis camera's; PACED_RATE="" for none). WINDOW: replay's frames in flight per worker
+# (default 4). STAGES=0 skips the per-stage benchmarks.
 # Each run ends with one line for scripts (parse_result_line in result_line.sh reads it):
 #   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y profile=P security=S
 # rate=full or the paced rate; fps: frames sent per second from the first frame to the last DepthMap; lost: frames
@@ -113,7 +114,7 @@ for rate in $rates; do
   fi
   cpu_before=$(service_cpu_ticks "${PIDS[@]}")
   children_before=$(children_cpu_ticks)
-  "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window 4 --wait 10 \
+  "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window "${WINDOW:-4}" --wait 10 \
     --discovery-timeout 30 "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" ||
     { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
