@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <thread>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "config/config_error.hpp"
 #include "dds/stamp.hpp"
 #include "depth_fit_inputs.hpp"
@@ -22,6 +26,16 @@ constexpr std::size_t kSpareMaps = 16;       // map buffers kept for reuse: a fe
 
 DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
 
+// glibc hands a freed heap top back to the kernel, so each sweep's new estimator state (about 4 MB at VGA) comes back
+// as fresh pages, a fault every 4 KB: ~25% of depth_fit's CPU per frame (docs/performance.md). Keep up to 64 MB of
+// free heap instead, and take every map and state buffer (up to 4 MB) from the heap rather than from mmap.
+void keep_freed_sweep_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+#endif
+}
+
 void copy_mat(const cv::Mat& m, std::vector<float>& out) {
   out.resize(m.total());
   for (int r = 0; r < m.rows; ++r) std::copy(m.ptr<float>(r), m.ptr<float>(r) + m.cols, out.begin() + r * m.cols);
@@ -35,6 +49,7 @@ DepthFitNode::DepthFitNode(const DdsSettings& dds, const DepthFitConfig& config)
       map_writer_(participant_.make_writer<msg::DepthMap>()),
       health_(participant_, kService, 0, std::chrono::milliseconds(static_cast<int>(config.health_period_s * 1000))),
       core_(config) {
+  keep_freed_sweep_memory();
   if (!config_.png_dir.empty()) std::filesystem::create_directories(config_.png_dir);
   fold_thread_ = std::thread([this] { fold(); });
   info_reader_ = participant_.make_reader<msg::SweepInfo>([this](const msg::SweepInfo& s) { on_sweep_info(s); });
