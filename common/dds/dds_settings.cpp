@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "program/log.hpp"
+
 namespace focusdepth {
 namespace {
 
@@ -24,7 +26,8 @@ void apply_security_environment(DdsSecurity& security) {
   const std::string m(mode);
   if (m == "off") {
     if (security.enabled) {
-      std::fprintf(stderr, "warning: DDS Security disabled by FOCUSDEPTH_DDS_SECURITY=off (development and tests only)\n");
+      log_printf(LogLevel::warn,
+                 "warning: DDS Security disabled by FOCUSDEPTH_DDS_SECURITY=off (development and tests only)");
     }
     security.enabled = false;
   } else if (m != "on") {

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <utility>
 
+#include "program/log.hpp"
+
 namespace focusdepth {
 namespace {
 
@@ -35,7 +37,7 @@ std::optional<std::chrono::microseconds> watchdog_from_environment(const std::st
     char* end = nullptr;
     const long long value = std::strtoll(pid, &end, 10);
     if (end == pid || *end != '\0' || value <= 0) {
-      std::fprintf(stderr, "%s: WATCHDOG_PID '%s' is not a process id: watchdog ignored\n", program.c_str(), pid);
+      log_printf(LogLevel::warn, "%s: WATCHDOG_PID '%s' is not a process id: watchdog ignored", program.c_str(), pid);
       return std::nullopt;
     }
     if (value != static_cast<long long>(::getpid())) return std::nullopt;
@@ -44,8 +46,8 @@ std::optional<std::chrono::microseconds> watchdog_from_environment(const std::st
   errno = 0;
   const unsigned long long value = std::strtoull(usec, &end, 10);
   if (end == usec || *end != '\0' || value == 0 || errno == ERANGE || usec[0] == '-') {
-    std::fprintf(stderr, "%s: WATCHDOG_USEC '%s' is not a positive number of microseconds: watchdog ignored\n",
-                 program.c_str(), usec);
+    log_printf(LogLevel::warn, "%s: WATCHDOG_USEC '%s' is not a positive number of microseconds: watchdog ignored",
+               program.c_str(), usec);
     return std::nullopt;
   }
   return std::chrono::microseconds(static_cast<std::chrono::microseconds::rep>(value));
@@ -86,9 +88,9 @@ ServiceNotifier ServiceNotifier::from_environment(const std::string& program) {
   sockaddr_un address;
   socklen_t length = 0;
   if (!to_address(socket, address, length)) {
-    std::fprintf(stderr,
-                 "%s: NOTIFY_SOCKET '%s' is neither an absolute path nor an @abstract name: systemd is not told\n",
-                 program.c_str(), socket);
+    log_printf(LogLevel::warn,
+               "%s: NOTIFY_SOCKET '%s' is neither an absolute path nor an @abstract name: systemd is not told",
+               program.c_str(), socket);
     return ServiceNotifier();
   }
   return ServiceNotifier(program, socket, watchdog_from_environment(program));
@@ -121,8 +123,8 @@ bool ServiceNotifier::send(const std::string& message) {
     error = std::strerror(errno);
   }
   if (failures_++ == 0) {
-    std::fprintf(stderr, "%s: cannot tell systemd at NOTIFY_SOCKET %s (%s): %s (further failures not shown)\n",
-                 program_.c_str(), socket_.c_str(), message.substr(0, message.find('\n')).c_str(), error);
+    log_printf(LogLevel::warn, "%s: cannot tell systemd at NOTIFY_SOCKET %s (%s): %s (further failures not shown)",
+               program_.c_str(), socket_.c_str(), message.substr(0, message.find('\n')).c_str(), error);
   }
   return false;
 }

@@ -11,6 +11,7 @@
 #include "acquisition_node.hpp"
 #include "camera/focal_frame_codec.hpp"
 #include "dds/stamp.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 namespace {
@@ -91,7 +92,7 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
   if (camera_) camera_->stop();
   publish_camera_counters();
-  std::cerr << "acquisition: " << core.summary(camera_losses_, camera_reopens_) << std::endl;
+  log_info("acquisition: ", core.summary(camera_losses_, camera_reopens_));
   health_.set_state(msg::HEALTH_STOPPING);
   return core.exit_status();
 }
@@ -151,7 +152,7 @@ void AcquisitionNode::perform(const ContinuousAcquisitionCore::Actions& actions,
       case Kind::forget_frames: kept_frames_.erase(kept_frames_.begin(), kept_frames_.lower_bound(a.key)); break;
       case Kind::publish_sweep: publish_sweep(a.sweep); break;
       case Kind::report: std::cout << a.message << std::endl; break;
-      case Kind::log: std::cerr << "acquisition: " << a.message << std::endl; break;
+      case Kind::log: log_info("acquisition: ", a.message); break;
       case Kind::error:
       case Kind::fail: error(a.message); break;
       case Kind::done: break;

@@ -8,6 +8,7 @@
 #include "acquisition_inputs.hpp"
 #include "camera/focal_frame_codec.hpp"
 #include "dds/stamp.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 namespace {
@@ -122,7 +123,7 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
     }
     perform(core_.tick(Clock::now()));
     if (core_.phase() == AcquisitionCore::Phase::waiting_workers && !said_waiting) {
-      std::cerr << "acquisition: waiting for " << config_.params.min_workers << " focus worker(s)" << std::endl;
+      log_info("acquisition: waiting for ", config_.params.min_workers, " focus worker(s)");
       said_waiting = true;
     }
   }
@@ -137,14 +138,13 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
   publish_camera_counters();
   const AcquisitionCounters& c = core_.counters();
   const StreamCounters s = camera_counters();
-  std::cerr << "acquisition: " << c.sweeps_completed << " sweeps complete, " << c.sweeps_aborted << " aborted; "
-            << c.frames_published << " frames published, " << c.frames_resent << " resent, "
-            << c.frames_lost + c.frames_waiting << " lost; lens timeouts " << c.lens_timeouts << ", errors "
-            << c.lens_errors << "; camera timeouts " << s.timeouts << ", dropped " << s.dropped << ", incomplete "
-            << s.incomplete << ", malformed " << s.malformed << "; workers lost " << c.workers_lost
-            << "; camera losses " << camera_losses_ << ", reopens " << camera_reopens_ << "; stream completed "
-            << s.completed << ", failures " << s.failures << ", underruns " << s.underruns << ", resent packets "
-            << s.resent_packets << ", missing packets " << s.missing_packets << std::endl;
+  log_info("acquisition: ", c.sweeps_completed, " sweeps complete, ", c.sweeps_aborted, " aborted; ",
+           c.frames_published, " frames published, ", c.frames_resent, " resent, ", c.frames_lost + c.frames_waiting,
+           " lost; lens timeouts ", c.lens_timeouts, ", errors ", c.lens_errors, "; camera timeouts ", s.timeouts,
+           ", dropped ", s.dropped, ", incomplete ", s.incomplete, ", malformed ", s.malformed, "; workers lost ",
+           c.workers_lost, "; camera losses ", camera_losses_, ", reopens ", camera_reopens_, "; stream completed ",
+           s.completed, ", failures ", s.failures, ", underruns ", s.underruns, ", resent packets ", s.resent_packets,
+           ", missing packets ", s.missing_packets);
   health_.set_state(msg::HEALTH_STOPPING);
   return aborted_any_ ? 1 : 0;
 }
@@ -159,7 +159,8 @@ void AcquisitionNode::handle(const Event& e) {
     perform(core_.on_lens_health(h->ok, h->why, now));
     const bool paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
     if (paused != was_paused)
-      std::cerr << "acquisition: " << (paused ? "lens lost, sweeps paused" : "lens back, sweeps resume") << std::endl;
+      log_at(paused ? LogLevel::warn : LogLevel::info,
+             "acquisition: ", paused ? "lens lost, sweeps paused" : "lens back, sweeps resume");
   }
 }
 
@@ -326,8 +327,8 @@ void AcquisitionNode::camera_lost() {
   health_.set_state(msg::HEALTH_FAILED);  // after the core's error, which would have made it DEGRADED
   publish_camera_counters();
   health_.publish_now();
-  std::cerr << "acquisition: camera lost, sweeps paused; reopening every " << reopen_delay_ms_ << " ms (doubling to "
-            << config_.camera.reopen_max_period_ms << ")" << std::endl;
+  log_warn("acquisition: camera lost, sweeps paused; reopening every ", reopen_delay_ms_, " ms (doubling to ",
+           config_.camera.reopen_max_period_ms, ")");
 }
 
 bool AcquisitionNode::try_reopen_camera() {
@@ -348,7 +349,7 @@ bool AcquisitionNode::try_reopen_camera() {
   } catch (const Error& e) {
     reopen_delay_ms_ = std::min(2 * reopen_delay_ms_, config_.camera.reopen_max_period_ms);
     next_reopen_at_ = Clock::now() + std::chrono::milliseconds(reopen_delay_ms_);
-    if (reopen_attempts_ == 1) std::cerr << "acquisition: camera not back yet (" << e.what() << ")" << std::endl;
+    if (reopen_attempts_ == 1) log_warn("acquisition: camera not back yet (", e.what(), ")");
     return false;
   }
   ++camera_reopens_;
@@ -356,7 +357,7 @@ bool AcquisitionNode::try_reopen_camera() {
   std::ostringstream line;
   line << "acquisition: camera back after " << std::fixed << std::setprecision(3) << away_s << " s (" << reopen_attempts_
        << " attempt(s)), sweeps resume";
-  std::cerr << line.str() << std::endl;
+  log_info(line.str());
   health_.set_state(msg::HEALTH_OK);
   publish_camera_counters();
   health_.publish_now();
@@ -366,7 +367,7 @@ bool AcquisitionNode::try_reopen_camera() {
 
 void AcquisitionNode::error(const std::string& message) {
   health_.error(message);
-  std::cerr << "acquisition: " << message << std::endl;
+  log_error("acquisition: ", message);
 }
 
 }  // namespace focusdepth

@@ -11,6 +11,7 @@
 #include "depth_fit_inputs.hpp"
 #include "io/atomic_output.hpp"
 #include "io/depth_colormap.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 namespace {
@@ -74,7 +75,7 @@ void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
     post(plane_measure_from_sample(m));
   } catch (const InputError& e) {
     health_.error(e.what());
-    std::fprintf(stderr, "depth_fit: rejected FocusMeasure: %s\n", e.what());
+    log_printf(LogLevel::error, "depth_fit: rejected FocusMeasure: %s", e.what());
   }
 }
 
@@ -103,8 +104,8 @@ void DepthFitNode::handle(const InboxItem& item) {
     }
   } catch (const InputError& e) {
     health_.error(e.what());
-    std::fprintf(stderr, "depth_fit: rejected %s: %s\n",
-                 std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
+    log_printf(LogLevel::error, "depth_fit: rejected %s: %s",
+               std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
   }
   update_counters();
 }
@@ -146,11 +147,11 @@ void DepthFitNode::publish(std::vector<SweepResult> results) {
     }
     if (!r.error.empty()) {
       health_.error(r.error);
-      std::fprintf(stderr, "depth_fit: %s\n", r.error.c_str());
+      log_printf(LogLevel::error, "depth_fit: %s", r.error.c_str());
     }
     if (!r.complete) {
-      std::fprintf(stderr, "depth_fit: sweep %u incomplete (%s): %d of %d frames\n", r.sweep_id, r.reason.c_str(),
-                   r.frames_used, r.frames_expected);
+      log_printf(LogLevel::warn, "depth_fit: sweep %u incomplete (%s): %d of %d frames", r.sweep_id, r.reason.c_str(),
+                 r.frames_used, r.frames_expected);
     }
     if (!config_.png_dir.empty() && !r.map.depth.empty() && png_queue_.size() < kMaxPngBacklog) {
       png_queue_.push_back(std::move(r));

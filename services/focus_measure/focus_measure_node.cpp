@@ -8,6 +8,7 @@
 #include "camera/focal_frame_codec.hpp"
 #include "config/config_error.hpp"
 #include "dds/stamp.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 namespace {
@@ -44,9 +45,9 @@ FocusMeasureNode::~FocusMeasureNode() {
   queue_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
   const FocusWorkerCounters& c = core_.counters();
-  std::fprintf(stderr, "focus_measure %u: %llu frames received, %llu processed, %llu rejected\n", worker_id_,
-               static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.processed),
-               static_cast<unsigned long long>(c.errors));
+  log_printf(LogLevel::info, "focus_measure %u: %llu frames received, %llu processed, %llu rejected", worker_id_,
+             static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.processed),
+             static_cast<unsigned long long>(c.errors));
 }
 
 void FocusMeasureNode::on_frame(const msg::FocalFrame& frame) {
@@ -94,7 +95,7 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
     }
   }
   if (error) {
-    std::fprintf(stderr, "focus_measure %u: rejected frame: %s\n", worker_id_, error->c_str());
+    log_printf(LogLevel::error, "focus_measure %u: rejected frame: %s", worker_id_, error->c_str());
     health_.error(*error);
     return;
   }
@@ -128,7 +129,7 @@ void FocusMeasureNode::process(const msg::FocalFrame& frame) {
     }
   } else {
     health_.error(label + ": FocusMeasure not accepted by DDS");
-    std::fprintf(stderr, "focus_measure %u: %s: FocusMeasure not accepted by DDS\n", worker_id_, label.c_str());
+    log_printf(LogLevel::error, "focus_measure %u: %s: FocusMeasure not accepted by DDS", worker_id_, label.c_str());
   }
 }
 

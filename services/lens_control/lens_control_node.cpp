@@ -1,11 +1,11 @@
 #include "lens_control_node.hpp"
 
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <thread>
 
 #include "dds/stamp.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 
@@ -34,12 +34,12 @@ LensControlNode::LensControlNode(const DdsSettings& dds, const LensControlConfig
     std::lock_guard lock(lens_mutex_);
     if (lens_.connected() || lens_.connect()) {
       const LensInfo& info = *lens_.info();
-      std::cerr << "lens_control: lens " << lens_.options().device << " firmware " << to_letter(info.firmware) << " "
-                << info.version.to_string() << " serial " << info.serial << ", focal power " << info.range.min_dpt
-                << ".." << info.range.max_dpt << " dpt" << std::endl;
+      log_info("lens_control: lens ", lens_.options().device, " firmware ", to_letter(info.firmware), " ",
+               info.version.to_string(), " serial ", info.serial, ", focal power ", info.range.min_dpt, "..",
+               info.range.max_dpt, " dpt");
       health_.set_state(msg::HEALTH_OK);
     } else {
-      std::cerr << "lens_control: " << lens_.last_error() << std::endl;
+      log_error("lens_control: ", lens_.last_error());
       health_.error(lens_.last_error());
       health_.set_state(msg::HEALTH_FAILED);
     }
@@ -115,8 +115,8 @@ void LensControlNode::on_triangle(const msg::LensCommand& command) {
     if (!connected) health_.set_state(msg::HEALTH_FAILED);
     health_.publish_now();
   } else {
-    std::cerr << "lens_control: triangle " << r.applied.low_dpt << ".." << r.applied.high_dpt << " dpt, period "
-              << r.applied.period_s * 1000.0 << " ms (" << r.applied.frequency_mhz << " mHz)" << std::endl;
+    log_info("lens_control: triangle ", r.applied.low_dpt, "..", r.applied.high_dpt, " dpt, period ",
+             r.applied.period_s * 1000.0, " ms (", r.applied.frequency_mhz, " mHz)");
   }
 }
 
@@ -124,7 +124,7 @@ void LensControlNode::housekeeping() {
   std::lock_guard lock(lens_mutex_);
   if (!lens_.connected()) {
     if (lens_.connect()) {
-      std::cerr << "lens_control: reconnected to " << lens_.options().device << std::endl;
+      log_info("lens_control: reconnected to ", lens_.options().device);
       health_.set_state(msg::HEALTH_OK);
       health_.publish_now();  // the lens is back: whoever paused for it need not wait for the heartbeat
       if (triangle_asked_) announce_triangle_ended();
@@ -154,13 +154,13 @@ void LensControlNode::announce_triangle_ended() {
   s.temperature_c(temperature_c_);
   s.drive(msg::LENS_DRIVE_POWER);
   if (state_writer_->publish(s)) health_.count_published();
-  std::cerr << "lens_control: the triangle ended with the reconnect (announced)" << std::endl;
+  log_info("lens_control: the triangle ended with the reconnect (announced)");
 }
 
 bool LensControlNode::link_lost() {
   std::lock_guard lock(lens_mutex_);
   if (!lens_.connected() || lens_.check_link()) return false;
-  std::cerr << "lens_control: " << lens_.last_error() << std::endl;
+  log_error("lens_control: ", lens_.last_error());
   health_.error(lens_.last_error());
   health_.set_state(msg::HEALTH_FAILED);
   health_.publish_now();

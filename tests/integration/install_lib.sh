@@ -2,8 +2,10 @@
 # Helpers of the install tests (test_install_*.sh), sourced after lib.sh's fd_init.
 
 # fd_check_standard_options BIN_DIR VERSION: every executable in BIN_DIR answers --version with "NAME VERSION"
-# and --help with a usage, both on stdout with exit 0. focusdepth-pki (DDS Security's openssl script, when
-# installed) has a command line of its own: it only has to be there and executable.
+# and --help with a usage ending in the standard options and the exit statuses, both on stdout with exit 0; an
+# unknown option and a bad --log-level are exit 2 with one line naming them (program/program_main.hpp).
+# focusdepth-pki (DDS Security's openssl script, when installed) has a command line of its own: it only has to be
+# there and executable.
 fd_check_standard_options() {
   local bin=$1 version=$2 exe name out rc count=0
   for exe in "$bin"/*; do
@@ -16,10 +18,27 @@ fd_check_standard_options() {
     rc=0; out=$("$exe" --help 2>"$FD_TMP/stderr") || rc=$?
     [[ $rc -eq 0 ]] || fd_fail "$name --help: exit $rc: $(cat "$FD_TMP/stderr")"
     [[ $out == *"usage: "* ]] || fd_fail "$name --help printed no usage on stdout: '$out'"
+    [[ $out == *"--log-level error|warn|info|debug"*"Exit status: 0 success"*"3 device fault"* ]] ||
+      fd_fail "$name --help lists neither --log-level nor the exit statuses: '$out'"
+    fd_check_bad_option "$exe" "'--no-such-option'" --no-such-option
+    fd_check_bad_option "$exe" "--log-level: 'loud' is not one of error|warn|info|debug" --log-level loud
     count=$((count + 1))
   done
   ((count >= 12)) || fd_fail "only $count executables in $bin"
   fd_log "$count executables in $bin answer --version ($version) and --help"
+}
+
+# fd_check_bad_option EXE MESSAGE ARGS...: EXE ARGS exits 2 with nothing on stdout and one stderr line, an error
+# line "... ERROR NAME...: ...MESSAGE...".
+fd_check_bad_option() {
+  local exe=$1 want=$2 name out rc=0; shift 2
+  name=$(basename "$exe")
+  out=$("$exe" "$@" 2>"$FD_TMP/stderr") || rc=$?
+  [[ $rc -eq 2 ]] || fd_fail "$name $*: exit $rc, want 2: $(cat "$FD_TMP/stderr")"
+  [[ -z $out ]] || fd_fail "$name $*: printed '$out' on stdout"
+  [[ $(wc -l <"$FD_TMP/stderr") -eq 1 ]] || fd_fail "$name $*: not one line: $(cat "$FD_TMP/stderr")"
+  grep -qF -- " ERROR $name" "$FD_TMP/stderr" && grep -qF -- "$want" "$FD_TMP/stderr" ||
+    fd_fail "$name $*: '$(cat "$FD_TMP/stderr")' is not an error line naming $want"
 }
 
 # fd_project_version SOURCE_DIR: project(VERSION) of the top-level CMakeLists.txt.

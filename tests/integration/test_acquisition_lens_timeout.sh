@@ -11,7 +11,7 @@ acq_deployment 4
 sed -i 's/^  sweeps: 3$/  sweeps: 2/; s/^  lens_timeout_ms: 400$/  lens_timeout_ms: 150/' "$FD_TMP/deploy.yaml"
 acq_run 30
 [[ $acq_status -eq 3 ]] || fd_fail "acquisition without a camera exited $acq_status, not 3 (device fault)"
-grep -q '^acquisition: camera 127.0.0.1: ' "$FD_TMP/acquisition.err" || fd_fail "the missing camera is not named"
+grep -q ' ERROR acquisition: camera 127.0.0.1: ' "$FD_TMP/acquisition.err" || fd_fail "the missing camera is not named"
 
 acq_start_camera
 acq_start_sink sink1 1 --health acquisition

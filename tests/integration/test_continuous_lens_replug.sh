@@ -66,7 +66,7 @@ t1=$(date +%s%N)
 for _ in $(seq 1000); do (($(count_resumes) > resumes)) && break; sleep 0.01; done
 (($(count_resumes) > resumes)) || fd_fail "no resume after lens_control's restart"
 t_resumed=$(date +%s%N)
-grep -q '^lens_control: triangle ' "$FD_TMP/lens_control2.err" || fd_fail "the new lens_control was not asked for the triangle"
+grep -q ' INFO lens_control: triangle ' "$FD_TMP/lens_control2.err" || fd_fail "the new lens_control was not asked for the triangle"
 fd_log "lens_control killed: pause after $(((t_lost - t0) / 1000000)) ms (the lease), restarted: resumed after $(((t_resumed - t1) / 1000000)) ms"
 paused_ms=$(sed -E 's/^paused_ms=([0-9]+) .*/\1/' "$FD_TMP/times")
 ((paused_ms <= 300)) || fd_fail "pause took $paused_ms ms"
@@ -81,7 +81,7 @@ grep -E '^ramp -?[0-9]+ \(rising\): [0-9]+ frames collected, ABORTED: lens lost'
 grep -q 'lens_control lost the lens' "$FD_TMP/acquisition.err" || fd_fail "the pause is not said with its reason"
 # The triangle was asked for again after the replug: two triangles started, on two waveform origins, and every
 # sweep's frames are whole (no frame of the old waveform once the lens was back).
-[[ $(cat "$FD_TMP/lens_control.err" "$FD_TMP/lens_control2.err" | grep -c '^lens_control: triangle ') -ge 3 ]] || fd_fail "the triangle was not restarted"
+[[ $(cat "$FD_TMP/lens_control.err" "$FD_TMP/lens_control2.err" | grep -c ' INFO lens_control: triangle ') -ge 3 ]] || fd_fail "the triangle was not restarted"
 grep -q "the triangle ended with the reconnect (announced)" "$FD_TMP/lens_control.err" || fd_fail "lens_control did not announce the end of the triangle"
 origins=$(grep -oE 'origin [0-9.]+ s' "$FD_TMP/acquisition.err" | sort -u | wc -l)
 ((origins >= 3)) || fd_fail "not three waveform origins ($origins)"

@@ -48,7 +48,7 @@ for r, w in zip(rows, want):
     assert float(r.group(4)) >= 5.0, r.group(0)  # never faster than the 5 ms settle wait
 PY
 
-  fd_expect_fail "range_$firmware" "^focusdepth lens: lens serial $dev: focal power 25\.0+ dpt outside the lens's range" \
+  fd_expect_fail "range_$firmware" " ERROR focusdepth lens: lens serial $dev: focal power 25\.0+ dpt outside the lens's range" \
     "$FD" lens --device "$dev" set 25
   other=$([[ $firmware == A ]] && echo B || echo A)
   fd_expect_fault "firmware_$firmware" "lens serial $dev: firmware type $firmware, configured $other" \

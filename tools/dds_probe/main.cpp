@@ -21,7 +21,7 @@
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
-#include "program/standard_options.hpp"
+#include "program/program_main.hpp"
 
 namespace focusdepth {
 namespace {
@@ -41,20 +41,17 @@ std::vector<std::string> split(const std::string& text) {
   return out;
 }
 
-Args parse(int argc, char** argv) {
+const std::vector<OptionSpec> kOptions = {
+    {"--config", true}, {"--name", true}, {"--listen", true}, {"--forge", true}, {"--seconds", true}};
+
+Args parse(const CommandLine& cl) {
+  cl.expect_positional(0, "");
   Args a;
-  if (argc % 2 == 0) throw InputError("options come in pairs");
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--config") a.config = value;
-    else if (key == "--name") a.name = value;
-    else if (key == "--listen") a.listen = split(value);
-    else if (key == "--forge") a.forge = split(value);
-    else if (key == "--seconds") a.seconds = std::stod(value);
-    else throw InputError("unknown option " + key);
-  }
-  if (a.config.empty() || a.name.empty()) throw InputError("give --config FILE and --name NAME");
-  if (!(a.seconds > 0 && a.seconds < 600)) throw InputError("--seconds: 0..600");
+  a.config = cl.required("--config");
+  a.name = cl.required("--name");
+  a.listen = split(cl.value_or("--listen", ""));
+  a.forge = split(cl.value_or("--forge", ""));
+  a.seconds = cl.double_value("--seconds", a.seconds, 0.001, 600);
   return a;
 }
 
@@ -159,14 +156,6 @@ int main(int argc, char** argv) {
       "  joins the deployment's DDS domain as NAME (its DDS Security identity), counts the samples of each --listen\n"
       "  topic and forges samples on each --forge topic (DepthMap, VehicleState) ten times a second; a test tool.\n"
       "  exit 2: bad arguments or a refused identity/endpoint; 1: other DDS failures\n";
-  if (const auto code = focusdepth::answer_standard_option("dds_probe", argc, argv, kUsage)) return *code;
-  try {
-    return focusdepth::run(focusdepth::parse(argc, argv));
-  } catch (const focusdepth::InputError& e) {
-    std::fprintf(stderr, "dds_probe: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dds_probe: %s\n", e.what());
-    return 1;
-  }
+  using namespace focusdepth;
+  return run_program("dds_probe", argc, argv, kUsage, kOptions, [](const CommandLine& cl) { return run(parse(cl)); });
 }

@@ -8,7 +8,7 @@
 #include "camera/aravis_camera.hpp"
 #include "config/deployment_file.hpp"
 #include "io/atomic_output.hpp"
-#include "program/standard_options.hpp"
+#include "program/program_main.hpp"
 
 using namespace focusdepth;
 
@@ -25,78 +25,37 @@ const char* kUsage =
     "                    [--frame-rate HZ] [--width W --height H] [--pixel-format MONO8|...] [--exposure-us US]\n"
     "                    [--timeout-ms MS] [--packet-size BYTES] [--no-packet-resend] [--out PREFIX]\n";
 
-int to_int(const std::string& option, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const int n = std::stoi(v, &used);
-    if (used == v.size()) return n;
-  } catch (const std::exception&) {
-  }
-  throw InputError(std::string("camera_probe: ") + option + " needs an integer, got '" + v + "'");
-}
+const std::vector<OptionSpec> kOptions = {
+    {"--config", true},      {"--device", true},     {"--frames", true},      {"--trigger", true},
+    {"--frame-rate", true},  {"--width", true},      {"--height", true},      {"--pixel-format", true},
+    {"--exposure-us", true}, {"--timeout-ms", true}, {"--packet-size", true}, {"--no-packet-resend", false},
+    {"--out", true}};
 
-double to_double(const std::string& option, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used == v.size()) return d;
-  } catch (const std::exception&) {
-  }
-  throw InputError(std::string("camera_probe: ") + option + " needs a number, got '" + v + "'");
-}
-
-ProbeOptions parse(const std::vector<std::string>& args) {
+ProbeOptions parse(const CommandLine& cl) {
+  cl.expect_positional(0, "");
   ProbeOptions o;
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == "--config") {
-      YamlSection root = load_deployment(args[i + 1]);
-      YamlSection camera = root.section("camera", true);
-      o.camera = CameraSettings::from_yaml(camera);
-    }
+  if (const auto config = cl.value("--config")) {  // the deployment's camera: first, the options override it
+    YamlSection root = load_deployment(*config);
+    YamlSection camera = root.section("camera", true);
+    o.camera = CameraSettings::from_yaml(camera);
   }
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--no-packet-resend") {
-      o.camera.packet_resend = false;
-      continue;
-    }
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw InputError("camera_probe: " + a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--config") {
-      value();
-    } else if (a == "--device") {
-      o.camera.device = value();
-    } else if (a == "--frames") {
-      o.frames = to_int(a, value());
-      if (o.frames < 1) throw InputError("camera_probe: --frames must be >= 1");
-    } else if (a == "--trigger") {
-      const std::string& t = value();
-      if (t != "software" && t != "free_run") throw InputError("camera_probe: --trigger is software or free_run");
-      o.camera.trigger = t == "software" ? TriggerMode::software : TriggerMode::free_run;
-    } else if (a == "--frame-rate") {
-      o.camera.frame_rate_hz = to_double(a, value());
-    } else if (a == "--width") {
-      o.camera.width = to_int(a, value());
-    } else if (a == "--height") {
-      o.camera.height = to_int(a, value());
-    } else if (a == "--pixel-format") {
-      o.camera.pixel_format = parse_pixel_encoding(value());
-    } else if (a == "--exposure-us") {
-      o.camera.exposure_us = to_double(a, value());
-    } else if (a == "--timeout-ms") {
-      o.camera.timeout_ms = to_int(a, value());
-    } else if (a == "--packet-size") {
-      o.camera.packet_size = to_int(a, value());
-    } else if (a == "--out") {
-      o.out_prefix = value();
-    } else {
-      throw InputError("camera_probe: unknown option '" + a + "'\n" + kUsage);
-    }
+  if (cl.flag("--no-packet-resend")) o.camera.packet_resend = false;
+  o.camera.device = cl.value_or("--device", o.camera.device);
+  o.frames = cl.int_value("--frames", o.frames, 1);
+  if (cl.value("--trigger")) {
+    o.camera.trigger = cl.choice("--trigger", {"software", "free_run"}, "") == "software" ? TriggerMode::software
+                                                                                          : TriggerMode::free_run;
   }
+  if (cl.value("--frame-rate")) o.camera.frame_rate_hz = cl.double_value("--frame-rate", 0, 0.1, 100000.0);
+  if (cl.value("--width")) o.camera.width = cl.int_value("--width", 0, 1, 16384);
+  if (cl.value("--height")) o.camera.height = cl.int_value("--height", 0, 1, 16384);
+  if (const auto format = cl.value("--pixel-format")) o.camera.pixel_format = parse_pixel_encoding(*format);
+  if (cl.value("--exposure-us")) o.camera.exposure_us = cl.double_value("--exposure-us", 0, 1.0, 10.0e6);
+  if (cl.value("--timeout-ms")) o.camera.timeout_ms = cl.int_value("--timeout-ms", 0, 1, 60000);
+  if (cl.value("--packet-size")) o.camera.packet_size = cl.int_value("--packet-size", 0, 576, 16384);
+  o.out_prefix = cl.value_or("--out", "");
   if (o.camera.trigger == TriggerMode::free_run && !o.camera.frame_rate_hz) {
-    throw InputError("camera_probe: --trigger free_run needs --frame-rate");
+    throw UsageError("--trigger free_run needs --frame-rate");
   }
   return o;
 }
@@ -109,9 +68,8 @@ std::string numbered(const std::string& prefix, int i) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto code = answer_standard_option("camera_probe", argc, argv, kUsage)) return *code;
-  try {
-    const ProbeOptions o = parse(std::vector<std::string>(argv + 1, argv + argc));
+  return run_program("camera_probe", argc, argv, kUsage, kOptions, [](const CommandLine& cl) {
+    const ProbeOptions o = parse(cl);
     AravisCamera camera(o.camera);
     const CameraInfo info = camera.info();
     std::cout << "camera vendor=" << info.vendor << " model=" << info.model << " serial=" << info.serial
@@ -148,11 +106,5 @@ int main(int argc, char** argv) {
     for (const auto& [name, value] : c.stream_info) std::cout << " " << name << "=" << value;
     std::cout << std::endl;
     return received == o.frames ? 0 : 1;
-  } catch (const Error& e) {
-    std::cerr << e.what() << std::endl;
-    return e.exit_status();
-  } catch (const std::exception& e) {
-    std::cerr << "camera_probe: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

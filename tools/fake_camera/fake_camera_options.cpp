@@ -11,22 +11,6 @@
 namespace focusdepth {
 namespace {
 
-double parse_double(const std::string& option, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(value, &used);
-    if (used == value.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError("fake_camera: " + option + " needs a number, got '" + value + "'");
-}
-
-SceneClock parse_clock(const std::string& value) {
-  if (value == "start") return SceneClock::since_start;
-  if (value == "first-frame") return SceneClock::since_first_frame;
-  throw InputError("fake_camera: --clock must be start or first-frame, got '" + value + "'");
-}
-
 // The deployment's sections, below the command line: `scene:` (the simulated world and the camera that shows it),
 // `camera:` (whose device address the fake serves on, so acquisition finds it), `optics:`.
 void apply_config(FakeCameraOptions& o) {
@@ -67,72 +51,52 @@ std::string FakeCameraOptions::usage() {
          "(LensState over DDS; --focal-power until the first one, or always with --no-dds). Prints \"ready\".\n";
 }
 
-FakeCameraOptions FakeCameraOptions::parse(const std::vector<std::string>& args) {
+const std::vector<OptionSpec>& FakeCameraOptions::options() {
+  static const std::vector<OptionSpec> specs = {{"--config", true},
+                                                {"--scene", true},
+                                                {"--address", true},
+                                                {"--serial", true},
+                                                {"--focal-power", true},
+                                                {"--focus-m", true},
+                                                {"--clock", true},
+                                                {"--fixed-seed", true},
+                                                {"--trigger-frequency", true},
+                                                {"--vehicle-rate", true},
+                                                {"--malformed-every", true},
+                                                {"--no-dds", false},
+                                                {"--render-only", true},
+                                                {"--time", true}};
+  return specs;
+}
+
+FakeCameraOptions FakeCameraOptions::from(const CommandLine& cl) {
+  cl.expect_positional(0, "");
   FakeCameraOptions o;
   // The config is read first so that every command-line option overrides it, wherever it stands.
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == "--config") o.config_file = args[i + 1];
-  }
+  o.config_file = cl.value_or("--config", "");
   if (!o.config_file.empty()) apply_config(o);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw InputError("fake_camera: " + a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--config") {
-      value();
-    } else if (a == "--scene") {
-      o.scene_file = value();
-    } else if (a == "--address") {
-      o.address = value();
-    } else if (a == "--serial") {
-      o.serial = value();
-    } else if (a == "--focal-power") {
-      o.focal_power_dpt = parse_double(a, value());
-    } else if (a == "--focus-m") {
-      o.focus_m = parse_double(a, value());
-      if (!(*o.focus_m > 0.0)) throw InputError("fake_camera: --focus-m must be > 0");
-    } else if (a == "--clock") {
-      o.clock = parse_clock(value());
-    } else if (a == "--fixed-seed") {
-      const double seed = parse_double(a, value());
-      if (seed < 0 || seed != static_cast<double>(static_cast<std::uint64_t>(seed))) {
-        throw InputError("fake_camera: --fixed-seed needs a non-negative integer");
-      }
-      o.fixed_seed = static_cast<std::uint64_t>(seed);
-    } else if (a == "--trigger-frequency") {
-      o.trigger_frequency_hz = parse_double(a, value());
-      if (!(o.trigger_frequency_hz >= 1.0)) throw InputError("fake_camera: --trigger-frequency must be >= 1 Hz");
-    } else if (a == "--vehicle-rate") {
-      o.vehicle_rate_hz = parse_double(a, value());
-      if (!(o.vehicle_rate_hz > 0.0)) throw InputError("fake_camera: --vehicle-rate must be > 0");
-    } else if (a == "--malformed-every") {
-      const double n = parse_double(a, value());
-      if (!(n >= 1 && n <= 1e6) || n != static_cast<double>(static_cast<int>(n))) {
-        throw InputError("fake_camera: --malformed-every needs an integer from 1 to 1000000");
-      }
-      o.malformed_every = static_cast<int>(n);
-    } else if (a == "--no-dds") {
-      o.dds = false;
-    } else if (a == "--render-only") {
-      o.render_only = value();
-    } else if (a == "--time") {
-      o.render_time_s = parse_double(a, value());
-      if (!(o.render_time_s >= 0.0)) throw InputError("fake_camera: --time must be >= 0");
-    } else {
-      throw InputError("fake_camera: unknown option '" + a + "'\n" + usage());
-    }
-  }
-  if (o.scene_file.empty()) throw InputError("fake_camera: no scene (--scene, or scene.file in --config)");
-  if (o.focus_m && o.focal_power_dpt) throw InputError("fake_camera: give --focal-power or --focus-m, not both");
+  o.scene_file = cl.value_or("--scene", o.scene_file);
+  o.address = cl.value_or("--address", o.address);
+  o.serial = cl.value_or("--serial", o.serial);
+  if (cl.value("--focal-power")) o.focal_power_dpt = cl.double_value("--focal-power", 0);
+  if (cl.value("--focus-m")) o.focus_m = cl.double_value("--focus-m", 0, 1e-6);
+  if (cl.value("--clock"))
+    o.clock = cl.choice("--clock", {"start", "first-frame"}, "") == "start" ? SceneClock::since_start
+                                                                            : SceneClock::since_first_frame;
+  if (cl.value("--fixed-seed")) o.fixed_seed = cl.uint64_value("--fixed-seed", 0);
+  o.trigger_frequency_hz = cl.double_value("--trigger-frequency", o.trigger_frequency_hz, 1.0);
+  o.vehicle_rate_hz = cl.double_value("--vehicle-rate", o.vehicle_rate_hz, 1e-3);
+  o.malformed_every = cl.int_value("--malformed-every", o.malformed_every, 1, 1000000);
+  o.dds = !cl.flag("--no-dds");
+  o.render_only = cl.value_or("--render-only", "");
+  o.render_time_s = cl.double_value("--time", o.render_time_s, 0.0);
+  if (o.scene_file.empty()) throw UsageError("no scene (--scene, or scene.file in --config)");
+  if (o.focus_m && o.focal_power_dpt) throw UsageError("give --focal-power or --focus-m, not both");
   const bool focus_given = o.focal_power_dpt || o.focus_m;
-  if (!o.dds && !focus_given) throw InputError("fake_camera: --no-dds needs --focal-power or --focus-m");
-  if (!o.render_only.empty() && !focus_given) {
-    throw InputError("fake_camera: --render-only needs --focal-power or --focus-m");
-  }
+  if (!o.dds && !focus_given) throw UsageError("--no-dds needs --focal-power or --focus-m");
+  if (!o.render_only.empty() && !focus_given) throw UsageError("--render-only needs --focal-power or --focus-m");
   if (o.dds && o.config_file.empty() && o.render_only.empty()) {
-    throw InputError("fake_camera: DDS needs --config (its dds: section); use --no-dds --focal-power DPT without");
+    throw UsageError("DDS needs --config (its dds: section); use --no-dds --focal-power DPT without");
   }
   return o;
 }

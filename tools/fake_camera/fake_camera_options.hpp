@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "optics/optics_params.hpp"
+#include "program/command_line.hpp"
 #include "scene_camera.hpp"
 
 namespace focusdepth {
@@ -30,8 +31,10 @@ struct FakeCameraOptions {
   std::optional<OpticsParams> optics;     // from the config's optics: section
 
   static std::string usage();
+  static const std::vector<OptionSpec>& options();  // the command line's
   // Throws InputError/ConfigError naming the option or key.
-  static FakeCameraOptions parse(const std::vector<std::string>& args);
+  static FakeCameraOptions from(const CommandLine& cl);
+  static FakeCameraOptions parse(const std::vector<std::string>& args) { return from(CommandLine(args, options())); }
 };
 
 }  // namespace focusdepth

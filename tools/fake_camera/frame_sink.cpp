@@ -18,7 +18,8 @@
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 #include "io/atomic_output.hpp"
-#include "program/standard_options.hpp"
+#include "program/log.hpp"
+#include "program/program_main.hpp"
 
 using namespace focusdepth;
 
@@ -37,60 +38,34 @@ struct SinkOptions {
   bool vehicle = false;       // print VehicleState samples
 };
 
-long to_long(const std::string& option, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const long n = std::stol(v, &used);
-    if (used == v.size() && n >= 0) return n;
-  } catch (const std::exception&) {
-  }
-  throw InputError("frame_sink: " + option + " needs a non-negative integer, got '" + v + "'");
-}
-
 const std::string kUsage =
     "usage: frame_sink --config DEPLOY.yaml --worker-id K [--status-period-ms MS] [--backlog N] [--save-dir DIR]\n"
     "                  [--crash-after N] [--health SERVICE] [--vehicle]\n";
 
-SinkOptions parse(int argc, char** argv) {
+const std::vector<OptionSpec> kOptions = {{"--config", true},  {"--worker-id", true}, {"--status-period-ms", true},
+                                          {"--backlog", true}, {"--save-dir", true},  {"--crash-after", true},
+                                          {"--health", true},  {"--vehicle", false}};
+
+SinkOptions parse(const CommandLine& cl) {
+  cl.expect_positional(0, "");
   SinkOptions o;
-  bool have_id = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--vehicle") {
-      o.vehicle = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw InputError("frame_sink: " + a + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--config") {
-      o.config = v;
-    } else if (a == "--worker-id") {
-      o.worker_id = static_cast<std::uint32_t>(to_long(a, v));
-      have_id = true;
-    } else if (a == "--status-period-ms") {
-      o.status_period_ms = static_cast<int>(std::max(1L, to_long(a, v)));
-    } else if (a == "--backlog") {
-      o.backlog = static_cast<std::uint32_t>(to_long(a, v));
-    } else if (a == "--save-dir") {
-      o.save_dir = v;
-    } else if (a == "--crash-after") {
-      o.crash_after = to_long(a, v);
-    } else if (a == "--health") {
-      o.health_of = v;
-    } else {
-      throw InputError("frame_sink: unknown option '" + a + "'\n" + kUsage);
-    }
-  }
-  if (o.config.empty() || !have_id) throw InputError("frame_sink: --config and --worker-id are required");
+  o.config = cl.required("--config");
+  cl.required("--worker-id");
+  o.worker_id = static_cast<std::uint32_t>(cl.int_value("--worker-id", 0, 0));
+  o.status_period_ms = cl.int_value("--status-period-ms", o.status_period_ms, 1);
+  o.backlog = static_cast<std::uint32_t>(cl.int_value("--backlog", 0, 0));
+  o.save_dir = cl.value_or("--save-dir", "");
+  o.crash_after = cl.int_value("--crash-after", 0, 0);
+  o.health_of = cl.value_or("--health", "");
+  o.vehicle = cl.flag("--vehicle");
   return o;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto code = answer_standard_option("frame_sink", argc, argv, kUsage)) return *code;
-  try {
-    const SinkOptions o = parse(argc, argv);
+  return run_program("frame_sink", argc, argv, kUsage, kOptions, [](const CommandLine& cl) {
+    const SinkOptions o = parse(cl);
     YamlSection root = load_deployment(o.config);
     YamlSection dds = root.section("dds", true);
     DdsParticipant participant(DdsSettings::from_yaml(dds), "frame_sink");
@@ -113,7 +88,7 @@ int main(int argc, char** argv) {
             ++processed;
           } catch (const InputError& e) {
             ++errors;
-            std::cerr << "frame_sink: " << e.what() << std::endl;
+            log_error("frame_sink: ", e.what());
           }
           if (o.crash_after > 0 && static_cast<long>(processed.load()) >= o.crash_after) {
             std::cout << "crashing" << std::endl;
@@ -146,7 +121,7 @@ int main(int argc, char** argv) {
     auto status = participant.make_writer<msg::WorkerStatus>();
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });
-    std::cerr << "frame_sink: worker " << o.worker_id << " ready" << std::endl;
+    log_info("frame_sink: worker ", o.worker_id, " ready");
     while (!g_stop) {
       msg::WorkerStatus s;
       s.worker_id(o.worker_id);
@@ -160,14 +135,7 @@ int main(int argc, char** argv) {
     vehicle.reset();
     health.reset();
     frames.reset();
-    std::cerr << "frame_sink: worker " << o.worker_id << " processed " << processed << ", errors " << errors
-              << std::endl;
+    log_info("frame_sink: worker ", o.worker_id, " processed ", processed, ", errors ", errors);
     return 0;
-  } catch (const InputError& e) {
-    std::cerr << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "frame_sink: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "config/config_error.hpp"
+#include "program/log.hpp"
 
 namespace focusdepth {
 namespace {
@@ -89,7 +90,7 @@ void GvCameraHost::render_into(std::uint8_t* data, int width, int height, int bi
   } catch (const std::exception& e) {
     // The frame goes out black, and the error is said once per hundred frames.
     std::memset(data, 0, static_cast<std::size_t>(width) * height * (bits > 8 ? 2 : 1));
-    if (fill_errors_++ % 100 == 0) std::cerr << "fake_camera: frame not rendered: " << e.what() << std::endl;
+    if (fill_errors_++ % 100 == 0) log_error("fake_camera: frame not rendered: ", e.what());
   }
 }
 

@@ -4,6 +4,7 @@
 #include <ctime>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "config/deployment_file.hpp"
 #include "dds/dds_settings.hpp"
@@ -11,7 +12,8 @@
 #include "fake_camera_options.hpp"
 #include "gv_camera_host.hpp"
 #include "io/atomic_output.hpp"
-#include "program/standard_options.hpp"
+#include "program/log.hpp"
+#include "program/program_main.hpp"
 
 using namespace focusdepth;
 
@@ -48,24 +50,25 @@ int serve(const FakeCameraOptions& o, SceneCamera& camera) {
     if (sig == SIGINT || sig == SIGTERM) break;
     if (link) link->publish_vehicle_state();
   }
-  std::cerr << "fake_camera: stopping after " << camera.frames() << " frames";
+  std::ostringstream line;
+  line << "fake_camera: stopping after " << camera.frames() << " frames";
   if (link) {
-    std::cerr << ", " << link->lens_states_applied() << " lens states applied, " << link->lens_states_ignored()
-              << " ignored";
+    line << ", " << link->lens_states_applied() << " lens states applied, " << link->lens_states_ignored()
+         << " ignored";
   }
-  if (camera.frames_while_moving() > 0) std::cerr << ", " << camera.frames_while_moving() << " with the lens moving";
-  if (host.fill_errors() > 0) std::cerr << ", " << host.fill_errors() << " frames not rendered";
-  if (o.malformed_every > 0) std::cerr << ", " << host.malformed_sent() << " sent malformed";
-  std::cerr << std::endl;
+  if (camera.frames_while_moving() > 0) line << ", " << camera.frames_while_moving() << " with the lens moving";
+  if (host.fill_errors() > 0) line << ", " << host.fill_errors() << " frames not rendered";
+  if (o.malformed_every > 0) line << ", " << host.malformed_sent() << " sent malformed";
+  log_info(line.str());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto code = answer_standard_option("fake_camera", argc, argv, FakeCameraOptions::usage())) return *code;
-  try {
-    const FakeCameraOptions o = FakeCameraOptions::parse(std::vector<std::string>(argv + 1, argv + argc));
+  const std::string usage = FakeCameraOptions::usage();
+  return run_program("fake_camera", argc, argv, usage, FakeCameraOptions::options(), [](const CommandLine& cl) {
+    const FakeCameraOptions o = FakeCameraOptions::from(cl);
     SceneCamera camera(make_renderer(o), o.clock, o.fixed_seed);
     camera.set_lens_lag(o.lens_lag_s);
     if (o.focal_power_dpt) camera.set_focal_power(*o.focal_power_dpt);
@@ -77,11 +80,5 @@ int main(int argc, char** argv) {
       return 0;
     }
     return serve(o, camera);
-  } catch (const Error& e) {
-    std::cerr << e.what() << std::endl;
-    return e.exit_status();
-  } catch (const std::exception& e) {
-    std::cerr << "fake_camera: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

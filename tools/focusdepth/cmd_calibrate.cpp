@@ -14,7 +14,7 @@
 #include "calibration/recorded_target_sweep.hpp"
 #include "calibration/target_sweep_renderer.hpp"
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "eval_experiments.hpp"
 #include "io/atomic_output.hpp"

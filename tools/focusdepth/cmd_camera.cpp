@@ -9,7 +9,7 @@
 
 #include "camera/aravis_camera.hpp"
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sweep_manifest.hpp"
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "depth_outputs.hpp"
 #include "frame_read_ahead.hpp"

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "depth_outputs.hpp"
 #include "eval_experiments.hpp"

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "command.hpp"
-#include "command_line.hpp"
-#include "config/number_text.hpp"
+#include "program/command_line.hpp"
+#include "program/number_text.hpp"
 #include "lens/lens_discovery.hpp"
 #include "lens/lens_driver.hpp"
 #include "lens/lens_error.hpp"

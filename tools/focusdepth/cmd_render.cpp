@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/focal_sweep_plan.hpp"

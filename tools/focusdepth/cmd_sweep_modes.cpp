@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "depth_cli_options.hpp"
 #include "eval_metrics.hpp"
 #include "lens/lens_protocol.hpp"

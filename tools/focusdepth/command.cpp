@@ -1,8 +1,10 @@
 #include "command.hpp"
 
 #include <algorithm>
-#include <iostream>
 #include <stdexcept>
+
+#include "program/program_main.hpp"
+#include "program/standard_options.hpp"
 
 namespace focusdepth {
 
@@ -30,24 +32,9 @@ std::vector<const Command*> CommandRegistry::all() const {
 }
 
 int run_command(const Command& command, const std::vector<std::string>& args) {
-  for (const auto& a : args)
-    if (a == "--help" || a == "-h") {
-      std::cout << command.usage << exit_status_help();
-      return 0;
-    }
-  try {
-    return command.run(args);
-  } catch (const UsageError& e) {
-    std::cerr << "focusdepth " << command.name << ": " << e.what() << " (see focusdepth " << command.name
-              << " --help)\n";
-    return 2;
-  } catch (const Error& e) {  // bad input 2, a device fault 3 (program/error.hpp)
-    std::cerr << "focusdepth " << command.name << ": " << e.what() << "\n";
-    return e.exit_status();
-  } catch (const std::exception& e) {
-    std::cerr << "focusdepth " << command.name << ": internal error: " << e.what() << "\n";
-    return 1;
-  }
+  const std::string who = "focusdepth " + command.name;
+  if (const auto code = answer_standard_options(who, args, command.usage)) return *code;
+  return exit_status_reporting(who, [&] { return command.run(args); });
 }
 
 }  // namespace focusdepth

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config/config_error.hpp"
+#include "program/command_line.hpp"  // UsageError, CommandLine: every command parses its arguments with it
 
 namespace focusdepth {
 
@@ -13,12 +14,6 @@ struct Command {
   std::string summary;  // one line, for `focusdepth --help`
   std::string usage;    // full text, for `focusdepth <name> --help`
   int (*run)(const std::vector<std::string>& args);  // 0 ok; throws InputError on bad input
-};
-
-// A bad command line: unknown option, missing value, wrong number. Exits 2 like any bad input.
-class UsageError : public InputError {
- public:
-  using InputError::InputError;
 };
 
 class CommandRegistry {
@@ -36,8 +31,9 @@ struct RegisterCommand {
   explicit RegisterCommand(Command command) { CommandRegistry::instance().add(std::move(command)); }
 };
 
-// Runs one command: `--help`/`-h` prints its usage (exit 0); InputError → "focusdepth <cmd>: <message>" on stderr,
-// exit 2; any other exception → the same form, exit 1.
+// Runs one command: the standard options answered as everywhere (`--help`/`-h` prints its usage, exit 0;
+// --log-level; program/standard_options.hpp); what it throws → "focusdepth <cmd>: <message>" on the log and the
+// error's exit status (2 bad input, 3 device fault, 1 anything else; program/program_main.hpp).
 int run_command(const Command& command, const std::vector<std::string>& args);
 
 }  // namespace focusdepth

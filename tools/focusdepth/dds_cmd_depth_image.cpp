@@ -16,12 +16,13 @@
 #include <sensor_msgs.h>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/ros2_compat_traits.hpp"
 #include "dds_command_settings.hpp"
 #include "optics/optics_params.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 
 namespace focusdepth {
@@ -119,16 +120,16 @@ int run(const std::vector<std::string>& args) {
     std::lock_guard lock(mutex);
     const char* skip = skip_reason(m, frame_width);
     if (skip != nullptr) {
-      std::fprintf(stderr, "focusdepth depth-image: sweep %u: DepthMap %s: skipped\n", m.sweep_id(), skip);
+      log_printf(LogLevel::warn, "focusdepth depth-image: sweep %u: DepthMap %s: skipped", m.sweep_id(), skip);
       return;
     }
     const double scale = static_cast<double>(frame_width) / m.width();
     const bool ok = image_writer->publish(depth_image(m, frame_id)) &&
                     info_writer->publish(camera_info(m, optics, scale, frame_id));
     if (!ok) {
-      std::fprintf(stderr, "focusdepth depth-image: sweep %u: %s\n", m.sweep_id(),
-                   !image_writer->last_error().empty() ? image_writer->last_error().c_str()
-                                                        : info_writer->last_error().c_str());
+      log_printf(
+          LogLevel::error, "focusdepth depth-image: sweep %u: %s", m.sweep_id(),
+          !image_writer->last_error().empty() ? image_writer->last_error().c_str() : info_writer->last_error().c_str());
       return;
     }
     std::printf("image sweep=%u width=%u height=%u encoding=32FC1 fx=%.3f frame=%s\n", m.sweep_id(), m.width(),
@@ -138,13 +139,13 @@ int run(const std::vector<std::string>& args) {
     cv.notify_all();
   });
   stop_on_signals();
-  std::fprintf(stderr, "focusdepth depth-image: listening\n");
+  log_printf(LogLevel::info, "focusdepth depth-image: listening");
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::unique_lock lock(mutex);
   while (!stop_requested() && (target == 0 || published < target)) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
-      std::fprintf(stderr, "focusdepth depth-image: %d of %d maps within %.1f s\n", published, target, timeout_s);
+      log_printf(LogLevel::error, "focusdepth depth-image: %d of %d maps within %.1f s", published, target, timeout_s);
       return 1;
     }
   }

@@ -14,12 +14,13 @@
 #include <focusdepth.h>
 
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
 #include "dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 
 namespace focusdepth {
@@ -51,7 +52,7 @@ int run(const std::vector<std::string>& args) {
         saved = *save + "/depth_" + std::to_string(m.sweep_id()) + ".tiff";
         write_float_tiff(saved, depth);
       } catch (const InputError& e) {
-        std::fprintf(stderr, "focusdepth depth-maps: %s\n", e.what());  // a listener must not throw into DDS
+        log_printf(LogLevel::error, "focusdepth depth-maps: %s", e.what());  // a listener must not throw into DDS
         saved.clear();
       }
     }
@@ -68,13 +69,13 @@ int run(const std::vector<std::string>& args) {
     cv.notify_all();
   });
   stop_on_signals();
-  std::fprintf(stderr, "focusdepth depth-maps: listening\n");
+  log_printf(LogLevel::info, "focusdepth depth-maps: listening");
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::unique_lock lock(mutex);
   while (!stop_requested() && (target == 0 || received < target)) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
-      std::fprintf(stderr, "focusdepth depth-maps: %d of %d maps within %.1f s\n", received, target, timeout_s);
+      log_printf(LogLevel::error, "focusdepth depth-maps: %d of %d maps within %.1f s", received, target, timeout_s);
       return 1;
     }
   }

@@ -21,7 +21,7 @@
 
 #include "camera/focal_frame_codec.hpp"
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
@@ -32,6 +32,7 @@
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 
 namespace fs = std::filesystem;
@@ -434,8 +435,8 @@ int run(const std::vector<std::string>& args) {
               static_cast<unsigned long long>(collector.refused_frames()), ended);
   std::fflush(stdout);
   if (target > 0 && recorded < target && !stop_requested()) {
-    std::fprintf(stderr, "focusdepth record: only %d of %d sweeps recorded within %.1f s\n", recorded, target,
-                 timeout_s);
+    log_printf(LogLevel::error, "focusdepth record: only %d of %d sweeps recorded within %.1f s", recorded, target,
+               timeout_s);
     return 1;
   }
   return 0;

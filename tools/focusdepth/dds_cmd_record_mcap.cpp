@@ -24,7 +24,7 @@
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
@@ -32,6 +32,7 @@
 #include "dds_command_settings.hpp"
 #include "focusdepth_idl_text.hpp"
 #include "io/mcap_writer.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 #include "raw_cdr_type.hpp"
 
@@ -268,7 +269,8 @@ int run_record_mcap(const std::vector<std::string>& args) {
   for (const auto& [topic, n] : counts) std::printf("  %s %llu\n", topic.c_str(), static_cast<unsigned long long>(n));
   std::fflush(stdout);
   if (target > 0 && sweeps < target && !stop_requested()) {
-    std::fprintf(stderr, "focusdepth record: only %d of %d sweeps recorded within %.1f s\n", sweeps, target, seconds);
+    log_printf(LogLevel::error, "focusdepth record: only %d of %d sweeps recorded within %.1f s", sweeps, target,
+               seconds);
     return 1;
   }
   return 0;

@@ -17,7 +17,7 @@
 
 #include "camera/focal_frame_codec.hpp"
 #include "command.hpp"
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 #include "dds_cmd_replay_mcap.hpp"
@@ -26,6 +26,7 @@
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 
 namespace focusdepth {
@@ -186,8 +187,8 @@ class WorkerWindow {
         const std::uint64_t load = w.sent - w.done;
         if (load > 0 && now - w.progress_at > worker_timeout) {
           w.dropped = true;
-          std::fprintf(stderr, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s\n", i,
-                       static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
+          log_printf(LogLevel::warn, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s", i,
+                     static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
           continue;
         }
         if (load < static_cast<std::uint64_t>(window_) && (!best || load < best_load)) {
@@ -337,7 +338,7 @@ int run(const std::vector<std::string>& args) {
       try {
         write_float_tiff(*save_depth + "/depth_" + std::to_string(m.sweep_id()) + ".tiff", depth);
       } catch (const InputError& e) {
-        std::fprintf(stderr, "focusdepth replay: %s\n", e.what());  // a listener must not throw into DDS
+        log_printf(LogLevel::error, "focusdepth replay: %s", e.what());  // a listener must not throw into DDS
       }
     }
     if (print_maps) {
@@ -420,7 +421,7 @@ int run(const std::vector<std::string>& args) {
       if (!worker && stop_requested()) break;
       if (!worker) {
         out_of_workers = true;
-        std::fprintf(stderr, "focusdepth replay: every worker was dropped; stopping at sweep %u\n", id);
+        log_printf(LogLevel::error, "focusdepth replay: every worker was dropped; stopping at sweep %u", id);
         break;
       }
       f.worker_id(*worker);
@@ -428,7 +429,7 @@ int run(const std::vector<std::string>& args) {
       const std::uint64_t stamp = stamp_now_ns() - frame_age_ns;
       f.stamp_ns(stamp);
       if (!frame_writer->publish(f)) {
-        std::fprintf(stderr, "focusdepth replay: sweep %u plane %u refused by DDS\n", id, f.plane_index());
+        log_printf(LogLevel::error, "focusdepth replay: sweep %u plane %u refused by DDS", id, f.plane_index());
         continue;
       }
       ++sent;

@@ -15,12 +15,13 @@
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
 #include "dds_command_settings.hpp"
 #include "io/mcap_reader.hpp"
+#include "program/log.hpp"
 #include "program/stop_signal.hpp"
 #include "raw_cdr_type.hpp"
 
@@ -108,8 +109,9 @@ int run_replay_mcap(const std::vector<std::string>& args) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (!discovered()) {
-    std::fprintf(stderr, "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s\n",
-                 frame_writer.matched(), readers, info_writer.matched(), sweep_readers, discovery_s);
+    log_printf(LogLevel::error,
+               "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s",
+               frame_writer.matched(), readers, info_writer.matched(), sweep_readers, discovery_s);
     return 1;
   }
   // Matching is seen from our side first: let discovery finish on the far side too (as replay from a folder does).

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "sweep_depth.hpp"
 
 namespace focusdepth {

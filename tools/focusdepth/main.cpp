@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "program/log.hpp"
 #include "program/standard_options.hpp"
 
 namespace {
@@ -19,7 +20,12 @@ void print_overview(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  // `focusdepth --log-level debug CMD ...` as well as `focusdepth CMD --log-level debug ...` (run_command).
+  while (args.size() >= 2 && args[0] == "--log-level") {
+    if (const auto code = focusdepth::answer_standard_options("focusdepth", {args[0], args[1]}, "")) return *code;
+    args.erase(args.begin(), args.begin() + 2);
+  }
   if (args.empty()) {
     print_overview(std::cerr);
     return 2;
@@ -30,12 +36,12 @@ int main(int argc, char** argv) {
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview(std::cout);
+    std::cout << "\n" << focusdepth::standard_help();
     return 0;
   }
   const auto* command = focusdepth::CommandRegistry::instance().find(args[0]);
   if (!command) {
-    std::cerr << "focusdepth: unknown command '" << args[0] << "'\n";
-    print_overview(std::cerr);
+    focusdepth::log_error("focusdepth: unknown command '", args[0], "' (see focusdepth --help)");
     return 2;
   }
   return focusdepth::run_command(*command, {args.begin() + 1, args.end()});

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 namespace focusdepth {

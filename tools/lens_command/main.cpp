@@ -14,10 +14,10 @@
 #include <string>
 
 #include "config/deployment_file.hpp"
-#include "config/number_text.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
-#include "program/standard_options.hpp"
+#include "program/log.hpp"
+#include "program/program_main.hpp"
 
 namespace {
 
@@ -62,127 +62,103 @@ struct Args {
   double timeout_s = 10;
 };
 
-double number(const std::string& key, const std::string& v) {
-  const std::optional<double> d = parse_number(v);
-  if (!d) throw InputError(key + ": '" + v + "' is not a number");
-  return *d;
+const std::vector<OptionSpec> kOptions = {{"--config", true}, {"--power", true}, {"--health", false}, {"--sweep", true},
+                                          {"--plane", true},  {"--count", true}, {"--timeout", true}};
+
+Args parse(const CommandLine& cl) {
+  cl.expect_positional(0, "");
+  Args a;
+  a.config = cl.required("--config");
+  a.health = cl.flag("--health");
+  if (cl.value("--power")) a.power = cl.double_value("--power", 0);
+  a.sweep = static_cast<std::uint32_t>(cl.int_value("--sweep", 0, 0));
+  a.plane = static_cast<std::uint32_t>(cl.int_value("--plane", 0, 0));
+  a.count = cl.int_value("--count", a.count, 1, 100000);
+  a.timeout_s = cl.double_value("--timeout", a.timeout_s, 0.001, 86400);
+  if (a.health == a.power.has_value()) throw UsageError("give exactly one of --power DPT or --health");
+  return a;
 }
 
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (key == "--health") {
-      a.health = true;
-      continue;
+int exchange(const Args& args, const DdsSettings& dds) {
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout_s * 1000));
+  // What this throws (e.g. a DDS Security file or grant that cannot be used) is run_program's to report.
+  DdsParticipant participant(dds, "lens_command");
+  std::mutex mutex;
+  std::condition_variable cv;
+  if (args.health) {
+    std::optional<msg::ServiceHealth> got;
+    // ServiceHealth is transient-local: the first sample may be the last heartbeat from before we asked.
+    const std::uint64_t asked_ns = stamp_now_ns();
+    auto reader = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
+      if (h.service() != "lens_control" || h.stamp_ns() < asked_ns) return;
+      std::lock_guard lock(mutex);
+      got = h;
+      cv.notify_all();
+    });
+    std::unique_lock lock(mutex);
+    if (!cv.wait_for(lock, timeout, [&] { return got.has_value(); })) {
+      log_error("lens_command: no ServiceHealth from lens_control within ", args.timeout_s, " s");
+      return 3;
     }
-    if (i + 1 >= argc) throw InputError(key + ": needs a value (or is unknown)");
-    const std::string v = argv[++i];
-    if (key == "--config") a.config = v;
-    else if (key == "--power") a.power = number(key, v);
-    else if (key == "--sweep") a.sweep = static_cast<std::uint32_t>(number(key, v));
-    else if (key == "--plane") a.plane = static_cast<std::uint32_t>(number(key, v));
-    else if (key == "--timeout") a.timeout_s = number(key, v);
-    else if (key == "--count") a.count = static_cast<int>(number(key, v));
-    else throw InputError("unknown option " + key);
+    std::cout << "state=" << health_name(got->state()) << " version=" << got->version()
+              << " received=" << got->received() << " published=" << got->published() << " errors=" << got->errors()
+              << " temperature_c=" << got->temperature_c() << " last_error=\"" << got->last_error() << "\""
+              << std::endl;
+    return 0;
   }
-  if (a.count < 1 || a.count > 100000) throw InputError("--count: 1..100000");
-  if (a.config.empty() || a.health == a.power.has_value()) {
-    throw InputError("give --config and exactly one of --power DPT or --health");
+  std::optional<msg::LensState> answer;
+  std::uint32_t waiting_for = args.plane;
+  auto reader = participant.make_reader<msg::LensState>([&](const msg::LensState& s) {
+    std::lock_guard lock(mutex);
+    if (s.sweep_id() != args.sweep || s.plane_index() != waiting_for) return;
+    answer = s;
+    cv.notify_all();
+  });
+  auto writer = participant.make_writer<msg::LensCommand>();
+  if (!writer->wait_for_matched(1, timeout) || !reader->wait_for_matched(1, timeout)) {
+    log_error("lens_command: no lens_control found within ", args.timeout_s, " s");
+    return 3;
   }
-  return a;
+  int status = 0;
+  for (int i = 0; i < args.count; ++i) {
+    msg::LensCommand c;
+    c.stamp_ns(stamp_now_ns());
+    c.sweep_id(args.sweep);
+    c.plane_index(args.plane + static_cast<std::uint32_t>(i));
+    c.target_power_dpt(*args.power);
+    {
+      std::lock_guard lock(mutex);
+      answer.reset();
+      waiting_for = c.plane_index();
+    }
+    const auto sent = std::chrono::steady_clock::now();
+    if (!writer->publish(c)) {
+      log_error("lens_command: ", writer->last_error());
+      return 1;
+    }
+    std::unique_lock lock(mutex);
+    if (!cv.wait_for(lock, timeout, [&] { return answer.has_value(); })) {
+      log_error("lens_command: no LensState for sweep ", args.sweep, " plane ", c.plane_index(), " within ",
+                args.timeout_s, " s");
+      return 3;
+    }
+    std::cout << "status=" << status_name(answer->status()) << " target_dpt=" << answer->target_power_dpt()
+              << " applied_dpt=" << answer->applied_power_dpt() << " settled=" << answer->settled()
+              << " settle_time_s=" << answer->settle_time_s() << " roundtrip_ms="
+              << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count()
+              << " message=\"" << answer->message() << "\"" << std::endl;
+    if (answer->status() != msg::LENS_OK) status = 1;
+  }
+  return status;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto code = answer_standard_option("lens_command", argc, argv, kUsage)) return *code;
-  Args args;
-  DdsSettings dds;
-  try {
-    args = parse(argc, argv);
+  return run_program("lens_command", argc, argv, kUsage, kOptions, [](const CommandLine& cl) {
+    const Args args = parse(cl);
     YamlSection root = load_deployment(args.config);
     YamlSection section = root.section("dds", true);
-    dds = DdsSettings::from_yaml(section);
-  } catch (const InputError& e) {
-    std::cerr << "lens_command: " << e.what() << "\n";
-    return 2;
-  }
-  const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout_s * 1000));
-  try {
-    DdsParticipant participant(dds, "lens_command");
-    std::mutex mutex;
-    std::condition_variable cv;
-    if (args.health) {
-      std::optional<msg::ServiceHealth> got;
-      // ServiceHealth is transient-local: the first sample may be the last heartbeat from before we asked.
-      const std::uint64_t asked_ns = stamp_now_ns();
-      auto reader = participant.make_reader<msg::ServiceHealth>([&](const msg::ServiceHealth& h) {
-        if (h.service() != "lens_control" || h.stamp_ns() < asked_ns) return;
-        std::lock_guard lock(mutex);
-        got = h;
-        cv.notify_all();
-      });
-      std::unique_lock lock(mutex);
-      if (!cv.wait_for(lock, timeout, [&] { return got.has_value(); })) {
-        std::cerr << "lens_command: no ServiceHealth from lens_control within " << args.timeout_s << " s\n";
-        return 3;
-      }
-      std::cout << "state=" << health_name(got->state()) << " version=" << got->version() << " received=" << got->received()
-                << " published=" << got->published() << " errors=" << got->errors()
-                << " temperature_c=" << got->temperature_c() << " last_error=\"" << got->last_error() << "\""
-                << std::endl;
-      return 0;
-    }
-    std::optional<msg::LensState> answer;
-    std::uint32_t waiting_for = args.plane;
-    auto reader = participant.make_reader<msg::LensState>([&](const msg::LensState& s) {
-      std::lock_guard lock(mutex);
-      if (s.sweep_id() != args.sweep || s.plane_index() != waiting_for) return;
-      answer = s;
-      cv.notify_all();
-    });
-    auto writer = participant.make_writer<msg::LensCommand>();
-    if (!writer->wait_for_matched(1, timeout) || !reader->wait_for_matched(1, timeout)) {
-      std::cerr << "lens_command: no lens_control found within " << args.timeout_s << " s\n";
-      return 3;
-    }
-    int status = 0;
-    for (int i = 0; i < args.count; ++i) {
-      msg::LensCommand c;
-      c.stamp_ns(stamp_now_ns());
-      c.sweep_id(args.sweep);
-      c.plane_index(args.plane + static_cast<std::uint32_t>(i));
-      c.target_power_dpt(*args.power);
-      {
-        std::lock_guard lock(mutex);
-        answer.reset();
-        waiting_for = c.plane_index();
-      }
-      const auto sent = std::chrono::steady_clock::now();
-      if (!writer->publish(c)) {
-        std::cerr << "lens_command: " << writer->last_error() << "\n";
-        return 1;
-      }
-      std::unique_lock lock(mutex);
-      if (!cv.wait_for(lock, timeout, [&] { return answer.has_value(); })) {
-        std::cerr << "lens_command: no LensState for sweep " << args.sweep << " plane " << c.plane_index()
-                  << " within " << args.timeout_s << " s\n";
-        return 3;
-      }
-      std::cout << "status=" << status_name(answer->status()) << " target_dpt=" << answer->target_power_dpt()
-                << " applied_dpt=" << answer->applied_power_dpt() << " settled=" << answer->settled()
-                << " settle_time_s=" << answer->settle_time_s() << " roundtrip_ms="
-                << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count()
-                << " message=\"" << answer->message() << "\"" << std::endl;
-      if (answer->status() != msg::LENS_OK) status = 1;
-    }
-    return status;
-  } catch (const Error& e) {  // e.g. a DDS Security file or grant that cannot be used
-    std::cerr << "lens_command: " << e.what() << "\n";
-    return e.exit_status();
-  } catch (const std::exception& e) {
-    std::cerr << "lens_command: " << e.what() << "\n";
-    return 1;
-  }
+    return exchange(args, DdsSettings::from_yaml(section));
+  });
 }

@@ -19,9 +19,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "config/number_text.hpp"
 #include "lens/emulated_lens.hpp"
-#include "program/standard_options.hpp"
+#include "program/log.hpp"
+#include "program/program_main.hpp"
 
 namespace {
 
@@ -35,65 +35,44 @@ const char* kUsage =
     "Prints the emulated device's path on the first line of stdout (PATH with --link, a symlink to the pty).\n"
     "SIGUSR1 toggles silence; SIGUSR2 unplugs / re-plugs the device.\n";
 
-double to_double(const std::string& key, const std::string& v) {
-  const std::optional<double> d = focusdepth::parse_number(v);
-  if (!d) throw std::invalid_argument(key + ": '" + v + "' is not a number");
-  return *d;
-}
-
-int to_int(const std::string& key, const std::string& v) {
-  const double d = to_double(key, v);
-  if (d != static_cast<int>(d)) throw std::invalid_argument(key + ": '" + v + "' is not an integer");
-  return static_cast<int>(d);
-}
-
 struct Options {
   focusdepth::EmulatedLensConfig lens;
   std::string link;  // a symlink kept pointing at the current pty ("" = none)
 };
 
-Options parse(int argc, char** argv) {
-  using focusdepth::EmulatedLensConfig;
+const std::vector<focusdepth::OptionSpec> kOptions = {
+    {"--firmware", true},      {"--min-dpt", true},      {"--max-dpt", true},
+    {"--temperature", true},   {"--settle-ms", true},    {"--serial", true},
+    {"--bad-crc-every", true}, {"--silent-after", true}, {"--link", true}};
+
+Options parse(const focusdepth::CommandLine& cl) {
+  using focusdepth::UsageError;
+  cl.expect_positional(0, "");
   Options o;
-  EmulatedLensConfig& c = o.lens;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (i + 1 >= argc) throw std::invalid_argument(key + ": needs a value (or is unknown)");
-    const std::string v = argv[++i];
-    if (key == "--firmware") {
-      const auto fw = v.size() == 1 ? focusdepth::lens_firmware_from_letter(v[0]) : std::nullopt;
-      if (!fw) throw std::invalid_argument("--firmware: '" + v + "' is not one of A, B, C, E, F");
-      c.firmware = *fw;
-    } else if (key == "--min-dpt") {
-      c.min_dpt = to_double(key, v);
-    } else if (key == "--max-dpt") {
-      c.max_dpt = to_double(key, v);
-    } else if (key == "--temperature") {
-      c.temperature_c = to_double(key, v);
-    } else if (key == "--settle-ms") {
-      const double ms = to_double(key, v);
-      if (ms < 0) throw std::invalid_argument("--settle-ms: must be >= 0");
-      c.settle = std::chrono::microseconds(static_cast<long>(ms * 1000));
-    } else if (key == "--serial") {
-      if (v.empty() || v.size() > 8) throw std::invalid_argument("--serial: 1 to 8 characters");
-      c.serial = v;
-    } else if (key == "--bad-crc-every") {
-      c.bad_crc_every = to_int(key, v);
-      if (c.bad_crc_every < 0) throw std::invalid_argument("--bad-crc-every: must be >= 0");
-    } else if (key == "--link") {
-      if (v.empty()) throw std::invalid_argument("--link: needs a path");
-      o.link = v;
-    } else if (key == "--silent-after") {
-      c.silent_after = to_int(key, v);
-      if (c.silent_after < 0) throw std::invalid_argument("--silent-after: must be >= 0");
-    } else {
-      throw std::invalid_argument("unknown option " + key);
-    }
+  focusdepth::EmulatedLensConfig& c = o.lens;
+  if (const auto v = cl.value("--firmware")) {
+    const auto fw = v->size() == 1 ? focusdepth::lens_firmware_from_letter((*v)[0]) : std::nullopt;
+    if (!fw) throw UsageError("--firmware: '" + *v + "' is not one of A, B, C, E, F");
+    c.firmware = *fw;
   }
-  if (!(c.min_dpt < c.max_dpt)) throw std::invalid_argument("--min-dpt must be below --max-dpt");
-  // The range must be encodable for the chosen firmware, as the device's replies carry it.
-  focusdepth::encode_focal_power(c.min_dpt, c.firmware);
-  focusdepth::encode_focal_power(c.max_dpt, c.firmware);
+  c.min_dpt = cl.double_value("--min-dpt", c.min_dpt);
+  c.max_dpt = cl.double_value("--max-dpt", c.max_dpt);
+  c.temperature_c = cl.double_value("--temperature", c.temperature_c);
+  if (cl.value("--settle-ms"))
+    c.settle = std::chrono::microseconds(static_cast<long>(cl.double_value("--settle-ms", 0, 0, 60000) * 1000));
+  c.serial = cl.value_or("--serial", c.serial);
+  if (c.serial.empty() || c.serial.size() > 8) throw UsageError("--serial: 1 to 8 characters");
+  c.bad_crc_every = cl.int_value("--bad-crc-every", c.bad_crc_every, 0);
+  c.silent_after = cl.int_value("--silent-after", c.silent_after, 0);
+  o.link = cl.value_or("--link", "");
+  if (cl.value("--link") && o.link.empty()) throw UsageError("--link: needs a path");
+  if (!(c.min_dpt < c.max_dpt)) throw UsageError("--min-dpt must be below --max-dpt");
+  try {  // the range must be encodable for the chosen firmware, as the device's replies carry it
+    focusdepth::encode_focal_power(c.min_dpt, c.firmware);
+    focusdepth::encode_focal_power(c.max_dpt, c.firmware);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--min-dpt/--max-dpt: ") + e.what());
+  }
   return o;
 }
 
@@ -128,23 +107,13 @@ struct Pty {
   bool is_open() const { return master >= 0; }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (const auto code = focusdepth::answer_standard_option("lens_emulator", argc, argv, kUsage)) return *code;
-  Options options;
-  try {
-    options = parse(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "lens_emulator: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
+int serve(const Options& options) {
   const focusdepth::EmulatedLensConfig& config = options.lens;
 
   Pty pty;
   if (!pty.open(options.link)) {
-    std::cerr << "lens_emulator: cannot create the pty" << (options.link.empty() ? "" : " or " + options.link) << ": "
-              << std::strerror(errno) << "\n";
+    focusdepth::log_error("lens_emulator: cannot create the pty", (options.link.empty() ? "" : " or " + options.link),
+                          ": ", std::strerror(errno));
     return 1;
   }
   std::printf("%s\n", options.link.empty() ? pty.name.c_str() : options.link.c_str());
@@ -161,24 +130,24 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
 
   focusdepth::EmulatedLens lens(config);
-  std::cerr << "lens_emulator: firmware " << focusdepth::to_letter(config.firmware) << ", " << config.min_dpt
-            << ".." << config.max_dpt << " dpt, serving on " << pty.name << std::endl;
+  focusdepth::log_info("lens_emulator: firmware ", focusdepth::to_letter(config.firmware), ", ", config.min_dpt, "..",
+                       config.max_dpt, " dpt, serving on ", pty.name);
   std::uint8_t buf[512];
   while (!g_stop) {
     if (g_toggle_silence) {
       g_toggle_silence = 0;
       lens.set_silent(!lens.silent());
-      std::cerr << "lens_emulator: " << (lens.silent() ? "silent" : "answering") << std::endl;
+      focusdepth::log_info("lens_emulator: ", (lens.silent() ? "silent" : "answering"));
     }
     if (g_toggle_plug) {
       g_toggle_plug = 0;
       if (pty.is_open()) {
         pty.close(options.link);
-        std::cerr << "lens_emulator: unplugged" << std::endl;
+        focusdepth::log_info("lens_emulator: unplugged");
       } else if (pty.open(options.link)) {
-        std::cerr << "lens_emulator: plugged in on " << pty.name << std::endl;
+        focusdepth::log_info("lens_emulator: plugged in on ", pty.name);
       } else {
-        std::cerr << "lens_emulator: re-plug failed: " << std::strerror(errno) << std::endl;
+        focusdepth::log_error("lens_emulator: re-plug failed: ", std::strerror(errno));
       }
     }
     if (!pty.is_open()) {
@@ -198,8 +167,15 @@ int main(int argc, char** argv) {
       done += static_cast<std::size_t>(w);
     }
   }
-  std::cerr << "lens_emulator: " << lens.commands() << " commands, " << lens.bad_crcs() << " bad CRC dropped, "
-            << lens.discarded_bytes() << " bytes discarded" << std::endl;
+  focusdepth::log_info("lens_emulator: ", lens.commands(), " commands, ", lens.bad_crcs(), " bad CRC dropped, ",
+                       lens.discarded_bytes(), " bytes discarded");
   pty.close(options.link);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return focusdepth::run_program("lens_emulator", argc, argv, kUsage, kOptions,
+                                 [](const focusdepth::CommandLine& cl) { return serve(parse(cl)); });
 }

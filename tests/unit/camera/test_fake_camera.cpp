@@ -173,7 +173,7 @@ TEST(FakeCameraOptions, CommandLine) {
   EXPECT_NE(options_error({"--no-dds", "--focus-m", "2"}).find("no scene"), std::string::npos);
   EXPECT_NE(options_error({"--scene", "s.yaml", "--no-dds"}).find("--no-dds needs"), std::string::npos);
   EXPECT_NE(options_error({"--scene", "s.yaml"}).find("DDS needs --config"), std::string::npos);
-  EXPECT_NE(options_error({"--scene", "s.yaml", "--no-dds", "--focus-m", "x"}).find("--focus-m needs a number"),
+  EXPECT_NE(options_error({"--scene", "s.yaml", "--no-dds", "--focus-m", "x"}).find("--focus-m: expected a number"),
             std::string::npos);
   EXPECT_NE(options_error({"--scene", "s.yaml", "--no-dds", "--focus-m", "2", "--focal-power", "18"})
                 .find("not both"),

@@ -1,11 +1,13 @@
 // The notify protocol against a real AF_UNIX datagram socket, as systemd listens on it: a path in a temporary
 // folder, and a name in the abstract namespace.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -163,8 +165,9 @@ TEST(ServiceNotifier, MalformedVariablesAreNamedAndIgnored) {
     const std::string err = testing::internal::GetCapturedStderr();
     EXPECT_TRUE(notifier.active()) << bad;  // readiness still goes out
     EXPECT_FALSE(notifier.watchdog_interval().has_value()) << bad;
-    EXPECT_EQ(err,
-              "depth_fit: WATCHDOG_USEC '" + bad + "' is not a positive number of microseconds: watchdog ignored\n");
+    EXPECT_THAT(err, testing::EndsWith(" WARN depth_fit: WATCHDOG_USEC '" + bad +
+                                       "' is not a positive number of microseconds: watchdog ignored\n"));
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
   ScopedEnv socket("NOTIFY_SOCKET", "relative/notify");
   testing::internal::CaptureStderr();
@@ -183,8 +186,9 @@ TEST(ServiceNotifier, AFailedSendIsReportedOnceAndCounted) {
   EXPECT_FALSE(notifier.watchdog());
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(notifier.failures(), 3);
-  EXPECT_EQ(err, "brake_monitor: cannot tell systemd at NOTIFY_SOCKET " + path +
-                     " (READY=1): No such file or directory (further failures not shown)\n");
+  EXPECT_THAT(err, testing::EndsWith(" WARN brake_monitor: cannot tell systemd at NOTIFY_SOCKET " + path +
+                                     " (READY=1): No such file or directory (further failures not shown)\n"));
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;  // said once
 }
 
 TEST(WatchdogKicker, KicksAtHalfTheIntervalHoweverOftenTheLoopPasses) {

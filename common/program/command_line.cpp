@@ -1,14 +1,38 @@
-#include "command_line.hpp"
+#include "program/command_line.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
 
-#include "command.hpp"
-#include "config/number_text.hpp"
+#include "program/number_text.hpp"
 
 namespace focusdepth {
+namespace {
+
+// Known to every command line: the standard options (program/standard_options.hpp answers them).
+const std::vector<OptionSpec> kStandardSpecs = {
+    {"--help", false}, {"-h", false}, {"--version", false}, {"--log-level", true}};
+
+// What a number option takes, for its message: "an integer", "an integer >= 0", "a number in [0.1, 10]".
+template <class T>
+std::string expected(const char* kind, T min, T max) {
+  const bool low = min > std::numeric_limits<T>::lowest(), high = max < std::numeric_limits<T>::max();
+  std::ostringstream m;
+  m << "expected " << kind;
+  if (low && high)
+    m << " in [" << min << ", " << max << "]";
+  else if (low)
+    m << " >= " << min;
+  else if (high)
+    m << " <= " << max;
+  return m.str();
+}
+
+}  // namespace
+
+CommandLine::CommandLine(int argc, char** argv, std::vector<OptionSpec> specs)
+    : CommandLine(std::vector<std::string>(argv + std::min(argc, 1), argv + argc), std::move(specs)) {}
 
 CommandLine::CommandLine(const std::vector<std::string>& args, std::vector<OptionSpec> specs)
     : specs_(std::move(specs)) {
@@ -41,8 +65,9 @@ CommandLine::CommandLine(const std::vector<std::string>& args, std::vector<Optio
 }
 
 const OptionSpec* CommandLine::spec(const std::string& name) const {
-  for (const auto& s : specs_)
-    if (s.name == name) return &s;
+  for (const auto* list : {&specs_, &kStandardSpecs})
+    for (const auto& s : *list)
+      if (s.name == name) return &s;
   return nullptr;
 }
 
@@ -84,9 +109,8 @@ int CommandLine::int_value(const std::string& name, int fallback, int min, int m
   } catch (const std::exception&) {
     pos = 0;
   }
-  if (pos == 0 || pos != v->size()) throw UsageError(name + ": expected an integer, got '" + *v + "'");
-  if (x < min || x > max)
-    throw UsageError(name + ": " + *v + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  if (pos == 0 || pos != v->size() || x < min || x > max)
+    throw UsageError(name + ": " + expected("an integer", min, max) + ", got '" + *v + "'");
   return static_cast<int>(x);
 }
 
@@ -101,22 +125,16 @@ std::uint64_t CommandLine::uint64_value(const std::string& name, std::uint64_t f
     pos = 0;
   }
   if (pos == 0 || pos != v->size() || (*v)[0] == '-')
-    throw UsageError(name + ": expected a non-negative integer, got '" + *v + "'");
+    throw UsageError(name + ": expected an integer >= 0, got '" + *v + "'");
   return x;
 }
 
 double CommandLine::double_value(const std::string& name, double fallback, double min, double max) const {
   const auto v = value(name);
   if (!v) return fallback;
-  const std::optional<double> parsed = parse_number(*v);
-  if (!parsed) throw UsageError(name + ": expected a number, got '" + *v + "'");
-  const double x = *parsed;
-  if (x < min || x > max) {
-    std::ostringstream m;
-    m << name << ": " << *v << " is out of range [" << min << ", " << max << "]";
-    throw UsageError(m.str());
-  }
-  return x;
+  const std::optional<double> x = parse_number(*v);
+  if (!x || *x < min || *x > max) throw UsageError(name + ": " + expected("a number", min, max) + ", got '" + *v + "'");
+  return *x;
 }
 
 std::vector<double> CommandLine::double_list(const std::string& name, double min, double max) const {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "config/number_text.hpp"
+#include "program/number_text.hpp"
 
 namespace focusdepth {
 namespace {

@@ -1,4 +1,4 @@
-#include "config/number_text.hpp"
+#include "program/number_text.hpp"
 
 #include <cctype>
 #include <cmath>
