@@ -52,20 +52,14 @@ std::string FakeCameraOptions::usage() {
 }
 
 const std::vector<OptionSpec>& FakeCameraOptions::options() {
-  static const std::vector<OptionSpec> specs = {{"--config", true},
-                                                {"--scene", true},
-                                                {"--address", true},
-                                                {"--serial", true},
-                                                {"--focal-power", true},
-                                                {"--focus-m", true},
-                                                {"--clock", true},
-                                                {"--fixed-seed", true},
-                                                {"--trigger-frequency", true},
-                                                {"--vehicle-rate", true},
-                                                {"--malformed-every", true},
-                                                {"--no-dds", false},
-                                                {"--render-only", true},
-                                                {"--time", true}};
+  static const std::vector<OptionSpec> specs = [] {
+    std::vector<OptionSpec> all = {{"--no-dds", false}};
+    for (const char* name :
+         {"--config", "--scene", "--address", "--serial", "--focal-power", "--focus-m", "--clock", "--fixed-seed",
+          "--trigger-frequency", "--vehicle-rate", "--malformed-every", "--render-only", "--time"})
+      all.push_back({name, true});
+    return all;
+  }();
   return specs;
 }
 
