@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -22,96 +24,208 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // A peak narrower than this many planes is refined by the three-point Gaussian, which is exact for a sampled
 // Gaussian; from here the centroid, unbiased for any symmetric shape (chosen on all PSFs and both optics of eval).
 constexpr double kCentroidPlanes = 3.0;
+// Planes folded per pass over the state (fold()). 8 held maps of 320×240 are 2.5 MB; the last add() of a sweep folds
+// up to 8.
+constexpr std::size_t kFoldBatch = HeisenbergAccumulator::kFoldBatch;
+int batch_of(int plane) { return (plane - 1) / static_cast<int>(kFoldBatch); }
 bool auto_accepts(float max, float floor, const PeakMoments& m) { return DepthThreshold::accepts_peak(max, floor, m); }
 
-// One row of the running state, folded with one plane's row of focus values. GCC 12 does not if-convert these
-// selects, so the body uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM ECUs) and a scalar tail does
-// the last width % 4 cells with the same operations; a cell always takes the same path, whatever the plane order.
-// The plane number is held as a float (exact up to 2^24) so that every lane has the same width.
-struct FoldRow {
-  const float* fm;
-  float* max_fm;
-  float* arg;
-  float* below;
-  float* above;
-  float* s0;
-  float* s1;
-  float* s2;
-  float* last;
-  float* p0;  // peak moments, see State
-  float* p1;
-  float* p2;
-  float* low;
+// The running state's rows (see State). The fold uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM
+// ECUs; GCC 12 does not if-convert these selects) and a scalar tail does the last width % 4 cells with the same
+// operations; a cell always takes the same path, whatever the plane order. The plane number is held as a float
+// (exact up to 2^24) so that every lane has the same width.
+struct StateRow {
+  float *max_fm, *arg, *below, *above, *s0, *s1, *s2, *p0, *p1, *p2, *low;
 };
 
-// One plane's place on the diopter axis: its spacing weight w and the centred abscissa x (PeakMoments).
-struct PlaneAbscissa {
+// One plane of a batch: its number, its centred index c = i − centre, whether the plane folded before it is its
+// neighbour, and its spacing weight w and centred abscissa x on the peak axis (PeakMoments).
+struct PlaneStep {
+  float plane, c, c2;
+  bool prev_is_neighbour;
   float w, wx, wx2;
+#if CV_SIMD128
+  // The same in every lane, once per batch: broadcasting them per cell group cost a third of the fold.
+  cv::v_float32x4 v_plane, v_before, v_c, v_c2, v_w, v_wx, v_wx2;
+  void broadcast() {
+    v_plane = cv::v_setall_f32(plane), v_before = cv::v_setall_f32(plane - 1), v_c = cv::v_setall_f32(c);
+    v_c2 = cv::v_setall_f32(c2), v_w = cv::v_setall_f32(w), v_wx = cv::v_setall_f32(wx);
+    v_wx2 = cv::v_setall_f32(wx2);
+  }
+#endif
 };
 
-template <bool kPrevIsNeighbour>
-void fold_row(const FoldRow& r, int width, float plane, float c, PlaneAbscissa ax) {
-  const float c2 = c * c;
-  const float before = plane - 1;
+// Peak moments without a division. They are kept relative to 2^e, the power of two at or below the running maximum
+// (its float exponent), instead of relative to the maximum itself: q = FM · 2^−e is an exact multiplication (q in
+// [0, 2)), and when the maximum's exponent rises the sums are rescaled by 2^(8·(e_old − e_new)), exact too. So the
+// sums' mantissas do not depend on when the rescaling happens (once per batch, below); finish() turns them into
+// moments relative to the maximum with one factor (2^e / max)^8 per cell. The integer lanes read and build those
+// powers of two from the exponent bits.
+inline std::int32_t exponent_bits(float v) {  // v >= 0: the biased exponent
+  std::int32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b >> 23;
+}
+inline float power_of_two_bits(std::int32_t biased) {  // 2^(biased − 127); 0 for biased <= 0
+  const std::int32_t b = std::max(biased, 0) << 23;
+  float v;
+  std::memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+// The factor (2^e / max)^8 that turns the moments kept relative to 2^e (e the maximum's exponent) into moments
+// relative to the maximum, for a whole map in one vectorised pass (a division per cell inside finish()'s branchy
+// loop sat on its critical path). max <= 0 (no peak) gives a finite factor that is never used.
+void moments_factor(const cv::Mat& max_fm, cv::Mat& out) {
+  out.create(max_fm.size(), CV_32F);
+  for (int y = 0; y < max_fm.rows; ++y) {
+    const float* m = max_fm.ptr<float>(y);
+    float* f = out.ptr<float>(y);
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_int32x4 i254 = cv::v_setall_s32(254);
+    const cv::v_float32x4 one = cv::v_setall_f32(1.0f), zero = cv::v_setzero_f32();
+    for (; x + 4 <= max_fm.cols; x += 4) {
+      const cv::v_float32x4 v = cv::v_max(cv::v_load(m + x), zero);
+      const cv::v_float32x4 inv =
+          cv::v_reinterpret_as_f32(cv::v_shl<23>(i254 - cv::v_shr<23>(cv::v_reinterpret_as_s32(v))));
+      const cv::v_float32x4 t = cv::v_max(v * inv, one), t2 = t * t, t4 = t2 * t2;  // max / 2^e in [1, 2), exact
+      cv::v_store(f + x, one / (t4 * t4));
+    }
+#endif
+    for (; x < max_fm.cols; ++x) {
+      const float v = std::max(m[x], 0.0f);
+      const float t = std::max(v * power_of_two_bits(254 - exponent_bits(v)), 1.0f), t2 = t * t, t4 = t2 * t2;
+      f[x] = 1.0f / (t4 * t4);
+    }
+  }
+}
+
+#if CV_SIMD128
+// Four cells' argmax state through a batch: the maximum, its plane, its neighbours' values, the previous value.
+struct ArgmaxLanes {
+  cv::v_float32x4 m, a, below, above, pv;
+  ArgmaxLanes(const StateRow& r, const float* prev, int x)
+      : m(cv::v_load(r.max_fm + x)),
+        a(cv::v_load(r.arg + x)),
+        below(cv::v_load(r.below + x)),
+        above(cv::v_load(r.above + x)),
+        pv(cv::v_load(prev + x)) {}
+  void step(const cv::v_float32x4& v, const PlaneStep& st, const cv::v_float32x4& vunset) {
+    const cv::v_float32x4 up = v > m;  // strict: ties keep the lower plane
+    above = cv::v_select(up, vunset, cv::v_select(a == st.v_before, v, above));
+    below = cv::v_select(up, st.prev_is_neighbour ? pv : vunset, below);
+    m = cv::v_max(v, m);  // v > m ? v : m
+    a = cv::v_select(up, st.v_plane, a);
+    pv = v;
+  }
+  void store(const StateRow& r, int x) const {
+    cv::v_store(r.max_fm + x, m);
+    cv::v_store(r.arg + x, a);
+    cv::v_store(r.below + x, below);
+    cv::v_store(r.above + x, above);
+  }
+};
+
+// Four cells' sums and peak moments through a batch, scaled to its final maximum m (m0: the maximum before it).
+void moments_lanes(const StateRow& r, const float* const* fm, const PlaneStep* steps, int n, int x,
+                   const cv::v_float32x4& m0, const cv::v_float32x4& m) {
+  const cv::v_int32x4 izero = cv::v_setzero_s32(), i254 = cv::v_setall_s32(254), i127 = cv::v_setall_s32(127);
+  const cv::v_int32x4 e_new = cv::v_shr<23>(cv::v_reinterpret_as_s32(m));
+  const cv::v_int32x4 e_old = cv::v_shr<23>(cv::v_reinterpret_as_s32(cv::v_max(m0, cv::v_setzero_f32())));
+  const cv::v_float32x4 inv = cv::v_reinterpret_as_f32(cv::v_shl<23>(i254 - e_new));
+  const cv::v_float32x4 rescale =
+      cv::v_reinterpret_as_f32(cv::v_shl<23>(cv::v_max(i127 + cv::v_shl<3>(e_old - e_new), izero)));
+  cv::v_float32x4 p0 = cv::v_load(r.p0 + x) * rescale, p1 = cv::v_load(r.p1 + x) * rescale,
+                  p2 = cv::v_load(r.p2 + x) * rescale, low = cv::v_load(r.low + x), s0 = cv::v_load(r.s0 + x),
+                  s1 = cv::v_load(r.s1 + x), s2 = cv::v_load(r.s2 + x);
+  for (int j = 0; j < n; ++j) {
+    const PlaneStep& st = steps[j];
+    const cv::v_float32x4 v = cv::v_load(fm[j] + x);
+    const cv::v_float32x4 q1 = v * inv, q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
+    p0 = p0 + st.v_w * q8;
+    p1 = p1 + st.v_wx * q8;
+    p2 = p2 + st.v_wx2 * q8;
+    low = cv::v_min(low, v);
+    const cv::v_float32x4 v2 = v * v;
+    s0 = s0 + v2;
+    s1 = s1 + st.v_c * v2;
+    s2 = s2 + st.v_c2 * v2;
+  }
+  cv::v_store(r.p0 + x, p0);
+  cv::v_store(r.p1 + x, p1);
+  cv::v_store(r.p2 + x, p2);
+  cv::v_store(r.low + x, low);
+  cv::v_store(r.s0 + x, s0);
+  cv::v_store(r.s1 + x, s1);
+  cv::v_store(r.s2 + x, s2);
+}
+#endif
+
+// A batch of planes (fm[j] is plane steps[j]'s row; prev the row of the plane folded before the batch) into one row
+// of the state. Each group of cells keeps its state in registers for the whole batch: one load and one store per
+// batch instead of per plane. First the argmax and its neighbours plane by plane, then the sums and the peak moments
+// scaled to the batch's final maximum.
+void fold_rows(const StateRow& r, const float* const* fm, const float* prev, const PlaneStep* steps, int n, int width) {
   int x = 0;
 #if CV_SIMD128
-  const cv::v_float32x4 vc = cv::v_setall_f32(c), vc2 = cv::v_setall_f32(c2), vplane = cv::v_setall_f32(plane),
-                        vbefore = cv::v_setall_f32(before), vunset = cv::v_setall_f32(kUnset);
-  const cv::v_float32x4 vw = cv::v_setall_f32(ax.w), vwx = cv::v_setall_f32(ax.wx), vwx2 = cv::v_setall_f32(ax.wx2),
-                        vzero = cv::v_setzero_f32(), vtiny = cv::v_setall_f32(FLT_MIN);
+  const cv::v_float32x4 vunset = cv::v_setall_f32(kUnset);
+  // Each plane's argmax step depends on the previous one's, so two groups of four cells run side by side to keep
+  // the pipeline busy (one group alone is bound by that chain's latency).
   for (; x + 4 <= width; x += 4) {
-    const cv::v_float32x4 v = cv::v_load(r.fm + x), m = cv::v_load(r.max_fm + x), a = cv::v_load(r.arg + x);
-    const cv::v_float32x4 v2 = v * v;
-    {
-      // Peak moments relative to the running maximum: q = (smaller / larger)⁸ either rescales the sums to a new
-      // maximum or is this plane's relative weight.
-      const cv::v_float32x4 q1 = cv::v_max(cv::v_min(v, m), vzero) / cv::v_max(cv::v_max(v, m), vtiny);
-      const cv::v_float32x4 q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
-      const cv::v_float32x4 new_max = v > m;
-      const cv::v_float32x4 p0 = cv::v_load(r.p0 + x), p1 = cv::v_load(r.p1 + x), p2 = cv::v_load(r.p2 + x);
-      cv::v_store(r.p0 + x, cv::v_select(new_max, p0 * q8 + vw, p0 + vw * q8));
-      cv::v_store(r.p1 + x, cv::v_select(new_max, p1 * q8 + vwx, p1 + vwx * q8));
-      cv::v_store(r.p2 + x, cv::v_select(new_max, p2 * q8 + vwx2, p2 + vwx2 * q8));
-      cv::v_store(r.low + x, cv::v_min(cv::v_load(r.low + x), v));
+    const bool pair = x + 8 <= width;
+    const cv::v_float32x4 m0 = cv::v_load(r.max_fm + x), m0_pair = pair ? cv::v_load(r.max_fm + x + 4) : m0;
+    ArgmaxLanes g0(r, prev, x), g1 = pair ? ArgmaxLanes(r, prev, x + 4) : g0;
+    if (pair) {
+      for (int j = 0; j < n; ++j) {
+        g0.step(cv::v_load(fm[j] + x), steps[j], vunset);
+        g1.step(cv::v_load(fm[j] + x + 4), steps[j], vunset);
+      }
+      g1.store(r, x + 4);
+    } else {
+      for (int j = 0; j < n; ++j) g0.step(cv::v_load(fm[j] + x), steps[j], vunset);
     }
-    cv::v_store(r.s0 + x, cv::v_load(r.s0 + x) + v2);
-    cv::v_store(r.s1 + x, cv::v_load(r.s1 + x) + vc * v2);
-    cv::v_store(r.s2 + x, cv::v_load(r.s2 + x) + vc2 * v2);
-    const cv::v_float32x4 up = v > m;
-    const cv::v_float32x4 next_above = cv::v_select(a == vbefore, v, cv::v_load(r.above + x));
-    cv::v_store(r.above + x, cv::v_select(up, vunset, next_above));
-    const cv::v_float32x4 lo = kPrevIsNeighbour ? cv::v_load(r.last + x) : vunset;
-    cv::v_store(r.below + x, cv::v_select(up, lo, cv::v_load(r.below + x)));
-    cv::v_store(r.max_fm + x, cv::v_select(up, v, m));
-    cv::v_store(r.arg + x, cv::v_select(up, vplane, a));
-    cv::v_store(r.last + x, v);
+    g0.store(r, x);
+    moments_lanes(r, fm, steps, n, x, m0, g0.m);
+    if (pair) {
+      moments_lanes(r, fm, steps, n, x + 4, m0_pair, g1.m);
+      x += 4;
+    }
   }
 #endif
   for (; x < width; ++x) {
-    const float v = r.fm[x];
-    const float v2 = v * v;
-    {
-      const float m = r.max_fm[x];
-      const float q1 = std::max(std::min(v, m), 0.0f) / std::max(std::max(v, m), FLT_MIN);
-      const float q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
-      const bool new_max = v > m;
-      r.p0[x] = new_max ? r.p0[x] * q8 + ax.w : r.p0[x] + ax.w * q8;
-      r.p1[x] = new_max ? r.p1[x] * q8 + ax.wx : r.p1[x] + ax.wx * q8;
-      r.p2[x] = new_max ? r.p2[x] * q8 + ax.wx2 : r.p2[x] + ax.wx2 * q8;
+    const float m0 = r.max_fm[x];
+    float m = m0, a = r.arg[x], below = r.below[x], above = r.above[x], pv = prev[x];
+    for (int j = 0; j < n; ++j) {
+      const PlaneStep& st = steps[j];
+      const float v = fm[j][x];
+      const bool up = v > m;
+      above = up ? kUnset : (a == st.plane - 1 ? v : above);
+      if (up) {
+        below = st.prev_is_neighbour ? pv : kUnset;
+        m = v;
+        a = st.plane;
+      }
+      pv = v;
+    }
+    r.max_fm[x] = m, r.arg[x] = a, r.below[x] = below, r.above[x] = above;
+    const float inv = power_of_two_bits(254 - exponent_bits(m));
+    const float rescale = power_of_two_bits(127 + 8 * (exponent_bits(std::max(m0, 0.0f)) - exponent_bits(m)));
+    float p0 = r.p0[x] * rescale, p1 = r.p1[x] * rescale, p2 = r.p2[x] * rescale;
+    for (int j = 0; j < n; ++j) {
+      const PlaneStep& st = steps[j];
+      const float v = fm[j][x];
+      const float q1 = v * inv, q2 = q1 * q1, q4 = q2 * q2, q8 = q4 * q4;
+      p0 = p0 + st.w * q8;
+      p1 = p1 + st.wx * q8;
+      p2 = p2 + st.wx2 * q8;
       r.low[x] = std::min(r.low[x], v);
+      const float v2 = v * v;
+      r.s0[x] += v2;
+      r.s1[x] += st.c * v2;
+      r.s2[x] += st.c2 * v2;
     }
-    r.s0[x] += v2;
-    r.s1[x] += c * v2;
-    r.s2[x] += c2 * v2;
-    const bool up = v > r.max_fm[x];  // strict: ties keep the lower plane
-    const float next_above = r.arg[x] == before ? v : r.above[x];
-    r.above[x] = up ? kUnset : next_above;
-    if (up) {
-      r.below[x] = kPrevIsNeighbour ? r.last[x] : kUnset;
-      r.max_fm[x] = v;
-      r.arg[x] = plane;
-    }
-    r.last[x] = v;
+    r.p0[x] = p0, r.p1[x] = p1, r.p2[x] = p2;
   }
 }
 
@@ -285,57 +399,94 @@ void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fra
   }
   received_[static_cast<std::size_t>(plane)] = true;
   ++received_count_;
-  if (plane != next_plane_) {  // early: keep a copy until its predecessors are folded
-    HeldPlane h = take_spare();
-    fm.copyTo(h.fm);
-    if (!frame.empty()) frame.copyTo(h.frame);
-    held_.emplace(plane, std::move(h));
-    return;
-  }
-  fold(state_, plane, fm, frame);
-  ++next_plane_;
-  for (auto it = held_.begin(); it != held_.end() && it->first == next_plane_; it = held_.erase(it)) {
-    fold(state_, it->first, it->second.fm, it->second.frame);
-    spare_.push_back(std::move(it->second));
-    ++next_plane_;
+  // Every map is copied (the caller may reuse its buffer) and held until a batch of consecutive planes is there.
+  HeldPlane h = take_spare();
+  fm.copyTo(h.fm);
+  if (!frame.empty()) frame.copyTo(h.frame);
+  held_.emplace(plane, std::move(h));
+  fold_ready();
+}
+
+// The batches of planes (kFoldBatch, fixed by the plane numbers alone, so that the result does not depend on the
+// arrival order) whose maps have all arrived, from next_plane_ on.
+void HeisenbergAccumulator::fold_ready() {
+  std::vector<const HeldPlane*> batch;
+  std::vector<int> planes;
+  for (;;) {
+    const int last = std::min(num_planes_, next_plane_ + static_cast<int>(kFoldBatch) - 1);
+    if (next_plane_ > num_planes_ || held_.count(last) == 0) return;
+    batch.clear();
+    planes.clear();
+    for (int p = next_plane_; p <= last; ++p) {
+      const auto it = held_.find(p);
+      if (it == held_.end()) return;  // a hole in the batch: wait for it
+      planes.push_back(p);
+      batch.push_back(&it->second);
+    }
+    fold(state_, planes, batch);
+    next_plane_ = last + 1;
+    // The batch's last map is the next batch's previous plane: keep its buffer, recycle the old one.
+    std::swap(state_.last_fm, held_.at(last).fm);
+    for (int p : planes) {
+      auto it = held_.find(p);
+      spare_.push_back(std::move(it->second));
+      held_.erase(it);
+    }
   }
 }
 
-// One plane into the running state. Planes come in ascending order; a gap (only inside finish()) just means the
-// previous map is not this plane's neighbour.
-void HeisenbergAccumulator::fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const {
-  const float c = static_cast<float>(plane - centre_);
-  const bool prev_is_neighbour = s.last_plane == plane - 1 && plane > 1;
-  const auto i = static_cast<std::size_t>(plane - 1);
-  const float w = static_cast<float>(weight_[i]), xc = static_cast<float>(abscissa_[i]);
-  const PlaneAbscissa ax{w, w * xc, w * xc * xc};
-  for (int y = 0; y < fm_size_.height; ++y) {
-    const FoldRow row{fm.ptr<float>(y),        s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y),
-                      s.above.ptr<float>(y),   s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),
-                      s.last_fm.ptr<float>(y), s.p0.ptr<float>(y),     s.p1.ptr<float>(y),  s.p2.ptr<float>(y),
-                      s.low.ptr<float>(y)};
-    if (prev_is_neighbour) {
-      fold_row<true>(row, fm_size_.width, static_cast<float>(plane), c, ax);
-    } else {
-      fold_row<false>(row, fm_size_.width, static_cast<float>(plane), c, ax);
-    }
+// Planes into the running state, in ascending order, row by row: each row of the state is loaded once for the whole
+// batch (it stays in the L1 cache), where folding one map at a time streamed the whole state through memory for
+// every plane. A gap (only inside finish()) just means the previous map is not that plane's neighbour.
+void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
+                                 const std::vector<const HeldPlane*>& maps) const {
+  const std::size_t n = planes.size();
+  std::vector<PlaneStep> steps(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const int plane = planes[j];
+    const int prev = j == 0 ? s.last_plane : planes[j - 1];
+    const auto i = static_cast<std::size_t>(plane - 1);
+    const float w = static_cast<float>(weight_[i]), xc = static_cast<float>(abscissa_[i]);
+    const float c = static_cast<float>(plane - centre_);
+    PlaneStep& st = steps[j];
+    st.plane = static_cast<float>(plane), st.c = c, st.c2 = c * c,
+    st.prev_is_neighbour = prev == plane - 1 && plane > 1;
+    st.w = w, st.wx = w * xc, st.wx2 = w * xc * xc;
+#if CV_SIMD128
+    st.broadcast();
+#endif
   }
-  s.last_plane = plane;
-  s.n += 1;
-  s.q1 += c;
-  s.q2 += static_cast<double>(c) * c;
-  if (frame.empty()) return;
+  std::vector<const float*> rows(n);
+  for (int y = 0; y < fm_size_.height; ++y) {
+    const StateRow row{s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y), s.above.ptr<float>(y),
+                       s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),    s.p0.ptr<float>(y),
+                       s.p1.ptr<float>(y),     s.p2.ptr<float>(y),  s.low.ptr<float>(y)};
+    for (std::size_t j = 0; j < n; ++j) rows[j] = maps[j]->fm.ptr<float>(y);
+    fold_rows(row, rows.data(), s.last_fm.ptr<float>(y), steps.data(), static_cast<int>(n), fm_size_.width);
+  }
+  for (const PlaneStep& step : steps) {  // in plane order, as one plane at a time summed them
+    s.n += 1;
+    s.q1 += step.c;
+    s.q2 += static_cast<double>(step.c) * step.c;
+  }
+  s.last_plane = planes.back();
+  if (maps.front()->frame.empty()) return;
 
-  // All-in-focus: where this plane became the sharpest, its pixels replace the cell's block.
+  // All-in-focus: each cell's block from the frame of its sharpest plane, if that plane is in this batch (the
+  // block of an earlier batch's plane is already there; a later plane that becomes the sharpest replaces it).
   if (s.aif.empty()) s.aif = cv::Mat::zeros(frame_size_, frame_type_);
   const int st = stride_;
-  const std::size_t elem = frame.elemSize();
+  const std::size_t elem = maps.front()->frame.elemSize();
+  const float first = static_cast<float>(planes.front());
   for (int cy = 0; cy < fm_size_.height; ++cy) {
     const float* arg = s.arg.ptr<float>(cy);
     const int y0 = cy * st;
-    const int y1 = cy == fm_size_.height - 1 ? frame.rows : std::min(frame.rows, y0 + st);
+    const int y1 = cy == fm_size_.height - 1 ? frame_size_.height : std::min(frame_size_.height, y0 + st);
     for (int cx = 0; cx < fm_size_.width; ++cx) {
-      if (arg[cx] != static_cast<float>(plane)) continue;
+      if (arg[cx] < first) continue;
+      const auto j = static_cast<std::size_t>(
+          std::lower_bound(planes.begin(), planes.end(), static_cast<int>(arg[cx])) - planes.begin());
+      const cv::Mat& frame = maps[j]->frame;
       const int x0 = cx * st;
       const int x1 = cx == fm_size_.width - 1 ? frame.cols : std::min(frame.cols, x0 + st);
       if (x0 >= x1) continue;
@@ -368,13 +519,25 @@ const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& sc
   scratch.p1 = state_.p1.clone();
   scratch.p2 = state_.p2.clone();
   scratch.low = state_.low.clone();
-  scratch.last_fm = state_.last_fm.clone();
+  scratch.last_fm = state_.last_fm;  // read only
   scratch.aif = state_.aif.clone();
   scratch.last_plane = state_.last_plane;
   scratch.n = state_.n;
   scratch.q1 = state_.q1;
   scratch.q2 = state_.q2;
-  for (const auto& [plane, held] : held_) fold(scratch, plane, held.fm, held.frame);
+  std::vector<int> planes;
+  std::vector<const HeldPlane*> maps;
+  for (auto it = held_.begin(); it != held_.end(); ++it) {  // batch by batch, past the holes
+    planes.push_back(it->first);
+    maps.push_back(&it->second);
+    const auto next = std::next(it);
+    if (next == held_.end() || batch_of(next->first) != batch_of(it->first)) {
+      fold(scratch, planes, maps);
+      scratch.last_fm = it->second.fm;  // the next batch's previous plane (read only)
+      planes.clear();
+      maps.clear();
+    }
+  }
   return scratch;
 }
 
@@ -417,6 +580,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     cv::log(log_below, log_below);
     cv::log(log_above, log_above);
   }
+  moments_factor(s.max_fm, moments_factor_);
 
   out.metric = metric();
   out.depth.create(fm_size_, CV_32F);
@@ -438,6 +602,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     float* peak = out.peak_index.ptr<float>(y);
     const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
     const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
+    const float* factor = moments_factor_.ptr<float>(y);
     const float* p0 = s.p0.ptr<float>(y);
     const float* p1 = s.p1.ptr<float>(y);
     const float* p2 = s.p2.ptr<float>(y);
@@ -457,7 +622,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
 
       double d = out.metric ? distance_m_[static_cast<std::size_t>(k - 1)] : k;
       double p = k;
-      const PeakMoments peak_moments{p0[x], p1[x], p2[x]};
+      const PeakMoments peak_moments{p0[x] * factor[x], p1[x] * factor[x], p2[x] * factor[x]};
       if (refine && k > 1 && k < num_planes_ &&
           peak_moments.planes_wide(weight_[static_cast<std::size_t>(k - 1)]) >= kCentroidPlanes) {
         const double u = peak_moments.centroid() + axis_mid_;

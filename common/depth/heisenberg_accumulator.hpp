@@ -13,14 +13,15 @@
 // S2 − 2 i0 S1 + i0² S0) and combined in double: against a double-precision batch computation σ² is off by a few
 // 1e-6 absolute (3.3e-6 worst measured over 200 planes), far below any useful threshold.
 //
-// Order independence, exactly (bit for bit). Floating-point sums depend on the order of their terms, so keeping a
-// map only until its two index neighbours have arrived (enough for max, argmax and FM(k±1)) would still make σ²
-// depend on arrival order in its last bits. Instead maps are folded in plane order: a map that arrives before its
-// predecessors is copied and held until they have come. In-order arrival holds nothing beyond the previous map
-// (whose values are FM(k−1) when plane k becomes the argmax; FM(k+1) is read when plane k+1 is folded); a few
-// workers' jitter holds a few maps; reverse order, or a plane lost early, holds the rest of the sweep.
-// finish() on a sweep with holes folds the held maps past each hole, in plane order, into a copy of the state (so
-// it costs one fold per held map), and the result depends only on the set of maps received, never on their order.
+// Order independence, exactly (bit for bit). Floating-point sums depend on the order of their terms, so maps are
+// folded in plane order: every map is copied when it arrives and held until its batch (kFoldBatch consecutive planes,
+// 1–8, 9–16, …, fixed by the plane numbers) is complete and every earlier batch is folded. A batch is folded row by
+// row with each group of cells' state in registers for all its planes, so the state is loaded and stored once per
+// batch, not per plane (bench_depth: this and the division-free peak moments took accumulate from ~1.8× back to ~1.2×
+// the cost before the auto rule). In-order arrival holds at most kFoldBatch − 1 maps (the last add() of a sweep folds
+// the rest); a few workers' jitter holds a few more; reverse order, or a plane lost early, holds the rest of the sweep.
+// finish() on a sweep with holes folds the held maps past each hole, in plane order and in the same batches, into a
+// copy of the state, and the result depends only on the set of maps received, never on their order.
 //
 // Depth: the argmax plane (ties go to the lowest index). With refinement: when the peak spans at least
 // kCentroidPlanes planes (PeakMoments::planes_wide), the spacing-weighted centroid of the peak (peak_moments.hpp),
@@ -92,7 +93,10 @@ class HeisenbergAccumulator {
   // The largest focus value add() takes: its square, summed with weights (i − centre)² over N planes, must stay
   // finite in float (6.5e15 for 200 planes; any real measure is far below; a larger one is a malformed map).
   float max_focus_value() const { return max_focus_value_; }
-  // Maps held back because an earlier plane has not arrived yet (memory use: each is one fm map, plus its frame).
+  // Planes folded together (see the order note above).
+  static constexpr std::size_t kFoldBatch = 8;
+  // Maps held back until their batch is complete and every earlier batch folded (memory use: each is one fm map,
+  // plus its frame).
   std::size_t held_planes() const { return held_.size(); }
 
  private:
@@ -106,10 +110,11 @@ class HeisenbergAccumulator {
     cv::Mat below;    // CV_32F, FM(arg−1), −1 when that plane was not received
     cv::Mat above;    // CV_32F, FM(arg+1), −1 until that plane is folded
     cv::Mat s0, s1, s2;  // CV_32F, Σ FM², Σ c·FM², Σ c²·FM² with c = i − centre (smaller terms, less cancellation)
-    cv::Mat p0, p1, p2;  // CV_32F, PeakMoments relative to max_fm (peak_moments.hpp)
+    cv::Mat p0, p1, p2;  // CV_32F, PeakMoments relative to 2^e, e max_fm's exponent (peak_moments.hpp; finish()
+                         // rescales them to max_fm)
     cv::Mat low;         // CV_32F, running minimum: the curve's floor (FLT_MAX before any plane)
     cv::Mat aif;      // full-resolution all-in-focus, empty without frames
-    cv::Mat last_fm;  // the last folded map (its plane is last_plane)
+    cv::Mat last_fm;  // the last folded map (its plane is last_plane): the buffer of its held copy
     int last_plane = 0;
     double n = 0, q1 = 0, q2 = 0;  // count, Σ c, Σ c² over folded planes
   };
@@ -117,7 +122,8 @@ class HeisenbergAccumulator {
   void validate(int plane, const cv::Mat& fm, const cv::Mat& frame) const;
   HeldPlane take_spare();
   void init_state(State& s) const;
-  void fold(State& s, int plane, const cv::Mat& fm, const cv::Mat& frame) const;
+  void fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps) const;
+  void fold_ready();
   // The state with every held map folded in (a copy only when maps are held).
   const State& folded_view(State& scratch) const;
   void set_peak_axis();
@@ -136,7 +142,8 @@ class HeisenbergAccumulator {
   int next_plane_ = 1;  // lowest plane not folded yet
   std::map<int, HeldPlane> held_;
   std::vector<HeldPlane> spare_;  // buffers of held maps already folded, reused (kept across reset())
-  mutable cv::Mat log_below_, log_above_;  // finish() scratch, kept so that repeated finishes allocate nothing
+  mutable cv::Mat log_below_, log_above_,
+      moments_factor_;  // finish() scratch, kept so that repeated finishes allocate nothing
   std::vector<bool> received_;
   int received_count_ = 0;
   // All-in-focus geometry, fixed by the first frame.

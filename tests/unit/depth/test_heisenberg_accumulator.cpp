@@ -396,13 +396,14 @@ TEST(HeisenbergAccumulator, AnyArrivalOrderIsBitIdenticalAndEqualsTheBatchDefini
   }
 }
 
-TEST(HeisenbergAccumulator, InOrderArrivalHoldsNoMapsReverseHoldsAll) {
+TEST(HeisenbergAccumulator, InOrderArrivalHoldsLessThanABatchReverseHoldsAll) {
   const int n = 12;
   const Stack stack = mixed_stack(cv::Size(5, 4), n, 1);
   HeisenbergAccumulator fwd(stack[0].size(), n);
+  constexpr auto batch = HeisenbergAccumulator::kFoldBatch;
   for (int p = 1; p <= n; ++p) {
     fwd.add(p, stack[p - 1]);
-    EXPECT_EQ(fwd.held_planes(), 0u);
+    EXPECT_EQ(fwd.held_planes(), p == n ? 0u : static_cast<std::size_t>(p) % batch) << p;
   }
   HeisenbergAccumulator rev(stack[0].size(), n);
   for (int p = n; p >= 1; --p) {
@@ -801,4 +802,66 @@ TEST(PlanePosition, TheWalkFromANearPlaneAgreesWithTheScan) {
     }
     EXPECT_DOUBLE_EQ(fractional_plane_index_near(dpt, dpt[7], 30), 8.0);
   }
+}
+
+// The batched, division-free fold against the definition computed plane by plane in double: the auto rule's
+// decision (max over floor, the peak moments of (FM / max)^8 on the diopter axis) and the depth, on random curves
+// whose heights span eight decades (so the maximum's exponent, by which the moments are scaled, changes inside and
+// across batches), on widths that take every lane path (pairs of four, one four, the scalar tail) and plane counts
+// that end on a partial batch, in order and shuffled.
+TEST(HeisenbergAccumulator, BatchedFoldMatchesAPlaneByPlaneReferenceOnRandomCurves) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto automatic = DepthThreshold::parse("auto");
+  int decided = 0, kept = 0;
+  for (const int n : {5, 8, 9, 23, 41}) {
+    for (const int width : {1, 3, 4, 7, 8, 13, 20}) {
+      std::vector<double> dist;  // uneven in diopters, far to near
+      for (int i = 0; i < n; ++i) dist.push_back(1.0 / (0.2 + 1.8 * (i + 0.6 * (u(rng) - 0.5)) / (n - 1)));
+      const cv::Size size(width, 3);
+      Stack stack(static_cast<std::size_t>(n));
+      for (auto& m : stack) m.create(size, CV_32F);
+      for (int y = 0; y < size.height; ++y) {
+        for (int x = 0; x < width; ++x) {
+          const double amp = std::pow(10.0, -3 + 8 * u(rng)), mu = 1 + (n - 1) * u(rng), w = 0.5 + 4 * u(rng);
+          const double floor = u(rng) < 0.5 ? 0.3 * u(rng) : 0.02 * u(rng), ramp = u(rng) < 0.2 ? 1e3 : 0;
+          for (int p = 1; p <= n; ++p) {  // a peak over a floor, or (ramp) a curve rising by decades over the sweep
+            const double v = ramp > 0 ? amp * std::pow(ramp, double(p) / n) * (1 + 0.3 * u(rng))
+                                      : gaussian(p, mu, w, amp) + amp * floor * (0.5 + u(rng));
+            stack[static_cast<std::size_t>(p - 1)].at<float>(y, x) = static_cast<float>(v);
+          }
+        }
+      }
+      std::vector<int> shuffled = in_order(n);
+      std::shuffle(shuffled.begin(), shuffled.end(), rng);
+      const auto acc = accumulate(stack, in_order(n), dist);
+      const DepthMap got = acc.finish(automatic), all = acc.finish(DepthThreshold{});
+      expect_bit_identical(accumulate(stack, shuffled, dist).finish(automatic), got);
+      expect_matches_reference(all, stack, in_order(n), dist, true);
+      auto abscissa = [&](int p) { return 1.0 / dist[static_cast<std::size_t>(p - 1)]; };
+      auto weight = [&](int p) { return 0.5 * std::abs(abscissa(std::min(p + 1, n)) - abscissa(std::max(p - 1, 1))); };
+      for (int y = 0; y < size.height; ++y) {
+        for (int x = 0; x < width; ++x) {
+          auto fm = [&](int p) { return double(stack[static_cast<std::size_t>(p - 1)].at<float>(y, x)); };
+          double top = 0, floor = INFINITY;
+          for (int p = 1; p <= n; ++p) top = std::max(top, fm(p)), floor = std::min(floor, fm(p));
+          PeakMoments ref;
+          for (int p = 1; p <= n; ++p) {
+            const double q = std::pow(fm(p) / top, 8), xs = abscissa(p) - abscissa(1);
+            ref.mass += weight(p) * q, ref.first += weight(p) * xs * q, ref.second += weight(p) * xs * xs * q;
+          }
+          // Too close to a bound to call in float.
+          if (std::abs(ref.spread_ratio() - kAutoMaxSpreadRatio) < 1e-4 ||
+              std::abs(top / floor - kAutoMinPeakToFloor) < 1e-4)
+            continue;
+          const bool keep = DepthThreshold::accepts_peak(top, floor, ref);
+          ++decided, kept += keep;
+          EXPECT_EQ(std::isfinite(got.depth.at<float>(y, x)), keep) << n << " planes, " << x << "," << y;
+          if (keep) EXPECT_EQ(got.depth.at<float>(y, x), all.depth.at<float>(y, x));
+        }
+      }
+    }
+  }
+  EXPECT_GT(kept, decided / 10);  // both outcomes are exercised
+  EXPECT_LT(kept, decided - decided / 10);
 }
