@@ -13,6 +13,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 
 #include "config/config_error.hpp"
+#include "depth/confidence_calibration.hpp"
 #include "depth/gaussian_peak.hpp"
 #include "depth/plane_position.hpp"
 
@@ -649,16 +650,27 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
       sig[x] = static_cast<float>(sigma2);
       peak[x] = static_cast<float>(p);
       // Selects rather than branches: whether a cell passes is as good as random to the branch predictor.
-      const bool keep = threshold.kind == DepthThreshold::Kind::automatic
-                            ? auto_accepts(mx[x], low[x], peak_moments) && !std::isnan(d)
-                            : threshold.accepts(sigma2, d);
-      const double c = std::clamp(1.0 - std::sqrt(sigma2), 0.0, 1.0);
+      const bool peak_ok = auto_accepts(mx[x], low[x], peak_moments);
+      const bool keep =
+          threshold.kind == DepthThreshold::Kind::automatic ? peak_ok && !std::isnan(d) : threshold.accepts(sigma2, d);
       depth[x] = keep ? static_cast<float>(d) : kNaN;
-      conf[x] = keep ? static_cast<float>(c) : 0.0f;
+      conf[x] = keep ? static_cast<float>(cell_confidence(k, d, mx[x], low[x], peak_moments, peak_ok)) : 0.0f;
       known += keep;
     }
   }
   out.coverage = static_cast<double>(known) / static_cast<double>(fm_size_.area());
+}
+
+// The calibrated confidence (confidence_calibration.hpp) of a kept cell: its peak d (metres or index) on the axis.
+double HeisenbergAccumulator::cell_confidence(int k, double d, float max, float floor, const PeakMoments& m,
+                                              bool auto_ok) const {
+  const double position = metric() ? 1.0 / d : d;
+  PeakEvidence e;
+  e.peak_to_floor = floor > 0 ? static_cast<double>(max) / floor : INFINITY;
+  e.spread_ratio = m.spread_ratio();
+  e.cut_off = k == 1 || k == num_planes_ || peak_cut_off(position, m.mass, peak_axis_.front(), peak_axis_.back());
+  e.auto_accepts = auto_ok;
+  return heisenberg_confidence(e);
 }
 
 void HeisenbergAccumulator::set_peak_axis() {

@@ -35,8 +35,9 @@
 //
 // Threshold auto (DepthThreshold): decided here per cell from its maximum, its minimum and its peak moments.
 //
-// Confidence: 1 − sqrt(σ²), clamped to [0,1] — sqrt(σ²) is the width of the focus peak relative to the width of a flat
-// curve, so a sharp peak is near 1 and a flat or noise curve near 0. It is 0 wherever depth is unknown.
+// Confidence: the estimated probability that the depth is within 5 % of the truth (confidence_calibration.hpp,
+// docs/confidence.md), from the cell's peak-to-floor ratio, the compactness of its peak and whether the peak is cut
+// off by the sweep's end (then 0), the same for every threshold. It is 0 wherever depth is unknown.
 //
 // A cell whose curve is all zero (no texture at all) has no peak: its depth, σ² and peak index are NaN whatever the
 // threshold. Otherwise depth is NaN exactly where the threshold rejects the cell.
@@ -127,6 +128,7 @@ class HeisenbergAccumulator {
   // The state with every held map folded in (a copy only when maps are held).
   const State& folded_view(State& scratch) const;
   void set_peak_axis();
+  double cell_confidence(int k, double d, float max, float floor, const PeakMoments& m, bool auto_ok) const;
 
   cv::Size fm_size_;
   int num_planes_;

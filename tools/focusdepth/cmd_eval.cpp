@@ -13,6 +13,7 @@
 #include "depth_outputs.hpp"
 #include "eval_experiments.hpp"
 #include "eval_report.hpp"
+#include "eval_reliability.hpp"
 #include "parallel_indices.hpp"
 #include "program/data_dir.hpp"
 #include "sim/scene.hpp"
@@ -234,6 +235,7 @@ int run(const std::vector<std::string>& args) {
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
     run_three_objects(scenes, options, given, dense, seed, simulator);
+    print_eval_reliability_tables(stdout);
   }
   apply_few_frame_focus_defaults(given, {}, options);  // HCI14 has no distances: no first level from them
   if (hci14 && fs::is_directory(hci14_dir)) run_hci14(hci14_dir, options, hci14_rejection, threads);

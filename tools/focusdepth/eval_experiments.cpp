@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "config/config_error.hpp"
+#include "eval_reliability.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
@@ -74,6 +75,8 @@ SimulatedRun run_simulated_sweep(const Scene& scene, const FocalSweepPlan& plan,
   if (!plan.planes.empty()) first_power = renderer.optics().focal_power_dpt(plan.planes.front().distance_m);
   SimulatedRun run{estimate_sweep_depth(static_cast<int>(plan.size()), frames, plan.distances_m(), o),
                    renderer.ground_truth_depth(0.0, first_power), renderer.optics()};
+  eval_reliability_table(o.method_for(static_cast<int>(plan.size()), true))
+      .add(run.result.depth, run.result.confidence, run.gt_depth);
   return run;
 }
 

@@ -181,7 +181,9 @@ void expect_matches_reference(const DepthMap& got, const Stack& stack, const std
         continue;
       }
       EXPECT_NEAR(got.depth.at<float>(y, x), r->depth, 1e-4 * std::abs(r->depth)) << x << "," << y;
-      EXPECT_NEAR(got.confidence.at<float>(y, x), std::max(0.0, 1.0 - std::sqrt(r->sigma2)), 1e-3) << x << "," << y;
+      // A probability (confidence_calibration.hpp; its own tests check the mapping).
+      EXPECT_GE(got.confidence.at<float>(y, x), 0.0f) << x << "," << y;
+      EXPECT_LE(got.confidence.at<float>(y, x), 1.0f) << x << "," << y;
     }
   }
   EXPECT_GT(checked, 0);
