@@ -120,13 +120,13 @@ std::vector<double> fit_logistic(const std::vector<std::vector<double>>& feature
 }
 
 double heisenberg_evidence_score(const PeakEvidence& e) {
-  const double log_ratio = e.peak_to_floor > 0 ? std::min(std::log(e.peak_to_floor), kMaxLogPeakToFloor) : 0.0;
+  const double log_ratio = std::clamp(e.log_peak_to_floor, 0.0, kMaxLogPeakToFloor);  // NaN: below
   return kScoreLogPeakToFloor * log_ratio + kScoreSpreadRatio * std::min(e.spread_ratio, kMaxSpreadRatio) +
          (e.auto_accepts ? kScoreAutoAccepts : 0.0);
 }
 
 double heisenberg_confidence(const PeakEvidence& e) {
-  if (e.cut_off || std::isnan(e.spread_ratio)) return 0.0;
+  if (e.cut_off || std::isnan(e.spread_ratio) || std::isnan(e.log_peak_to_floor)) return 0.0;
   return std::clamp(heisenberg_table()(heisenberg_evidence_score(e)), 0.0, 1.0);
 }
 

@@ -582,6 +582,13 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     cv::log(log_above, log_above);
   }
   moments_factor(s.max_fm, moments_factor_);
+  // ln(max / floor) for the confidence, in vectorised passes too (the floor kept above 0, the ratio below e^20: the
+  // confidence caps it lower).
+  cv::max(s.low, FLT_MIN, log_ratio_);
+  cv::divide(s.max_fm, log_ratio_, log_ratio_);
+  cv::min(log_ratio_, 4.8e8, log_ratio_);
+  cv::max(log_ratio_, FLT_MIN, log_ratio_);
+  cv::log(log_ratio_, log_ratio_);
 
   out.metric = metric();
   out.depth.create(fm_size_, CV_32F);
@@ -604,6 +611,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
     const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
     const float* factor = moments_factor_.ptr<float>(y);
+    const float* log_ratio = log_ratio_.ptr<float>(y);
     const float* p0 = s.p0.ptr<float>(y);
     const float* p1 = s.p1.ptr<float>(y);
     const float* p2 = s.p2.ptr<float>(y);
@@ -654,7 +662,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
       const bool keep =
           threshold.kind == DepthThreshold::Kind::automatic ? peak_ok && !std::isnan(d) : threshold.accepts(sigma2, d);
       depth[x] = keep ? static_cast<float>(d) : kNaN;
-      conf[x] = keep ? static_cast<float>(cell_confidence(k, d, mx[x], low[x], peak_moments, peak_ok)) : 0.0f;
+      conf[x] = keep ? static_cast<float>(cell_confidence(k, d, log_ratio[x], peak_moments, peak_ok)) : 0.0f;
       known += keep;
     }
   }
@@ -662,11 +670,11 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
 }
 
 // The calibrated confidence (confidence_calibration.hpp) of a kept cell: its peak d (metres or index) on the axis.
-double HeisenbergAccumulator::cell_confidence(int k, double d, float max, float floor, const PeakMoments& m,
+double HeisenbergAccumulator::cell_confidence(int k, double d, float log_peak_to_floor, const PeakMoments& m,
                                               bool auto_ok) const {
   const double position = metric() ? 1.0 / d : d;
   PeakEvidence e;
-  e.peak_to_floor = floor > 0 ? static_cast<double>(max) / floor : INFINITY;
+  e.log_peak_to_floor = log_peak_to_floor;
   e.spread_ratio = m.spread_ratio();
   e.cut_off = k == 1 || k == num_planes_ || peak_cut_off(position, m.mass, peak_axis_.front(), peak_axis_.back());
   e.auto_accepts = auto_ok;

@@ -128,7 +128,7 @@ class HeisenbergAccumulator {
   // The state with every held map folded in (a copy only when maps are held).
   const State& folded_view(State& scratch) const;
   void set_peak_axis();
-  double cell_confidence(int k, double d, float max, float floor, const PeakMoments& m, bool auto_ok) const;
+  double cell_confidence(int k, double d, float log_peak_to_floor, const PeakMoments& m, bool auto_ok) const;
 
   cv::Size fm_size_;
   int num_planes_;
@@ -144,8 +144,8 @@ class HeisenbergAccumulator {
   int next_plane_ = 1;  // lowest plane not folded yet
   std::map<int, HeldPlane> held_;
   std::vector<HeldPlane> spare_;  // buffers of held maps already folded, reused (kept across reset())
-  mutable cv::Mat log_below_, log_above_,
-      moments_factor_;  // finish() scratch, kept so that repeated finishes allocate nothing
+  // finish() scratch, kept so that repeated finishes allocate nothing.
+  mutable cv::Mat log_below_, log_above_, moments_factor_, log_ratio_;
   std::vector<bool> received_;
   int received_count_ = 0;
   // All-in-focus geometry, fixed by the first frame.

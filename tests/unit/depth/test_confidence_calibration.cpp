@@ -13,7 +13,7 @@ namespace {
 
 PeakEvidence evidence(double ratio, double spread, bool auto_ok) {
   PeakEvidence e;
-  e.peak_to_floor = ratio;
+  e.log_peak_to_floor = std::log(ratio);
   e.spread_ratio = spread;
   e.auto_accepts = auto_ok;
   return e;
