@@ -582,12 +582,11 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
     cv::log(log_above, log_above);
   }
   moments_factor(s.max_fm, moments_factor_);
-  // ln(max / floor) for the confidence, in vectorised passes too (the floor kept above 0, the ratio below e^20: the
-  // confidence caps it lower).
+  // ln(max / floor) for the confidence, in vectorised passes too (the floor kept above 0, the ratio below e^20,
+  // which the confidence caps lower).
   cv::max(s.low, FLT_MIN, log_ratio_);
   cv::divide(s.max_fm, log_ratio_, log_ratio_);
-  cv::min(log_ratio_, 4.8e8, log_ratio_);
-  cv::max(log_ratio_, FLT_MIN, log_ratio_);
+  cv::min(log_ratio_, 4.8e8, log_ratio_);  // max = 0 gives ln 0: the confidence takes it as no evidence
   cv::log(log_ratio_, log_ratio_);
 
   out.metric = metric();
@@ -657,10 +656,11 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
       }
       sig[x] = static_cast<float>(sigma2);
       peak[x] = static_cast<float>(p);
-      // Selects rather than branches: whether a cell passes is as good as random to the branch predictor.
-      const bool peak_ok = auto_accepts(mx[x], low[x], peak_moments);
-      const bool keep =
-          threshold.kind == DepthThreshold::Kind::automatic ? peak_ok && !std::isnan(d) : threshold.accepts(sigma2, d);
+      // The peak's own evidence (the auto rule; the confidence) only where the threshold leaves a depth.
+      const bool automatic = threshold.kind == DepthThreshold::Kind::automatic;
+      const bool passes = automatic ? !std::isnan(d) : threshold.accepts(sigma2, d);
+      const bool peak_ok = passes && auto_accepts(mx[x], low[x], peak_moments);
+      const bool keep = automatic ? peak_ok : passes;
       depth[x] = keep ? static_cast<float>(d) : kNaN;
       conf[x] = keep ? static_cast<float>(cell_confidence(k, d, log_ratio[x], peak_moments, peak_ok)) : 0.0f;
       known += keep;
