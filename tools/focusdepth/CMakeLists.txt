@@ -3,9 +3,10 @@
 # The executable: main.cpp + every cmd_*.cpp; with the DDS layer also every dds_cmd_*.cpp (added by other modules).
 fd_library(cli
   SOURCES command.cpp command_line.cpp sweep_depth.cpp frame_read_ahead.cpp depth_outputs.cpp depth_cli_options.cpp
-          sweep_plan_options.cpp eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp eval_reliability.cpp
+          sweep_plan_options.cpp eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp
   DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_sources(focusdepth_cli PRIVATE eval_reliability.cpp)  # the confidence's reliability table
 # --calibration (depth_cli_options): the calibrate output's reader.
 target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)
 
