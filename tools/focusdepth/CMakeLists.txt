@@ -7,6 +7,7 @@ fd_library(cli
           eval_csv.cpp eval_plot.cpp plot_canvas.cpp probe_plot.cpp eval_hci14_loo.cpp eval_structure.cpp
   DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim focusdepth_program ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_sources(focusdepth_cli PRIVATE eval_reliability.cpp)  # the confidence's reliability table
 # --calibration (depth_cli_options): the calibrate output's reader.
 target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)
 

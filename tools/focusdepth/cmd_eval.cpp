@@ -17,6 +17,7 @@
 #include "eval_hci14_loo.hpp"
 #include "eval_plot.hpp"
 #include "eval_report.hpp"
+#include "eval_reliability.hpp"
 #include "eval_structure.hpp"
 #include "io/atomic_output.hpp"
 #include "parallel_indices.hpp"
@@ -344,6 +345,7 @@ int run(const std::vector<std::string>& args) {
     SweepDepthOptions dense = defaults;  // the thesis's Heisenberg run, for Table 3.1 beside a few-frame method
     dense.method = DepthMethod::heisenberg;
     run_three_objects(scenes, options, given, dense, seed, simulator, outputs);
+    print_eval_reliability_tables(stdout);
   }
   if (structure) {
     std::optional<DepthThreshold> threshold;
