@@ -1,12 +1,14 @@
 #include "depth/heisenberg_accumulator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 
@@ -286,14 +288,23 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
   // S2 <= n · (N/2)² · FM²max must stay finite in float, with a factor 4 to spare.
   const double half = 0.5 * num_planes_ + 1;
   max_focus_value_ = static_cast<float>(std::sqrt(FLT_MAX / (4.0 * num_planes_ * half * half)));
+  batch_planes_.reserve(kFoldBatch);
+  batch_maps_.reserve(kFoldBatch);
+  // In-order arrival holds at most one batch: its buffers now, so that no plane of the first sweep allocates either
+  // (depth_fit makes an accumulator per sweep).
+  spare_.reserve(2 * kFoldBatch);
+  for (std::size_t i = 0; i < kFoldBatch; ++i) {
+    std::map<int, HeldPlane> one;
+    one.emplace(0, HeldPlane{}).first->second.fm.create(fm_size_, CV_32F);
+    spare_.push_back(one.extract(one.begin()));
+  }
   reset();
 }
 
 void HeisenbergAccumulator::reset() {
   init_state(state_);
   next_plane_ = 1;
-  for (auto& [plane, held] : held_) spare_.push_back(std::move(held));
-  held_.clear();
+  while (!held_.empty()) spare_.push_back(held_.extract(held_.begin()));
   received_.assign(static_cast<std::size_t>(num_planes_) + 1, false);
   received_count_ = 0;
   frames_given_ = false;
@@ -383,18 +394,18 @@ void HeisenbergAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& fra
   received_[static_cast<std::size_t>(plane)] = true;
   ++received_count_;
   // Every map is copied (the caller may reuse its buffer) and held until a batch of consecutive planes is there.
-  HeldPlane h = take_spare();
-  fm.copyTo(h.fm);
-  if (!frame.empty()) frame.copyTo(h.frame);
-  held_.emplace(plane, std::move(h));
+  auto node = take_spare(plane);
+  fm.copyTo(node.mapped().fm);
+  if (!frame.empty()) frame.copyTo(node.mapped().frame);
+  held_.insert(std::move(node));
   fold_ready();
 }
 
 // The batches of planes (kFoldBatch, fixed by the plane numbers alone, so that the result does not depend on the
 // arrival order) whose maps have all arrived, from next_plane_ on.
 void HeisenbergAccumulator::fold_ready() {
-  std::vector<const HeldPlane*> batch;
-  std::vector<int> planes;
+  std::vector<const HeldPlane*>& batch = batch_maps_;
+  std::vector<int>& planes = batch_planes_;
   for (;;) {
     const int last = std::min(num_planes_, next_plane_ + static_cast<int>(kFoldBatch) - 1);
     if (next_plane_ > num_planes_ || held_.count(last) == 0) return;
@@ -411,9 +422,7 @@ void HeisenbergAccumulator::fold_ready() {
     // The batch's last map is the next batch's previous plane: keep its buffer, recycle the old one.
     std::swap(state_.last_fm, held_.at(last).fm);
     for (int p : planes) {
-      auto it = held_.find(p);
-      spare_.push_back(std::move(it->second));
-      held_.erase(it);
+      spare_.push_back(held_.extract(p));
     }
   }
 }
@@ -424,7 +433,9 @@ void HeisenbergAccumulator::fold_ready() {
 void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
                                  const std::vector<const HeldPlane*>& maps) const {
   const std::size_t n = planes.size();
-  std::vector<PlaneStep> steps(n);
+  // At most one batch (fold_ready and finish group by batch_of): on the stack, so a plane allocates nothing.
+  if (n == 0 || n > kFoldBatch) throw std::logic_error("HeisenbergAccumulator::fold: not one batch of planes");
+  std::array<PlaneStep, kFoldBatch> steps;
   for (std::size_t j = 0; j < n; ++j) {
     const int plane = planes[j];
     const int prev = j == 0 ? s.last_plane : planes[j - 1];
@@ -439,7 +450,7 @@ void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
     st.broadcast();
 #endif
   }
-  std::vector<const float*> rows(n);
+  std::array<const float*, kFoldBatch> rows{};
   for (int y = 0; y < fm_size_.height; ++y) {
     const StateRow row{s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y), s.above.ptr<float>(y),
                        s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),    s.p0.ptr<float>(y),
@@ -447,7 +458,8 @@ void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
     for (std::size_t j = 0; j < n; ++j) rows[j] = maps[j]->fm.ptr<float>(y);
     fold_rows(row, rows.data(), s.last_fm.ptr<float>(y), steps.data(), static_cast<int>(n), fm_size_.width);
   }
-  for (const PlaneStep& step : steps) {  // in plane order, as one plane at a time summed them
+  for (std::size_t j = 0; j < n; ++j) {  // in plane order, as one plane at a time summed them
+    const PlaneStep& step = steps[j];
     s.n += 1;
     s.q1 += step.c;
     s.q2 += static_cast<double>(step.c) * step.c;
@@ -482,11 +494,16 @@ void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
 
 // A buffer for a held map: a recycled one when there is one, because fresh memory costs a page fault per 4 KiB
 // (on the reference machine more than the copy itself).
-HeisenbergAccumulator::HeldPlane HeisenbergAccumulator::take_spare() {
-  if (spare_.empty()) return HeldPlane{};
-  HeldPlane h = std::move(spare_.back());
+std::map<int, HeisenbergAccumulator::HeldPlane>::node_type HeisenbergAccumulator::take_spare(int plane) {
+  if (spare_.empty()) {  // the first sweep: a new node
+    std::map<int, HeldPlane> one;
+    one.emplace(plane, HeldPlane{});
+    return one.extract(one.begin());
+  }
+  auto node = std::move(spare_.back());
   spare_.pop_back();
-  return h;
+  node.key() = plane;
+  return node;
 }
 
 const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& scratch) const {

@@ -121,7 +121,7 @@ class HeisenbergAccumulator {
   };
 
   void validate(int plane, const cv::Mat& fm, const cv::Mat& frame) const;
-  HeldPlane take_spare();
+  std::map<int, HeldPlane>::node_type take_spare(int plane);
   void init_state(State& s) const;
   void fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps) const;
   void fold_ready();
@@ -143,7 +143,11 @@ class HeisenbergAccumulator {
   State state_;
   int next_plane_ = 1;  // lowest plane not folded yet
   std::map<int, HeldPlane> held_;
-  std::vector<HeldPlane> spare_;  // buffers of held maps already folded, reused (kept across reset())
+  // Nodes of held maps already folded, with their buffers, reused (kept across reset()): after the first sweep a
+  // plane allocates nothing (tests/unit/hot_paths).
+  std::vector<std::map<int, HeldPlane>::node_type> spare_;
+  std::vector<int> batch_planes_;  // fold_ready()'s batch, capacity kFoldBatch
+  std::vector<const HeldPlane*> batch_maps_;
   // finish() scratch, kept so that repeated finishes allocate nothing.
   mutable cv::Mat log_below_, log_above_, moments_factor_, log_ratio_;
   std::vector<bool> received_;
