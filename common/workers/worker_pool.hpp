@@ -1,7 +1,8 @@
 #pragma once
-// The focus workers acquisition can send frames to, as known from their WorkerStatus reports. A frame goes to the
-// worker with the least work: its reported backlog plus the frames sent to it since that report (which the report
-// could not count yet); equal loads take turns (round robin). A worker silent for too long is dropped.
+// The focus workers a frame source (acquisition, `focusdepth replay`) can send frames to, as known from their
+// WorkerStatus reports. A frame goes to the worker with the least work: its reported backlog plus the frames sent to
+// it since that report (which the report could not count yet); equal loads take turns (round robin). A worker silent
+// for too long is dropped.
 #include <chrono>
 #include <cstdint>
 #include <map>

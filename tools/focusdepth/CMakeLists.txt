@@ -23,6 +23,7 @@ if(TARGET focusdepth_dds)
     # dds_command_settings: the deployment → DdsSettings rule the DDS commands (record, replay) share.
     target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_command_settings.cpp)
     target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # record, replay: FocalFrame pixels
+    target_link_libraries(focusdepth PRIVATE focusdepth_workers)  # replay: which worker gets the next frame
     target_link_libraries(focusdepth PRIVATE focusdepth_ros2_compat_idl)  # depth-image: sensor_msgs
     # record --mcap: the IDL's text is each channel's schema, built into the tool (rewritten only when it changes).
     file(READ ${PROJECT_SOURCE_DIR}/idl/focusdepth.idl fd_idl_text)

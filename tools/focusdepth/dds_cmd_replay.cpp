@@ -6,8 +6,10 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -27,6 +29,7 @@
 #include "io/sweep_manifest.hpp"
 #include "optics/two_lens_optics.hpp"
 #include "program/stop_signal.hpp"
+#include "workers/worker_pool.hpp"
 
 namespace focusdepth {
 namespace {
@@ -145,7 +148,9 @@ std::vector<double> original_intervals_s(const std::vector<ReplaySweep>& recorde
 }
 
 // Frames in flight per worker: sent minus done (processed + rejected) as its WorkerStatus reports. The counters in
-// WorkerStatus are the worker's lifetime totals, so the first report of each worker is the baseline.
+// WorkerStatus are the worker's lifetime totals, so the first report of each worker is the baseline. Which worker
+// gets the next frame is the WorkerPool's choice, as in acquisition: the least loaded (ties take turns), here with
+// frames in flight as the load and at most `window` of them.
 class WorkerWindow {
  public:
   WorkerWindow(int workers, int window) : window_(window), workers_(static_cast<std::size_t>(workers)) {}
@@ -154,12 +159,16 @@ class WorkerWindow {
     std::lock_guard lock(mutex_);
     if (s.worker_id() >= workers_.size()) return;
     Worker& w = workers_[s.worker_id()];
+    if (w.dropped) return;
+    const Clock::time_point now = Clock::now();
     const std::uint64_t done = s.processed() + s.errors();
     if (!w.base) w.base = done;
     if (done - *w.base > w.done) {
       w.done = done - *w.base;
-      w.progress_at = Clock::now();
+      w.progress_at = now;
     }
+    const std::uint64_t in_flight = std::min<std::uint64_t>(w.sent - w.done, UINT32_MAX);
+    pool_.report({s.worker_id(), static_cast<std::uint32_t>(in_flight), s.processed(), s.errors()}, now);
     cv_.notify_all();
   }
 
@@ -171,35 +180,19 @@ class WorkerWindow {
     });
   }
 
-  // The least loaded live worker with room in its window (ties: round robin), waiting for room. A worker whose
-  // frames have not progressed for `worker_timeout` is dropped. nullopt when no worker is left, or on a signal.
+  // The least loaded live worker with room in its window, waiting for room. A worker whose frames have not
+  // progressed for `worker_timeout` is dropped. nullopt when no worker is left, or on a signal.
   std::optional<std::uint32_t> acquire(Clock::duration worker_timeout) {
     std::unique_lock lock(mutex_);
     while (!stop_requested()) {
       const Clock::time_point now = Clock::now();
-      std::optional<std::uint32_t> best;
-      std::uint64_t best_load = 0;
-      for (std::size_t k = 0; k < workers_.size(); ++k) {
-        const std::size_t i = (next_ + k) % workers_.size();
-        Worker& w = workers_[i];
-        if (w.dropped) continue;
-        const std::uint64_t load = w.sent - w.done;
-        if (load > 0 && now - w.progress_at > worker_timeout) {
-          w.dropped = true;
-          std::fprintf(stderr, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s\n", i,
-                       static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
-          continue;
-        }
-        if (load < static_cast<std::uint64_t>(window_) && (!best || load < best_load)) {
-          best = static_cast<std::uint32_t>(i);
-          best_load = load;
-        }
-      }
-      if (best) {
+      drop_stalled(now, worker_timeout);
+      const std::optional<std::uint32_t> best = pool_.choose();
+      if (best && pool_.load(*best) < static_cast<std::uint64_t>(window_)) {
         Worker& w = workers_[*best];
         if (w.sent == w.done) w.progress_at = now;  // an idle worker's clock starts with its next frame
         ++w.sent;
-        next_ = (*best + 1) % workers_.size();
+        pool_.note_sent(*best);
         return best;
       }
       if (std::all_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.dropped; })) return std::nullopt;
@@ -234,11 +227,24 @@ class WorkerWindow {
     Clock::time_point progress_at = Clock::now();
     bool dropped = false;
   };
+
+  void drop_stalled(Clock::time_point now, Clock::duration worker_timeout) {
+    for (std::size_t i = 0; i < workers_.size(); ++i) {
+      Worker& w = workers_[i];
+      const std::uint64_t load = w.sent - w.done;
+      if (w.dropped || load == 0 || now - w.progress_at <= worker_timeout) continue;
+      w.dropped = true;
+      pool_.remove(static_cast<std::uint32_t>(i));
+      std::fprintf(stderr, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s\n", i,
+                   static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
+    }
+  }
+
   const int window_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::vector<Worker> workers_;
-  std::size_t next_ = 0;
+  std::vector<Worker> workers_;  // by worker id, the dropped ones too
+  WorkerPool pool_;              // the live workers that reported
 };
 
 // What came back for one sweep.
@@ -266,61 +272,90 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
-int run(const std::vector<std::string>& args) {
-  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
+Clock::duration seconds_duration(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+struct ReplayOptions {
+  std::vector<std::string> sweep_paths;
+  std::optional<std::string> config;
+  int workers = 1, sweeps = 1, window = 4;
+  double rate = 0;  // frames/s, 0 = as fast as the workers take them
+  bool original_rate = false;
+  std::uint32_t first_id = 1;
+  double discovery_s = 10, wait_s = 5;
+  Clock::duration worker_timeout{};
+  bool print_maps = false, require_complete = false;
+  std::uint64_t frame_age_ns = 0;
+  std::optional<std::string> save_depth;
+  std::optional<double> vehicle_speed;
+};
+
+ReplayOptions parse_replay_options(const std::vector<std::string>& args) {
   const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
                               {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
                               {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
                               {"--vehicle-speed", true}, {"--save-depth", true},
                               {"--require-complete", false}, {"--original-rate", false}, {"--frame-age", true}});
   if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
-  const int workers = cl.int_value("--workers", 1, 1, 1024);
-  const int sweeps = cl.int_value("--sweeps", static_cast<int>(cl.positional().size()), 1, 1'000'000);
-  const double rate = cl.double_value("--rate", 0.0, 0.0, 1e6);
-  const bool original_rate = cl.flag("--original-rate");
-  if (original_rate && cl.value("--rate")) throw UsageError("--rate and --original-rate exclude each other");
-  const int window = cl.int_value("--window", 4, 1, 64);
-  const auto first_id = static_cast<std::uint32_t>(cl.uint64_value("--first-sweep-id", 1));
-  const double discovery_s = cl.double_value("--discovery-timeout", 10.0, 0.0, 600.0);
-  const auto worker_timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0)));
-  const double wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
-  const bool print_maps = cl.flag("--print-maps");
-  const auto frame_age_ns = static_cast<std::uint64_t>(cl.double_value("--frame-age", 0.0, 0.0, 3600.0) * 1e9);
-  const std::optional<std::string> save_depth = cl.value("--save-depth");
-  stop_on_signals();
-  std::optional<double> vehicle_speed;
-  if (cl.value("--vehicle-speed")) vehicle_speed = cl.double_value("--vehicle-speed", 0.0, -100.0, 100.0);
+  ReplayOptions o;
+  o.sweep_paths = cl.positional();
+  o.config = cl.value("--config");
+  o.workers = cl.int_value("--workers", 1, 1, 1024);
+  o.sweeps = cl.int_value("--sweeps", static_cast<int>(cl.positional().size()), 1, 1'000'000);
+  o.rate = cl.double_value("--rate", 0.0, 0.0, 1e6);
+  o.original_rate = cl.flag("--original-rate");
+  if (o.original_rate && cl.value("--rate")) throw UsageError("--rate and --original-rate exclude each other");
+  o.window = cl.int_value("--window", 4, 1, 64);
+  o.first_id = static_cast<std::uint32_t>(cl.uint64_value("--first-sweep-id", 1));
+  o.discovery_s = cl.double_value("--discovery-timeout", 10.0, 0.0, 600.0);
+  o.worker_timeout = seconds_duration(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0));
+  o.wait_s = cl.double_value("--wait", 5.0, 0.0, 600.0);
+  o.print_maps = cl.flag("--print-maps");
+  o.require_complete = cl.flag("--require-complete");
+  o.frame_age_ns = static_cast<std::uint64_t>(cl.double_value("--frame-age", 0.0, 0.0, 3600.0) * 1e9);
+  o.save_depth = cl.value("--save-depth");
+  if (cl.value("--vehicle-speed")) o.vehicle_speed = cl.double_value("--vehicle-speed", 0.0, -100.0, 100.0);
+  return o;
+}
 
-  std::vector<ReplaySweep> recorded;
-  for (const std::string& path : cl.positional()) recorded.push_back(load_replay_sweep(path));
-  std::size_t total_frames = 0;
-  for (int n = 0; n < sweeps; ++n) total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
-  // --original-rate: frame k goes out at start + offsets_s[k] (the recorded spacing, summed).
+// --original-rate: frame k goes out at start + offsets_s[k] (the recorded spacing, summed). Empty without it.
+std::vector<double> frame_offsets_s(const std::vector<ReplaySweep>& recorded, const ReplayOptions& o) {
   std::vector<double> offsets_s;
-  if (original_rate) {
-    offsets_s.push_back(0.0);
-    for (double dt : original_intervals_s(recorded, sweeps)) offsets_s.push_back(offsets_s.back() + dt);
-    std::printf("replay: original rate: %zu frames over %.3f s as recorded (%.1f frames/s)\n", offsets_s.size(),
-                offsets_s.back(), offsets_s.back() > 0 ? static_cast<double>(offsets_s.size() - 1) / offsets_s.back() : 0.0);
-    std::fflush(stdout);
+  if (!o.original_rate) return offsets_s;
+  offsets_s.push_back(0.0);
+  for (double dt : original_intervals_s(recorded, o.sweeps)) offsets_s.push_back(offsets_s.back() + dt);
+  std::printf("replay: original rate: %zu frames over %.3f s as recorded (%.1f frames/s)\n", offsets_s.size(),
+              offsets_s.back(),
+              offsets_s.back() > 0 ? static_cast<double>(offsets_s.size() - 1) / offsets_s.back() : 0.0);
+  std::fflush(stdout);
+  return offsets_s;
+}
+
+// The DepthMaps that come back, matched to the sweeps sent: the DDS listener reports each map, the sender each
+// sweep and frame it publishes.
+class MapCollector {
+ public:
+  MapCollector(std::optional<std::string> save_depth, bool print_maps)
+      : save_depth_(std::move(save_depth)), print_maps_(print_maps) {}
+
+  void expect(std::uint32_t id, std::uint32_t frames) {
+    std::lock_guard lock(mutex_);
+    outcomes_[id].frames_expected = frames;
   }
 
-  DdsParticipant participant(command_dds_settings(cl.value("--config")), "replay");
-  auto info_writer = participant.make_writer<msg::SweepInfo>();
-  auto frame_writer = participant.make_writer<msg::FocalFrame>();
-  WorkerWindow balance(workers, window);
-  std::mutex outcome_mutex;
-  std::condition_variable outcome_cv;
-  std::map<std::uint32_t, SweepOutcome> outcomes;
-  std::size_t maps_received = 0;
-  auto status_reader =
-      participant.make_reader<msg::WorkerStatus>([&](const msg::WorkerStatus& s) { balance.on_status(s); });
-  auto map_reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) {
+  void note_sent(std::uint32_t id, std::uint64_t stamp) {
+    std::lock_guard lock(mutex_);
+    SweepOutcome& o = outcomes_[id];
+    if (o.frames_sent++ == 0) o.first_frame_ns = stamp;
+    o.last_frame_ns = stamp;
+  }
+
+  void on_map(const msg::DepthMap& m) {
     const std::uint64_t now = stamp_now_ns();
-    std::lock_guard lock(outcome_mutex);
-    auto it = outcomes.find(m.sweep_id());
-    if (it == outcomes.end() || it->second.map_received) return;  // not ours (another source), or a repeat
+    std::lock_guard lock(mutex_);
+    auto it = outcomes_.find(m.sweep_id());
+    if (it == outcomes_.end() || it->second.map_received) return;  // not ours (another source), or a repeat
     SweepOutcome& o = it->second;
     o.map_received = true;
     o.map_received_ns = now;
@@ -330,125 +365,167 @@ int run(const std::vector<std::string>& args) {
       o.last_frame_to_map_s = stamp_seconds_between(o.last_frame_ns, now);
       o.first_frame_to_map_s = stamp_seconds_between(o.first_frame_ns, now);
     }
-    ++maps_received;
-    if (save_depth && m.width() > 0 && m.depth().size() == static_cast<std::size_t>(m.width()) * m.height()) {
-      const cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
-                          const_cast<float*>(m.depth().data()));
-      try {
-        write_float_tiff(*save_depth + "/depth_" + std::to_string(m.sweep_id()) + ".tiff", depth);
-      } catch (const InputError& e) {
-        std::fprintf(stderr, "focusdepth replay: %s\n", e.what());  // a listener must not throw into DDS
-      }
-    }
-    if (print_maps) {
-      const std::string latency = o.frames_sent > 0 ? "last frame -> map " + format_ms(o.last_frame_to_map_s)
-                                                    : "no frame sent";
-      std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, %s\n", m.sweep_id(), m.frames_used(),
-                  m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100, latency.c_str());
-      std::fflush(stdout);  // scripts follow these lines as they come
-    }
-    outcome_cv.notify_all();
-  });
-
-  // Discovery: every worker reports, and someone (depth_fit) takes SweepInfo and sends DepthMap.
-  const Clock::time_point until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                     std::chrono::duration<double>(discovery_s));
-  if (!balance.wait_all_reported(until)) {
-    throw std::runtime_error("not every focus worker 0.." + std::to_string(workers - 1) + " reported within " +
-                             std::to_string(discovery_s) + " s");
+    ++maps_received_;
+    if (save_depth_) save(m);
+    if (print_maps_) print(m, o);
+    cv_.notify_all();
   }
-  const auto remaining = [&] { return std::chrono::duration_cast<milliseconds>(until - Clock::now()); };
-  if (!frame_writer->wait_for_matched(workers, std::max(milliseconds(0), remaining())) ||
-      !info_writer->wait_for_matched(1, std::max(milliseconds(0), remaining())) ||
-      !map_reader->wait_for_matched(1, std::max(milliseconds(0), remaining()))) {
+
+  // Waits until every sweep sent has its map, wait_s has passed or a signal came; then what came back.
+  std::map<std::uint32_t, SweepOutcome> wait(double wait_s) {
+    std::unique_lock lock(mutex_);
+    const Clock::time_point until = Clock::now() + seconds_duration(wait_s);
+    while (!stop_requested() && maps_received_ < outcomes_.size() && Clock::now() < until) {
+      cv_.wait_for(lock, milliseconds(50));
+    }
+    return outcomes_;
+  }
+
+ private:
+  void save(const msg::DepthMap& m) const {
+    if (m.width() == 0 || m.depth().size() != static_cast<std::size_t>(m.width()) * m.height()) return;
+    const cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32F,
+                        const_cast<float*>(m.depth().data()));
+    try {
+      write_float_tiff(*save_depth_ + "/depth_" + std::to_string(m.sweep_id()) + ".tiff", depth);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "focusdepth replay: %s\n", e.what());  // a listener must not throw into DDS
+    }
+  }
+
+  static void print(const msg::DepthMap& m, const SweepOutcome& o) {
+    const std::string latency =
+        o.frames_sent > 0 ? "last frame -> map " + format_ms(o.last_frame_to_map_s) : "no frame sent";
+    std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, %s\n", m.sweep_id(), m.frames_used(), m.frames_expected(),
+                m.complete() ? "" : " INCOMPLETE", m.coverage() * 100, latency.c_str());
+    std::fflush(stdout);  // scripts follow these lines as they come
+  }
+
+  const std::optional<std::string> save_depth_;
+  const bool print_maps_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::uint32_t, SweepOutcome> outcomes_;
+  std::size_t maps_received_ = 0;
+};
+
+// The endpoints of a replay: SweepInfo and FocalFrame out, WorkerStatus and DepthMap in.
+struct ReplayLinks {
+  std::unique_ptr<Writer<msg::SweepInfo>> info;
+  std::unique_ptr<Writer<msg::FocalFrame>> frames;
+  std::unique_ptr<Reader<msg::WorkerStatus>> status;
+  std::unique_ptr<Reader<msg::DepthMap>> maps;
+};
+
+// Discovery: every worker reports, and someone (depth_fit) takes SweepInfo and sends DepthMap.
+void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const ReplayOptions& o) {
+  const Clock::time_point until = Clock::now() + seconds_duration(o.discovery_s);
+  if (!balance.wait_all_reported(until)) {
+    throw std::runtime_error("not every focus worker 0.." + std::to_string(o.workers - 1) + " reported within " +
+                             std::to_string(o.discovery_s) + " s");
+  }
+  const auto remaining = [&] {
+    return std::max(milliseconds(0), std::chrono::duration_cast<milliseconds>(until - Clock::now()));
+  };
+  if (!links.frames->wait_for_matched(o.workers, remaining()) || !links.info->wait_for_matched(1, remaining()) ||
+      !links.maps->wait_for_matched(1, remaining())) {
     throw std::runtime_error("the workers' frame readers or depth_fit were not discovered within " +
-                             std::to_string(discovery_s) + " s");
+                             std::to_string(o.discovery_s) + " s");
   }
   // Matching is seen from our side first; a reader that has not matched us back yet drops what we send, and a
   // keep-last writer history does not wait for it. Let discovery finish on the far side too.
   std::this_thread::sleep_for(milliseconds(300));
+}
 
-  // The vehicle stand-in: VehicleState well within its 200 ms deadline, until the report is printed.
-  std::unique_ptr<Writer<msg::VehicleState>> vehicle_writer;
-  std::atomic<bool> vehicle_stop{false};
-  std::thread vehicle_thread;
-  if (vehicle_speed) {
-    vehicle_writer = participant.make_writer<msg::VehicleState>();
-    vehicle_thread = std::thread([&] {
-      msg::VehicleState v;
-      v.speed_mps(*vehicle_speed);
-      v.accel_mps2(0.0);
-      while (!vehicle_stop) {
-        v.stamp_ns(stamp_now_ns());
-        vehicle_writer->publish(v);
-        std::this_thread::sleep_for(milliseconds(50));
-      }
-    });
+// --vehicle-speed: VehicleState well within its 200 ms deadline, for as long as this lives.
+class VehicleStandIn {
+ public:
+  VehicleStandIn(DdsParticipant& participant, double speed_mps)
+      : writer_(participant.make_writer<msg::VehicleState>()), thread_([this, speed_mps] { publish(speed_mps); }) {}
+  ~VehicleStandIn() {
+    stop_ = true;
+    thread_.join();
   }
-  struct JoinVehicle {
-    std::atomic<bool>& stop;
-    std::thread& thread;
-    ~JoinVehicle() {
-      stop = true;
-      if (thread.joinable()) thread.join();
-    }
-  } join_vehicle{vehicle_stop, vehicle_thread};
+  VehicleStandIn(const VehicleStandIn&) = delete;
+  VehicleStandIn& operator=(const VehicleStandIn&) = delete;
 
-  std::size_t sent = 0, scheduled = 0;  // frames published; frames whose turn came (a refused one too)
-  bool out_of_workers = false;
-  const Clock::time_point start = Clock::now();
-  const std::uint64_t start_ns = stamp_now_ns();
-  for (int n = 0; n < sweeps && !out_of_workers && !stop_requested(); ++n) {
-    ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
-    const std::uint32_t id = first_id + static_cast<std::uint32_t>(n);
-    {
-      std::lock_guard lock(outcome_mutex);
-      outcomes[id].frames_expected = static_cast<std::uint32_t>(s.frames.size());
+ private:
+  void publish(double speed_mps) {
+    msg::VehicleState v;
+    v.speed_mps(speed_mps);
+    v.accel_mps2(0.0);
+    while (!stop_) {
+      v.stamp_ns(stamp_now_ns());
+      writer_->publish(v);
+      std::this_thread::sleep_for(milliseconds(50));
     }
+  }
+
+  std::unique_ptr<Writer<msg::VehicleState>> writer_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+struct SendResult {
+  std::size_t sent = 0;  // frames published
+  bool out_of_workers = false;
+  double send_s = 0;
+  std::uint64_t start_ns = 0;
+};
+
+// Each sweep's SweepInfo, then its frames, each to the worker the window gives it, paced by --rate or
+// --original-rate; until the sweeps are sent, every worker was dropped, or a signal came.
+SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOptions& o,
+                          const std::vector<double>& offsets_s, const ReplayLinks& links, WorkerWindow& balance,
+                          MapCollector& maps) {
+  SendResult r;
+  std::size_t scheduled = 0;  // frames whose turn came (a refused one too)
+  const Clock::time_point start = Clock::now();
+  r.start_ns = stamp_now_ns();
+  for (int n = 0; n < o.sweeps && !r.out_of_workers && !stop_requested(); ++n) {
+    ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
+    const std::uint32_t id = o.first_id + static_cast<std::uint32_t>(n);
+    maps.expect(id, static_cast<std::uint32_t>(s.frames.size()));
     s.info.stamp_ns(stamp_now_ns());
     s.info.sweep_id(id);
-    if (!info_writer->publish(s.info)) throw std::runtime_error("sweep " + std::to_string(id) + ": SweepInfo refused");
+    if (!links.info->publish(s.info)) throw std::runtime_error("sweep " + std::to_string(id) + ": SweepInfo refused");
     for (msg::FocalFrame& f : s.frames) {
-      if (rate > 0 || original_rate) {
-        const double at_s = original_rate ? offsets_s[std::min(scheduled, offsets_s.size() - 1)]
-                                          : static_cast<double>(sent) / rate;
-        std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(at_s)));
+      if (o.rate > 0 || o.original_rate) {
+        const double at_s = o.original_rate ? offsets_s[std::min(scheduled, offsets_s.size() - 1)]
+                                            : static_cast<double>(r.sent) / o.rate;
+        std::this_thread::sleep_until(start + seconds_duration(at_s));
       }
       ++scheduled;
-      const std::optional<std::uint32_t> worker = balance.acquire(worker_timeout);
+      const std::optional<std::uint32_t> worker = balance.acquire(o.worker_timeout);
       if (!worker && stop_requested()) break;
       if (!worker) {
-        out_of_workers = true;
+        r.out_of_workers = true;
         std::fprintf(stderr, "focusdepth replay: every worker was dropped; stopping at sweep %u\n", id);
         break;
       }
       f.worker_id(*worker);
       f.sweep_id(id);
-      const std::uint64_t stamp = stamp_now_ns() - frame_age_ns;
+      const std::uint64_t stamp = stamp_now_ns() - o.frame_age_ns;
       f.stamp_ns(stamp);
-      if (!frame_writer->publish(f)) {
+      if (!links.frames->publish(f)) {
         std::fprintf(stderr, "focusdepth replay: sweep %u plane %u refused by DDS\n", id, f.plane_index());
         continue;
       }
-      ++sent;
-      std::lock_guard lock(outcome_mutex);
-      SweepOutcome& o = outcomes[id];
-      if (o.frames_sent++ == 0) o.first_frame_ns = stamp;
-      o.last_frame_ns = stamp;
+      ++r.sent;
+      maps.note_sent(id, stamp);
     }
   }
-  const double send_s = std::chrono::duration<double>(Clock::now() - start).count();
+  r.send_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return r;
+}
 
-  std::unique_lock lock(outcome_mutex);
-  const Clock::time_point wait_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                         std::chrono::duration<double>(wait_s));
-  while (!stop_requested() && maps_received < outcomes.size() && Clock::now() < wait_until) {
-    outcome_cv.wait_for(lock, milliseconds(50));
-  }
+// The report: frames sent and lost, depth maps complete / incomplete / missing, each worker, the latencies. True
+// when every sweep came back complete.
+bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const SendResult& r, std::size_t total_frames,
+                  int workers, const WorkerWindow& balance) {
   std::vector<double> last_to_map, first_to_map;
   std::size_t complete = 0, incomplete = 0, missing = 0;
-  std::uint64_t frames_lost = 0, last_map_ns = start_ns;
+  std::uint64_t frames_lost = 0, last_map_ns = r.start_ns;
   for (const auto& [id, o] : outcomes) {
     if (!o.map_received) {
       ++missing;
@@ -463,21 +540,50 @@ int run(const std::vector<std::string>& args) {
     }
     last_map_ns = std::max(last_map_ns, o.map_received_ns);
   }
-  const double end_to_end_s = stamp_seconds_between(start_ns, last_map_ns);
+  const double end_to_end_s = stamp_seconds_between(r.start_ns, last_map_ns);
   std::printf("replay: %zu sweeps, %zu of %zu frames sent in %.3f s (%.1f frames/s sent), %d worker(s)\n",
-              outcomes.size(), sent, total_frames, send_s, static_cast<double>(sent) / send_s, workers);
-  std::printf("replay: depth maps %zu complete, %zu incomplete, %zu missing; frames lost %llu (%llu at dropped "
-              "workers); %.1f frames/s first frame -> last map\n",
-              complete, incomplete, missing, static_cast<unsigned long long>(frames_lost),
-              static_cast<unsigned long long>(balance.lost()),
-              end_to_end_s > 0 ? static_cast<double>(sent) / end_to_end_s : 0.0);
+              outcomes.size(), r.sent, total_frames, r.send_s, static_cast<double>(r.sent) / r.send_s, workers);
+  std::printf(
+      "replay: depth maps %zu complete, %zu incomplete, %zu missing; frames lost %llu (%llu at dropped "
+      "workers); %.1f frames/s first frame -> last map\n",
+      complete, incomplete, missing, static_cast<unsigned long long>(frames_lost),
+      static_cast<unsigned long long>(balance.lost()),
+      end_to_end_s > 0 ? static_cast<double>(r.sent) / end_to_end_s : 0.0);
   balance.print_workers();
   std::printf("replay: latency last frame -> DepthMap median %.2f ms, p95 %.2f ms, max %.2f ms; first frame -> "
               "DepthMap median %.1f ms\n",
               percentile(last_to_map, 0.5), percentile(last_to_map, 0.95), percentile(last_to_map, 1.0),
               percentile(first_to_map, 0.5));
   std::fflush(stdout);
-  if (cl.flag("--require-complete") && (complete != outcomes.size() || out_of_workers)) return 1;
+  return complete == outcomes.size();
+}
+
+int run(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
+  const ReplayOptions o = parse_replay_options(args);
+  stop_on_signals();
+  std::vector<ReplaySweep> recorded;
+  for (const std::string& path : o.sweep_paths) recorded.push_back(load_replay_sweep(path));
+  std::size_t total_frames = 0;
+  for (int n = 0; n < o.sweeps; ++n)
+    total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
+  const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
+
+  DdsParticipant participant(command_dds_settings(o.config), "replay");
+  WorkerWindow balance(o.workers, o.window);
+  MapCollector maps(o.save_depth, o.print_maps);
+  ReplayLinks links;
+  links.info = participant.make_writer<msg::SweepInfo>();
+  links.frames = participant.make_writer<msg::FocalFrame>();
+  links.status = participant.make_reader<msg::WorkerStatus>([&](const msg::WorkerStatus& s) { balance.on_status(s); });
+  links.maps = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) { maps.on_map(m); });
+  wait_for_discovery(balance, links, o);
+
+  std::optional<VehicleStandIn> vehicle;
+  if (o.vehicle_speed) vehicle.emplace(participant, *o.vehicle_speed);  // until the report is printed
+  const SendResult sent = publish_sweeps(recorded, o, offsets_s, links, balance, maps);
+  const bool all_complete = print_report(maps.wait(o.wait_s), sent, total_frames, o.workers, balance);
+  if (o.require_complete && (!all_complete || sent.out_of_workers)) return 1;
   return 0;
 }
 
