@@ -15,8 +15,8 @@ declare -A SOURCES=(
   [focus_measure_0]="services/focus_measure" [depth_fit]="services/depth_fit"
   [brake_monitor]="services/brake_monitor" [fake_camera]="tools/fake_camera/fake_camera_link.cpp"
   [frame_sink]="tools/fake_camera/frame_sink.cpp" [lens_command]="tools/lens_command/main.cpp"
-  [record]="tools/focusdepth/dds_cmd_record.cpp tools/focusdepth/dds_cmd_record_mcap.cpp" [replay]="tools/focusdepth/dds_cmd_replay.cpp"
-  [depth_maps]="tools/focusdepth/dds_cmd_depth_maps.cpp" [depth_image]="tools/focusdepth/dds_cmd_depth_image.cpp"
+  [record]="tools/focusdepth/dds_clients/dds_cmd_record.cpp tools/focusdepth/dds_clients/dds_cmd_record_mcap.cpp" [replay]="tools/focusdepth/dds_clients/dds_cmd_replay.cpp"
+  [depth_maps]="tools/focusdepth/dds_clients/dds_cmd_depth_maps.cpp" [depth_image]="tools/focusdepth/dds_clients/dds_cmd_depth_image.cpp"
 )
 endpoints() {  # endpoints writer|reader PATH: the sorted topic names it makes
   local files

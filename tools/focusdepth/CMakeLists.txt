@@ -1,27 +1,27 @@
-# focusdepth_cli: the tool's pieces other than its commands (option parsing, the streaming depth run, outputs,
-# evaluation metrics, the thesis's tables), a library so that tests/unit/cli can test them.
-# The executable: main.cpp + every cmd_*.cpp; with the DDS layer also every dds_cmd_*.cpp (added by other modules).
+# focusdepth_cli: the tool's pieces other than its commands (option parsing; eval/: the thesis/HCI14 evaluation,
+# metrics and tables), a library so that tests/unit/cli can test them. The streaming depth run is common/offline.
+# The executable: main.cpp + every cmd_*.cpp and eval/cmd_eval.cpp; devices/ (lens, camera) with the device stack;
+# dds_clients/ (record, replay, depth-maps, depth-image) with the DDS layer.
 fd_library(cli
-  SOURCES command.cpp command_line.cpp sweep_depth.cpp frame_read_ahead.cpp depth_outputs.cpp depth_cli_options.cpp
-          sweep_plan_options.cpp eval_metrics.cpp thesis_results.cpp eval_experiments.cpp eval_report.cpp
-  DEPS focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim ${OpenCV_LIBS})
+  SOURCES command.cpp command_line.cpp depth_cli_options.cpp sweep_plan_options.cpp
+          eval/eval_metrics.cpp eval/thesis_results.cpp eval/eval_experiments.cpp eval/eval_report.cpp
+  DEPS focusdepth_offline focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim
+       ${OpenCV_LIBS})
 target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # --calibration (depth_cli_options): the calibrate output's reader.
 target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)
 
-file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/eval/cmd_*.cpp)
 # The device tools (lens, camera) need the device stack (libusb, Aravis): added below only when it is built.
-set(device_cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_lens.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_camera.cpp
-                       ${CMAKE_CURRENT_SOURCE_DIR}/cmd_sweep_modes.cpp)
-list(REMOVE_ITEM cmd_sources ${device_cmd_sources})
+file(GLOB device_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/cmd_*.cpp)
 fd_executable(focusdepth SOURCES main.cpp ${cmd_sources} DEPS focusdepth_cli focusdepth_calibration Threads::Threads)
 # `eval` finds ../shared/data/hci14 beside the source tree when run from anywhere (data files: program/data_dir).
 target_compile_definitions(focusdepth PRIVATE FOCUSDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET focusdepth_dds)
-  file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_cmd_*.cpp)
+  file(GLOB dds_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds_clients/dds_cmd_*.cpp)
   if(dds_cmd_sources)
     # dds_command_settings: the deployment → DdsSettings rule the DDS commands (record, replay) share.
-    target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_command_settings.cpp)
+    target_sources(focusdepth PRIVATE ${dds_cmd_sources} ${CMAKE_CURRENT_SOURCE_DIR}/dds_clients/dds_command_settings.cpp)
     target_link_libraries(focusdepth PRIVATE focusdepth_dds focusdepth_camera_msg)  # record, replay: FocalFrame pixels
     target_link_libraries(focusdepth PRIVATE focusdepth_workers)  # replay: which worker gets the next frame
     target_link_libraries(focusdepth PRIVATE focusdepth_ros2_compat_idl)  # depth-image: sensor_msgs

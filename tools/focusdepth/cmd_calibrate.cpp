@@ -16,7 +16,7 @@
 #include "command.hpp"
 #include "command_line.hpp"
 #include "depth_cli_options.hpp"
-#include "eval_experiments.hpp"
+#include "eval/eval_experiments.hpp"
 #include "io/atomic_output.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "program/data_dir.hpp"

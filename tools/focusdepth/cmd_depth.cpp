@@ -4,8 +4,8 @@
 #include "command.hpp"
 #include "command_line.hpp"
 #include "depth_cli_options.hpp"
-#include "depth_outputs.hpp"
-#include "frame_read_ahead.hpp"
+#include "offline/depth_outputs.hpp"
+#include "offline/frame_read_ahead.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "command_line.hpp"
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 

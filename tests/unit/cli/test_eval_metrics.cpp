@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "eval_metrics.hpp"
-#include "thesis_results.hpp"
+#include "eval/eval_metrics.hpp"
+#include "eval/thesis_results.hpp"
 
 using namespace focusdepth;
 

@@ -4,8 +4,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "eval_report.hpp"
-#include "parallel_indices.hpp"
+#include "eval/eval_report.hpp"
+#include "offline/parallel_indices.hpp"
 
 using namespace focusdepth;
 

@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 
 #include "depth_cli_options.hpp"
-#include "eval_metrics.hpp"
+#include "eval/eval_metrics.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "sim/scene.hpp"
 #include "sim/sweep_renderer.hpp"
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 using namespace focusdepth;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 using namespace focusdepth;
 

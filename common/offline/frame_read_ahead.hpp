@@ -15,7 +15,7 @@
 #include <mutex>
 #include <thread>
 
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 

@@ -20,7 +20,7 @@
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/ros2_compat_traits.hpp"
-#include "dds_command_settings.hpp"
+#include "dds_clients/dds_command_settings.hpp"
 #include "optics/optics_params.hpp"
 #include "program/stop_signal.hpp"
 

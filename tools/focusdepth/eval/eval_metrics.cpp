@@ -1,4 +1,4 @@
-#include "eval_metrics.hpp"
+#include "eval/eval_metrics.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -10,14 +10,14 @@
 #include "command.hpp"
 #include "command_line.hpp"
 #include "depth_cli_options.hpp"
-#include "depth_outputs.hpp"
-#include "eval_experiments.hpp"
-#include "eval_report.hpp"
-#include "parallel_indices.hpp"
+#include "offline/depth_outputs.hpp"
+#include "eval/eval_experiments.hpp"
+#include "eval/eval_report.hpp"
+#include "offline/parallel_indices.hpp"
 #include "program/data_dir.hpp"
 #include "sim/scene.hpp"
 #include "sweep_plan_options.hpp"
-#include "thesis_results.hpp"
+#include "eval/thesis_results.hpp"
 
 namespace fs = std::filesystem;
 

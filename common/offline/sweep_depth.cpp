@@ -1,4 +1,4 @@
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "frame_read_ahead.hpp"
+#include "offline/frame_read_ahead.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "depth_outputs.hpp"
+#include "offline/depth_outputs.hpp"
 
 #include <yaml-cpp/yaml.h>
 

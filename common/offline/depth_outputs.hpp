@@ -4,7 +4,7 @@
 #include <string>
 
 #include "io/atomic_output.hpp"
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 

@@ -1,4 +1,4 @@
-#include "thesis_results.hpp"
+#include "eval/thesis_results.hpp"
 
 #include <cmath>
 

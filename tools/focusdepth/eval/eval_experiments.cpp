@@ -1,4 +1,4 @@
-#include "eval_experiments.hpp"
+#include "eval/eval_experiments.hpp"
 
 #include <algorithm>
 #include <filesystem>

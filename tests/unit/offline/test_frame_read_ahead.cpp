@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "config/config_error.hpp"
-#include "frame_read_ahead.hpp"
+#include "offline/frame_read_ahead.hpp"
 
 using namespace focusdepth;
 

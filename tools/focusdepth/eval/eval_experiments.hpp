@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "eval_metrics.hpp"
+#include "eval/eval_metrics.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "optics/two_lens_optics.hpp"
 #include "sim/defocus_psf.hpp"
 #include "sim/scene.hpp"
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 

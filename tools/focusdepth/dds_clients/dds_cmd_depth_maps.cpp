@@ -18,7 +18,7 @@
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
-#include "dds_command_settings.hpp"
+#include "dds_clients/dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "program/stop_signal.hpp"
 

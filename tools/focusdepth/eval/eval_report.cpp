@@ -1,9 +1,9 @@
-#include "eval_report.hpp"
+#include "eval/eval_report.hpp"
 
 #include <cmath>
 
 #include "sweep_plan_options.hpp"
-#include "thesis_results.hpp"
+#include "eval/thesis_results.hpp"
 
 namespace focusdepth {
 namespace {
