@@ -51,8 +51,11 @@ if(TARGET focusdepth_idl)
   # The headers of the exported modules, as the code includes them ("brake/brake_decision.hpp"); topics.hpp is
   # the only one of dds/ (pure data: the rest of dds/ is the project's own Fast DDS wrapping).
   foreach(module config optics brake depth)
-    file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/common/${module}/*.hpp)
-    install(FILES ${headers} DESTINATION ${fd_include_dir}/${module})
+    file(GLOB_RECURSE headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/common/${module}/*.hpp)
+    foreach(header ${headers})  # depth/model/focus_curve_fitter.hpp keeps its folder
+      get_filename_component(dir ${header} DIRECTORY)
+      install(FILES common/${header} DESTINATION ${fd_include_dir}/${dir})
+    endforeach()
   endforeach()
   install(FILES common/dds/topics.hpp DESTINATION ${fd_include_dir}/dds)
   install(FILES ${PROJECT_BINARY_DIR}/common/program/generated/program/version.hpp common/program/error.hpp

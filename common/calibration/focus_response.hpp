@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "calibration/target_sweep.hpp"
-#include "depth/focus_response_table.hpp"
+#include "depth/model/focus_response_table.hpp"
 #include "focus/focus_measure.hpp"
 #include "optics/optics_params.hpp"
 

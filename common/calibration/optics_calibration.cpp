@@ -8,7 +8,7 @@
 
 #include "calibration/target_cells.hpp"
 #include "config/config_error.hpp"
-#include "depth/blur_profile.hpp"
+#include "depth/model/blur_profile.hpp"
 
 namespace focusdepth {
 namespace {

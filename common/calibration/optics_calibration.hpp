@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "calibration/target_sweep.hpp"
-#include "depth/focus_curve_model.hpp"
+#include "depth/model/focus_curve_model.hpp"
 #include "optics/optics_params.hpp"
 
 namespace focusdepth {

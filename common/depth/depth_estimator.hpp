@@ -12,10 +12,10 @@
 #include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
 #include "depth/focus_breathing.hpp"
-#include "depth/focus_curve_fitter.hpp"
-#include "depth/heisenberg_accumulator.hpp"
-#include "depth/log_parabola_accumulator.hpp"
-#include "depth/model_fit_accumulator.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
+#include "depth/gauss/gauss_accumulator.hpp"
+#include "depth/model/model_fit_accumulator.hpp"
 #include "optics/optics_params.hpp"
 
 namespace focusdepth {

@@ -12,7 +12,7 @@
 // the checkerboard of Appendix B is better on levels 1–2 (quick set, mean error 0.29 % against 0.79 %).
 #include <vector>
 
-#include "depth/blur_profile.hpp"
+#include "depth/model/blur_profile.hpp"
 
 namespace focusdepth {
 

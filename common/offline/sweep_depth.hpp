@@ -15,7 +15,7 @@
 #include "depth/end_peaks.hpp"
 #include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
-#include "depth/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
 #include "focus/focus_measure.hpp"
 #include "optics/optics_params.hpp"
 

@@ -19,7 +19,7 @@
 #include "depth/depth_map.hpp"
 #include "depth/depth_method.hpp"
 #include "depth/depth_threshold.hpp"
-#include "depth/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
 #include "optics/optics_params.hpp"
 
 namespace focusdepth {

@@ -14,7 +14,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
 
 using namespace focusdepth;
 

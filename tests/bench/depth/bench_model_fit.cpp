@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "depth/log_parabola_accumulator.hpp"
-#include "depth/model_fit_accumulator.hpp"
+#include "depth/gauss/gauss_accumulator.hpp"
+#include "depth/model/model_fit_accumulator.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

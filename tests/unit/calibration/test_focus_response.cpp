@@ -10,7 +10,7 @@
 #include "calibration/calibration_file.hpp"
 #include "calibration/focus_response.hpp"
 #include "config/config_error.hpp"
-#include "depth/blur_profile.hpp"
+#include "depth/model/blur_profile.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

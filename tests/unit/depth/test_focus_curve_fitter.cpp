@@ -5,7 +5,7 @@
 
 #include "config/config_error.hpp"
 #include "config/yaml_section.hpp"
-#include "depth/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

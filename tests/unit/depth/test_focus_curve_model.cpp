@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "config/config_error.hpp"
-#include "depth/blur_profile.hpp"
-#include "depth/focus_curve_model.hpp"
+#include "depth/model/blur_profile.hpp"
+#include "depth/model/focus_curve_model.hpp"
 
 using namespace focusdepth;
 

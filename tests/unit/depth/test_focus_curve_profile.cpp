@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "depth/focus_curve_fitter.hpp"
-#include "depth/focus_curve_profile.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_profile.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "config/config_error.hpp"
-#include "depth/focus_curve_fitter.hpp"
-#include "depth/focus_curve_model.hpp"
-#include "depth/focus_response_table.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_model.hpp"
+#include "depth/model/focus_response_table.hpp"
 
 using namespace focusdepth;
 

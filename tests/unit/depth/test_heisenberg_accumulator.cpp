@@ -13,7 +13,7 @@
 
 #include "../error_of.hpp"
 #include "config/config_error.hpp"
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
 #include "depth/plane_position.hpp"
 
 using namespace focusdepth;

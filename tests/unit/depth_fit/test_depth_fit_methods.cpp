@@ -7,7 +7,7 @@
 #include <random>
 
 #include "config/config_error.hpp"
-#include "depth/focus_curve_model.hpp"
+#include "depth/model/focus_curve_model.hpp"
 #include "depth_fit_core.hpp"
 #include "optics/focal_sweep_plan.hpp"
 

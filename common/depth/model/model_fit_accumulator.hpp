@@ -14,8 +14,8 @@
 
 #include "depth/depth_map.hpp"
 #include "depth/depth_threshold.hpp"
-#include "depth/focus_curve_fitter.hpp"
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
 
 namespace focusdepth {
 

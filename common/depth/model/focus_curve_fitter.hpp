@@ -30,8 +30,8 @@
 #include <span>
 #include <vector>
 
-#include "depth/focus_curve_model.hpp"
-#include "depth/focus_curve_profile.hpp"
+#include "depth/model/focus_curve_model.hpp"
+#include "depth/model/focus_curve_profile.hpp"
 
 namespace focusdepth {
 

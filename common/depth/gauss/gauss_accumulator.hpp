@@ -18,7 +18,7 @@
 
 #include "depth/depth_map.hpp"
 #include "depth/depth_threshold.hpp"
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
 
 namespace focusdepth {
 

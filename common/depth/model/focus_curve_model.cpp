@@ -1,4 +1,4 @@
-#include "depth/focus_curve_model.hpp"
+#include "depth/model/focus_curve_model.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "depth/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
 
 #include <ceres/tiny_solver.h>
 

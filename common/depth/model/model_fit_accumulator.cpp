@@ -1,4 +1,4 @@
-#include "depth/model_fit_accumulator.hpp"
+#include "depth/model/model_fit_accumulator.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "depth/log_parabola_accumulator.hpp"
+#include "depth/gauss/gauss_accumulator.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "depth/focus_response_table.hpp"
+#include "depth/model/focus_response_table.hpp"
 
 #include <algorithm>
 #include <cmath>

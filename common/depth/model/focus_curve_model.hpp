@@ -24,8 +24,8 @@
 #include <memory>
 #include <string>
 
-#include "depth/blur_profile.hpp"
-#include "depth/focus_response_table.hpp"
+#include "depth/model/blur_profile.hpp"
+#include "depth/model/focus_response_table.hpp"
 
 namespace focusdepth {
 

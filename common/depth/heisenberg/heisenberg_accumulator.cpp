@@ -1,4 +1,4 @@
-#include "depth/heisenberg_accumulator.hpp"
+#include "depth/heisenberg/heisenberg_accumulator.hpp"
 
 #include <algorithm>
 #include <cfloat>

@@ -27,7 +27,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "depth/focus_curve_model.hpp"
+#include "depth/model/focus_curve_model.hpp"
 
 namespace focusdepth {
 

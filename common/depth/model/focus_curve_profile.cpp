@@ -1,4 +1,4 @@
-#include "depth/focus_curve_profile.hpp"
+#include "depth/model/focus_curve_profile.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "depth/blur_profile.hpp"
+#include "depth/model/blur_profile.hpp"
 
 namespace focusdepth {
 
