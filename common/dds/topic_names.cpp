@@ -25,7 +25,7 @@ TopicNames topic_names(const TopicSpec& spec, DdsNaming naming) {
   std::string_view type(spec.type);
   // Only focusdepth's own types are renamed: ROS 2's standard messages (topic::ros2_compat) have ROS 2 names already.
   if (naming == DdsNaming::native || type.substr(0, kModule.size()) != kModule) return {spec.name, spec.type};
-  // Every spec's type is focusdepth::msg::<Type> (tests/unit/dds/topic_names_test.cpp holds the table to it).
+  // Every spec's type is focusdepth::msg::<Type> (tests/unit/dds/test_topic_names.cpp holds the table to it).
   const std::string_view base = type.substr(type.rfind(':') + 1);
   return {std::string(kRos2TopicPrefix) + snake_case(base), std::string(kRos2Module) + std::string(base) + "_"};
 }

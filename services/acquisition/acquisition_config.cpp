@@ -1,4 +1,4 @@
-#include "acquisition_config.hpp"
+#include "acquisition/acquisition_config.hpp"
 
 #include "config/deployment_file.hpp"
 

@@ -2,7 +2,7 @@
 // Everything acquisition reads from a deployment file: `dds:`, `acquisition:`, `camera:`, `optics:`, `sweep:`.
 #include <string>
 
-#include "acquisition_params.hpp"
+#include "acquisition/acquisition_params.hpp"
 #include "camera/camera_settings.hpp"
 #include "dds/dds_settings.hpp"
 #include "optics/focal_sweep_plan.hpp"

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <limits>
 
-#include "acquisition_node.hpp"
+#include "acquisition/acquisition_node.hpp"
 #include "camera/focal_frame_codec.hpp"
 #include "dds/stamp.hpp"
 

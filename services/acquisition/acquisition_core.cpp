@@ -1,4 +1,4 @@
-#include "acquisition_core.hpp"
+#include "acquisition/acquisition_core.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "acquisition_params.hpp"
+#include "acquisition/acquisition_params.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "workers/worker_pool.hpp"
 

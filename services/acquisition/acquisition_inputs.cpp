@@ -1,4 +1,4 @@
-#include "acquisition_inputs.hpp"
+#include "acquisition/acquisition_inputs.hpp"
 
 #include <focusdepth.h>
 

@@ -2,8 +2,8 @@
 // acquisition's network sample LensState as its cores take it: reduced to the stepped sequencing's LensReply or the
 // continuous link's TriangleState. Apart from the node so that the fuzz targets (tests/fuzz) and the unit tests feed
 // received samples through the same conversion as the service.
-#include "acquisition_core.hpp"
-#include "continuous_link.hpp"
+#include "acquisition/acquisition_core.hpp"
+#include "acquisition/continuous_link.hpp"
 
 namespace focusdepth {
 namespace msg {

@@ -1,11 +1,11 @@
-#include "acquisition_node.hpp"
+#include "acquisition/acquisition_node.hpp"
 
 #include <iomanip>
 #include <optional>
 #include <iostream>
 #include <sstream>
 
-#include "acquisition_inputs.hpp"
+#include "acquisition/acquisition_inputs.hpp"
 #include "camera/focal_frame_codec.hpp"
 #include "dds/stamp.hpp"
 

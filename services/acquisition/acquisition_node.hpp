@@ -20,10 +20,10 @@
 #include <utility>
 #include <variant>
 
-#include "acquisition_config.hpp"
-#include "acquisition_core.hpp"
+#include "acquisition/acquisition_config.hpp"
+#include "acquisition/acquisition_core.hpp"
 #include "camera/aravis_camera.hpp"
-#include "continuous_acquisition_core.hpp"
+#include "acquisition/continuous_acquisition_core.hpp"
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 

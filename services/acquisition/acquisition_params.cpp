@@ -1,4 +1,4 @@
-#include "acquisition_params.hpp"
+#include "acquisition/acquisition_params.hpp"
 
 namespace focusdepth {
 

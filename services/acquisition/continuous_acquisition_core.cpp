@@ -1,4 +1,4 @@
-#include "continuous_acquisition_core.hpp"
+#include "acquisition/continuous_acquisition_core.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "acquisition_params.hpp"
-#include "continuous_link.hpp"
+#include "acquisition/acquisition_params.hpp"
+#include "acquisition/continuous_link.hpp"
 #include "optics/two_lens_optics.hpp"
-#include "ramp_sweeper.hpp"
+#include "acquisition/ramp_sweeper.hpp"
 #include "workers/worker_pool.hpp"
 
 namespace focusdepth {

@@ -1,4 +1,4 @@
-#include "continuous_link.hpp"
+#include "acquisition/continuous_link.hpp"
 
 #include <algorithm>
 #include <cmath>

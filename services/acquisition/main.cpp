@@ -5,7 +5,7 @@
 #include <iostream>
 #include <string>
 
-#include "acquisition_node.hpp"
+#include "acquisition/acquisition_node.hpp"
 #include "program/service_notifier.hpp"
 #include "program/standard_options.hpp"
 #include "program/version.hpp"

@@ -1,4 +1,4 @@
-#include "ramp_sweeper.hpp"
+#include "acquisition/ramp_sweeper.hpp"
 
 #include <cmath>
 #include <stdexcept>

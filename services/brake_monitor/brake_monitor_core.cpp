@@ -1,4 +1,4 @@
-#include "brake_monitor_core.hpp"
+#include "brake_monitor/brake_monitor_core.hpp"
 
 #include <cmath>
 #include <cstdio>

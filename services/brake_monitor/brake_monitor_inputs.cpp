@@ -1,4 +1,4 @@
-#include "brake_monitor_inputs.hpp"
+#include "brake_monitor/brake_monitor_inputs.hpp"
 
 #include <cmath>
 #include <string>

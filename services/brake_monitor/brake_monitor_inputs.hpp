@@ -4,7 +4,7 @@
 // one path from CDR to the core, so the fuzz targets and the node run the same code.
 #include <focusdepth.h>
 
-#include "brake_monitor_core.hpp"
+#include "brake_monitor/brake_monitor_core.hpp"
 
 namespace focusdepth {
 

@@ -1,11 +1,11 @@
-#include "brake_monitor_node.hpp"
+#include "brake_monitor/brake_monitor_node.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
 
-#include "brake_monitor_inputs.hpp"
+#include "brake_monitor/brake_monitor_inputs.hpp"
 #include "dds/stamp.hpp"
 
 namespace focusdepth {

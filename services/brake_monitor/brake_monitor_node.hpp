@@ -11,7 +11,7 @@
 
 #include <focusdepth.h>
 
-#include "brake_monitor_core.hpp"
+#include "brake_monitor/brake_monitor_core.hpp"
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 #include "program/watchdog_kicker.hpp"

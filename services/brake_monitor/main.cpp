@@ -6,7 +6,7 @@
 
 #include "brake/stopping_model.hpp"
 #include "brake/sweep_range.hpp"
-#include "brake_monitor_node.hpp"
+#include "brake_monitor/brake_monitor_node.hpp"
 #include "dds/service_main.hpp"
 #include "program/version.hpp"
 #include "program/watchdog_kicker.hpp"

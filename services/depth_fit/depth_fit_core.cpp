@@ -1,10 +1,10 @@
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
-#include "acquisition_params.hpp"
+#include "acquisition/acquisition_params.hpp"
 #include "config/config_error.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "depth/plane_distances.hpp"

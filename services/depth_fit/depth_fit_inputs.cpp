@@ -1,4 +1,4 @@
-#include "depth_fit_inputs.hpp"
+#include "depth_fit/depth_fit_inputs.hpp"
 
 #include <algorithm>
 #include <limits>

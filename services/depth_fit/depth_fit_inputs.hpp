@@ -2,7 +2,7 @@
 // depth_fit's network samples as its core takes them: a SweepInfo or FocusMeasure received over DDS, checked and
 // reduced to the core's plain types. Apart from the node so that the fuzz targets (tests/fuzz) and the unit tests
 // feed received samples through exactly the checks the service applies.
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 
 namespace focusdepth {
 namespace msg {

@@ -1,4 +1,4 @@
-#include "depth_fit_node.hpp"
+#include "depth_fit/depth_fit_node.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "config/config_error.hpp"
 #include "dds/stamp.hpp"
-#include "depth_fit_inputs.hpp"
+#include "depth_fit/depth_fit_inputs.hpp"
 #include "io/atomic_output.hpp"
 #include "io/depth_colormap.hpp"
 

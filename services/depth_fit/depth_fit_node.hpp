@@ -16,7 +16,7 @@
 
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 #include "program/watchdog_kicker.hpp"
 
 namespace focusdepth {

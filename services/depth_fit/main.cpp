@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "depth_fit_node.hpp"
+#include "depth_fit/depth_fit_node.hpp"
 #include "dds/service_main.hpp"
 #include "program/version.hpp"
 #include "program/watchdog_kicker.hpp"

@@ -1,4 +1,4 @@
-#include "focus_measure_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 
 #include <iomanip>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "focus_measure_node.hpp"
+#include "focus_measure/focus_measure_node.hpp"
 
 #include <algorithm>
 #include <chrono>

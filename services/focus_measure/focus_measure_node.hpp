@@ -14,7 +14,7 @@
 
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
-#include "focus_measure_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 
 namespace focusdepth {
 

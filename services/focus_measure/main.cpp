@@ -8,7 +8,7 @@
 #include "config/config_error.hpp"
 #include "dds/service_main.hpp"
 #include "program/version.hpp"
-#include "focus_measure_node.hpp"
+#include "focus_measure/focus_measure_node.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;

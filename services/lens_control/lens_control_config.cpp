@@ -1,4 +1,4 @@
-#include "lens_control_config.hpp"
+#include "lens_control/lens_control_config.hpp"
 
 namespace focusdepth {
 

@@ -1,4 +1,4 @@
-#include "lens_control_node.hpp"
+#include "lens_control/lens_control_node.hpp"
 
 #include <cmath>
 #include <iostream>

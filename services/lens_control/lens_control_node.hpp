@@ -9,7 +9,7 @@
 #include "dds/health_reporter.hpp"
 #include "dds/participant.hpp"
 #include "lens/lens_session.hpp"
-#include "lens_control_config.hpp"
+#include "lens_control/lens_control_config.hpp"
 
 namespace focusdepth {
 

@@ -7,7 +7,7 @@
 #include "dds/service_main.hpp"
 #include "lens/lens_discovery.hpp"
 #include "program/version.hpp"
-#include "lens_control_node.hpp"
+#include "lens_control/lens_control_node.hpp"
 
 int main(int argc, char** argv) {
   using namespace focusdepth;

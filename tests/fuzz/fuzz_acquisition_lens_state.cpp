@@ -4,7 +4,7 @@
 // health (data[0] odd: ok).
 #include <focusdepth.h>
 
-#include "acquisition_inputs.hpp"
+#include "acquisition/acquisition_inputs.hpp"
 #include "fuzz_support.hpp"
 #include "optics/two_lens_optics.hpp"
 

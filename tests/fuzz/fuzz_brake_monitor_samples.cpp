@@ -5,7 +5,7 @@
 // says CLEAR on an incomplete map, nor while its BRAKE latch holds.
 #include <focusdepth.h>
 
-#include "brake_monitor_inputs.hpp"
+#include "brake_monitor/brake_monitor_inputs.hpp"
 #include "fuzz_support.hpp"
 
 namespace {

@@ -1,10 +1,10 @@
 // A deployment file, through the top-level check and every section parser of the core libraries, as the services
 // read them at start-up.
-#include "acquisition_params.hpp"
+#include "acquisition/acquisition_params.hpp"
 #include "camera/camera_settings.hpp"
 #include "config/deployment_file.hpp"
-#include "depth_fit_core.hpp"
-#include "focus_measure_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 #include "fuzz_support.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "optics/optics_params.hpp"

@@ -4,7 +4,7 @@
 // out-of-order planes, repeats, late measures and evictions are all reached.
 #include <focusdepth.h>
 
-#include "depth_fit_inputs.hpp"
+#include "depth_fit/depth_fit_inputs.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

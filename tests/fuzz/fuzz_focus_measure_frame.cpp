@@ -3,7 +3,7 @@
 #include <focusdepth.h>
 
 #include "camera/focal_frame_codec.hpp"
-#include "focus_measure_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

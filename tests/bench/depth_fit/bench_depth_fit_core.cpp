@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 
 namespace focusdepth {
 namespace {

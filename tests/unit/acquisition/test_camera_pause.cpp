@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "acquisition_core.hpp"
+#include "acquisition/acquisition_core.hpp"
 #include "core_actions.hpp"
 
 namespace focusdepth {

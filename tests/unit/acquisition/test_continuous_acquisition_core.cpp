@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "continuous_acquisition_core.hpp"
+#include "acquisition/continuous_acquisition_core.hpp"
 #include "core_actions.hpp"
 
 namespace focusdepth {

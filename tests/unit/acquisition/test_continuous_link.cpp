@@ -6,7 +6,7 @@
 
 #include <limits>
 
-#include "continuous_link.hpp"
+#include "acquisition/continuous_link.hpp"
 #include "core_actions.hpp"
 
 namespace focusdepth {

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "acquisition_core.hpp"
+#include "acquisition/acquisition_core.hpp"
 #include "core_actions.hpp"
 
 namespace focusdepth {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "ramp_sweeper.hpp"
+#include "acquisition/ramp_sweeper.hpp"
 
 namespace focusdepth {
 namespace {

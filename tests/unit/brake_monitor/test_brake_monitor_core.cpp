@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "brake_monitor_core.hpp"
+#include "brake_monitor/brake_monitor_core.hpp"
 #include "config/config_error.hpp"
 
 using namespace focusdepth;

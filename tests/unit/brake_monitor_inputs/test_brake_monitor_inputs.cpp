@@ -6,7 +6,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <focusdepthPubSubTypes.h>
 
-#include "brake_monitor_inputs.hpp"
+#include "brake_monitor/brake_monitor_inputs.hpp"
 #include "config/config_error.hpp"
 
 using namespace focusdepth;

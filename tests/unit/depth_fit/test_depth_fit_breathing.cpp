@@ -4,7 +4,7 @@
 
 #include "../depth/breathing_step_scene.hpp"
 #include "depth/depth_estimator.hpp"
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 
 using namespace focusdepth;
 using Clock = DepthFitCore::Clock;

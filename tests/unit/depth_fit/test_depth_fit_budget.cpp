@@ -6,7 +6,7 @@
 
 #include "../error_of.hpp"
 #include "config/config_error.hpp"
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 
 using namespace focusdepth;
 using namespace std::chrono_literals;

@@ -8,7 +8,7 @@
 
 #include "config/config_error.hpp"
 #include "depth/model/focus_curve_model.hpp"
-#include "depth_fit_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

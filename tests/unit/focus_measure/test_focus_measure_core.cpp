@@ -3,7 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "config/config_error.hpp"
-#include "focus_measure_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 
 using namespace focusdepth;
 

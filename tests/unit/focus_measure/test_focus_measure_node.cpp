@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "focus_measure_node.hpp"
+#include "focus_measure/focus_measure_node.hpp"
 
 #include "../dds/local_test_settings.hpp"
 

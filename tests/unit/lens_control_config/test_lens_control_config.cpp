@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_error.hpp"
-#include "lens_control_config.hpp"
+#include "lens_control/lens_control_config.hpp"
 
 namespace focusdepth {
 namespace {
