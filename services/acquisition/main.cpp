@@ -5,7 +5,7 @@
 #include <csignal>
 #include <string>
 
-#include "acquisition_node.hpp"
+#include "acquisition/acquisition_node.hpp"
 #include "program/log.hpp"
 #include "program/program_main.hpp"
 #include "program/service_notifier.hpp"

@@ -3,7 +3,7 @@
 // configuration, 1 when DDS cannot start.
 #include <string>
 
-#include "depth_fit_node.hpp"
+#include "depth_fit/depth_fit_node.hpp"
 #include "dds/service_main.hpp"
 #include "program/log.hpp"
 #include "program/version.hpp"

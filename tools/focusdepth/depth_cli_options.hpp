@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "offline/sweep_depth.hpp"
 #include "program/command_line.hpp"
-#include "sweep_depth.hpp"
 
 namespace focusdepth {
 

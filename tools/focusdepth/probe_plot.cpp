@@ -9,7 +9,7 @@
 
 #include "config/config_error.hpp"
 #include "depth/end_peaks.hpp"
-#include "depth/focus_curve_fitter.hpp"
+#include "depth/model/focus_curve_fitter.hpp"
 #include "depth/peak_moments.hpp"
 #include "optics/two_lens_optics.hpp"
 #include "plot_canvas.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep_depth.hpp"
+#include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "config/config_error.hpp"
-#include "eval_csv.hpp"
-#include "eval_plot.hpp"
+#include "eval/eval_csv.hpp"
+#include "eval/eval_plot.hpp"
 #include "plot_canvas.hpp"
 #include "probe_plot.hpp"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "eval_structure.hpp"
+#include "eval/eval_structure.hpp"
 #include "program/error.hpp"
 #include "sim/sweep_renderer.hpp"
 

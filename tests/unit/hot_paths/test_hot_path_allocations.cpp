@@ -14,8 +14,8 @@
 
 #include "camera/frame_decoder.hpp"
 #include "counting_allocator.hpp"
-#include "depth_fit_core.hpp"
-#include "focus_measure_core.hpp"
+#include "depth_fit/depth_fit_core.hpp"
+#include "focus_measure/focus_measure_core.hpp"
 
 namespace focusdepth {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "camera/focal_frame_codec.hpp"
 #include "counting_allocator.hpp"
-#include "depth_fit_inputs.hpp"
+#include "depth_fit/depth_fit_inputs.hpp"
 
 namespace focusdepth {
 namespace {
