@@ -62,9 +62,9 @@ inline bool peak_cut_off(double position, double width, double front, double bac
 // One Heisenberg cell's evidence.
 struct PeakEvidence {
   double log_peak_to_floor = 0;  // ln(max / min) of the focus curve (+inf for a zero floor)
-  double spread_ratio = 0;    // PeakMoments::spread_ratio(): ≈0.3–0.4 for one clean peak
-  bool cut_off = false;       // the maximum on the sweep's first or last plane, or peak_cut_off()
-  bool auto_accepts = false;  // DepthThreshold::accepts_peak() on the same curve
+  double spread_ratio = 0;       // PeakMoments::spread_ratio(): ≈0.3–0.4 for one clean peak
+  bool cut_off = false;          // the maximum on the sweep's first or last plane, or peak_cut_off()
+  bool auto_accepts = false;     // DepthThreshold::accepts_peak() on the same curve
 };
 
 // The score (larger = more evidence; monotone increasing in log_peak_to_floor, decreasing in spread_ratio).

@@ -237,7 +237,7 @@ class WorkerWindow {
       w.dropped = true;
       pool_.remove(static_cast<std::uint32_t>(i));
       log_printf(LogLevel::warn, "focusdepth replay: worker %zu dropped: %llu frames not done for %.1f s", i,
-                   static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
+                 static_cast<unsigned long long>(load), std::chrono::duration<double>(worker_timeout).count());
     }
   }
 

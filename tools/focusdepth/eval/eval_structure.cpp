@@ -124,7 +124,8 @@ int print_structure_table(std::FILE* out, const std::string& simulator, const st
                kStructureNearM, kStructureFarM, simulator.c_str());
   std::fprintf(out, "%-44s | %-8s | %-13s | %-15s | %s\n", "estimator", "coverage", "mean abs rel", "median abs rel",
                "target: <= 10 % at >= 70 %");
-  if (!rows.empty()) std::fprintf(out, "compared: the %.1f %% of pixels with a known disparity\n", 100 * rows[0].compared);
+  if (!rows.empty())
+    std::fprintf(out, "compared: the %.1f %% of pixels with a known disparity\n", 100 * rows[0].compared);
   int met = 0;
   for (const auto& r : rows) {
     const bool ok = r.coverage >= 0.70 && r.mean_abs_rel <= 0.10;  // NaN (nothing kept) does not meet it
