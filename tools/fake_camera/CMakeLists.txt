@@ -5,7 +5,7 @@ if(NOT FOCUSDEPTH_BUILD_DDS)
 endif()
 fd_library(fake_camera_core SOURCES scene_camera.cpp fake_camera_options.cpp
            DEPS focusdepth_sim focusdepth_optics focusdepth_camera focusdepth_config focusdepth_lens)
-target_include_directories(focusdepth_fake_camera_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(focusdepth_fake_camera_core PUBLIC ${PROJECT_SOURCE_DIR}/tools)  # "fake_camera/…"
 fd_executable(fake_camera SOURCES main.cpp gv_camera_host.cpp fake_camera_link.cpp
               DEPS focusdepth_fake_camera_core focusdepth_dds focusdepth_io PkgConfig::ARAVIS)
 fd_executable(camera_probe SOURCES camera_probe.cpp DEPS focusdepth_camera focusdepth_io)

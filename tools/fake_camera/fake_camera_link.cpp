@@ -1,4 +1,4 @@
-#include "fake_camera_link.hpp"
+#include "fake_camera/fake_camera_link.hpp"
 
 #include <cmath>
 #include <stdexcept>

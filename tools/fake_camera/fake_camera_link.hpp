@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "dds/participant.hpp"
-#include "scene_camera.hpp"
+#include "fake_camera/scene_camera.hpp"
 
 namespace focusdepth {
 

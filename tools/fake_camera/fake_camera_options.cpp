@@ -1,4 +1,4 @@
-#include "fake_camera_options.hpp"
+#include "fake_camera/fake_camera_options.hpp"
 
 #include <filesystem>
 #include <limits>

@@ -8,7 +8,7 @@
 
 #include "optics/optics_params.hpp"
 #include "program/command_line.hpp"
-#include "scene_camera.hpp"
+#include "fake_camera/scene_camera.hpp"
 
 namespace focusdepth {
 

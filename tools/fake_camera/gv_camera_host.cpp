@@ -1,4 +1,4 @@
-#include "gv_camera_host.hpp"
+#include "fake_camera/gv_camera_host.hpp"
 
 #include <arv.h>
 

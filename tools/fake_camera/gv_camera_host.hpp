@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene_camera.hpp"
+#include "fake_camera/scene_camera.hpp"
 
 typedef struct _ArvGvFakeCamera ArvGvFakeCamera;
 

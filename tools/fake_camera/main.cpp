@@ -9,9 +9,9 @@
 
 #include "config/deployment_file.hpp"
 #include "dds/dds_settings.hpp"
-#include "fake_camera_link.hpp"
-#include "fake_camera_options.hpp"
-#include "gv_camera_host.hpp"
+#include "fake_camera/fake_camera_link.hpp"
+#include "fake_camera/fake_camera_options.hpp"
+#include "fake_camera/gv_camera_host.hpp"
 #include "io/atomic_output.hpp"
 #include "program/log.hpp"
 #include "program/program_main.hpp"

@@ -1,4 +1,4 @@
-#include "scene_camera.hpp"
+#include "fake_camera/scene_camera.hpp"
 
 #include <algorithm>
 #include <cmath>

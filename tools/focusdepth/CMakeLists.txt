@@ -8,7 +8,7 @@ fd_library(cli
           eval/eval_csv.cpp eval/eval_plot.cpp eval/eval_hci14_loo.cpp eval/eval_structure.cpp
   DEPS focusdepth_offline focusdepth_io focusdepth_focus focusdepth_depth focusdepth_optics focusdepth_sim
        focusdepth_program ${OpenCV_LIBS})
-target_include_directories(focusdepth_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(focusdepth_cli PUBLIC ${PROJECT_SOURCE_DIR}/tools)  # "focusdepth/…"
 target_sources(focusdepth_cli PRIVATE eval/eval_reliability.cpp)  # the confidence's reliability table
 # --calibration (depth_cli_options): the calibrate output's reader.
 target_link_libraries(focusdepth_cli PUBLIC focusdepth_calibration)

@@ -13,15 +13,15 @@
 #include "calibration/optics_calibration.hpp"
 #include "calibration/recorded_target_sweep.hpp"
 #include "calibration/target_sweep_renderer.hpp"
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
-#include "depth_cli_options.hpp"
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/depth_cli_options.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 #include "io/atomic_output.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "program/data_dir.hpp"
 #include "program/progress.hpp"
-#include "sweep_plan_options.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
 
 namespace focusdepth {
 namespace {

@@ -2,14 +2,14 @@
 #include <iostream>
 #include <optional>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
-#include "depth_cli_options.hpp"
+#include "focusdepth/depth_cli_options.hpp"
 #include "offline/depth_outputs.hpp"
 #include "offline/frame_read_ahead.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
-#include "probe_plot.hpp"
+#include "focusdepth/probe_plot.hpp"
 
 namespace focusdepth {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sweep_manifest.hpp"
@@ -12,7 +12,7 @@
 #include "program/progress.hpp"
 #include "sim/scene.hpp"
 #include "sim/sweep_renderer.hpp"
-#include "sweep_plan_options.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
 
 namespace focusdepth {
 namespace {

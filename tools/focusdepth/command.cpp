@@ -1,4 +1,4 @@
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 
 #include <algorithm>
 #include <stdexcept>

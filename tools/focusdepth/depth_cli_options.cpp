@@ -1,8 +1,8 @@
-#include "depth_cli_options.hpp"
+#include "focusdepth/depth_cli_options.hpp"
 
 #include <algorithm>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "depth/sweep_focus_level.hpp"
 
 namespace focusdepth {

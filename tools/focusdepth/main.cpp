@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/log.hpp"
 #include "program/standard_options.hpp"
 

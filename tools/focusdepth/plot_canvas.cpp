@@ -1,4 +1,4 @@
-#include "plot_canvas.hpp"
+#include "focusdepth/plot_canvas.hpp"
 
 #include <opencv2/imgproc.hpp>
 

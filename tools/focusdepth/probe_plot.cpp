@@ -1,4 +1,4 @@
-#include "probe_plot.hpp"
+#include "focusdepth/probe_plot.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,7 +12,7 @@
 #include "depth/model/focus_curve_fitter.hpp"
 #include "depth/peak_moments.hpp"
 #include "optics/two_lens_optics.hpp"
-#include "plot_canvas.hpp"
+#include "focusdepth/plot_canvas.hpp"
 
 namespace focusdepth {
 namespace {

@@ -1,6 +1,6 @@
-#include "sweep_plan_options.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 
 namespace focusdepth {
 

@@ -5,8 +5,8 @@
 #include <thread>
 
 #include "config/config_error.hpp"
-#include "fake_camera_options.hpp"
-#include "scene_camera.hpp"
+#include "fake_camera/fake_camera_options.hpp"
+#include "fake_camera/scene_camera.hpp"
 
 namespace focusdepth {
 namespace {

@@ -1,7 +1,7 @@
 // The `focusdepth` tool's subcommands: their registry, and how a command's failure becomes its exit status.
 #include <gtest/gtest.h>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/log.hpp"
 #include "program/standard_options.hpp"
 

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "config/config_error.hpp"
-#include "depth_cli_options.hpp"
+#include "focusdepth/depth_cli_options.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;

@@ -3,7 +3,7 @@
 
 #include <set>
 
-#include "eval/eval_hci14_loo.hpp"
+#include "focusdepth/eval/eval_hci14_loo.hpp"
 
 using namespace focusdepth;
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "eval/eval_metrics.hpp"
-#include "eval/thesis_results.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 using namespace focusdepth;
 

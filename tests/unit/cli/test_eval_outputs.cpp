@@ -4,10 +4,10 @@
 #include <stdexcept>
 
 #include "config/config_error.hpp"
-#include "eval/eval_csv.hpp"
-#include "eval/eval_plot.hpp"
-#include "plot_canvas.hpp"
-#include "probe_plot.hpp"
+#include "focusdepth/eval/eval_csv.hpp"
+#include "focusdepth/eval/eval_plot.hpp"
+#include "focusdepth/plot_canvas.hpp"
+#include "focusdepth/probe_plot.hpp"
 
 using namespace focusdepth;
 

@@ -4,7 +4,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "eval/eval_report.hpp"
+#include "focusdepth/eval/eval_report.hpp"
 #include "offline/parallel_indices.hpp"
 
 using namespace focusdepth;

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "config/config_error.hpp"
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 #include "sim/sweep_renderer.hpp"
 
 using namespace focusdepth;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "eval/eval_structure.hpp"
+#include "focusdepth/eval/eval_structure.hpp"
 #include "program/error.hpp"
 #include "sim/sweep_renderer.hpp"
 

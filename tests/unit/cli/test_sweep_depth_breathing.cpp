@@ -3,8 +3,8 @@
 // geometry is as good as without breathing.
 #include <gtest/gtest.h>
 
-#include "depth_cli_options.hpp"
-#include "eval/eval_metrics.hpp"
+#include "focusdepth/depth_cli_options.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "sim/scene.hpp"
 #include "sim/sweep_renderer.hpp"

@@ -15,12 +15,12 @@
 #include <focusdepth.h>
 #include <sensor_msgs.h>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/ros2_compat_traits.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "optics/optics_params.hpp"
 #include "program/log.hpp"
 #include "program/stop_signal.hpp"

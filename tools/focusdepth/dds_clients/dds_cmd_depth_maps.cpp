@@ -13,12 +13,12 @@
 
 #include <focusdepth.h>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "program/log.hpp"
 #include "program/stop_signal.hpp"

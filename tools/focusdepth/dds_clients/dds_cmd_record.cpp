@@ -20,14 +20,14 @@
 #include <focusdepth.h>
 
 #include "camera/focal_frame_codec.hpp"
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "config/deployment_file.hpp"
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/topics.hpp"
-#include "dds_clients/dds_cmd_record_mcap.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_cmd_record_mcap.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "io/atomic_output.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"

@@ -4,7 +4,7 @@
 // TopicDataType that copies the payload instead of decoding it), so what is recorded is what was on the wire.
 // The file is written under a hidden temporary name beside FILE and renamed to FILE at the end: a run that is
 // killed or fails leaves no half file under FILE.
-#include "dds_clients/dds_cmd_record_mcap.hpp"
+#include "focusdepth/dds_clients/dds_cmd_record_mcap.hpp"
 
 #include <unistd.h>
 
@@ -29,12 +29,12 @@
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/topic_traits.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "focusdepth_idl_text.hpp"
 #include "io/mcap_writer.hpp"
 #include "program/log.hpp"
 #include "program/stop_signal.hpp"
-#include "dds_clients/raw_cdr_type.hpp"
+#include "focusdepth/dds_clients/raw_cdr_type.hpp"
 
 namespace fs = std::filesystem;
 namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds

@@ -18,11 +18,11 @@
 #include <focusdepth.h>
 
 #include "camera/focal_frame_codec.hpp"
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
-#include "dds_clients/dds_cmd_replay_mcap.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_cmd_replay_mcap.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"

@@ -1,7 +1,7 @@
 // focusdepth replay --mcap FILE : a `record --mcap` recording's SweepInfos and FocalFrames published again, as the
 // bytes recorded, at the pace they were received (their log times), in place of acquisition; the DepthMaps that
 // come back are counted. The FocalFrames keep their recorded worker_id: the same workers must be running.
-#include "dds_clients/dds_cmd_replay_mcap.hpp"
+#include "focusdepth/dds_clients/dds_cmd_replay_mcap.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -19,11 +19,11 @@
 #include "config/config_error.hpp"
 #include "dds/participant.hpp"
 #include "dds/topic_names.hpp"
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 #include "io/mcap_reader.hpp"
 #include "program/log.hpp"
 #include "program/stop_signal.hpp"
-#include "dds_clients/raw_cdr_type.hpp"
+#include "focusdepth/dds_clients/raw_cdr_type.hpp"
 
 namespace fdds = eprosima::fastdds::dds;  // Topic.hpp declares a global ::dds
 

@@ -1,4 +1,4 @@
-#include "dds_clients/dds_command_settings.hpp"
+#include "focusdepth/dds_clients/dds_command_settings.hpp"
 
 #include "config/deployment_file.hpp"
 #include "program/data_dir.hpp"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "camera/aravis_camera.hpp"
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "io/atomic_output.hpp"
 #include "io/sweep_manifest.hpp"

@@ -8,7 +8,7 @@
 #include <optional>
 #include <thread>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "program/number_text.hpp"
 #include "lens/lens_discovery.hpp"

@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
-#include "depth_cli_options.hpp"
-#include "eval/eval_metrics.hpp"
+#include "focusdepth/depth_cli_options.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
 #include "lens/lens_protocol.hpp"
 #include "lens/triangle_sweep.hpp"
 #include "optics/focal_sweep_plan.hpp"
@@ -25,7 +25,7 @@
 #include "sim/sensor_noise.hpp"
 #include "sim/sweep_renderer.hpp"
 #include "offline/sweep_depth.hpp"
-#include "sweep_plan_options.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
 
 namespace focusdepth {
 namespace {

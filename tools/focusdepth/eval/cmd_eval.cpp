@@ -8,24 +8,24 @@
 #include <optional>
 #include <thread>
 
-#include "command.hpp"
+#include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
-#include "depth_cli_options.hpp"
-#include "eval/eval_csv.hpp"
-#include "eval/eval_experiments.hpp"
-#include "eval/eval_hci14_loo.hpp"
-#include "eval/eval_plot.hpp"
-#include "eval/eval_reliability.hpp"
-#include "eval/eval_report.hpp"
-#include "eval/eval_structure.hpp"
+#include "focusdepth/depth_cli_options.hpp"
+#include "focusdepth/eval/eval_csv.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_hci14_loo.hpp"
+#include "focusdepth/eval/eval_plot.hpp"
+#include "focusdepth/eval/eval_reliability.hpp"
+#include "focusdepth/eval/eval_report.hpp"
+#include "focusdepth/eval/eval_structure.hpp"
 #include "io/atomic_output.hpp"
 #include "offline/depth_outputs.hpp"
 #include "offline/parallel_indices.hpp"
 #include "program/data_dir.hpp"
 #include "program/progress.hpp"
 #include "sim/scene.hpp"
-#include "sweep_plan_options.hpp"
-#include "eval/thesis_results.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,10 +1,10 @@
-#include "eval/eval_csv.hpp"
+#include "focusdepth/eval/eval_csv.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "eval/thesis_results.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 namespace focusdepth {
 namespace {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_experiments.hpp"
-#include "eval/eval_report.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_report.hpp"
 
 namespace focusdepth {
 

@@ -1,4 +1,4 @@
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "config/config_error.hpp"
-#include "eval/eval_reliability.hpp"
+#include "focusdepth/eval/eval_reliability.hpp"
 #include "io/float_tiff.hpp"
 #include "io/frame_io.hpp"
 #include "io/sweep_manifest.hpp"
 #include "sim/sweep_renderer.hpp"
-#include "sweep_plan_options.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_metrics.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "optics/two_lens_optics.hpp"
 #include "sim/defocus_psf.hpp"

@@ -1,11 +1,11 @@
-#include "eval/eval_hci14_loo.hpp"
+#include "focusdepth/eval/eval_hci14_loo.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 #include "offline/parallel_indices.hpp"
-#include "eval/thesis_results.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 namespace focusdepth {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_metrics.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
 #include "offline/sweep_depth.hpp"
 
 namespace focusdepth {

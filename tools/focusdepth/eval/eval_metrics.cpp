@@ -1,4 +1,4 @@
-#include "eval/eval_metrics.hpp"
+#include "focusdepth/eval/eval_metrics.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,10 +1,10 @@
-#include "eval/eval_plot.hpp"
+#include "focusdepth/eval/eval_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "plot_canvas.hpp"
-#include "eval/thesis_results.hpp"
+#include "focusdepth/plot_canvas.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 namespace focusdepth {
 namespace {

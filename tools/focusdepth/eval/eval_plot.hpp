@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "eval/eval_experiments.hpp"
-#include "eval/eval_report.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_report.hpp"
 
 namespace focusdepth {
 

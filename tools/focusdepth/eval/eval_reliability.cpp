@@ -1,4 +1,4 @@
-#include "eval/eval_reliability.hpp"
+#include "focusdepth/eval/eval_reliability.hpp"
 
 #include <algorithm>
 #include <cmath>

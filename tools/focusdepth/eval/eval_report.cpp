@@ -1,9 +1,9 @@
-#include "eval/eval_report.hpp"
+#include "focusdepth/eval/eval_report.hpp"
 
 #include <cmath>
 
-#include "sweep_plan_options.hpp"
-#include "eval/thesis_results.hpp"
+#include "focusdepth/sweep_plan_options.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 namespace focusdepth {
 namespace {

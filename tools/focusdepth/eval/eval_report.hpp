@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 
 namespace focusdepth {
 

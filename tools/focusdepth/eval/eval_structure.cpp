@@ -1,4 +1,4 @@
-#include "eval/eval_structure.hpp"
+#include "focusdepth/eval/eval_structure.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/eval_experiments.hpp"
+#include "focusdepth/eval/eval_experiments.hpp"
 #include "sim/scene.hpp"
 
 namespace focusdepth {

@@ -1,4 +1,4 @@
-#include "eval/thesis_results.hpp"
+#include "focusdepth/eval/thesis_results.hpp"
 
 #include <cmath>
 
