@@ -19,7 +19,10 @@ fd_init() {
   FD_BUILD=$(cd "$1" && pwd)
   FD_SOURCE=$(cd "$2" && pwd)
   FD_TMP=$(mktemp -d "${TMPDIR:-/tmp}/fd_$(basename "$0" .sh).XXXXXX")
-  export FOCUSDEPTH_DDS_DOMAIN=${FOCUSDEPTH_DDS_DOMAIN:-$((100 + RANDOM % 120))}
+  if [[ -z ${FOCUSDEPTH_DDS_DOMAIN:-} ]]; then
+    FOCUSDEPTH_DDS_DOMAIN=$(fd_free_domain 100 219) || { echo "$0: no DDS domain 100-219 free of stale port files" >&2; exit 1; }
+  fi
+  export FOCUSDEPTH_DDS_DOMAIN
   # The simulated camera sees the emulated lens itself, not the LensState acquisition triggers on
   # (common/lens/emulated_lens_optics.hpp); set FD_LENS_OPTICS=dds to follow DDS only.
   if [[ ${FD_LENS_OPTICS:-shared} == shared ]]; then
@@ -37,6 +40,23 @@ fd_init() {
     FOCUSDEPTH_DDS_SECURITY_DIR=$(fd_security_pki) || exit 1
     export FOCUSDEPTH_DDS_SECURITY_DIR
   fi
+}
+
+# fd_free_domain LOW HIGH: prints a random DDS domain in LOW..HIGH none of whose Fast DDS ports (7400 + 250 D + 0..249)
+# has a file in /dev/shm. A participant SIGKILLed by an earlier test leaves its port segment and semaphore there, and a
+# new participant that reuses that port may stay deaf to a peer (docs/platform-notes.md: suspected in the clean
+# clones' test_acquisition_sweep failures, whose random domain matched an earlier test's in ~40 % of runs).
+fd_free_domain() {
+  local low=$1 high=$2 used d p n tries
+  used=" $(ls /dev/shm 2>/dev/null | sed -n 's/^\(sem\.\)\{0,1\}fastrtps_port\([0-9]*\).*/\2/p' | sort -un | tr '\n' ' ')"
+  for ((tries = 0; tries < 200; ++tries)); do
+    d=$((low + RANDOM % (high - low + 1)))
+    p=$((7400 + 250 * d))
+    n=0
+    for u in $used; do ((u >= p && u < p + 250)) && { n=1; break; }; done
+    ((n == 0)) && { echo "$d"; return 0; }
+  done
+  return 1
 }
 
 # fd_security_pki: prints the folder of the test PKI, every role's identity (workers 0-3) made by

@@ -10,12 +10,7 @@ source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/brake_lib.sh"
 # A domain no earlier process left Fast DDS port files of in /dev/shm: those are root's, 0644, and a port user
 # nobody cannot write is a peer it cannot reach (docs/platform-notes.md). Ports of domain D: 7400 + 250 D + 0..249.
-for d in $(seq 220 230); do
-  if ! ls /dev/shm 2>/dev/null | grep -Eq "port($(seq -s '|' $((7400 + 250 * d)) $((7649 + 250 * d))))(_|$)"; then
-    export FOCUSDEPTH_DDS_DOMAIN=$d
-    break
-  fi
-done
+if d=$(fd_free_domain 220 230); then export FOCUSDEPTH_DDS_DOMAIN=$d; fi
 fd_init "$@"
 [[ $(id -u) -eq 0 ]] || { fd_log "SKIP: not root (the sandbox needs mount namespaces)"; exit 0; }
 [[ -n ${FOCUSDEPTH_DDS_DOMAIN:-} ]] || fd_fail "no DDS domain 220-230 free of earlier port files in /dev/shm"
