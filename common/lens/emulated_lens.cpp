@@ -53,7 +53,7 @@ double EmulatedLens::seconds(Clock::time_point t) {
 
 double EmulatedLens::applied_power_dpt() const {
   if (triangle_) return triangle_->power_at(seconds(now_()));
-  return now_() - set_at_ >= config_.settle ? target_dpt_ : previous_dpt_;
+  return optical_state().power_at(now_());  // one settle rule for the device and the camera that watches it
 }
 
 EmulatedLensOptics EmulatedLens::optical_state() const {

@@ -294,9 +294,9 @@ HeisenbergAccumulator::HeisenbergAccumulator(cv::Size fm_size, int num_planes, s
   // (depth_fit makes an accumulator per sweep).
   spare_.reserve(2 * kFoldBatch);
   for (std::size_t i = 0; i < kFoldBatch; ++i) {
-    std::map<int, HeldPlane> one;
-    one.emplace(0, HeldPlane{}).first->second.fm.create(fm_size_, CV_32F);
-    spare_.push_back(one.extract(one.begin()));
+    auto node = new_held_node(0);
+    node.mapped().fm.create(fm_size_, CV_32F);
+    spare_.push_back(std::move(node));
   }
   reset();
 }
@@ -494,12 +494,15 @@ void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
 
 // A buffer for a held map: a recycled one when there is one, because fresh memory costs a page fault per 4 KiB
 // (on the reference machine more than the copy itself).
+// A map node made outside held_, so that it can be kept as a spare and inserted later without allocating.
+std::map<int, HeisenbergAccumulator::HeldPlane>::node_type HeisenbergAccumulator::new_held_node(int plane) {
+  std::map<int, HeldPlane> one;
+  one.emplace(plane, HeldPlane{});
+  return one.extract(one.begin());
+}
+
 std::map<int, HeisenbergAccumulator::HeldPlane>::node_type HeisenbergAccumulator::take_spare(int plane) {
-  if (spare_.empty()) {  // the first sweep: a new node
-    std::map<int, HeldPlane> one;
-    one.emplace(plane, HeldPlane{});
-    return one.extract(one.begin());
-  }
+  if (spare_.empty()) return new_held_node(plane);  // more held at once than ever before
   auto node = std::move(spare_.back());
   spare_.pop_back();
   node.key() = plane;

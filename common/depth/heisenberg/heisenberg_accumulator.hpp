@@ -122,6 +122,7 @@ class HeisenbergAccumulator {
 
   void validate(int plane, const cv::Mat& fm, const cv::Mat& frame) const;
   std::map<int, HeldPlane>::node_type take_spare(int plane);
+  static std::map<int, HeldPlane>::node_type new_held_node(int plane);
   void init_state(State& s) const;
   void fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps) const;
   void fold_ready();
