@@ -1,6 +1,11 @@
 # test_hot_path_allocations: the per-frame hot paths (frame decode -> VWC focus measure; depth_fit's per-plane fold)
 # allocate nothing once warm. Its own executable: it replaces malloc and operator new to count allocations, which
 # would count every other test's too.
+# ASan owns malloc too: a second replacement crashes at start, so a sanitized build (the asan preset) leaves it out.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  message(STATUS "test_hot_path_allocations: not built, AddressSanitizer replaces malloc itself")
+  return()
+endif()
 include(GoogleTest)
 add_executable(test_hot_path_allocations counting_allocator.cpp test_hot_path_allocations.cpp)
 target_compile_options(test_hot_path_allocations PRIVATE ${FOCUSDEPTH_WARNINGS})

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace {
@@ -20,6 +21,12 @@ bool preloaded() {
 int main(int argc, char** argv) {
   // umockdev_in_mock_environment() only turns true once a testbed exists; the preload itself is what we need here.
   if (!preloaded()) {
+#if defined(__SANITIZE_ADDRESS__)
+    // The preload comes before ASan's runtime in the wrapped process, which ASan refuses unless told it is meant.
+    std::string options = "verify_asan_link_order=0";
+    if (const char* given = std::getenv("ASAN_OPTIONS")) options += std::string(":") + given;
+    ::setenv("ASAN_OPTIONS", options.c_str(), 1);
+#endif
     std::vector<char*> args{const_cast<char*>("umockdev-wrapper")};
     args.insert(args.end(), argv, argv + argc);
     args.push_back(nullptr);
