@@ -69,6 +69,7 @@ std::string describe(const SweepDepthOptions& o) {
   s << " window " << o.focus.window << " stride " << o.focus.stride << ", threshold " << threshold_text(o.threshold)
     << (o.threshold.kind != DepthThreshold::Kind::none && o.reject_end_peaks ? " + end peaks" : "")
     << (o.refine ? "" : ", no refinement");
+  if (o.filter.active()) s << ", filter " << o.filter.to_string();
   return s.str();
 }
 

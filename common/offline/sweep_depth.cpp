@@ -99,6 +99,7 @@ SweepDepth estimate_sweep_depth(int num_planes, const FrameSource& frames, const
   }
   auto t0 = Clock::now();
   out.grid = acc->finish(options.threshold);
+  out.grid.depth = filter_depth(out.grid.depth, options.filter);
   out.timings.finish = ms_since(t0);
   out.depth = upsample_nearest(out.grid.depth, out.frame_size, out.stride);
   out.confidence = upsample_nearest(out.grid.confidence, out.frame_size, out.stride);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "calibration/calibration_file.hpp"
+#include "depth/depth_filter.hpp"
 #include "depth/depth_map.hpp"
 #include "depth/end_peaks.hpp"
 #include "depth/depth_method.hpp"
@@ -30,6 +31,9 @@ struct SweepDepthOptions {
   // so the surface may lie outside it (a wall beyond the far plane), or the "peak" is the defocus spread of an edge
   // into a flat region, which grows toward the sweep's end.
   bool reject_end_peaks = true;
+  // Applied to the depth grid after the rejection (depth_filter.hpp): `--filter median:K`. Off by default: the
+  // thesis tables, the robustness table and the services run without it.
+  DepthFilter filter;
   // The estimator; empty = choose_depth_method's default (number of planes, distances given, optics given). model and gauss need focus distances, model also
   // the optics (the sweep's optics block, or the scene's); without them estimate_sweep_depth throws InputError.
   std::optional<DepthMethod> method;

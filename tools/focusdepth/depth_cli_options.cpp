@@ -8,10 +8,10 @@
 namespace focusdepth {
 
 std::vector<OptionSpec> depth_option_specs() {
-  return {{"--measure", true},    {"--levels", true},    {"--window", true},        {"--stride", true},
-          {"--wavelet", true},    {"--threshold", true}, {"--no-refine", false},    {"--keep-end-peaks", false},
-          {"--method", true},     {"--kernel", true},    {"--level2-weight", true}, {"--first-level", true},
-          {"--calibration", true}};
+  return {{"--measure", true},     {"--levels", true},    {"--window", true},        {"--stride", true},
+          {"--wavelet", true},     {"--threshold", true}, {"--no-refine", false},    {"--keep-end-peaks", false},
+          {"--method", true},      {"--kernel", true},    {"--level2-weight", true}, {"--first-level", true},
+          {"--calibration", true}, {"--filter", true}};
 }
 
 const char* const kDepthOptionsUsage =
@@ -37,6 +37,10 @@ const char* const kDepthOptionsUsage =
     "                                 and the model fits its measured focus_response for the focus measure in use\n"
     "                                 instead of the built-in kernel (no response for that measure: exit 2)\n"
     "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
+    "  --filter none|median:K         edge-preserving post-filter of the depth grid after the rejection (default\n"
+    "                                 none): the median of each cell's KxK kept neighbours (K odd, 3-15, grid\n"
+    "                                 cells); unknown cells stay unknown. median:5 is what HCI14's leave-one-out\n"
+    "                                 chooses (README)\n"
     "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
     "                                 default they are rejected: the curve is cut off by the sweep)\n";
 
@@ -76,6 +80,13 @@ SweepDepthOptions depth_options_from(const CommandLine& cl, SweepDepthOptions o)
   if (auto file = cl.value("--calibration")) {
     o.calibration = std::make_shared<const CalibrationFile>(CalibrationFile::load(*file));
     o.optics = o.calibration->optics;
+  }
+  if (auto f = cl.value("--filter")) {
+    try {
+      o.filter = DepthFilter::parse(*f);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--filter: ") + e.what());
+    }
   }
   if (cl.flag("--no-refine")) o.refine = false;
   if (cl.flag("--keep-end-peaks")) o.reject_end_peaks = false;

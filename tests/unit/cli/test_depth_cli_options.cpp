@@ -8,6 +8,7 @@
 #include "focusdepth/command.hpp"
 #include "config/config_error.hpp"
 #include "focusdepth/depth_cli_options.hpp"
+#include "offline/depth_outputs.hpp"
 #include "optics/focal_sweep_plan.hpp"
 
 using namespace focusdepth;
@@ -147,5 +148,20 @@ TEST(CalibrationOption, AMalformedFileIsAConfigErrorNamingFileAndKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("fd_cli_calibration_bad.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("lens_separation_mm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FilterOption, ParsesTheMedianAndRejectsABadSizeNamingTheOption) {
+  EXPECT_FALSE(parsed({}).filter.active());  // off unless asked
+  const SweepDepthOptions o = parsed({"--filter", "median:5"});
+  EXPECT_EQ(o.filter.kind, DepthFilter::Kind::median);
+  EXPECT_EQ(o.filter.size, 5);
+  EXPECT_NE(describe(o).find("filter median:5"), std::string::npos) << describe(o);
+  try {
+    parsed({"--filter", "median:4"});
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--filter"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("median:4"), std::string::npos) << e.what();
   }
 }

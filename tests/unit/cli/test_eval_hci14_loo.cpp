@@ -75,3 +75,40 @@ TEST(EvalHci14Loo, GridHoldsTheDefaultsAndDistinctSettings) {
   }
   EXPECT_TRUE(has_fixed_02 && has_auto);
 }
+
+TEST(EvalHci14Loo, NoRejectionKeepingEnoughFallsBackToTheOneKeepingMost) {
+  Hci14Grid g = three_scene_grid();
+  // Both below the floor: 50 % and 70 %. The fold takes the 70 % one, not the first in grid order.
+  const std::vector<Agreement> tight(3, figures(0.5, 0.5)), looser(3, figures(1.5, 0.7));
+  g.kept = {{tight, looser}, {tight, looser}};
+  for (const auto& f : hci14_leave_one_out(g)) EXPECT_EQ(f.rejection, 1u) << f.held_out;
+  g.kept = {{looser, tight}, {looser, tight}};
+  for (const auto& f : hci14_leave_one_out(g)) EXPECT_EQ(f.rejection, 0u) << f.held_out;
+}
+
+TEST(EvalHci14Loo, AllowedRestrictsTheSettingsAFoldMayChoose) {
+  const Hci14Grid g = three_scene_grid();
+  // Setting 1 is the fold-c choice; with only setting 1 allowed, every fold takes it.
+  const std::string only = g.settings[1].name;
+  for (const auto& f : hci14_leave_one_out(g, [&](const Hci14Candidate& c) { return c.name == only; }))
+    EXPECT_EQ(f.setting, 1u) << f.held_out;
+}
+
+TEST(EvalHci14Loo, EveryFocusSettingComesWithEveryFilterConsecutively) {
+  // run_hci14_grid makes one pass over a scene's frames per focus setting and applies the filters to its maps, so
+  // the filters of one focus setting must be consecutive, in hci14_candidate_filters()'s order.
+  const auto settings = hci14_candidate_settings(FocusMeasureParams{});
+  const auto filters = hci14_candidate_filters();
+  ASSERT_GE(filters.size(), 2u);
+  EXPECT_FALSE(filters.front().active()) << "the grid must hold the unfiltered settings";
+  ASSERT_EQ(settings.size() % filters.size(), 0u);
+  for (std::size_t s = 0; s < settings.size(); ++s) {
+    const auto& first = settings[s - s % filters.size()];
+    EXPECT_EQ(settings[s].filter.to_string(), filters[s % filters.size()].to_string()) << settings[s].name;
+    EXPECT_EQ(settings[s].focus.kind, first.focus.kind) << settings[s].name;
+    EXPECT_EQ(settings[s].focus.window, first.focus.window) << settings[s].name;
+    EXPECT_EQ(settings[s].focus.level2_weight, first.focus.level2_weight) << settings[s].name;
+    EXPECT_EQ(settings[s].focus.wavelet, first.focus.wavelet) << settings[s].name;
+    EXPECT_EQ(settings[s].focus.levels, first.focus.levels) << settings[s].name;
+  }
+}

@@ -88,3 +88,43 @@ TEST(EstimateSweepDepth, ABadFrameIsAnInputErrorNamingIt) {
     EXPECT_NE(std::string(e.what()).find("frame_2.png"), std::string::npos) << e.what();
   }
 }
+
+TEST(EstimateSweepDepth, TheFilterRunsOnTheDepthGridAfterTheRejection) {
+  // A noisy texture sharp at plane 3 on the left half and plane 6 on the right: the refined depths scatter from
+  // cell to cell, which the median evens out; the edge and the coverage stay.
+  cv::Mat sharp(64, 64, CV_8U);
+  cv::RNG rng(11);
+  rng.fill(sharp, cv::RNG::UNIFORM, 0, 255);
+  FrameSource src;
+  src.name = [](int p) { return "plane " + std::to_string(p); };
+  src.load = [&](int plane) {
+    cv::Mat f(sharp.size(), CV_8U);
+    for (int half = 0; half < 2; ++half) {
+      const cv::Rect side(half * 32, 0, 32, 64);
+      const int k = 2 * std::abs(plane - (half ? 6 : 3)) + 1;
+      cv::Mat blurred;
+      cv::blur(sharp, blurred, cv::Size(k, k));
+      blurred(side).copyTo(f(side));
+    }
+    return f;
+  };
+  SweepDepthOptions o;
+  o.threshold = DepthThreshold::parse("fixed:0.5");
+  o.all_in_focus = false;
+  const SweepDepth plain = estimate_sweep_depth(8, src, {}, o);
+  o.filter = DepthFilter::parse("median:5");
+  const SweepDepth filtered = estimate_sweep_depth(8, src, {}, o);
+  const cv::Mat expected = filter_depth(plain.grid.depth, o.filter);
+  ASSERT_EQ(filtered.grid.depth.size(), expected.size());
+  int changed = 0;
+  for (int y = 0; y < expected.rows; ++y)
+    for (int x = 0; x < expected.cols; ++x) {
+      const float e = expected.at<float>(y, x), got = filtered.grid.depth.at<float>(y, x);
+      EXPECT_TRUE(std::isnan(e) ? std::isnan(got) : got == e) << y << "," << x;
+      changed += std::isnan(e) || e == plain.grid.depth.at<float>(y, x) ? 0 : 1;
+    }
+  EXPECT_GT(changed, 0) << "the sweep must give the median something to do";
+  EXPECT_EQ(filtered.grid.coverage, plain.grid.coverage);
+  // The output at frame resolution is the filtered grid's.
+  EXPECT_EQ(filtered.depth.at<float>(20, 20), filtered.grid.depth.at<float>(10, 10));
+}

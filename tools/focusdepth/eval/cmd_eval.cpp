@@ -70,7 +70,8 @@ const char* const kUsage =
     "  --hci14-threshold SPEC         rejection for HCI14 (default fixed:0.2; index units)\n"
     "  --leave-one-out                HCI14 by leave-one-scene-out: the focus setting and rejection of each\n"
     "                                 held-out stack chosen on the others from a grid (eval_hci14_loo.hpp); the\n"
-    "                                 focus options and --hci14-threshold are then the grid's, not given\n"
+    "                                 focus options, --filter and --hci14-threshold are then the grid's, not\n"
+    "                                 given (the grid includes --filter none and median:3/5/7)\n"
     "  --psf P                        render the thesis part's scenes with the defocus PSF P: gaussian (the\n"
     "                                 scenes' default), pillbox, pillbox_gaussian, measured:FILE (a profile\n"
     "                                 table, common/sim/defocus_psf.hpp)\n"
@@ -78,7 +79,8 @@ const char* const kUsage =
     "                                 block's keys) instead of the scenes' own; the sweeps' planes follow them\n"
     "  --breathing on|off             focus breathing in the rendered frames (default: the scenes', off)\n"
     "  --out DIR                      also write the tables as CSV (checkerboard.csv, three_objects.csv,\n"
-    "                                 hci14.csv: ours and the published figures in columns) and accuracy.png\n"
+    "                                 hci14.csv: ours and the published figures in columns; with\n"
+    "                                 --leave-one-out hci14_loo.csv, every figure of its grid) and accuracy.png\n"
     "                                 (error and coverage against distance beside the thesis's); DIR appears\n"
     "                                 whole or not at all (default: nothing written)\n"
     "Progress (done/total, rate, ETA) goes to stderr on a terminal only; FOCUSDEPTH_PROGRESS=1 forces it on, 0 off.\n";
@@ -231,6 +233,7 @@ void run_hci14(const std::string& root, const SweepDepthOptions& options, const 
     const auto t0 = std::chrono::steady_clock::now();
     const Hci14Grid grid = run_hci14_grid(dirs, options, threads);
     print_hci14_leave_one_out(stdout, root, grid, hci14_leave_one_out(grid), seconds_since(t0));
+    outputs.tables.push_back(hci14_loo_csv(grid));
     return;
   }
   std::vector<Hci14Result> results(dirs.size());
@@ -313,7 +316,8 @@ int run(const std::vector<std::string>& args) {
     throw UsageError(std::string("--hci14-threshold: ") + e.what());
   }
   const bool leave_one_out = cl.flag("--leave-one-out");
-  for (const char* chosen : {"--measure", "--levels", "--window", "--wavelet", "--level2-weight", "--hci14-threshold"})
+  for (const char* chosen :
+       {"--measure", "--levels", "--window", "--wavelet", "--level2-weight", "--filter", "--hci14-threshold"})
     if (leave_one_out && cl.value(chosen))
       throw UsageError(std::string("--leave-one-out chooses ") + chosen + " itself; do not give it");
   const SimulatorOverrides simulator = simulator_overrides(cl);

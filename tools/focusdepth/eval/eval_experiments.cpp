@@ -101,8 +101,9 @@ std::vector<RoiStats> object_stats(const SimulatedRun& run, const std::vector<do
   return out;
 }
 
-Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const SweepDepthOptions& options,
-                                           const std::vector<DepthThreshold>& rejections) {
+std::vector<Hci14Rejections> run_hci14_scene_filters(const std::string& scene_dir, const SweepDepthOptions& options,
+                                                     const std::vector<DepthThreshold>& rejections,
+                                                     const std::vector<DepthFilter>& filters) {
   const SweepManifest sweep = SweepManifest::load((fs::path(scene_dir) / "sweep.yaml").string());
   const cv::Mat gt = read_float_tiff((fs::path(scene_dir) / "gt_index.tiff").string());
   FrameSizeCheck sizes;
@@ -115,11 +116,13 @@ Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const S
   };
   // One pass over the frames, with the automatic rule (decided in the accumulator, where the curve is known): without
   // focus distances the depth is the refined peak index, so peak_index is the full-coverage map and the σ² rules
-  // are applied to it afterwards.
+  // are applied to it afterwards; each filter then runs on every one of those maps, as `depth --filter` runs on
+  // its output after the rejection.
   SweepDepthOptions o = options;
   o.threshold = DepthThreshold::parse("auto");
   o.reject_end_peaks = false;  // see below
   o.all_in_focus = false;
+  o.filter = DepthFilter{};
   const SweepDepth run = estimate_sweep_depth(static_cast<int>(sweep.frames.size()), frames, {}, o);
   DepthMap full = run.grid;
   full.depth = run.grid.peak_index;
@@ -128,15 +131,25 @@ Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const S
     if (m.size() != gt.size()) cv::resize(m, m, gt.size(), 0, 0, cv::INTER_NEAREST);
     return m;
   };
-  Hci14Rejections out{fs::path(scene_dir).filename().string(), agreement(at_gt(full.depth), gt), {}};
   // No end-peak rule here: gt_index is min-max normalised over the stack, so its nearest and farthest surfaces
   // are in focus exactly at the first and last frames.
-  for (const auto& r : rejections) {
-    const bool automatic = r.kind == DepthThreshold::Kind::automatic;
-    const cv::Mat kept = automatic ? run.grid.depth : rejected_depth(full, r, run.num_planes, false);
-    out.kept.push_back(agreement(at_gt(kept), gt));
+  std::vector<cv::Mat> kept;
+  for (const auto& r : rejections)
+    kept.push_back(r.kind == DepthThreshold::Kind::automatic ? run.grid.depth
+                                                             : rejected_depth(full, r, run.num_planes, false));
+  const std::string scene = fs::path(scene_dir).filename().string();
+  std::vector<Hci14Rejections> out;
+  for (const auto& f : filters) {
+    Hci14Rejections one{scene, agreement(at_gt(filter_depth(full.depth, f)), gt), {}};
+    for (const auto& k : kept) one.kept.push_back(agreement(at_gt(filter_depth(k, f)), gt));
+    out.push_back(std::move(one));
   }
   return out;
+}
+
+Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const SweepDepthOptions& options,
+                                           const std::vector<DepthThreshold>& rejections) {
+  return run_hci14_scene_filters(scene_dir, options, rejections, {options.filter}).front();
 }
 
 Hci14Result run_hci14_scene(const std::string& scene_dir, const SweepDepthOptions& options,

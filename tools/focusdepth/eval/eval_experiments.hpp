@@ -70,8 +70,13 @@ struct Hci14Rejections {
   Agreement full;
   std::vector<Agreement> kept;
 };
+// options.filter (depth_filter.hpp) runs on every map, the full-coverage one and each rejection's.
 Hci14Rejections run_hci14_scene_rejections(const std::string& scene_dir, const SweepDepthOptions& options,
                                            const std::vector<DepthThreshold>& rejections);
+// The same for several post-filters, still from one pass over the frames: result[f] is filters[f]'s.
+std::vector<Hci14Rejections> run_hci14_scene_filters(const std::string& scene_dir, const SweepDepthOptions& options,
+                                                     const std::vector<DepthThreshold>& rejections,
+                                                     const std::vector<DepthFilter>& filters);
 
 // The HCI14 scene folders under `root` (those with a sweep.yaml), sorted by name.
 std::vector<std::string> hci14_scene_dirs(const std::string& root);

@@ -38,21 +38,30 @@ double mean_over(const std::vector<bool>& in, Pick pick) {
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
-// The setting and rejection the rule picks from the scenes in `training`.
-std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training) {
+// The setting (among those `allowed`) and rejection the rule picks from the scenes in `training`.
+std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training,
+                                           const Hci14Allowed& allowed) {
   std::size_t best = 0;
   double best_rmse = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < g.settings.size(); ++s) {
+    if (allowed && !allowed(g.settings[s])) continue;
     const double e = mean_over(training, [&](std::size_t i) { return g.full[s][i].affine_rmse; });
     if (e < best_rmse) best_rmse = e, best = s;  // NaN never wins
   }
+  // When no rejection keeps enough, the one keeping the most (the loosest), not the first in grid order.
   std::size_t rejection = 0;
-  double best_kept = std::numeric_limits<double>::infinity();
+  double best_kept = std::numeric_limits<double>::infinity(), most_coverage = -1;
+  bool any_enough = false;
   for (std::size_t r = 0; r < g.rejections.size(); ++r) {
     const auto& k = g.kept[best][r];
-    if (mean_over(training, [&](std::size_t i) { return k[i].coverage; }) < kHci14LooMinCoverage) continue;
+    const double coverage = mean_over(training, [&](std::size_t i) { return k[i].coverage; });
     const double e = mean_over(training, [&](std::size_t i) { return k[i].affine_rmse; });
-    if (e < best_kept) best_kept = e, rejection = r;
+    if (coverage >= kHci14LooMinCoverage) {
+      if (!any_enough || e < best_kept) best_kept = e, rejection = r;
+      any_enough = true;
+    } else if (!any_enough && coverage > most_coverage) {
+      most_coverage = coverage, rejection = r;
+    }
   }
   return {best, rejection};
 }
@@ -69,9 +78,8 @@ Agreement mean_agreement(const std::vector<Agreement>& v) {
   return m;
 }
 
-}  // namespace
-
-std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& base) {
+// The focus settings alone (no filter).
+std::vector<Hci14Candidate> focus_settings(const FocusMeasureParams& base) {
   std::vector<Hci14Candidate> out;
   for (int levels : {1, 2})
     for (Wavelet w : {Wavelet::db2, Wavelet::db3, Wavelet::db4})
@@ -85,15 +93,32 @@ std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& b
           f.wavelet = w;
           f.window = window;
           f.level2_weight = weight;
-          out.push_back({vwc_name(f), f});
+          out.push_back({vwc_name(f), f, DepthFilter{}});
         }
   for (FocusMeasureKind kind : {FocusMeasureKind::lapm, FocusMeasureKind::teng, FocusMeasureKind::glva})
-    for (int window : {9, 15}) {
+    for (int window : {5, 9, 15}) {
       FocusMeasureParams f = base;
       f.kind = kind;
       f.window = window;
-      out.push_back({focus_measure_kind_name(kind) + " w" + std::to_string(window), f});
+      out.push_back({focus_measure_kind_name(kind) + " w" + std::to_string(window), f, DepthFilter{}});
     }
+  return out;
+}
+
+}  // namespace
+
+std::vector<DepthFilter> hci14_candidate_filters() {
+  std::vector<DepthFilter> out;
+  for (const char* spec : {"none", "median:3", "median:5", "median:7", "median:9", "median:11", "median:13"})
+    out.push_back(DepthFilter::parse(spec));
+  return out;
+}
+
+std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& base) {
+  std::vector<Hci14Candidate> out;
+  for (const auto& focus : focus_settings(base))
+    for (const auto& filter : hci14_candidate_filters())
+      out.push_back({filter.active() ? focus.name + " " + filter.to_string() : focus.name, focus.focus, filter});
   return out;
 }
 
@@ -109,37 +134,57 @@ Hci14Grid run_hci14_grid(const std::vector<std::string>& scene_dirs, const Sweep
   Hci14Grid g;
   g.settings = hci14_candidate_settings(options.focus);
   g.rejections = hci14_candidate_rejections();
-  const std::size_t n = scene_dirs.size();
+  const std::vector<DepthFilter> filters = hci14_candidate_filters();
+  const std::size_t n = scene_dirs.size(), per_focus = filters.size();
   g.full.assign(g.settings.size(), std::vector<Agreement>(n));
   g.kept.assign(g.settings.size(), std::vector<std::vector<Agreement>>(g.rejections.size(), std::vector<Agreement>(n)));
   std::vector<std::string> names(n);
-  parallel_indices(g.settings.size() * n, threads, [&](std::size_t job) {
-    const std::size_t s = job / n, i = job % n;
+  // One pass over a scene's frames per focus setting; its filters are applied to the maps of that pass.
+  parallel_indices(g.settings.size() / per_focus * n, threads, [&](std::size_t job) {
+    const std::size_t first = job / n * per_focus, i = job % n;
     SweepDepthOptions o = options;
-    o.focus = g.settings[s].focus;
-    const Hci14Rejections r = run_hci14_scene_rejections(scene_dirs[i], o, g.rejections);
-    g.full[s][i] = r.full;
-    for (std::size_t k = 0; k < r.kept.size(); ++k) g.kept[s][k][i] = r.kept[k];
-    if (s == 0) names[i] = r.scene;
+    o.focus = g.settings[first].focus;
+    const std::vector<Hci14Rejections> r = run_hci14_scene_filters(scene_dirs[i], o, g.rejections, filters);
+    for (std::size_t f = 0; f < per_focus; ++f) {
+      g.full[first + f][i] = r[f].full;
+      for (std::size_t k = 0; k < r[f].kept.size(); ++k) g.kept[first + f][k][i] = r[f].kept[k];
+    }
+    if (first == 0) names[i] = r.front().scene;
   });
   g.scenes = names;
   return g;
 }
 
-std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& g) {
+std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& g, const Hci14Allowed& allowed) {
   std::vector<Hci14Fold> folds;
   for (std::size_t held = 0; held < g.scenes.size(); ++held) {
     std::vector<bool> training(g.scenes.size(), true);
     training[held] = false;
-    const auto [s, r] = choose(g, training);
+    const auto [s, r] = choose(g, training, allowed);
     folds.push_back({g.scenes[held], s, r, g.full[s][held], g.kept[s][r][held]});
   }
   return folds;
 }
 
 Hci14Fold hci14_in_sample(const Hci14Grid& g) {
-  const auto [s, r] = choose(g, std::vector<bool>(g.scenes.size(), true));
+  const auto [s, r] = choose(g, std::vector<bool>(g.scenes.size(), true), {});
   return {"all (in-sample)", s, r, mean_agreement(g.full[s]), mean_agreement(g.kept[s][r])};
+}
+
+CsvTable hci14_loo_csv(const Hci14Grid& g) {
+  CsvTable t{
+      "hci14_loo", {"setting", "filter", "scene", "rejection", "coverage_pct", "corr", "rmse", "affine_rmse"}, {}};
+  const auto row = [&](std::size_t s, std::size_t i, const std::string& rejection, const Agreement& a) {
+    t.add_row({g.settings[s].name, g.settings[s].filter.to_string(), g.scenes[i], rejection,
+               csv_number(100 * a.coverage, 2), csv_number(a.correlation, 4), csv_number(a.rmse, 4),
+               csv_number(a.affine_rmse, 4)});
+  };
+  for (std::size_t s = 0; s < g.settings.size(); ++s)
+    for (std::size_t i = 0; i < g.scenes.size(); ++i) {
+      row(s, i, "none", g.full[s][i]);
+      for (std::size_t r = 0; r < g.rejections.size(); ++r) row(s, i, rejection_name(g.rejections[r]), g.kept[s][r][i]);
+    }
+  return t;
 }
 
 void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hci14Grid& g,
@@ -149,10 +194,10 @@ void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hc
                "setting with the lowest mean affine RMSE (full coverage) on the other %zu, then the rejection with\n"
                "the lowest kept affine RMSE among those keeping >= %.0f %% there\n",
                root.c_str(), g.settings.size(), g.rejections.size(), g.scenes.size() - 1, 100 * kHci14LooMinCoverage);
-  std::fprintf(out, "%-16s | %-24s | full: %-6s %-6s %-7s | %-10s | kept: %-8s %-6s %-6s %-7s\n", "held out",
+  std::fprintf(out, "%-16s | %-33s | full: %-6s %-6s %-7s | %-10s | kept: %-8s %-6s %-6s %-7s\n", "held out",
                "setting (chosen)", "corr", "RMSE", "affine", "rejection", "coverage", "corr", "RMSE", "affine");
   const auto row = [&](const Hci14Fold& f) {
-    std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
+    std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
                  f.held_out.c_str(), g.settings[f.setting].name.c_str(), f.full.correlation, f.full.rmse,
                  f.full.affine_rmse, rejection_name(g.rejections[f.rejection]).c_str(), 100 * f.kept.coverage,
                  f.kept.correlation, f.kept.rmse, f.kept.affine_rmse);
@@ -164,12 +209,23 @@ void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hc
     kept.push_back(f.kept);
   }
   const Agreement mf = mean_agreement(full), mk = mean_agreement(kept);
-  std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
+  std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f | %-10s |       %6.2f %% %6.3f %6.2f %7.2f\n",
                "mean held-out", "", mf.correlation, mf.rmse, mf.affine_rmse, "", 100 * mk.coverage, mk.correlation,
                mk.rmse, mk.affine_rmse);
   row(hci14_in_sample(g));
+  // The same folds with the post-filter held fixed (the focus setting and rejection still chosen per fold): what
+  // the filter adds, and whether its size is a plateau or a spike.
+  for (const auto& filter : hci14_candidate_filters()) {
+    const auto fixed =
+        hci14_leave_one_out(g, [&](const Hci14Candidate& c) { return c.filter.to_string() == filter.to_string(); });
+    std::vector<Agreement> f_full;
+    for (const auto& f : fixed) f_full.push_back(f.full);
+    const Agreement m = mean_agreement(f_full);
+    std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f |\n", "held-out, only",
+                 ("--filter " + filter.to_string()).c_str(), m.correlation, m.rmse, m.affine_rmse);
+  }
   for (const auto& p : hci14_peers())
-    std::fprintf(out, "%-16s | %-24s |       %6.3f %6.2f %7.2f |\n", "peer", p.name, p.correlation, p.rmse,
+    std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f |\n", "peer", p.name, p.correlation, p.rmse,
                  p.affine_rmse);
   std::fprintf(
       out, "held-out mean at full coverage: correlation %.3f (target >= 0.85), affine RMSE %.2f (<= 3.40); %.1f s\n",

@@ -4,21 +4,26 @@
 // module's defaults and the eval's rejection were chosen on these same seven stacks, so their in-sample figure
 // (0.880 correlation) overstates what unseen stacks get (0.828, issue 11); the held-out mean is the honest proxy.
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "focusdepth/eval/eval_csv.hpp"
 #include "focusdepth/eval/eval_metrics.hpp"
 #include "offline/sweep_depth.hpp"
 
 namespace focusdepth {
 
 struct Hci14Candidate {
-  std::string name;  // "vwc L2 db3 w12 l2w0.25"
+  std::string name;  // "vwc L2 db3 w12 l2w0.25", "lapm w15 median:5"
   FocusMeasureParams focus;
+  DepthFilter filter;  // `--filter`, on the depth grid after the rejection
 };
 // The grid, declared in one place: the focus settings around the defaults (measure, levels, wavelet, window,
-// level-2 weight) and the rejections (fixed σ² bounds and auto).
+// level-2 weight), each with every post-filter (none and medians), and the rejections (fixed σ² bounds and auto).
+// Settings are focus-major: the filters of one focus setting are consecutive (one pass over the frames serves them).
 std::vector<Hci14Candidate> hci14_candidate_settings(const FocusMeasureParams& base);
+std::vector<DepthFilter> hci14_candidate_filters();
 std::vector<DepthThreshold> hci14_candidate_rejections();
 // The rejection is chosen by the lowest mean affine RMSE of the kept pixels among those keeping at least this
 // mean coverage on the training stacks (fewer kept pixels always look better; 0.75 is below fixed:0.2's 81 %).
@@ -41,11 +46,17 @@ struct Hci14Fold {
   Agreement full, kept;                    // on the held-out scene
 };
 // Fold i holds out scene i. Selection: the lowest mean affine RMSE at full coverage over the training scenes (ties:
-// the first in grid order), then the rejection by the rule above.
-std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& grid);
+// the first in grid order), then the rejection by the rule above (none keeping enough: the one keeping the most).
+// `allowed` (empty: every setting) restricts the settings a fold may choose, for the table's fixed-filter rows.
+using Hci14Allowed = std::function<bool(const Hci14Candidate&)>;
+std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& grid, const Hci14Allowed& allowed = {});
 // The same rule with all scenes in training: the in-sample choice and its mean over them (what tuning on the seven
 // stacks reports).
 Hci14Fold hci14_in_sample(const Hci14Grid& grid);
+
+// `--out DIR`: hci14_loo.csv, every figure of the grid (one row per setting, scene and rejection; rejection "none"
+// is full coverage), for trying another selection rule without another pass over the frames.
+CsvTable hci14_loo_csv(const Hci14Grid& grid);
 
 // The table: each fold's choice and held-out figures, their mean, the in-sample choice, the peers.
 void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hci14Grid& grid,
