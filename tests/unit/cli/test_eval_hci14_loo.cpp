@@ -41,14 +41,14 @@ TEST(EvalHci14Loo, EachFoldChoosesWithoutItsHeldOutScene) {
   const std::vector<Hci14Fold> folds = hci14_leave_one_out(g);
   ASSERT_EQ(folds.size(), 3u);
   EXPECT_EQ(folds[0].held_out, "a");
-  EXPECT_EQ(folds[0].setting, 0u);  // trained on b (2 vs 3) and c (9 vs 3): mean 5.5 vs 3
+  EXPECT_EQ(folds[0].setting, 0u);  // trained on b (2 vs 3) and c (9 vs 3): relative to the best, 2 vs 1.25
   EXPECT_EQ(folds[1].setting, 0u);
   EXPECT_EQ(folds[2].setting, 1u);                   // trained on a and b only: 2 vs 3
   EXPECT_DOUBLE_EQ(folds[0].full.affine_rmse, 3.0);  // the held-out scene's own figure under that choice
   EXPECT_DOUBLE_EQ(folds[2].full.affine_rmse, 9.0);
   for (const auto& f : folds) EXPECT_EQ(f.rejection, 1u) << "below the coverage floor must not be chosen";
   const Hci14Fold all = hci14_in_sample(g);
-  EXPECT_EQ(all.setting, 0u);  // mean 3 against 13/3
+  EXPECT_EQ(all.setting, 0u);  // relative 4/3 against 5/3
   EXPECT_DOUBLE_EQ(all.full.affine_rmse, 3.0);
   EXPECT_DOUBLE_EQ(all.kept.coverage, 0.9);
 }
@@ -74,6 +74,21 @@ TEST(EvalHci14Loo, GridHoldsTheDefaultsAndDistinctSettings) {
     has_auto = has_auto || r.kind == DepthThreshold::Kind::automatic;
   }
   EXPECT_TRUE(has_fixed_02 && has_auto);
+}
+
+TEST(EvalHci14Loo, TheHardestSceneDoesNotChooseForAll) {
+  // Setting 0 is best on three scenes, setting 1 only on the hard one, where every error is large. A plain mean
+  // would take 1 (15.2 / 4 against 16 / 4); relative to each scene's best, 0 is 1.06 and 1 is 1.15.
+  Hci14Grid g;
+  g.scenes = {"a", "b", "c", "hard"};
+  g.settings = hci14_candidate_settings(FocusMeasureParams{});
+  g.settings.resize(2);
+  g.rejections = {DepthThreshold::parse("fixed:0.5")};
+  g.full = {{figures(2), figures(2), figures(2), figures(10)}, {figures(2.4), figures(2.4), figures(2.4), figures(8)}};
+  const std::vector<Agreement> kept(4, figures(1, 0.9));
+  g.kept = {{kept}, {kept}};
+  EXPECT_EQ(hci14_in_sample(g).setting, 0u);
+  EXPECT_EQ(hci14_leave_one_out(g)[3].setting, 0u);  // without the hard scene: 0 is best everywhere
 }
 
 TEST(EvalHci14Loo, NoRejectionKeepingEnoughFallsBackToTheOneKeepingMost) {

@@ -38,15 +38,24 @@ double mean_over(const std::vector<bool>& in, Pick pick) {
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
-// The setting (among those `allowed`) and rejection the rule picks from the scenes in `training`.
+// The setting (among those `allowed`) and rejection the rule picks from the scenes in `training`. A setting's score
+// is its mean over the training scenes of affine RMSE relative to the best any allowed setting reaches there. Why
+// relative: the stacks' errors differ by 3x (antinous 4.4-7, the others 1.7-3.9), so a plain mean lets the hardest
+// stack choose for all: on the grid with filters, the folds that train on antinous took Tenengrad (best there, worse
+// elsewhere) and those holding it out the modified Laplacian (held-out 3.46 against 3.00 relative, hci14_loo.csv).
 std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training,
                                            const Hci14Allowed& allowed) {
+  const auto is_allowed = [&](std::size_t s) { return !allowed || allowed(g.settings[s]); };
+  std::vector<double> best_on(g.scenes.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t s = 0; s < g.settings.size(); ++s)
+    for (std::size_t i = 0; i < g.scenes.size() && is_allowed(s); ++i)
+      best_on[i] = std::min(best_on[i], g.full[s][i].affine_rmse);  // std::min keeps the first on NaN
   std::size_t best = 0;
-  double best_rmse = std::numeric_limits<double>::infinity();
+  double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < g.settings.size(); ++s) {
-    if (allowed && !allowed(g.settings[s])) continue;
-    const double e = mean_over(training, [&](std::size_t i) { return g.full[s][i].affine_rmse; });
-    if (e < best_rmse) best_rmse = e, best = s;  // NaN never wins
+    if (!is_allowed(s)) continue;
+    const double e = mean_over(training, [&](std::size_t i) { return g.full[s][i].affine_rmse / best_on[i]; });
+    if (e < best_score) best_score = e, best = s;  // NaN never wins
   }
   // When no rejection keeps enough, the one keeping the most (the loosest), not the first in grid order.
   std::size_t rejection = 0;
@@ -109,7 +118,7 @@ std::vector<Hci14Candidate> focus_settings(const FocusMeasureParams& base) {
 
 std::vector<DepthFilter> hci14_candidate_filters() {
   std::vector<DepthFilter> out;
-  for (const char* spec : {"none", "median:3", "median:5", "median:7", "median:9", "median:11", "median:13"})
+  for (const char* spec : {"none", "median:3", "median:5", "median:7", "median:9", "median:11"})
     out.push_back(DepthFilter::parse(spec));
   return out;
 }
@@ -191,8 +200,8 @@ void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hc
                                const std::vector<Hci14Fold>& folds, double seconds) {
   std::fprintf(out,
                "\nHCI14 leave-one-scene-out (%s): %zu focus settings x %zu rejections; each held-out stack gets the\n"
-               "setting with the lowest mean affine RMSE (full coverage) on the other %zu, then the rejection with\n"
-               "the lowest kept affine RMSE among those keeping >= %.0f %% there\n",
+               "setting with the lowest mean affine RMSE (full coverage) relative to each stack's best on the other\n"
+               "%zu, then the rejection with the lowest kept affine RMSE among those keeping >= %.0f %% there\n",
                root.c_str(), g.settings.size(), g.rejections.size(), g.scenes.size() - 1, 100 * kHci14LooMinCoverage);
   std::fprintf(out, "%-16s | %-33s | full: %-6s %-6s %-7s | %-10s | kept: %-8s %-6s %-6s %-7s\n", "held out",
                "setting (chosen)", "corr", "RMSE", "affine", "rejection", "coverage", "corr", "RMSE", "affine");

@@ -45,9 +45,10 @@ struct Hci14Fold {
   std::size_t setting = 0, rejection = 0;  // chosen on the other scenes
   Agreement full, kept;                    // on the held-out scene
 };
-// Fold i holds out scene i. Selection: the lowest mean affine RMSE at full coverage over the training scenes (ties:
-// the first in grid order), then the rejection by the rule above (none keeping enough: the one keeping the most).
-// `allowed` (empty: every setting) restricts the settings a fold may choose, for the table's fixed-filter rows.
+// Fold i holds out scene i. Selection: the lowest mean over the training scenes of the affine RMSE at full coverage
+// relative to the best setting's on each scene (so that every stack weighs the same; ties: the first in grid order),
+// then the rejection by the rule above (none keeping enough: the one keeping the most). `allowed` (empty: every
+// setting) restricts the settings a fold may choose, for the table's fixed-filter rows.
 using Hci14Allowed = std::function<bool(const Hci14Candidate&)>;
 std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& grid, const Hci14Allowed& allowed = {});
 // The same rule with all scenes in training: the in-sample choice and its mean over them (what tuning on the seven
