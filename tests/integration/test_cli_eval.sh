@@ -35,13 +35,24 @@ grep -q "^Checkerboard" "$T/eval.txt" && cli_fail "--hci14 alone must not run th
 
 # Leave-one-out: each held-out stack's setting chosen on the others (two copies here, so each fold trains on one).
 mkdir -p "$T/loo" && cp -r "$T/stacks/twoplanes" "$T/loo/a" && cp -r "$T/stacks/twoplanes" "$T/loo/b"
-"$FD" eval --hci14 "$T/loo" --leave-one-out --threads 2 > "$T/loo.txt" || cli_fail "--leave-one-out failed"
+"$FD" eval --hci14 "$T/loo" --leave-one-out --threads 2 --out "$T/loo_out" > "$T/loo.txt" ||
+  cli_fail "--leave-one-out failed"
 line=$(grep "^mean held-out" "$T/loo.txt") || cli_fail "no held-out mean: $(cat "$T/loo.txt")"
 loo_corr=$(echo "$line" | awk -F'|' '{print $3}' | awk '{print $1}')
 "$PY" -c "import sys; sys.exit(0 if float('$loo_corr') > 0.9 else 1)" || cli_fail "held-out correlation $loo_corr"
 [[ $(grep -c "^[ab] " "$T/loo.txt") -eq 2 ]] || cli_fail "want one fold per stack: $(cat "$T/loo.txt")"
-rc=0; "$FD" eval --hci14 "$T/loo" --leave-one-out --window 9 >/dev/null 2>"$T/err" || rc=$?
-[[ $rc -eq 2 ]] && grep -q -- "--window" "$T/err" || cli_fail "--leave-one-out --window: exit $rc, $(cat "$T/err")"
+grep -q "^held-out, only   | --filter median:" "$T/loo.txt" || cli_fail "no fixed-filter rows: $(cat "$T/loo.txt")"
+# The grid's CSV: a full-coverage row for every setting on each stack, the filtered settings among them.
+csv="$T/loo_out/hci14_loo.csv"
+[[ -f $csv ]] || cli_fail "--out with --leave-one-out wrote no hci14_loo.csv"
+[[ $(grep -c ",a,none," "$csv") -eq $(grep -c ",b,none," "$csv") && $(grep -c ",a,none," "$csv") -gt 100 ]] ||
+  cli_fail "hci14_loo.csv: $(grep -c ",a,none," "$csv") rows for a, $(grep -c ",b,none," "$csv") for b"
+grep -q "^lapm w9 median:5,median:5,a,none," "$csv" || cli_fail "hci14_loo.csv lacks lapm w9 median:5 on a"
+for chosen in "--window 9" "--filter median:3"; do  # valid values: the grid chooses them itself
+  rc=0; "$FD" eval --hci14 "$T/loo" --leave-one-out $chosen >/dev/null 2>"$T/err" || rc=$?
+  [[ $rc -eq 2 ]] && grep -q -- "chooses ${chosen% *} itself" "$T/err" ||
+    cli_fail "--leave-one-out $chosen: exit $rc, $(cat "$T/err")"
+done
 rc=0; "$FD" eval --hci14 "$T/stacks" --leave-one-out >/dev/null 2>"$T/err" || rc=$?
 [[ $rc -eq 2 ]] && grep -q "at least two" "$T/err" || cli_fail "one stack: exit $rc, $(cat "$T/err")"
 

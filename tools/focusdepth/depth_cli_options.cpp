@@ -39,8 +39,8 @@ const char* const kDepthOptionsUsage =
     "  --no-refine                    argmax plane only, no sub-frame Gaussian interpolation\n"
     "  --filter none|median:K         edge-preserving post-filter of the depth grid after the rejection (default\n"
     "                                 none): the median of each cell's KxK kept neighbours (K odd, 3-15, grid\n"
-    "                                 cells); unknown cells stay unknown. median:5 is what HCI14's leave-one-out\n"
-    "                                 chooses (README)\n"
+    "                                 cells); unknown cells stay unknown. HCI14 chooses median:9 (README,\n"
+    "                                 HCI14, leave-one-scene-out; off by default: it erases thin structures)\n"
     "  --keep-end-peaks               with a threshold, keep cells that peak at the first or last plane (by\n"
     "                                 default they are rejected: the curve is cut off by the sweep)\n";
 
