@@ -62,6 +62,7 @@ d=$(variant bad_optics); sed -i 's/focal_length_mm: /focal_length_mm: -/' "$d/sw
 expect_input_error bad_optics "$d/sweep.yaml" "optics.focal_length_mm" -- "$FD" depth "$d/sweep.yaml"
 
 expect_input_error bad_threshold "--threshold" "fixed:abc" -- "$FD" depth "$T/good/sweep.yaml" --threshold fixed:abc
+expect_input_error bad_filter "--filter" "median:4" "median:K" -- "$FD" depth "$T/good/sweep.yaml" --filter median:4
 expect_input_error unknown_option "unknown option '--colour'" -- "$FD" depth "$T/good/sweep.yaml" --colour red
 expect_input_error missing_sweep "nope.yaml" -- "$FD" depth "$T/nope.yaml"
 
