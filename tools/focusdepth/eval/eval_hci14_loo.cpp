@@ -1,6 +1,8 @@
 #include "focusdepth/eval/eval_hci14_loo.hpp"
 
 #include <cmath>
+#include <set>
+#include <stdexcept>
 #include <limits>
 
 #include "focusdepth/eval/eval_experiments.hpp"
@@ -43,8 +45,7 @@ double mean_over(const std::vector<bool>& in, Pick pick) {
 // relative: the stacks' errors differ by 3x (antinous 4.4-7, the others 1.7-3.9), so a plain mean lets the hardest
 // stack choose for all: on the grid with filters, the folds that train on antinous took Tenengrad (best there, worse
 // elsewhere) and those holding it out the modified Laplacian (held-out 3.46 against 3.00 relative, hci14_loo.csv).
-std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training,
-                                           const Hci14Allowed& allowed) {
+std::size_t choose_setting(const Hci14Grid& g, const std::vector<bool>& training, const Hci14Allowed& allowed) {
   const auto is_allowed = [&](std::size_t s) { return !allowed || allowed(g.settings[s]); };
   std::vector<double> best_on(g.scenes.size(), std::numeric_limits<double>::infinity());
   for (std::size_t s = 0; s < g.settings.size(); ++s)
@@ -57,7 +58,13 @@ std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector
     const double e = mean_over(training, [&](std::size_t i) { return g.full[s][i].affine_rmse / best_on[i]; });
     if (e < best_score) best_score = e, best = s;  // NaN never wins
   }
-  // When no rejection keeps enough, the one keeping the most (the loosest), not the first in grid order.
+  return best;
+}
+
+// The rejection for setting `best` on the scenes in `training`. When none keeps enough, the one keeping the most
+// (the loosest), not the first in grid order.
+std::size_t choose_rejection(const Hci14Grid& g, std::size_t best, const std::vector<bool>& training) {
+  if (g.kept[best].empty()) throw std::logic_error("HCI14 grid: rejections of " + g.settings[best].name + " not run");
   std::size_t rejection = 0;
   double best_kept = std::numeric_limits<double>::infinity(), most_coverage = -1;
   bool any_enough = false;
@@ -72,7 +79,32 @@ std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector
       most_coverage = coverage, rejection = r;
     }
   }
-  return {best, rejection};
+  return rejection;
+}
+
+std::pair<std::size_t, std::size_t> choose(const Hci14Grid& g, const std::vector<bool>& training,
+                                           const Hci14Allowed& allowed) {
+  const std::size_t s = choose_setting(g, training, allowed);
+  return {s, choose_rejection(g, s, training)};
+}
+
+// The training sets of the table: each fold's, then all scenes (in-sample).
+std::vector<std::vector<bool>> training_sets(std::size_t scenes) {
+  std::vector<std::vector<bool>> out;
+  for (std::size_t held = 0; held < scenes; ++held) {
+    out.emplace_back(scenes, true);
+    out.back()[held] = false;
+  }
+  out.emplace_back(scenes, true);
+  return out;
+}
+
+// The restrictions the table chooses under: every setting, then each filter held fixed.
+std::vector<Hci14Allowed> table_restrictions() {
+  std::vector<Hci14Allowed> out{Hci14Allowed{}};
+  for (const auto& filter : hci14_candidate_filters())
+    out.push_back([spec = filter.to_string()](const Hci14Candidate& c) { return c.filter.to_string() == spec; });
+  return out;
 }
 
 Agreement mean_agreement(const std::vector<Agreement>& v) {
@@ -146,21 +178,32 @@ Hci14Grid run_hci14_grid(const std::vector<std::string>& scene_dirs, const Sweep
   const std::vector<DepthFilter> filters = hci14_candidate_filters();
   const std::size_t n = scene_dirs.size(), per_focus = filters.size();
   g.full.assign(g.settings.size(), std::vector<Agreement>(n));
-  g.kept.assign(g.settings.size(), std::vector<std::vector<Agreement>>(g.rejections.size(), std::vector<Agreement>(n)));
+  g.kept.assign(g.settings.size(), {});
   std::vector<std::string> names(n);
-  // One pass over a scene's frames per focus setting; its filters are applied to the maps of that pass.
+  // One pass over a scene's frames per focus setting; its filters are applied to the maps of that pass. The
+  // rejections only for the settings the table chooses (filtering every rejection's map of every setting would
+  // cost 6x the filtering, most of the run): a second pass for those.
   parallel_indices(g.settings.size() / per_focus * n, threads, [&](std::size_t job) {
     const std::size_t first = job / n * per_focus, i = job % n;
     SweepDepthOptions o = options;
     o.focus = g.settings[first].focus;
-    const std::vector<Hci14Rejections> r = run_hci14_scene_filters(scene_dirs[i], o, g.rejections, filters);
-    for (std::size_t f = 0; f < per_focus; ++f) {
-      g.full[first + f][i] = r[f].full;
-      for (std::size_t k = 0; k < r[f].kept.size(); ++k) g.kept[first + f][k][i] = r[f].kept[k];
-    }
+    const std::vector<Hci14Rejections> r = run_hci14_scene_filters(scene_dirs[i], o, {}, filters);
+    for (std::size_t f = 0; f < per_focus; ++f) g.full[first + f][i] = r[f].full;
     if (first == 0) names[i] = r.front().scene;
   });
   g.scenes = names;
+  std::set<std::size_t> chosen;
+  for (const auto& training : training_sets(n))
+    for (const auto& allowed : table_restrictions()) chosen.insert(choose_setting(g, training, allowed));
+  const std::vector<std::size_t> needed(chosen.begin(), chosen.end());
+  for (std::size_t s : needed) g.kept[s].assign(g.rejections.size(), std::vector<Agreement>(n));
+  parallel_indices(needed.size() * n, threads, [&](std::size_t job) {
+    const std::size_t s = needed[job / n], i = job % n;
+    SweepDepthOptions o = options;
+    o.focus = g.settings[s].focus;
+    const Hci14Rejections r = run_hci14_scene_filters(scene_dirs[i], o, g.rejections, {g.settings[s].filter}).front();
+    for (std::size_t k = 0; k < r.kept.size(); ++k) g.kept[s][k][i] = r.kept[k];
+  });
   return g;
 }
 
@@ -191,7 +234,7 @@ CsvTable hci14_loo_csv(const Hci14Grid& g) {
   for (std::size_t s = 0; s < g.settings.size(); ++s)
     for (std::size_t i = 0; i < g.scenes.size(); ++i) {
       row(s, i, "none", g.full[s][i]);
-      for (std::size_t r = 0; r < g.rejections.size(); ++r) row(s, i, rejection_name(g.rejections[r]), g.kept[s][r][i]);
+      for (std::size_t r = 0; r < g.kept[s].size(); ++r) row(s, i, rejection_name(g.rejections[r]), g.kept[s][r][i]);
     }
   return t;
 }
@@ -224,14 +267,14 @@ void print_hci14_leave_one_out(std::FILE* out, const std::string& root, const Hc
   row(hci14_in_sample(g));
   // The same folds with the post-filter held fixed (the focus setting and rejection still chosen per fold): what
   // the filter adds, and whether its size is a plateau or a spike.
-  for (const auto& filter : hci14_candidate_filters()) {
-    const auto fixed =
-        hci14_leave_one_out(g, [&](const Hci14Candidate& c) { return c.filter.to_string() == filter.to_string(); });
+  const auto restrictions = table_restrictions();
+  const auto filters = hci14_candidate_filters();
+  for (std::size_t f = 0; f < filters.size(); ++f) {
     std::vector<Agreement> f_full;
-    for (const auto& f : fixed) f_full.push_back(f.full);
+    for (const auto& fold : hci14_leave_one_out(g, restrictions[f + 1])) f_full.push_back(fold.full);
     const Agreement m = mean_agreement(f_full);
     std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f |\n", "held-out, only",
-                 ("--filter " + filter.to_string()).c_str(), m.correlation, m.rmse, m.affine_rmse);
+                 ("--filter " + filters[f].to_string()).c_str(), m.correlation, m.rmse, m.affine_rmse);
   }
   for (const auto& p : hci14_peers())
     std::fprintf(out, "%-16s | %-33s |       %6.3f %6.2f %7.2f |\n", "peer", p.name, p.correlation, p.rmse,

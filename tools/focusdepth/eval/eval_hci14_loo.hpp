@@ -29,7 +29,8 @@ std::vector<DepthThreshold> hci14_candidate_rejections();
 // mean coverage on the training stacks (fewer kept pixels always look better; 0.75 is below fixed:0.2's 81 %).
 inline constexpr double kHci14LooMinCoverage = 0.75;
 
-// Every (setting, scene) figure, then the folds. full[s][i]: setting s on scene i; kept[s][r][i]: with rejection r.
+// Every (setting, scene) figure, then the folds. full[s][i]: setting s on scene i; kept[s][r][i]: with rejection r,
+// measured only for the settings some fold of the table chooses (kept[s] empty for the others).
 struct Hci14Grid {
   std::vector<std::string> scenes;
   std::vector<Hci14Candidate> settings;
@@ -56,7 +57,8 @@ std::vector<Hci14Fold> hci14_leave_one_out(const Hci14Grid& grid, const Hci14All
 Hci14Fold hci14_in_sample(const Hci14Grid& grid);
 
 // `--out DIR`: hci14_loo.csv, every figure of the grid (one row per setting, scene and rejection; rejection "none"
-// is full coverage), for trying another selection rule without another pass over the frames.
+// is full coverage, the only one for settings no fold chose), for trying another selection rule without another
+// pass over the frames.
 CsvTable hci14_loo_csv(const Hci14Grid& grid);
 
 // The table: each fold's choice and held-out figures, their mean, the in-sample choice, the peers.
