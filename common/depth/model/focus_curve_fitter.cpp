@@ -20,6 +20,12 @@ namespace focusdepth {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A cell fit_map does not fit: NaN but its confidence (0) and flags.
+const FocusCurveFit kNotFitted = [] {
+  FocusCurveFit f;
+  f.params.inverse_distance_dpt = f.params.width_px = f.explained = f.stderr_dpt = kNaN;
+  return f;
+}();
 // A logistic position this close to 0 or 1 means the fit ran into the sweep's end.
 constexpr double kBoundMargin = 0.005;
 
@@ -94,6 +100,7 @@ struct FocusCurveFitter::Workspace {
   ceres::TinySolver<CurveCost> solver;
   std::vector<double> y, sorted;
   std::vector<double> g, dg_du, dg_dw;  // the kernel at the optimum, for assess()
+  std::vector<double> pair_scratch;     // FocusCurveProfile::minimise_pair's
 };
 
 FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
@@ -198,8 +205,23 @@ bool FocusCurveFitter::prescreen_rejects_surely(const double* y, double mean) co
   return below_t1 <= m && up_to_t2 > m && near <= m;
 }
 
-FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double initial_dpt,
-                                         bool exact_prescreen_snr) const {
+// With M >= f, the curve's minimum: when more than m = n/2 samples lie in [f, f + d], M <= f + d and each of them
+// is within d of M, so D <= d. With d = (1 − f)/(1 + c) (c as above, with the margin) that is
+// 1 − M >= 1 − f − d = c·d >= c·D: the exact test would pass. A surface's curve has most samples on its floor.
+bool FocusCurveFitter::prescreen_passes_surely(const double* y, double floor) const {
+  const double c = 0.5 * options_.min_snr * 1.4826;
+  constexpr double kMargin = 1 + 1e-6;
+  const double d = (1.0 - floor) / (1.0 + c * kMargin * kMargin);
+  if (!(c >= 0) || !(d > 0)) return false;
+  const double top = floor + d;
+  const std::size_t n = plane_dpt_.size();
+  std::size_t near = 0;
+  for (std::size_t k = 0; k < n; ++k) near += y[k] <= top ? 1 : 0;
+  return near > n / 2;
+}
+
+std::optional<FocusCurveFit> FocusCurveFitter::prescreen(Workspace& ws, const double* fm, double initial_dpt,
+                                                         bool exact_prescreen_snr, Prepared& prepared) const {
   const int n = static_cast<int>(plane_dpt_.size());
   FocusCurveFit out;
   const double peak = *std::max_element(fm, fm + n);
@@ -220,15 +242,26 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
     out.params.inverse_distance_dpt = kNaN;
     return out;
   }
-  ws.sorted.assign(ws.y.begin(), ws.y.end());
-  const auto [median, abs_dev] = median_and_mad(ws.sorted);
-  const double mad = 1.4826 * abs_dev;
-  if (1.0 - median < 0.5 * options_.min_snr * mad) {
-    out.params.inverse_distance_dpt = kNaN;
-    out.snr = mad > 0 ? (1.0 - median) / mad : 0.0;
-    return out;
+  if (!options_.fast_paths || !prescreen_passes_surely(ws.y.data(), floor)) {
+    ws.sorted.assign(ws.y.begin(), ws.y.end());
+    const auto [median, abs_dev] = median_and_mad(ws.sorted);
+    const double mad = 1.4826 * abs_dev;
+    if (1.0 - median < 0.5 * options_.min_snr * mad) {
+      out.params.inverse_distance_dpt = kNaN;
+      out.snr = mad > 0 ? (1.0 - median) / mad : 0.0;
+      return out;
+    }
   }
+  prepared = {peak, mean, floor};
+  return std::nullopt;
+}
 
+FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double initial_dpt,
+                                         bool exact_prescreen_snr) const {
+  Prepared prepared;
+  if (auto rejected = prescreen(ws, fm, initial_dpt, exact_prescreen_snr, prepared)) return *rejected;
+  const double peak = prepared.peak, mean = prepared.mean, floor = prepared.floor;
+  FocusCurveFit out;
   if (profile_) return solve_projected(ws, peak, mean);
   // With the width known, start at the best of a grid over the sampled peak's bracket (a and b in closed form at
   // each node, as the projected solver searches): a kernel narrow against the plane gap is flat in u at a start on
@@ -337,14 +370,34 @@ FocusCurveFit FocusCurveFitter::solve_from(Workspace& ws, double peak, double me
   return out;
 }
 
-FocusCurveFit FocusCurveFitter::solve_projected(Workspace& ws, double peak, double mean) const {
+std::size_t FocusCurveFitter::prepare_projected(Workspace& ws) const {
   const std::size_t n = plane_dpt_.size();
-  const std::size_t k = static_cast<std::size_t>(std::max_element(ws.y.begin(), ws.y.end()) - ws.y.begin());
   ws.g.resize(n);
   ws.dg_du.resize(n);
   ws.dg_dw.assign(n, 0.0);
+  return static_cast<std::size_t>(std::max_element(ws.y.begin(), ws.y.end()) - ws.y.begin());
+}
+
+FocusCurveFit FocusCurveFitter::solve_projected(Workspace& ws, double peak, double mean) const {
+  const std::size_t k = prepare_projected(ws);
   const FocusCurveProfile::Minimum m =
       profile_->minimise(ws.y.data(), k, options_.max_iterations, ws.g.data(), ws.dg_du.data());
+  return projected_fit(ws, peak, mean, m);
+}
+
+std::array<FocusCurveFit, 2> FocusCurveFitter::solve_projected_pair(std::array<Workspace, 2>& ws,
+                                                                    const std::array<Prepared, 2>& prepared) const {
+  const std::array<std::size_t, 2> k{prepare_projected(ws[0]), prepare_projected(ws[1])};
+  ws[0].pair_scratch.resize(10 * plane_dpt_.size());
+  const auto m = profile_->minimise_pair({ws[0].y.data(), ws[1].y.data()}, k, options_.max_iterations,
+                                         {ws[0].g.data(), ws[1].g.data()}, {ws[0].dg_du.data(), ws[1].dg_du.data()},
+                                         ws[0].pair_scratch.data());
+  return {projected_fit(ws[0], prepared[0].peak, prepared[0].mean, m[0]),
+          projected_fit(ws[1], prepared[1].peak, prepared[1].mean, m[1])};
+}
+
+FocusCurveFit FocusCurveFitter::projected_fit(const Workspace& ws, double peak, double mean,
+                                              const FocusCurveProfile::Minimum& m) const {
   if (!m.found) {  // no bump anywhere in the bracket: a dip or a flat curve
     FocusCurveFit out;
     out.params.inverse_distance_dpt = kNaN;
@@ -422,37 +475,55 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
   out.bump_samples = cv::Mat::zeros(size, CV_8U);
   const int n = static_cast<int>(fm.size());
   const int threads = std::clamp(std::min(options_.threads, cv::getNumThreads()), 1, 64);
+  const auto put = [&out](int y, int x, const FocusCurveFit& f) {
+    out.inverse_distance_dpt.ptr<float>(y)[x] = static_cast<float>(f.params.inverse_distance_dpt);
+    out.width_px.ptr<float>(y)[x] = static_cast<float>(f.params.width_px);
+    out.explained.ptr<float>(y)[x] = static_cast<float>(f.explained);
+    out.stderr_dpt.ptr<float>(y)[x] = static_cast<float>(f.stderr_dpt);
+    out.confidence.ptr<float>(y)[x] = static_cast<float>(f.confidence);
+    out.accepted.ptr<std::uint8_t>(y)[x] = f.accepted ? 1 : 0;
+    out.bump_samples.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(std::min(f.bump_samples, 255));
+  };
+  // The fast path solves the curves that pass the pre-screen two at a time (solve_projected_pair); each cell's fit is
+  // the one it gets alone, so which cells pair up (row blocks, threads) does not matter.
+  const bool pairs = profile_ && options_.fast_paths;
   parallel_rows(size.height, threads, [&](int first_row, int end_row) {
-    Workspace ws;
+    std::array<Workspace, 2> ws;
+    struct Pending {
+      bool waiting = false;  // a curve in ws[0] waits for a second
+      int y = 0, x = 0;
+      Prepared prepared;
+    } pending;
     std::vector<double> curve(static_cast<std::size_t>(n));
     std::vector<const float*> src(static_cast<std::size_t>(n));
     for (int y = first_row; y < end_row; ++y) {
       for (int k = 0; k < n; ++k) src[k] = fm[k].ptr<float>(y);
       const float* init = initial_dpt.ptr<float>(y);
-      float* u = out.inverse_distance_dpt.ptr<float>(y);
-      float* w = out.width_px.ptr<float>(y);
-      float* ex = out.explained.ptr<float>(y);
-      float* se = out.stderr_dpt.ptr<float>(y);
-      float* conf = out.confidence.ptr<float>(y);
-      std::uint8_t* ok = out.accepted.ptr<std::uint8_t>(y);
-      std::uint8_t* bump = out.bump_samples.ptr<std::uint8_t>(y);
       for (int x = 0; x < size.width; ++x) {
         if (!std::isfinite(init[x])) {
-          u[x] = w[x] = ex[x] = se[x] = std::numeric_limits<float>::quiet_NaN();
-          conf[x] = 0;
+          put(y, x, kNotFitted);
           continue;
         }
         for (int k = 0; k < n; ++k) curve[k] = src[k][x];
-        const FocusCurveFit f = fit_with(ws, curve.data(), init[x], false);
-        u[x] = static_cast<float>(f.params.inverse_distance_dpt);
-        w[x] = static_cast<float>(f.params.width_px);
-        ex[x] = static_cast<float>(f.explained);
-        se[x] = static_cast<float>(f.stderr_dpt);
-        conf[x] = static_cast<float>(f.confidence);
-        ok[x] = f.accepted ? 1 : 0;
-        bump[x] = static_cast<std::uint8_t>(std::min(f.bump_samples, 255));
+        if (!pairs) {
+          put(y, x, fit_with(ws[0], curve.data(), init[x], false));
+          continue;
+        }
+        Prepared prepared;
+        if (auto rejected = prescreen(ws[pending.waiting ? 1 : 0], curve.data(), init[x], false, prepared)) {
+          put(y, x, *rejected);
+        } else if (!pending.waiting) {
+          pending = Pending{true, y, x, prepared};
+        } else {
+          const auto fits = solve_projected_pair(ws, {pending.prepared, prepared});
+          put(pending.y, pending.x, fits[0]);
+          put(y, x, fits[1]);
+          pending.waiting = false;
+        }
       }
     }
+    if (pending.waiting)
+      put(pending.y, pending.x, solve_projected(ws[0], pending.prepared.peak, pending.prepared.mean));
   });
   return out;
 }

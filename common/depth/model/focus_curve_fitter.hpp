@@ -25,6 +25,7 @@
 // [0, 1], 0 when rejected.
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -95,6 +96,9 @@ struct FocusCurveFitOptions {
   // so a caller that runs many sweeps in parallel with cv::setNumThreads(1) gets one). Each cell is fitted alone,
   // so the map does not depend on it. 2: both cores of the target (bench_model_fit, BM_ModelMap320x240).
   int threads = 2;
+  // false: the reference path of the map fit, which the fast paths give bit for bit (tested): the pre-screen's
+  // exact median and MAD for every curve, one curve at a time. Not in the `model:` block.
+  bool fast_paths = true;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
   // max_stderr_dof, shared_width, cap_unmeasured_width, reject_end_peaks, solver (projected|full), nodes_per_width,
   // width_sample_cells, threads (all optional, range-checked). Calls section.finish().
@@ -157,15 +161,31 @@ class FocusCurveFitter {
   // exact_prescreen_snr: a curve the pre-screen rejects reports its robust peak-over-noise as snr (fit()); without,
   // (fit_map, which does not keep snr) most noise curves are rejected by prescreen_rejects_surely, no sort.
   FocusCurveFit fit_with(Workspace& ws, const double* fm, double initial_dpt, bool exact_prescreen_snr = true) const;
+  // fit_with's first part: fm normalised into ws.y; the fit when the pre-screen (or a bad curve) rejects it without
+  // one, else nothing and the curve's peak, mean and floor (of ws.y) in prepared.
+  struct Prepared {
+    double peak = 0, mean = 0, floor = 0;
+  };
+  std::optional<FocusCurveFit> prescreen(Workspace& ws, const double* fm, double initial_dpt, bool exact_prescreen_snr,
+                                         Prepared& prepared) const;
   // True only if the pre-screen (peak over the median below half min_snr robust noise units) surely rejects the
   // normalised curve y (its mean given), from three counts instead of the median and MAD; false: undecided.
   bool prescreen_rejects_surely(const double* y, double mean) const;
+  // True only if the pre-screen surely passes the normalised curve y (its minimum given), from one count instead of
+  // the sort the median and MAD take (most curves that reach a fit); false: undecided.
+  bool prescreen_passes_surely(const double* y, double floor) const;
   // One LM run on the normalised curve in ws.y (peak, mean, floor of it known) from initial_dpt.
   // gain_offset: the start's a and b (normalised), else 1 − floor and floor.
   FocusCurveFit solve_from(Workspace& ws, double peak, double mean, double floor, double initial_dpt,
                            std::optional<std::array<double, 2>> gain_offset = std::nullopt) const;
   // The projected solve for the known width (profile_), on the normalised curve in ws.y.
   FocusCurveFit solve_projected(Workspace& ws, double peak, double mean) const;
+  // solve_projected on two curves at once (FocusCurveProfile::minimise_pair), each with the fit it gets alone.
+  std::array<FocusCurveFit, 2> solve_projected_pair(std::array<Workspace, 2>& ws,
+                                                    const std::array<Prepared, 2>& prepared) const;
+  // solve_projected's parts: the kernel buffers sized and the index of ws.y's highest sample; the fit at m.
+  std::size_t prepare_projected(Workspace& ws) const;
+  FocusCurveFit projected_fit(const Workspace& ws, double peak, double mean, const FocusCurveProfile::Minimum& m) const;
   // Residuals, explained variance, snr, the standard error of u and acceptance at (u, w, a, b) on ws.y (normalised,
   // a and b in its units), with the kernel there in ws.g, ws.dg_du, ws.dg_dw; the fields of the fit but iterations.
   // The parameters are returned scaled back by peak. schur_uu: 1/[(JᵀJ)⁻¹]_uu when known (the projected path), else

@@ -55,6 +55,8 @@ FocusCurveProfile::FocusCurveProfile(const FocusCurveModel& model, const std::ve
     for (std::size_t i = 0; i < nodes; ++i)
       for (std::size_t k = 0; k < n_; ++k) search_[offset + k * nodes + i] = centred_[(p + i * kSearchStride) * n_ + k];
     offset += nodes * n_;
+    phase_node_offset_[p] = search_inv_cgg_.size();
+    for (std::size_t i = 0; i < nodes; ++i) search_inv_cgg_.push_back(inv_cgg_[p + i * kSearchStride]);
   }
 }
 
@@ -102,6 +104,19 @@ std::size_t FocusCurveProfile::node_at_or_below(double u) const {
 
 namespace {
 
+// The tail of the projection: a, b, SSR and a²Σv² from ḡ and the centred sums.
+FocusCurveProfile::Minimum project_sums(double mean_g, double cgg, double cgy, double cgd, double cdd, double mean_y,
+                                        double cyy) {
+  FocusCurveProfile::Minimum m;
+  if (!(cgg > 1e-300) || !(cgy > 0)) return m;
+  m.found = true;
+  m.gain = cgy / cgg;
+  m.offset = mean_y - m.gain * mean_g;
+  m.ssr = std::max(0.0, cyy - cgy * cgy / cgg);
+  m.schur_uu = m.gain * m.gain * std::max(0.0, cdd - cgd * cgd / cgg);  // Σ v² = Σ d² − (Σ c·d)²/Σ c²
+  return m;
+}
+
 // a, b, SSR and a²Σv² of the curve y at the kernel values g, dg_du (n each); mean_y, cyy as for the grid.
 FocusCurveProfile::Minimum project(const double* y, const double* g, const double* dg_du, std::size_t n,
                                    double mean_y, double cyy) {
@@ -120,38 +135,48 @@ FocusCurveProfile::Minimum project(const double* y, const double* g, const doubl
     cgd += c * d;
     cdd += d * d;
   }
-  FocusCurveProfile::Minimum m;
-  if (!(cgg > 1e-300) || !(cgy > 0)) return m;
-  m.found = true;
-  m.gain = cgy / cgg;
-  m.offset = mean_y - m.gain * mean_g;
-  m.ssr = std::max(0.0, cyy - cgy * cgy / cgg);
-  m.schur_uu = m.gain * m.gain * std::max(0.0, cdd - cgd * cgd / cgg);  // Σ v² = Σ d² − (Σ c·d)²/Σ c²
-  return m;
+  return project_sums(mean_g, cgg, cgy, cgd, cdd, mean_y, cyy);
 }
 
 }  // namespace
 
-FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::size_t peak_plane, int max_steps,
-                                                      double* g, double* dg_du) const {
-  double mean_y = 0;
-  for (std::size_t k = 0; k < n_; ++k) mean_y += y[k];
-  mean_y /= static_cast<double>(n_);
-  double cyy = 0;
-  for (std::size_t k = 0; k < n_; ++k) cyy += (y[k] - mean_y) * (y[k] - mean_y);
-
+FocusCurveProfile::Bracket FocusCurveProfile::bracket(const double* y, std::size_t peak_plane) const {
+  Bracket b;
+  for (std::size_t k = 0; k < n_; ++k) b.mean_y += y[k];
+  b.mean_y /= static_cast<double>(n_);
+  for (std::size_t k = 0; k < n_; ++k) b.cyy += (y[k] - b.mean_y) * (y[k] - b.mean_y);
   // Searched nodes of the bracket [x_{k−1}, x_{k+1}] (either direction), every kSearchStride-th from its low end.
   const double x_a = plane_dpt_[peak_plane == 0 ? 0 : peak_plane - 1], x_b = plane_dpt_[std::min(peak_plane + 1, n_ - 1)];
-  const std::size_t first = node_at_or_below(std::min(x_a, x_b));
-  const std::size_t last = std::min(node_at_or_below(std::max(x_a, x_b)) + 1, node_u_.size() - 1);
+  b.first = node_at_or_below(std::min(x_a, x_b));
+  b.last = std::min(node_at_or_below(std::max(x_a, x_b)) + 1, node_u_.size() - 1);
+  return b;
+}
+
+FocusCurveProfile::SearchStart FocusCurveProfile::refine(const Bracket& b, std::size_t best,
+                                                         const double (&explained)[3]) const {
+  const double best_explained = explained[1];
+  if (best > b.last || !(b.cyy > 0) || !(best_explained > 1e-12 * b.cyy)) return {};  // flat: Cgy is rounding only
+  SearchStart start{node_u_[best], b.mean_y, b.cyy, true};
+  // The vertex of the parabola through the explained part at the best node and its searched neighbours;
+  // gaussian_vertex takes the values relative to the centre and needs them concave, which a maximum is.
+  if (best > b.first && explained[0] > 0 && explained[2] > 0) {
+    const auto v = gaussian_vertex(node_u_[best - kSearchStride], explained[0] - explained[1], node_u_[best],
+                                   node_u_[best + kSearchStride], explained[2] - explained[1]);
+    if (v) start.u = *v;
+  }
+  return start;
+}
+
+FocusCurveProfile::SearchStart FocusCurveProfile::search(const double* y, std::size_t peak_plane) const {
+  const Bracket b = bracket(y, peak_plane);
+  const std::size_t first = b.first, last = b.last;
   // SSR = Cyy − Cgy²/Cgg is smallest where the explained part Cgy²/Cgg is largest, among nodes with a = Cgy/Cgg > 0.
   double explained[3] = {-1, -1, -1};  // at best − 1, best, best + 1
   std::size_t best = last + 1;
   double best_explained = -1, prev_explained = -1;
-  constexpr std::size_t kBlock = 8 * kSearchLanes;  // searched nodes whose Cgy are computed together
-  double block_cgy[kBlock];
-  for (std::size_t block = first; block <= last; block += kBlock * kSearchStride) {
-    const std::size_t count = std::min(kBlock, (last - block) / kSearchStride + 1);
+  double block_cgy[kSearchBlock];
+  for (std::size_t block = first; block <= last; block += kSearchBlock * kSearchStride) {
+    const std::size_t count = std::min(kSearchBlock, (last - block) / kSearchStride + 1);
     search_cgy(y, block, count, block_cgy);
     for (std::size_t i = 0; i < count; ++i) {
       const std::size_t j = block + i * kSearchStride;
@@ -169,15 +194,52 @@ FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::siz
       prev_explained = e;
     }
   }
-  if (best > last || !(cyy > 0) || !(best_explained > 1e-12 * cyy)) return {};  // flat: Cgy is rounding only
-  double u = node_u_[best];
-  // The vertex of the parabola through the explained part at the best node and its searched neighbours;
-  // gaussian_vertex takes the values relative to the centre and needs them concave, which a maximum is.
-  if (best > first && explained[0] > 0 && explained[2] > 0) {
-    const auto v = gaussian_vertex(node_u_[best - kSearchStride], explained[0] - explained[1], node_u_[best],
-                                   node_u_[best + kSearchStride], explained[2] - explained[1]);
-    if (v) u = *v;
+  return refine(b, best, explained);
+}
+
+// search() without its branches: the explained part of a block's nodes in one pass, their first maximum by selects,
+// the two neighbours of the best node recomputed (the same sum over k as search_cgy's, so the same values).
+FocusCurveProfile::SearchStart FocusCurveProfile::search_branchless(const double* y, std::size_t peak_plane) const {
+  const Bracket b = bracket(y, peak_plane);
+  const std::size_t first = b.first, last = b.last;
+  std::size_t best = last + 1;
+  double best_explained = -1;
+  double block_cgy[kSearchBlock];
+  for (std::size_t block = first; block <= last; block += kSearchBlock * kSearchStride) {
+    const std::size_t count = std::min(kSearchBlock, (last - block) / kSearchStride + 1);
+    search_cgy(y, block, count, block_cgy);
+    const std::size_t p = block % kSearchStride;
+    const double* inv_cgg = &search_inv_cgg_[phase_node_offset_[p] + block / kSearchStride];
+    for (std::size_t i = 0; i < count; ++i) {
+      const double cgy = block_cgy[i];
+      const double e = cgy > 0 ? cgy * cgy * inv_cgg[i] : -1.0;
+      const bool better = e > best_explained;
+      best_explained = better ? e : best_explained;
+      best = better ? block + i * kSearchStride : best;
+    }
   }
+  const auto explained_at = [&](std::size_t j) {
+    const double* c = &centred_[j * n_];
+    double cgy = 0;
+    for (std::size_t k = 0; k < n_; ++k) cgy += c[k] * y[k];
+    return cgy > 0 ? cgy * cgy * inv_cgg_[j] : -1.0;
+  };
+  const double explained[3] = {
+      best <= last && best > first ? explained_at(best - kSearchStride) : -1.0, best_explained,
+      best <= last && best + kSearchStride <= last ? explained_at(best + kSearchStride) : -1.0};
+  return refine(b, best, explained);
+}
+
+FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::size_t peak_plane, int max_steps,
+                                                       double* g, double* dg_du) const {
+  const SearchStart start = search(y, peak_plane);
+  return start.found ? polish(y, start, max_steps, g, dg_du) : Minimum{};
+}
+
+FocusCurveProfile::Minimum FocusCurveProfile::polish(const double* y, const SearchStart& start, int max_steps,
+                                                     double* g, double* dg_du) const {
+  const double mean_y = start.mean_y, cyy = start.cyy;
+  double u = start.u;
   kernel(u, g, dg_du);
   Minimum m = project(y, g, dg_du, n_, mean_y, cyy);
   m.inverse_distance_dpt = u;
@@ -200,21 +262,142 @@ FocusCurveProfile::Minimum FocusCurveProfile::minimise(const double* y, std::siz
   return m;
 }
 
-void FocusCurveProfile::kernel(double u, double* g, double* dg_du) const {
+FocusCurveProfile::Hermite FocusCurveProfile::hermite_at(double u) const {
   const std::size_t j = node_at_or_below(u);
   const double s = std::clamp((u - node_u_[j]) / h_, 0.0, 1.0);
   // Cubic Hermite basis on [node j, node j + 1] in s ∈ [0, 1], and its derivative (÷ h for d/du).
   const double h = h_, s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
-  const double* g0 = &g_[j * n_];
+  return {j,
+          {2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2},
+          {(6 * s2 - 6 * s) / h, 3 * s2 - 4 * s + 1, (-6 * s2 + 6 * s) / h, 3 * s2 - 2 * s}};
+}
+
+void FocusCurveProfile::kernel(double u, double* g, double* dg_du) const {
+  const Hermite c = hermite_at(u);
+  const double h = h_, h00 = c.h[0], h10 = c.h[1], h01 = c.h[2], h11 = c.h[3];
+  const double d00 = c.d[0], d10 = c.d[1], d01 = c.d[2], d11 = c.d[3];
+  const double* g0 = &g_[c.node * n_];
   const double* g1 = g0 + n_;
-  const double* e0 = &dg_du_[j * n_];
+  const double* e0 = &dg_du_[c.node * n_];
   const double* e1 = e0 + n_;
   for (std::size_t k = 0; k < n_; ++k) {
     g[k] = h00 * g0[k] + h * (h10 * e0[k] + h11 * e1[k]) + h01 * g1[k];
     dg_du[k] = d00 * g0[k] + d10 * e0[k] + d11 * e1[k] + d01 * g1[k];
   }
+}
+
+namespace {
+
+Pair broadcast(double v) { return Pair{v, v}; }
+Pair lanes(double a, double b) { return Pair{a, b}; }
+void store_pair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
+
+}  // namespace
+
+// kernel() at u[0] and u[1], interleaved: G[2k + l] is g_k of lane l (and D likewise ∂g_k/∂u).
+void FocusCurveProfile::kernel_pair(const std::array<double, 2>& u, double* G, double* D) const {
+  const Hermite c0 = hermite_at(u[0]), c1 = hermite_at(u[1]);
+  const Pair h = broadcast(h_);
+  const Pair h00 = lanes(c0.h[0], c1.h[0]), h10 = lanes(c0.h[1], c1.h[1]), h01 = lanes(c0.h[2], c1.h[2]),
+             h11 = lanes(c0.h[3], c1.h[3]);
+  const Pair d00 = lanes(c0.d[0], c1.d[0]), d10 = lanes(c0.d[1], c1.d[1]), d01 = lanes(c0.d[2], c1.d[2]),
+             d11 = lanes(c0.d[3], c1.d[3]);
+  const double *a0 = &g_[c0.node * n_], *b0 = &g_[c1.node * n_];
+  const double *a1 = &dg_du_[c0.node * n_], *b1 = &dg_du_[c1.node * n_];
+  for (std::size_t k = 0; k < n_; ++k) {
+    const Pair g0 = lanes(a0[k], b0[k]), g1 = lanes(a0[k + n_], b0[k + n_]);
+    const Pair e0 = lanes(a1[k], b1[k]), e1 = lanes(a1[k + n_], b1[k + n_]);
+    store_pair(G + 2 * k, h00 * g0 + h * (h10 * e0 + h11 * e1) + h01 * g1);
+    store_pair(D + 2 * k, d00 * g0 + d10 * e0 + d11 * e1 + d01 * g1);
+  }
+}
+
+// project() on two lanes: the same sums, in the same order, lane-wise.
+std::array<FocusCurveProfile::Minimum, 2> FocusCurveProfile::project_pair(const double* Y, const double* G,
+                                                                          const double* D,
+                                                                          const std::array<SearchStart, 2>& s) const {
+  Pair mean_g{}, mean_d{};
+  for (std::size_t k = 0; k < n_; ++k) {
+    mean_g += load_pair(G + 2 * k);
+    mean_d += load_pair(D + 2 * k);
+  }
+  mean_g /= broadcast(static_cast<double>(n_));
+  mean_d /= broadcast(static_cast<double>(n_));
+  Pair cgg{}, cgy{}, cgd{}, cdd{};
+  for (std::size_t k = 0; k < n_; ++k) {
+    const Pair c = load_pair(G + 2 * k) - mean_g, d = load_pair(D + 2 * k) - mean_d;
+    cgg += c * c;
+    cgy += c * load_pair(Y + 2 * k);
+    cgd += c * d;
+    cdd += d * d;
+  }
+  return {project_sums(mean_g[0], cgg[0], cgy[0], cgd[0], cdd[0], s[0].mean_y, s[0].cyy),
+          project_sums(mean_g[1], cgg[1], cgy[1], cgd[1], cdd[1], s[1].mean_y, s[1].cyy)};
+}
+
+std::array<FocusCurveProfile::Minimum, 2> FocusCurveProfile::minimise_pair(
+    const std::array<const double*, 2>& y, const std::array<std::size_t, 2>& peak_plane, int max_steps,
+    const std::array<double*, 2>& g, const std::array<double*, 2>& dg_du, double* scratch) const {
+  const std::array<SearchStart, 2> start{search_branchless(y[0], peak_plane[0]),
+                                         search_branchless(y[1], peak_plane[1])};
+  if (!start[0].found || !start[1].found) {  // rare (a dip or a flat curve): the other curve alone
+    std::array<Minimum, 2> m;
+    for (std::size_t l = 0; l < 2; ++l)
+      if (start[l].found) m[l] = polish(y[l], start[l], max_steps, g[l], dg_du[l]);
+    return m;
+  }
+  const std::size_t n = n_;
+  double *Y = scratch, *G = Y + 2 * n, *D = G + 2 * n, *next_G = D + 2 * n, *next_D = next_G + 2 * n;
+  for (std::size_t k = 0; k < n; ++k) store_pair(Y + 2 * k, lanes(y[0][k], y[1][k]));
+  std::array<double, 2> u{start[0].u, start[1].u};
+  kernel_pair(u, G, D);
+  std::array<Minimum, 2> m = project_pair(Y, G, D, start);
+  m[0].inverse_distance_dpt = u[0];
+  m[1].inverse_distance_dpt = u[1];
+  const double u_min = std::min(node_u_.front(), node_u_.back()), u_max = std::max(node_u_.front(), node_u_.back());
+  // polish()'s loop in lock step: a lane that stops keeps its point, the other goes on.
+  std::array<bool, 2> active{true, true};
+  for (int step = 0;; ++step) {
+    for (std::size_t l = 0; l < 2; ++l) active[l] = active[l] && m[l].found && step < max_steps && m[l].schur_uu > 0;
+    if (!active[0] && !active[1]) break;
+    const Pair a = lanes(m[0].gain, m[1].gain), b = lanes(m[0].offset, m[1].offset);
+    Pair rd{};
+    for (std::size_t k = 0; k < n; ++k)
+      rd += (load_pair(Y + 2 * k) - a * load_pair(G + 2 * k) - b) * load_pair(D + 2 * k);
+    std::array<double, 2> next_u = u;
+    for (std::size_t l = 0; l < 2; ++l) {
+      if (!active[l]) continue;
+      next_u[l] = std::clamp(u[l] + m[l].gain * rd[l] / m[l].schur_uu, u_min, u_max);
+      if (std::abs(next_u[l] - u[l]) < 1e-9) {
+        active[l] = false;
+        next_u[l] = u[l];
+      }
+    }
+    if (!active[0] && !active[1]) break;
+    kernel_pair(next_u, next_G, next_D);
+    std::array<Minimum, 2> next = project_pair(Y, next_G, next_D, start);
+    for (std::size_t l = 0; l < 2; ++l) {
+      if (!active[l]) continue;
+      if (!next[l].found || next[l].ssr >= m[l].ssr) {
+        active[l] = false;  // G, D still hold the kernel at u[l]
+        continue;
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        G[2 * k + l] = next_G[2 * k + l];
+        D[2 * k + l] = next_D[2 * k + l];
+      }
+      next[l].inverse_distance_dpt = u[l] = next_u[l];
+      next[l].steps = m[l].steps + 1;
+      m[l] = next[l];
+    }
+  }
+  for (std::size_t l = 0; l < 2; ++l) {
+    for (std::size_t k = 0; k < n; ++k) {
+      g[l][k] = G[2 * k + l];
+      dg_du[l][k] = D[2 * k + l];
+    }
+  }
+  return m;
 }
 
 }  // namespace focusdepth

@@ -55,6 +55,14 @@ class FocusCurveProfile {
   // Gauss–Newton steps. g, dg_du (n each, scratch): the kernel at the returned u on return.
   Minimum minimise(const double* y, std::size_t peak_plane, int max_steps, double* g, double* dg_du) const;
 
+  // minimise() of two curves at once, each with the result minimise() gives it alone: the same arithmetic in the same
+  // order, each curve on one of two SIMD lanes through the Gauss–Newton polish (most of a fit's cost; the search stays
+  // per curve). y, g, dg_du as for minimise, per curve; scratch: room for 10·n doubles.
+  std::array<Minimum, 2> minimise_pair(const std::array<const double*, 2>& y,
+                                       const std::array<std::size_t, 2>& peak_plane, int max_steps,
+                                       const std::array<double*, 2>& g, const std::array<double*, 2>& dg_du,
+                                       double* scratch) const;
+
   // g(x_k; u, w) and ∂g/∂u for every plane k into g[0..n) and dg_du[0..n); u is clamped to the planes' range.
   void kernel(double u, double* g, double* dg_du) const;
 
@@ -63,9 +71,38 @@ class FocusCurveProfile {
 
  private:
   std::size_t node_at_or_below(double u) const;
+  // minimise()'s search: the best node of the bracket refined by its parabola's vertex; false when there is no bump.
+  struct SearchStart {
+    double u = 0, mean_y = 0, cyy = 0;
+    bool found = false;
+  };
+  SearchStart search(const double* y, std::size_t peak_plane) const;
+  // The same start, computed without a branch per node (minimise_pair's).
+  SearchStart search_branchless(const double* y, std::size_t peak_plane) const;
+  // The search's parts: the curve's mean and Cyy and the bracket's first and last node; the start at the best node
+  // from the explained part there and at its searched neighbours (−1 where there is none).
+  struct Bracket {
+    double mean_y = 0, cyy = 0;
+    std::size_t first = 0, last = 0;
+  };
+  Bracket bracket(const double* y, std::size_t peak_plane) const;
+  SearchStart refine(const Bracket& b, std::size_t best, const double (&explained)[3]) const;
+  // minimise()'s Gauss–Newton polish from the search's start.
+  Minimum polish(const double* y, const SearchStart& start, int max_steps, double* g, double* dg_du) const;
+  // The cubic Hermite interval of u (node at or below it) and its basis and derivative weights, as kernel() uses them.
+  struct Hermite {
+    std::size_t node;
+    std::array<double, 4> h, d;  // h00, h10, h01, h11 and d00, d10, d01, d11 (the d·0 ones divided by the spacing)
+  };
+  Hermite hermite_at(double u) const;
+  // minimise_pair()'s lanes: kernel() and the projection of both curves, interleaved (x[2k + lane]).
+  void kernel_pair(const std::array<double, 2>& u, double* G, double* D) const;
+  std::array<Minimum, 2> project_pair(const double* Y, const double* G, const double* D,
+                                      const std::array<SearchStart, 2>& start) const;
   // Cgy = Σ_k c_k·y_k at the searched nodes first, first + kSearchStride, … (count of them) into cgy, which has room
   // for count rounded up to kSearchLanes.
   static constexpr std::size_t kSearchLanes = 8;
+  static constexpr std::size_t kSearchBlock = 8 * kSearchLanes;  // searched nodes whose Cgy are computed together
   void search_cgy(const double* y, std::size_t first, std::size_t count, double* cgy) const;
 
   std::size_t n_;  // planes
@@ -82,6 +119,9 @@ class FocusCurveProfile {
   // chain through the n terms of one node) in the same order of k as a node's own sum, so with the same result.
   std::vector<double> search_;
   std::array<std::size_t, kSearchStride> phase_offset_{}, phase_nodes_{};
+  // inv_cgg_ in the same phase order (phase p's nodes from phase_node_offset_[p]).
+  std::vector<double> search_inv_cgg_;
+  std::array<std::size_t, kSearchStride> phase_node_offset_{};
 };
 
 }  // namespace focusdepth
