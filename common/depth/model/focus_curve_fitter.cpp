@@ -72,8 +72,8 @@ struct CurveCost {
 // The median of v and the median absolute deviation from it, with "median" the element of rank n/2 (0-based) as
 // std::nth_element at begin + n/2 gives it. v is sorted in place; one sort and a merge, no second selection: the
 // deviations left of the median rank ascend leftward, those right of it ascend rightward.
-std::pair<double, double> median_and_mad(std::vector<double>& v) {
-  std::sort(v.begin(), v.end());
+std::pair<double, double> median_and_mad(std::vector<double>& v, bool sorted = false) {
+  if (!sorted) std::sort(v.begin(), v.end());
   const std::size_t n = v.size(), m = n / 2;
   const double median = v[m];
   std::size_t left = m, right = m;  // next candidates: v[left − 1] and v[right]
@@ -90,6 +90,24 @@ std::pair<double, double> median_and_mad(std::vector<double>& v) {
     }
   }
   return {median, dev};
+}
+
+// y sorted into `sorted` by counting each value's rank (ties in index order), without a branch: for a few-frame
+// curve faster than std::sort, whose insertion sort mispredicts. The same sorted values. False (nothing done) for
+// more than kRankedPlanes values or a NaN, which std::sort is left to handle as before.
+constexpr std::size_t kRankedPlanes = 32;
+bool sort_by_rank(const std::vector<double>& y, std::vector<double>& sorted) {
+  const std::size_t n = y.size();
+  if (n > kRankedPlanes) return false;
+  for (double v : y)
+    if (std::isnan(v)) return false;
+  sorted.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t rank = 0;
+    for (std::size_t j = 0; j < n; ++j) rank += (y[j] < y[i]) | ((y[j] == y[i]) & (j < i));
+    sorted[rank] = y[i];
+  }
+  return true;
 }
 
 [[noreturn]] void fail(const std::string& why) { throw InputError("focus-curve fit: " + why); }
@@ -243,8 +261,9 @@ std::optional<FocusCurveFit> FocusCurveFitter::prescreen(Workspace& ws, const do
     return out;
   }
   if (!options_.fast_paths || !prescreen_passes_surely(ws.y.data(), floor)) {
-    ws.sorted.assign(ws.y.begin(), ws.y.end());
-    const auto [median, abs_dev] = median_and_mad(ws.sorted);
+    const bool ranked = options_.fast_paths && sort_by_rank(ws.y, ws.sorted);
+    if (!ranked) ws.sorted.assign(ws.y.begin(), ws.y.end());
+    const auto [median, abs_dev] = median_and_mad(ws.sorted, ranked);
     const double mad = 1.4826 * abs_dev;
     if (1.0 - median < 0.5 * options_.min_snr * mad) {
       out.params.inverse_distance_dpt = kNaN;

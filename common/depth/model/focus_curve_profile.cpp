@@ -202,9 +202,13 @@ FocusCurveProfile::SearchStart FocusCurveProfile::search(const double* y, std::s
 FocusCurveProfile::SearchStart FocusCurveProfile::search_branchless(const double* y, std::size_t peak_plane) const {
   const Bracket b = bracket(y, peak_plane);
   const std::size_t first = b.first, last = b.last;
-  std::size_t best = last + 1;
-  double best_explained = -1;
-  double block_cgy[kSearchBlock];
+  // kChains running maxima over the nodes i ≡ c (mod kChains), so that no select waits for the one before; the first
+  // of equal maxima wins in each, and across them (the smallest node index), as in search().
+  constexpr std::size_t kChains = 4;
+  std::array<std::size_t, kChains> chain_best;
+  chain_best.fill(last + 1);
+  std::array<double, kChains> chain_explained{-1, -1, -1, -1};
+  double block_cgy[kSearchBlock], block_explained[kSearchBlock + kChains];
   for (std::size_t block = first; block <= last; block += kSearchBlock * kSearchStride) {
     const std::size_t count = std::min(kSearchBlock, (last - block) / kSearchStride + 1);
     search_cgy(y, block, count, block_cgy);
@@ -212,10 +216,24 @@ FocusCurveProfile::SearchStart FocusCurveProfile::search_branchless(const double
     const double* inv_cgg = &search_inv_cgg_[phase_node_offset_[p] + block / kSearchStride];
     for (std::size_t i = 0; i < count; ++i) {
       const double cgy = block_cgy[i];
-      const double e = cgy > 0 ? cgy * cgy * inv_cgg[i] : -1.0;
-      const bool better = e > best_explained;
-      best_explained = better ? e : best_explained;
-      best = better ? block + i * kSearchStride : best;
+      block_explained[i] = cgy > 0 ? cgy * cgy * inv_cgg[i] : -1.0;
+    }
+    for (std::size_t i = count; i < count + kChains; ++i) block_explained[i] = -1.0;  // never better
+    for (std::size_t i = 0; i < count; i += kChains) {
+      for (std::size_t c = 0; c < kChains; ++c) {
+        const double e = block_explained[i + c];
+        const bool better = e > chain_explained[c];
+        chain_explained[c] = better ? e : chain_explained[c];
+        chain_best[c] = better ? block + (i + c) * kSearchStride : chain_best[c];
+      }
+    }
+  }
+  std::size_t best = chain_best[0];
+  double best_explained = chain_explained[0];
+  for (std::size_t c = 1; c < kChains; ++c) {
+    if (chain_explained[c] > best_explained || (chain_explained[c] == best_explained && chain_best[c] < best)) {
+      best = chain_best[c];
+      best_explained = chain_explained[c];
     }
   }
   const auto explained_at = [&](std::size_t j) {

@@ -1,6 +1,9 @@
 #include "depth/model/model_fit_accumulator.hpp"
 
+#include <opencv2/core/utility.hpp>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,6 +11,7 @@
 
 #include "config/config_error.hpp"
 #include "depth/end_peaks.hpp"
+#include "depth/parallel_rows.hpp"
 #include "depth/plane_position.hpp"
 
 namespace focusdepth {
@@ -108,10 +112,13 @@ FocusCurveFitMap fit_with_shared_width(const FocusCurveFitter& fitter, const Two
 }
 
 // The accepted fits into Heisenberg's map: depth in metres (NaN where rejected), the fit's confidence, the fitted
-// depth as a fractional plane index, and the coverage.
-void take_fits(const FocusCurveFitMap& fits, const std::vector<double>& all_dpt, DepthMap& out) {
-  std::size_t known = 0;
-  for (int y = 0; y < out.depth.rows; ++y) {
+// depth as a fractional plane index, and the coverage. On the fit's threads: a search per cell, in the finish's
+// latency.
+void take_fits(const FocusCurveFitMap& fits, const std::vector<double>& all_dpt, int threads, DepthMap& out) {
+  std::atomic<std::size_t> known_cells{0};
+  parallel_rows(out.depth.rows, std::clamp(std::min(threads, cv::getNumThreads()), 1, 64), [&](int first, int end) {
+    std::size_t known = 0;
+    for (int y = first; y < end; ++y) {
     const float* u = fits.inverse_distance_dpt.ptr<float>(y);
     const float* c = fits.confidence.ptr<float>(y);
     const std::uint8_t* ok = fits.accepted.ptr<std::uint8_t>(y);
@@ -124,8 +131,10 @@ void take_fits(const FocusCurveFitMap& fits, const std::vector<double>& all_dpt,
       conf[x] = ok[x] ? c[x] : 0.0f;
       known += ok[x];
     }
-  }
-  out.coverage = static_cast<double>(known) / static_cast<double>(out.depth.total());
+    }
+    known_cells += known;
+  });
+  out.coverage = static_cast<double>(known_cells.load()) / static_cast<double>(out.depth.total());
   out.metric = true;
 }
 
@@ -168,7 +177,7 @@ DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {
                    : fitter.fit_map(maps, init);
   std::vector<double> all_dpt;
   for (double d : distance_m_) all_dpt.push_back(1.0 / d);
-  take_fits(last_fits_, all_dpt, out);
+  take_fits(last_fits_, all_dpt, options_.threads, out);
   return out;
 }
 
