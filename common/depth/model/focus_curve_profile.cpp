@@ -70,6 +70,9 @@ Pair load_pair(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+Pair broadcast(double v) { return Pair{v, v}; }
+Pair lanes(double a, double b) { return Pair{a, b}; }
+void store_pair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
 
 }  // namespace
 
@@ -214,11 +217,15 @@ FocusCurveProfile::SearchStart FocusCurveProfile::search_branchless(const double
     search_cgy(y, block, count, block_cgy);
     const std::size_t p = block % kSearchStride;
     const double* inv_cgg = &search_inv_cgg_[phase_node_offset_[p] + block / kSearchStride];
-    for (std::size_t i = 0; i < count; ++i) {
-      const double cgy = block_cgy[i];
-      block_explained[i] = cgy > 0 ? cgy * cgy * inv_cgg[i] : -1.0;
+    // Two nodes at a time, by a select (a branch on the sign of Cgy mispredicts); the lanes past count are never
+    // better.
+    const Pair none = broadcast(-1.0);
+    for (std::size_t i = 0; i < count; i += 2) {
+      const Pair cgy = i + 1 < count ? load_pair(block_cgy + i) : Pair{block_cgy[i], 0.0};
+      const Pair inv = i + 1 < count ? load_pair(inv_cgg + i) : Pair{inv_cgg[i], 0.0};
+      store_pair(block_explained + i, cgy > 0 ? cgy * cgy * inv : none);
     }
-    for (std::size_t i = count; i < count + kChains; ++i) block_explained[i] = -1.0;  // never better
+    for (std::size_t i = count; i < count + kChains; ++i) block_explained[i] = -1.0;
     for (std::size_t i = 0; i < count; i += kChains) {
       for (std::size_t c = 0; c < kChains; ++c) {
         const double e = block_explained[i + c];
@@ -303,14 +310,6 @@ void FocusCurveProfile::kernel(double u, double* g, double* dg_du) const {
     dg_du[k] = d00 * g0[k] + d10 * e0[k] + d11 * e1[k] + d01 * g1[k];
   }
 }
-
-namespace {
-
-Pair broadcast(double v) { return Pair{v, v}; }
-Pair lanes(double a, double b) { return Pair{a, b}; }
-void store_pair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
-
-}  // namespace
 
 // kernel() at u[0] and u[1], interleaved: G[2k + l] is g_k of lane l (and D likewise ∂g_k/∂u).
 void FocusCurveProfile::kernel_pair(const std::array<double, 2>& u, double* G, double* D) const {
