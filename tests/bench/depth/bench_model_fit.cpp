@@ -2,7 +2,7 @@
 // 10-frame depth-of-field-stepped sweep on 2 threads (goal < 50 ms, to keep pace with a 10-frame sweep at 751 fps
 // once pipelined; issue 12: <= 15 ms), the projected solver (default) against the full 4-parameter path and the
 // closed-form log-parabola baseline, in the same run (the threads are FocusCurveFitOptions::threads):
-//   bench_depth --benchmark_filter='FitOneCurve|Map320' --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//   bench_depth --benchmark_filter='FitOneCurve|Map' --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
@@ -86,7 +86,7 @@ void BM_FitOneCurveFixedWidth(benchmark::State& state) {
 BENCHMARK(BM_FitOneCurveFixedWidth)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
     ->Unit(benchmark::kMicrosecond);
 
-void BM_ModelMap320x240(benchmark::State& state) {
+void model_map(benchmark::State& state, bool fast_paths) {
   const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
   const auto solver = static_cast<FocusCurveSolver>(state.range(2));
   cv::setNumThreads(static_cast<int>(state.range(1)));
@@ -96,6 +96,7 @@ void BM_ModelMap320x240(benchmark::State& state) {
   o.kernel = kernel;
   o.solver = solver;
   o.threads = static_cast<int>(state.range(1));  // model.threads (capped by OpenCV's count, set above)
+  o.fast_paths = fast_paths;
   ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
   for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
   for (auto _ : state) {
@@ -104,9 +105,11 @@ void BM_ModelMap320x240(benchmark::State& state) {
     state.counters["coverage"] = m.coverage;
   }
   state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads, " +
-                 (solver == FocusCurveSolver::projected ? "projected" : "full"));
+                 (solver == FocusCurveSolver::projected ? "projected" : "full") + (fast_paths ? "" : ", reference"));
   cv::setNumThreads(0);  // bench_depth.cpp's benchmarks in this binary run single-threaded
 }
+
+void BM_ModelMap320x240(benchmark::State& state) { model_map(state, true); }
 // Args: kernel (0 normal, 1 lognormal), threads, solver (0 projected = the default, 1 full = the reference path).
 BENCHMARK(BM_ModelMap320x240)
     ->Args({0, 2, 0})
@@ -116,6 +119,11 @@ BENCHMARK(BM_ModelMap320x240)
     ->Args({1, 2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The same maps on the reference path (FocusCurveFitOptions::fast_paths off: one curve at a time, the exact
+// pre-screen for each), which the fast paths give bit for bit: their gain in the same run.
+void BM_ModelMapReference320x240(benchmark::State& state) { model_map(state, false); }
+BENCHMARK(BM_ModelMapReference320x240)->Args({1, 2, 0})->Args({1, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_GaussMap320x240(benchmark::State& state) {
   const auto planes = ten_frames();
