@@ -94,8 +94,8 @@ std::pair<double, double> median_and_mad(std::vector<double>& v, bool sorted = f
 
 // y sorted into `sorted` by counting each value's rank (ties in index order), without a branch: for a few-frame
 // curve faster than std::sort, whose insertion sort mispredicts. The same sorted values. False (nothing done) for
-// more than kRankedPlanes values or a NaN, which std::sort is left to handle as before.
-constexpr std::size_t kRankedPlanes = 32;
+// more than kRankedPlanes values (the n² compares would cost more than the sort) or a NaN: std::sort as before.
+constexpr std::size_t kRankedPlanes = 16;
 bool sort_by_rank(const std::vector<double>& y, std::vector<double>& sorted) {
   const std::size_t n = y.size();
   if (n > kRankedPlanes) return false;
