@@ -19,9 +19,10 @@ using namespace focusdepth;
 
 namespace {
 
-std::vector<double> ten_frames() {
-  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
+std::vector<double> frames(int n) {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(n).distances_m();
 }
+std::vector<double> ten_frames() { return frames(10); }
 
 // A 320×240 sweep: 70 % of the cells see a surface at a random depth of the sweep (the normal model plus 2 % noise),
 // 30 % are untextured noise, as a road scene's sky and tarmac.
@@ -86,11 +87,11 @@ void BM_FitOneCurveFixedWidth(benchmark::State& state) {
 BENCHMARK(BM_FitOneCurveFixedWidth)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
     ->Unit(benchmark::kMicrosecond);
 
-void model_map(benchmark::State& state, bool fast_paths) {
+void model_map(benchmark::State& state, bool fast_paths, int num_frames = 10) {
   const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
   const auto solver = static_cast<FocusCurveSolver>(state.range(2));
   cv::setNumThreads(static_cast<int>(state.range(1)));
-  const auto planes = ten_frames();
+  const auto planes = frames(num_frames);
   const auto maps = synthetic_sweep(planes, kernel);
   FocusCurveFitOptions o;
   o.kernel = kernel;
@@ -124,6 +125,16 @@ BENCHMARK(BM_ModelMap320x240)
 // pre-screen for each), which the fast paths give bit for bit: their gain in the same run.
 void BM_ModelMapReference320x240(benchmark::State& state) { model_map(state, false); }
 BENCHMARK(BM_ModelMapReference320x240)->Args({1, 2, 0})->Args({1, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 30 planes of the same sweep (issue 12's other case). Args as above, then 1 fast paths / 0 the reference path.
+void BM_ModelMap30Planes320x240(benchmark::State& state) { model_map(state, state.range(3) != 0, 30); }
+BENCHMARK(BM_ModelMap30Planes320x240)
+    ->Args({1, 2, 0, 1})
+    ->Args({1, 2, 0, 0})
+    ->Args({1, 1, 0, 1})
+    ->Args({1, 1, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_GaussMap320x240(benchmark::State& state) {
   const auto planes = ten_frames();
