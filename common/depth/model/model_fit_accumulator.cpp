@@ -119,18 +119,18 @@ void take_fits(const FocusCurveFitMap& fits, const std::vector<double>& all_dpt,
   parallel_rows(out.depth.rows, std::clamp(std::min(threads, cv::getNumThreads()), 1, 64), [&](int first, int end) {
     std::size_t known = 0;
     for (int y = first; y < end; ++y) {
-    const float* u = fits.inverse_distance_dpt.ptr<float>(y);
-    const float* c = fits.confidence.ptr<float>(y);
-    const std::uint8_t* ok = fits.accepted.ptr<std::uint8_t>(y);
-    float* depth = out.depth.ptr<float>(y);
-    float* conf = out.confidence.ptr<float>(y);
-    float* peak = out.peak_index.ptr<float>(y);
-    for (int x = 0; x < out.depth.cols; ++x) {
-      if (std::isfinite(u[x])) peak[x] = static_cast<float>(fractional_plane_index(all_dpt, u[x]));
-      depth[x] = ok[x] ? 1.0f / u[x] : kNaN;
-      conf[x] = ok[x] ? c[x] : 0.0f;
-      known += ok[x];
-    }
+      const float* u = fits.inverse_distance_dpt.ptr<float>(y);
+      const float* c = fits.confidence.ptr<float>(y);
+      const std::uint8_t* ok = fits.accepted.ptr<std::uint8_t>(y);
+      float* depth = out.depth.ptr<float>(y);
+      float* conf = out.confidence.ptr<float>(y);
+      float* peak = out.peak_index.ptr<float>(y);
+      for (int x = 0; x < out.depth.cols; ++x) {
+        if (std::isfinite(u[x])) peak[x] = static_cast<float>(fractional_plane_index(all_dpt, u[x]));
+        depth[x] = ok[x] ? 1.0f / u[x] : kNaN;
+        conf[x] = ok[x] ? c[x] : 0.0f;
+        known += ok[x];
+      }
     }
     known_cells += known;
   });
