@@ -2,7 +2,7 @@
 // 10-frame depth-of-field-stepped sweep on 2 threads (goal < 50 ms, to keep pace with a 10-frame sweep at 751 fps
 // once pipelined; issue 12: <= 15 ms), the projected solver (default) against the full 4-parameter path and the
 // closed-form log-parabola baseline, in the same run (the threads are FocusCurveFitOptions::threads):
-//   bench_depth --benchmark_filter='FitOneCurve|Map320' --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//   bench_depth --benchmark_filter='FitOneCurve|Map' --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
@@ -19,9 +19,10 @@ using namespace focusdepth;
 
 namespace {
 
-std::vector<double> ten_frames() {
-  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(10).distances_m();
+std::vector<double> frames(int n) {
+  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(n).distances_m();
 }
+std::vector<double> ten_frames() { return frames(10); }
 
 // A 320×240 sweep: 70 % of the cells see a surface at a random depth of the sweep (the normal model plus 2 % noise),
 // 30 % are untextured noise, as a road scene's sky and tarmac.
@@ -86,16 +87,17 @@ void BM_FitOneCurveFixedWidth(benchmark::State& state) {
 BENCHMARK(BM_FitOneCurveFixedWidth)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
     ->Unit(benchmark::kMicrosecond);
 
-void BM_ModelMap320x240(benchmark::State& state) {
+void model_map(benchmark::State& state, bool fast_paths, int num_frames = 10) {
   const auto kernel = static_cast<FocusCurveKernel>(state.range(0));
   const auto solver = static_cast<FocusCurveSolver>(state.range(2));
   cv::setNumThreads(static_cast<int>(state.range(1)));
-  const auto planes = ten_frames();
+  const auto planes = frames(num_frames);
   const auto maps = synthetic_sweep(planes, kernel);
   FocusCurveFitOptions o;
   o.kernel = kernel;
   o.solver = solver;
   o.threads = static_cast<int>(state.range(1));  // model.threads (capped by OpenCV's count, set above)
+  o.fast_paths = fast_paths;
   ModelFitAccumulator acc(maps[0].size(), static_cast<int>(planes.size()), planes, TwoLensOptics(), o);
   for (std::size_t k = 0; k < maps.size(); ++k) acc.add(static_cast<int>(k + 1), maps[k]);
   for (auto _ : state) {
@@ -104,9 +106,11 @@ void BM_ModelMap320x240(benchmark::State& state) {
     state.counters["coverage"] = m.coverage;
   }
   state.SetLabel(focus_curve_kernel_name(kernel) + ", " + std::to_string(state.range(1)) + " threads, " +
-                 (solver == FocusCurveSolver::projected ? "projected" : "full"));
+                 (solver == FocusCurveSolver::projected ? "projected" : "full") + (fast_paths ? "" : ", reference"));
   cv::setNumThreads(0);  // bench_depth.cpp's benchmarks in this binary run single-threaded
 }
+
+void BM_ModelMap320x240(benchmark::State& state) { model_map(state, true); }
 // Args: kernel (0 normal, 1 lognormal), threads, solver (0 projected = the default, 1 full = the reference path).
 BENCHMARK(BM_ModelMap320x240)
     ->Args({0, 2, 0})
@@ -114,6 +118,21 @@ BENCHMARK(BM_ModelMap320x240)
     ->Args({1, 1, 0})
     ->Args({0, 2, 1})
     ->Args({1, 2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same maps on the reference path (FocusCurveFitOptions::fast_paths off: one curve at a time, the exact
+// pre-screen for each), which the fast paths give bit for bit: their gain in the same run.
+void BM_ModelMapReference320x240(benchmark::State& state) { model_map(state, false); }
+BENCHMARK(BM_ModelMapReference320x240)->Args({1, 2, 0})->Args({1, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 30 planes of the same sweep (issue 12's other case). Args as above, then 1 fast paths / 0 the reference path.
+void BM_ModelMap30Planes320x240(benchmark::State& state) { model_map(state, state.range(3) != 0, 30); }
+BENCHMARK(BM_ModelMap30Planes320x240)
+    ->Args({1, 2, 0, 1})
+    ->Args({1, 2, 0, 0})
+    ->Args({1, 1, 0, 1})
+    ->Args({1, 1, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
