@@ -56,4 +56,10 @@ std::uint64_t frame_seed(std::uint64_t seed, int plane) {
   return z ^ (z >> 31);
 }
 
+FocalSweepPlan few_frame_plan(const TwoLensOptics& optics, int frames) {
+  const FocalSweepPlan plan = FocalSweepPlan::depth_of_field_stepped(optics, kSweepNearM, kSweepFarM);
+  if (plan.size() >= static_cast<std::size_t>(frames)) return plan.subsampled(frames);
+  return FocalSweepPlan::uniform_diopters(optics, kSweepNearM, kSweepFarM, frames);
+}
+
 }  // namespace focusdepth

@@ -20,6 +20,15 @@ extern const char* const kSweepPlanOptionsUsage;
 FocalSweepPlan sweep_plan_from(const CommandLine& cl, const TwoLensOptics& optics);
 std::string describe(const FocalSweepPlan& plan, const CommandLine& cl);  // "uniform_distance, 191 planes"
 
+// The thesis's few-frame sweep of `frames` planes over kSweepNearM-kSweepFarM (§3.3.4, fig. 3-26: `eval --method
+// model`'s 40 and 10 frames): the depth-of-field-stepped plan (1 px), sub-sampled. Optics whose 1 px plan has fewer
+// planes (optics B of the README: 22, so "40 frames" were 22 there) get the depth-of-field-stepped plan whose
+// narrower depth of field tiles the range with exactly `frames` planes: its steps are equal in diopters (eq. 3.8),
+// i.e. uniform_diopters. (Halving the step to 0.5 px and sub-sampling its 43 planes instead put a plane 0.16 px of
+// blur from the 8 m board, which then read 9 % far: a surface on a plane is located by two flanks of near-flat
+// response.)
+FocalSweepPlan few_frame_plan(const TwoLensOptics& optics, int frames);
+
 // The noise seed of one frame: distinct per (run seed, plane) so that frames' noise is independent.
 std::uint64_t frame_seed(std::uint64_t seed, int plane);
 

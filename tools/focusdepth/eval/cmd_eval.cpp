@@ -109,11 +109,8 @@ FocalSweepPlan thesis_sweep(const Scene& scene) {
                                           kSweepFarM, kSweepStepM);
 }
 
-// The thesis's few-frame sweeps (§3.3.4, fig. 3-26): the depth-of-field-stepped plan (40 planes, 1 px), sub-sampled.
 FocalSweepPlan few_frame_sweep(const Scene& scene, int frames) {
-  return FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(scene.optics.value_or(OpticsParams{})), kSweepNearM,
-                                                kSweepFarM)
-      .subsampled(frames);
+  return few_frame_plan(TwoLensOptics(scene.optics.value_or(OpticsParams{})), frames);
 }
 
 bool few_frame_method(const SweepDepthOptions& o) { return o.method && *o.method != DepthMethod::heisenberg; }
