@@ -15,6 +15,7 @@
 #include "depth/gaussian_peak.hpp"
 #include "depth/parallel_rows.hpp"
 #include "depth/plane_distances.hpp"
+#include "depth/sweep_focus_level.hpp"
 
 namespace focusdepth {
 namespace {
@@ -116,6 +117,7 @@ FocusCurveFitOptions FocusCurveFitOptions::from_yaml(YamlSection& section) {
                                        {static_cast<int>(FocusCurveProfile::kSearchStride), 1000});
   o.width_sample_cells = section.get<int>("width_sample_cells", o.width_sample_cells, {0, 100000000});
   o.threads = section.get<int>("threads", o.threads, {1, 64});
+  o.prescreen = section.get<bool>("prescreen", o.prescreen);
   section.finish();
   return o;
 }
@@ -153,6 +155,7 @@ FocusCurveFitter::FocusCurveFitter(BlurProfile blur, std::vector<double> plane_d
   if (options_.nodes_per_width < static_cast<int>(FocusCurveProfile::kSearchStride)) {
     fail("nodes_per_width must be at least " + std::to_string(FocusCurveProfile::kSearchStride));
   }
+  prescreen_ = options_.prescreen && median_plane_gap_px(model_.blur(), plane_distances_m) < kSparseSweepGapPx;
   if (options_.fixed_width_px > 0 && options_.solver == FocusCurveSolver::projected) {
     profile_.emplace(model_, plane_dpt_, options_.fixed_width_px, options_.nodes_per_width);
   }
@@ -216,14 +219,15 @@ FocusCurveFit FocusCurveFitter::fit_with(Workspace& ws, const double* fm, double
   // Pre-screen: the peak's height over the median, in robust noise units (1.4826·MAD). Most samples of a few-frame
   // curve are floor, so for a surface this is close to the fit's snr; a noise curve's maximum stands ~1.5 units
   // high. Curves below half the acceptance snr are rejected without a fit (they are most cells of a road scene).
-  if (!exact_prescreen_snr && prescreen_rejects_surely(ws.y.data(), mean)) {
+  // Not on a sparse sweep, where it rejects good curves (FocusCurveFitOptions::prescreen).
+  if (prescreen_ && !exact_prescreen_snr && prescreen_rejects_surely(ws.y.data(), mean)) {
     out.params.inverse_distance_dpt = kNaN;
     return out;
   }
   ws.sorted.assign(ws.y.begin(), ws.y.end());
   const auto [median, abs_dev] = median_and_mad(ws.sorted);
   const double mad = 1.4826 * abs_dev;
-  if (1.0 - median < 0.5 * options_.min_snr * mad) {
+  if (prescreen_ && 1.0 - median < 0.5 * options_.min_snr * mad) {
     out.params.inverse_distance_dpt = kNaN;
     out.snr = mad > 0 ? (1.0 - median) / mad : 0.0;
     return out;

@@ -78,6 +78,15 @@ struct FocusCurveFitOptions {
   // edge with such a wall — the rule of Heisenberg's end peaks (sweep_depth), applied before the fit.
   bool reject_end_peaks = true;
   FocusCurveSolver solver = FocusCurveSolver::projected;
+  // Reject, without a fit, curves whose peak stands less than min_snr / 2 robust noise units (1.4826·MAD) above
+  // their median — on a sweep whose planes are not sparse (a median plane gap below kSparseSweepGapPx,
+  // sweep_focus_level.hpp). The shortcut assumes most samples of a curve are its floor; on a sparse sweep the focus
+  // measure starts at wavelet level 3, whose response spans ~4x the blur, so a surface's curve has half its samples
+  // on its flanks, the MAD measures the bump, not the noise, and good curves fall below the bound (measured, three
+  // objects on optics B, 10 frames, pillbox, calibrated: the 2 m object's centre read snr 5.8 by the pre-screen;
+  // 19 % of it kept, 39 % without the pre-screen, at 0.34 / 0.37 % error). There every candidate is fitted and the
+  // fit's own tests decide.
+  bool prescreen = true;
   // A measured focus response (`focusdepth calibrate`'s focus_response:, depth --calibration): when set, it is the
   // kernel instead of `kernel` (its shape), stretched to the width w (focus_curve_model.hpp). With shared_width the
   // width is still the map's shared one: a response's width depends on the texture's frequencies, which a
@@ -96,7 +105,8 @@ struct FocusCurveFitOptions {
   // so the map does not depend on it. 2: both cores of the target (bench_model_fit, BM_ModelMap320x240).
   int threads = 2;
   // The `model:` block: kernel, min_width_px, max_width_px, max_iterations, min_explained, min_snr,
-  // max_stderr_dof, shared_width, cap_unmeasured_width, reject_end_peaks, solver (projected|full), nodes_per_width,
+  // max_stderr_dof, shared_width, cap_unmeasured_width, reject_end_peaks, solver (projected|full), prescreen,
+  // nodes_per_width,
   // width_sample_cells, threads (all optional, range-checked). Calls section.finish().
   static FocusCurveFitOptions from_yaml(YamlSection& section);
 };
@@ -182,6 +192,7 @@ class FocusCurveFitter {
   std::vector<double> plane_dpt_;
   double u_lo_, u_hi_;
   std::optional<FocusCurveProfile> profile_;  // when the width is fixed and the solver is projected
+  bool prescreen_ = true;                     // options_.prescreen on a sweep that is not sparse
 };
 
 }  // namespace focusdepth

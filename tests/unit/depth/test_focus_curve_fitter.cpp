@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -120,7 +121,8 @@ TEST(FocusCurveFitter, MapFitEqualsCurveFits) {
 // would pass. Noise curves, bumps from invisible to clear over noise (the pre-screen's threshold lies in between),
 // curves of few distinct values (ties at the median), for 10 and 30 planes: every cell as fit() fits it.
 TEST(FocusCurveFitter, MapFitRejectsEarlyOnlyWhatThePreScreenRejects) {
-  for (int planes : {10, 30}) {
+  for (int planes : {30, 40}) {  // not sparse: 10 planes are, and have no pre-screen
+
     const auto distances =
         FocalSweepPlan::depth_of_field_stepped(TwoLensOptics(), 0.5, 10.0).subsampled(planes).distances_m();
     FocusCurveFitOptions o;
@@ -165,6 +167,38 @@ TEST(FocusCurveFitter, MapFitRejectsEarlyOnlyWhatThePreScreenRejects) {
   }
 }
 
+// The pre-screen's robust peak over the median, in 1.4826·MAD units (what it compares with min_snr / 2).
+double prescreen_snr(std::vector<double> y) {
+  const double peak = *std::max_element(y.begin(), y.end());
+  for (double& v : y) v /= peak;
+  std::vector<double> s = y;
+  std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+  const double median = s[s.size() / 2];
+  for (double& v : s) v = std::abs(v - median);
+  std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+  return (1.0 - median) / (1.4826 * s[s.size() / 2]);
+}
+
+// On a sparse sweep the focus measure starts at wavelet level 3, whose response spans ~4x the blur: half a curve's
+// samples stand on its flanks, its median and MAD are the bump's, and the pre-screen would call a clean surface
+// noise. Such sweeps fit every curve. The curve: the 2 m object's centre cell (probe 320,240) on optics B's 10
+// frames (pillbox PSF, levels 3-4), read off `focusdepth depth --probe`'s plot, planes near to far.
+TEST(FocusCurveFitter, SparseSweepsFitCurvesThePreScreenWouldReject) {
+  OpticsParams b;
+  b.lens_separation_mm = 100;
+  b.aperture_radius_mm = 2.5;
+  b.blur_floor_px = 0.6;
+  const TwoLensOptics optics_b(b);
+  const auto planes = FocalSweepPlan::depth_of_field_stepped(optics_b, 0.5, 10.0).subsampled(10).distances_m();
+  const std::vector<double> curve = {30, 80, 150, 250, 350, 1100, 3250, 6600, 3000, 900};
+  ASSERT_LT(prescreen_snr(curve), 0.5 * FocusCurveFitOptions{}.min_snr);  // what the pre-screen would reject
+  FocusCurveFitOptions o;
+  o.fixed_width_px = 4.0;
+  const FocusCurveFit fit = FocusCurveFitter(optics_b, planes, o).fit(curve);
+  EXPECT_TRUE(fit.accepted) << "snr " << fit.snr << ", explained " << fit.explained;
+  EXPECT_NEAR(1.0 / fit.params.inverse_distance_dpt, 2.0, 0.1);
+}
+
 TEST(FocusCurveFitter, BadSweepsAreInputErrors) {
   const TwoLensOptics optics;
   const auto expect_error = [&](std::vector<double> d, const std::string& needle) {
@@ -184,12 +218,15 @@ TEST(FocusCurveFitter, BadSweepsAreInputErrors) {
 }
 
 TEST(FocusCurveFitter, OptionsFromYaml) {
-  auto y = YamlSection::from_string("kernel: lognormal\nmin_snr: 6\nmax_width_px: 8\nthreads: 1\n", "model.yaml");
+  auto y = YamlSection::from_string("kernel: lognormal\nmin_snr: 6\nmax_width_px: 8\nthreads: 1\nprescreen: false\n",
+                                    "model.yaml");
   const auto o = FocusCurveFitOptions::from_yaml(y);
   EXPECT_EQ(o.kernel, FocusCurveKernel::lognormal);
   EXPECT_EQ(o.min_snr, 6.0);
   EXPECT_EQ(o.max_width_px, 8.0);
   EXPECT_EQ(o.threads, 1);
+  EXPECT_FALSE(o.prescreen);
+  EXPECT_TRUE(FocusCurveFitOptions{}.prescreen);
   EXPECT_EQ(FocusCurveFitOptions{}.threads, 2);
   auto no_threads = YamlSection::from_string("threads: 0\n", "model.yaml");
   EXPECT_THROW(FocusCurveFitOptions::from_yaml(no_threads), ConfigError);
