@@ -8,6 +8,8 @@
 #include <initializer_list>
 #include <vector>
 
+#include "focus/box_sum_kernels.hpp"
+
 namespace focusdepth {
 
 class ClippedBoxSum {
@@ -30,31 +32,29 @@ class ClippedBoxSum {
   // compute a source row by row (VWC's squares) while the rows it is made from are still in cache.
   template <class RowFn, class FillFn>
   void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row);
-  const std::vector<float>& inverse_row_counts() const { return inv_rows_; }
-  const std::vector<float>& inverse_col_counts() const { return inv_cols_; }
-  int k() const { return k_; }
+  const std::vector<float>& inverse_row_counts() const { return win_.inv_rows; }
+  const std::vector<float>& inverse_col_counts() const { return win_.inv_cols; }
+  int k() const { return win_.k; }
 
  private:
-  cv::Size size_{0, 0};
-  int k_ = 0, before_ = 0, after_ = 0;
-  std::vector<float> inv_rows_, inv_cols_;
+  detail::ClippedWindows win_;
   // Source i's column sums for output row a into its padded row, then their row sums into its output row.
   void advance(int a, const cv::Mat& src, int i);
-  float* padded(int i) { return padded_.data() + static_cast<std::size_t>(i) * (size_.width + k_); }
-  float* out_row(int i) { return out_rows_.data() + static_cast<std::size_t>(i) * size_.width; }
+  float* padded(int i) { return padded_.data() + static_cast<std::size_t>(i) * (win_.size.width + win_.k); }
+  float* out_row(int i) { return out_rows_.data() + static_cast<std::size_t>(i) * win_.size.width; }
 
-  // Per source: one row of column sums with `before_` zeros in front and `after_` behind, and one row of window sums.
+  // Per source: one row of column sums with `before` zeros in front and `after` behind, and one row of window sums.
   std::vector<float> padded_, out_rows_;
 };
 
 template <class RowFn, class FillFn>
 void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row) {
   CV_Assert(static_cast<int>(sources.size()) <= kMaxSources);
-  for (const cv::Mat* s : sources) CV_Assert(s->type() == CV_32F && s->size() == size_);
+  for (const cv::Mat* s : sources) CV_Assert(s->type() == CV_32F && s->size() == win_.size);
   const float* sums[kMaxSources] = {};
   int filled = -1;
-  for (int a = 0; a < size_.height; ++a) {
-    for (const int needed = std::min(size_.height - 1, a + after_); filled < needed;) fill_row(++filled);
+  for (int a = 0; a < win_.size.height; ++a) {
+    for (const int needed = std::min(win_.size.height - 1, a + win_.after); filled < needed;) fill_row(++filled);
     int i = 0;
     for (const cv::Mat* s : sources) {
       advance(a, *s, i);

@@ -17,6 +17,7 @@
 
 #include <vector>
 
+#include "focus/dwt2_passes.hpp"
 #include "focus/wavelet.hpp"
 
 namespace focusdepth {
@@ -55,8 +56,7 @@ class Dwt2 {
  private:
   Wavelet wavelet_;
   std::vector<float> lo_, hi_;        // dec_lo, dec_hi as float
-  std::vector<float> even_, odd_;     // one input row, mirrored out to the filter's reach, as its polyphase parts
-  std::vector<int> col_map_;          // mirrored input column of each extended-row sample
+  detail::Dwt2RowPass row_pass_;
   cv::Mat row_lo_, row_hi_;           // the row pass: the input rows the column pass reads, filtered and decimated
   std::vector<int> row_map_;          // for each extended row, its row in row_lo_/row_hi_
   Dwt2Bands union_;                   // compute_aligned: the window covering all four bands' offsets

@@ -78,24 +78,25 @@ void GridResampler::resample(const cv::Mat& native, cv::Mat& out) {
     native.copyTo(out);
     return;
   }
+  for (int r = 0; r < out_.height; ++r) resample_row(native, r, out.ptr<float>(r));
+}
+
+void GridResampler::resample_row(const cv::Mat& native, int r, float* o) {
   const bool avx2 = active_simd_path() == SimdPath::avx2;
   const auto interpolate_rows = avx2 ? rows_avx2 : rows_baseline;
   const auto double_row = avx2 ? double_avx2 : double_baseline;
   const int tapped_from = doubled_pairs_ > 0 ? 2 * doubled_pairs_ + 1 : 0;
-  for (int r = 0; r < out_.height; ++r) {
-    const Tap& tr = row_taps_[r];
-    interpolate_rows(native.ptr<float>(tr.i0), native.ptr<float>(tr.i1), tr.w1, row_.data(), native_.width);
-    float* o = out.ptr<float>(r);
-    auto tapped = [&](int c) {
-      const Tap& tc = col_taps_[c];
-      o[c] = row_[tc.i0] + tc.w1 * (row_[tc.i1] - row_[tc.i0]);
-    };
-    if (doubled_pairs_ > 0) {
-      tapped(0);
-      double_row(row_.data(), o, doubled_pairs_);
-    }
-    for (int c = tapped_from; c < out_.width; ++c) tapped(c);
+  const Tap& tr = row_taps_[r];
+  interpolate_rows(native.ptr<float>(tr.i0), native.ptr<float>(tr.i1), tr.w1, row_.data(), native_.width);
+  auto tapped = [&](int c) {
+    const Tap& tc = col_taps_[c];
+    o[c] = row_[tc.i0] + tc.w1 * (row_[tc.i1] - row_[tc.i0]);
+  };
+  if (doubled_pairs_ > 0) {
+    tapped(0);
+    double_row(row_.data(), o, doubled_pairs_);
   }
+  for (int c = tapped_from; c < out_.width; ++c) tapped(c);
 }
 
 }  // namespace focusdepth

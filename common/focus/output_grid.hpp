@@ -23,6 +23,10 @@ class GridResampler {
   bool identity() const { return identity_; }
   // out (CV_32F, allocated once per size) = native (CV_32F) interpolated; positions beyond the ends take the end value.
   void resample(const cv::Mat& native, cv::Mat& out);
+  // Row r of that output alone, into out (out.width samples); it reads native rows up to needed_native_rows(r) - 1,
+  // so a caller making native row by row can resample each output row as soon as its rows are there.
+  void resample_row(const cv::Mat& native, int r, float* out);
+  int needed_native_rows(int r) const { return row_taps_[r].i1 + 1; }
 
  private:
   struct Tap {

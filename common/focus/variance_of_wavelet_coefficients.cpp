@@ -6,43 +6,9 @@
 #include "focus/simd_path.hpp"
 
 namespace focusdepth {
-namespace {
-
-// q = H^2 + V^2 + D^2 for one row of the three detail bands.
-FOCUSDEPTH_KERNEL_BODY void squares_body(const float* __restrict h, const float* __restrict v,
-                                         const float* __restrict d, float* __restrict q, int n) {
-  for (int c = 0; c < n; ++c) q[c] = h[c] * h[c] + v[c] * v[c] + d[c] * d[c];
-}
-
-// One output row of the summed variances from the window sums of the squares (s2) and of the bands (sh, sv, sd).
-FOCUSDEPTH_KERNEL_BODY void variance_body(const float* __restrict s2, const float* __restrict sh,
-                                          const float* __restrict sv, const float* __restrict sd, float ir,
-                                          const float* __restrict inv_c, float* __restrict o, int n) {
-  for (int c = 0; c < n; ++c) {
-    const float inv = ir * inv_c[c];
-    const float mh = sh[c] * inv, mv = sv[c] * inv, md = sd[c] * inv;
-    // Rounding can leave a flat window a hair below zero; NaN passes through to the finite check.
-    o[c] = std::max(s2[c] * inv - mh * mh - mv * mv - md * md, 0.0f);
-  }
-}
-
-void squares_baseline(const float* h, const float* v, const float* d, float* q, int n) { squares_body(h, v, d, q, n); }
-FOCUSDEPTH_TARGET_AVX2 void squares_avx2(const float* h, const float* v, const float* d, float* q, int n) {
-  squares_body(h, v, d, q, n);
-}
-void variance_baseline(const float* s2, const float* sh, const float* sv, const float* sd, float ir,
-                       const float* inv_c, float* o, int n) {
-  variance_body(s2, sh, sv, sd, ir, inv_c, o, n);
-}
-FOCUSDEPTH_TARGET_AVX2 void variance_avx2(const float* s2, const float* sh, const float* sv, const float* sd, float ir,
-                                          const float* inv_c, float* o, int n) {
-  variance_body(s2, sh, sv, sd, ir, inv_c, o, n);
-}
-
-}  // namespace
 
 VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
-    : params_(p), dwt1_(p.wavelet), dwt2_(p.wavelet) {
+    : params_(p), level1_(p.wavelet), level2_(p.wavelet) {
   params_.validate();
   coarse_.assign(static_cast<std::size_t>(params_.first_level - 1), Dwt2(params_.wavelet));
 }
@@ -56,30 +22,14 @@ cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
   return strided_size(frame, params_.stride);
 }
 
-void VarianceOfWaveletCoefficients::detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& squares,
-                                                    cv::Mat& dst) {
-  const cv::Size size = bands.horizontal.size();
-  const int cols = size.width;
-  const bool avx2 = active_simd_path() == SimdPath::avx2;
-  const auto square_row = avx2 ? squares_avx2 : squares_baseline;
-  const auto variance = avx2 ? variance_avx2 : variance_baseline;
-  // The three bands' sums of squares share one window sum: sum_b S2_b = window sum of (H^2 + V^2 + D^2). Each row
-  // of it is made just before the window sums first read it, while that row of the bands is in cache for both.
-  squares.create(size, CV_32F);
-  const std::vector<float>& inv_r = box.inverse_row_counts();
-  const float* inv_c = box.inverse_col_counts().data();
-  dst.create(size, CV_32F);
-  // Variance = E[x^2] - E[x]^2 per band (eqs. 2.11–2.13 expanded), summed over the bands, row by row as the window
-  // sums come out.
-  box.sum_rows(
-      {&squares, &bands.horizontal, &bands.vertical, &bands.diagonal},
-      [&](int a, const float* const* sums) {
-        variance(sums[0], sums[1], sums[2], sums[3], inv_r[a], inv_c, dst.ptr<float>(a), cols);
-      },
-      [&](int r) {
-        square_row(bands.horizontal.ptr<float>(r), bands.vertical.ptr<float>(r), bands.diagonal.ptr<float>(r),
-                   squares.ptr<float>(r), cols);
-      });
+int VarianceOfWaveletCoefficients::add_level2(int done, int level1_rows, int level2_rows, cv::Mat& fm) {
+  for (; done < level1_rows && level2_up_.needed_native_rows(done) <= level2_rows; ++done) {
+    level2_up_.resample_row(level2_fm_, done, level2_row_.data());
+    cv::Mat row(1, fm.cols, CV_32F, fm.ptr<float>(done));
+    // OpenCV's scaleAdd, as before the pass was fused: the same rounding (its kernels may use FMA).
+    cv::scaleAdd(cv::Mat(1, fm.cols, CV_32F, level2_row_.data()), params_.level2_weight, row, row);
+  }
+  return done;
 }
 
 void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::Mat& fm) {
@@ -90,17 +40,29 @@ void VarianceOfWaveletCoefficients::compute_band_grid(const cv::Mat& frame, cv::
     input = coarse_bands_.approx;
   }
   const int first = params_.window >> params_.first_level;  // window in band samples of the first measured level
-  dwt1_.compute_aligned(input, level1_);
-  box1_.configure(level1_.horizontal.size(), first);
-  detail_variance(level1_, box1_, squares1_, fm);
-  if (params_.levels >= 2) {
-    dwt2_.compute_aligned(level1_.approx, level2_);
-    box2_.configure(level2_.horizontal.size(), first / 2);
-    detail_variance(level2_, box2_, squares2_, variance2_);
+  const bool two_levels = params_.levels >= 2;
+  const SimdPath path = active_simd_path();
+  level1_.start(input.size(), first, path);
+  variance1_.start(level1_.band_size(), first, path);
+  fm.create(level1_.band_size(), CV_32F);
+  if (two_levels) {
+    level2_.start(level1_.band_size(), first / 2, path);
+    variance2_.start(level2_.band_size(), first / 2, path);
+    level2_fm_.create(level2_.band_size(), CV_32F);
     // Level-2 sample c covers level-1 samples 2c and 2c+1: centred at 2c + 0.5 in level-1 units, a stride-1 output.
-    level2_up_.configure(variance2_.size(), NativeGrid{2.0, 0.5}, fm.size(), 1);
-    level2_up_.resample(variance2_, variance2_up_);
-    cv::scaleAdd(variance2_up_, params_.level2_weight, fm, fm);
+    level2_up_.configure(level2_fm_.size(), NativeGrid{2.0, 0.5}, fm.size(), 1);
+    level2_row_.resize(fm.cols);
+  }
+  int level1_rows = 0, level2_rows = 0, finished = 0;
+  for (int r = 0; r < input.rows; ++r) {
+    const cv::Range complete = level1_.push(input.ptr(r), input.depth());
+    for (int a = complete.start; a < complete.end; ++a) {
+      level1_rows = variance1_.push(level1_, a, fm);
+      if (!two_levels) continue;
+      const cv::Range complete2 = level2_.push(level1_.row(Dwt2Stream::approx, a), CV_32F);
+      for (int b = complete2.start; b < complete2.end; ++b) level2_rows = variance2_.push(level2_, b, level2_fm_);
+      finished = add_level2(finished, level1_rows, level2_rows, fm);
+    }
   }
   detail::check_finite_measure(frame, fm);
 }

@@ -19,8 +19,9 @@
 
 #include <vector>
 
-#include "focus/clipped_box_sum.hpp"
+#include "focus/detail_variance_stream.hpp"
 #include "focus/dwt2.hpp"
+#include "focus/dwt2_stream.hpp"
 #include "focus/focus_measure.hpp"
 #include "focus/output_grid.hpp"
 
@@ -38,18 +39,21 @@ class VarianceOfWaveletCoefficients final : public FocusMeasure {
   NativeGrid native_grid() const;
 
  private:
-  // dst = sum over the three detail bands of their window variances (eqs. 2.11–2.13 on one level). squares: that
-  // level's own scratch (one per level: levels differ in size, and a shared one would be reallocated every frame).
-  void detail_variance(const Dwt2Bands& bands, ClippedBoxSum& box, cv::Mat& squares, cv::Mat& dst);
+  // Adds level 2's variance, resampled onto level 1's grid and weighted, to the rows of fm from `done` on whose
+  // level-1 (level1_rows) and level-2 (level2_rows) rows are all made. Returns the rows of fm now finished.
+  int add_level2(int done, int level1_rows, int level2_rows, cv::Mat& fm);
 
   FocusMeasureParams params_;
   std::vector<Dwt2> coarse_;  // first_level − 1 transforms down to the first measured level's input
   Dwt2Bands coarse_bands_;
-  Dwt2 dwt1_, dwt2_;  // one per level: compute_aligned returns views into its transform's scratch
-  Dwt2Bands level1_, level2_;
-  ClippedBoxSum box1_, box2_;
+  // Both levels run as one pass down the frame: each input row feeds level 1's transform; each band row it
+  // completes feeds level 1's variance and, its approximation, level 2's transform; the fm rows are finished as the
+  // level-2 rows they interpolate arrive. Only rings of rows are kept (the frame is read once, no band image stored).
+  Dwt2Stream level1_, level2_;
+  DetailVarianceStream variance1_, variance2_;
   GridResampler level2_up_, output_;
-  cv::Mat squares1_, squares2_, variance2_, variance2_up_, native_;
+  cv::Mat level2_fm_, native_;
+  std::vector<float> level2_row_;  // one row of level 2's variance on level 1's grid
 };
 
 }  // namespace focusdepth
