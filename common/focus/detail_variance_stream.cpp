@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <utility>
 
 #include "focus/box_sum_kernels.hpp"
@@ -84,15 +85,16 @@ void DetailVarianceStream::start(cv::Size size, int k, SimdPath path) {
   path_ = path;
   done_ = 0;
   if (!win_.configure(size, k)) return;
-  squares_.assign(static_cast<std::size_t>(k + 1) * size.width, 0.0f);
+  square_slots_ = static_cast<int>(std::bit_ceil(static_cast<unsigned>(k + 1)));
+  squares_.assign(static_cast<std::size_t>(square_slots_) * size.width, 0.0f);
   padded_.assign(static_cast<std::size_t>(kSources) * (size.width + k), 0.0f);
   sums_.assign(static_cast<std::size_t>(kSources) * size.width, 0.0f);
 }
 
-const float* DetailVarianceStream::source_row(const Dwt2Stream& bands, int i, int r) const {
+const float* DetailVarianceStream::source_row(const Dwt2Stream& bands, int i, int r) {
   static constexpr Dwt2Stream::Band kBands[] = {Dwt2Stream::horizontal, Dwt2Stream::horizontal, Dwt2Stream::vertical,
                                                 Dwt2Stream::diagonal};
-  if (i == 0) return squares_.data() + static_cast<std::size_t>(r % (win_.k + 1)) * win_.size.width;
+  if (i == 0) return squares_row(r);
   return bands.row(kBands[i], r);
 }
 

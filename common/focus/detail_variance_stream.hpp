@@ -2,8 +2,8 @@
 // VWC's measure on one level (eqs. 2.11–2.13): the window variances of the three detail bands, summed, made row by
 // row as Dwt2Stream completes band rows. Window sums are clipped at the borders exactly as ClippedBoxSum's (same
 // order of additions, so the same sums to the bit); the three bands' sums of squares share one window sum,
-// sum_b S2_b = window sum of (H^2 + V^2 + D^2), kept as a ring of k + 1 rows; the row sums and the variance are
-// one pass over the column sums, so no window-sum row is stored.
+// sum_b S2_b = window sum of (H^2 + V^2 + D^2), kept as a ring of k + 1 rows (or more); the row sums and the variance
+// are one pass over the column sums, so no window-sum row is stored.
 #include <opencv2/core.hpp>
 
 #include <vector>
@@ -25,15 +25,18 @@ class DetailVarianceStream {
   int history() const { return win_.k; }
 
  private:
-  const float* source_row(const Dwt2Stream& bands, int i, int r) const;
+  const float* source_row(const Dwt2Stream& bands, int i, int r);
   void variance_row(const Dwt2Stream& bands, int a, float* dst);
   float* column_sums(int i) {
     return padded_.data() + static_cast<std::size_t>(i) * (win_.size.width + win_.k) + win_.before;
   }
-  float* squares_row(int r) { return squares_.data() + static_cast<std::size_t>(r % (win_.k + 1)) * win_.size.width; }
+  float* squares_row(int r) {
+    return squares_.data() + static_cast<std::size_t>(r & (square_slots_ - 1)) * win_.size.width;
+  }
 
   detail::ClippedWindows win_;
   int done_ = 0;
+  int square_slots_ = 0;  // at least k + 1, a power of two (a mask, not a division)
   SimdPath path_ = SimdPath::baseline;
   std::vector<float> squares_;  // ring: H^2 + V^2 + D^2 of the last k + 1 band rows
   // Sources squares, H, V, D: each one row of column sums with win_.before zeros in front and win_.after behind; and,

@@ -5,9 +5,11 @@
 namespace focusdepth::detail {
 namespace {
 
+// Restrict: 8-bit samples are char-typed, which may alias anything, so without it the loops cannot be vectorised.
 template <class T>
-FOCUSDEPTH_KERNEL_BODY void split_row(const T* src, const std::vector<int>& map, int interior_begin, int interior_end,
-                                      int base, float* even, float* odd, int count) {
+FOCUSDEPTH_KERNEL_BODY void split_row(const T* __restrict src, const std::vector<int>& map, int interior_begin,
+                                      int interior_end, int base, float* __restrict even, float* __restrict odd,
+                                      int count) {
   for (int m = 0; m < interior_begin; ++m) {
     even[m] = static_cast<float>(src[map[2 * m]]);
     odd[m] = static_cast<float>(src[map[2 * m + 1]]);
@@ -25,7 +27,8 @@ FOCUSDEPTH_KERNEL_BODY void split_row(const T* src, const std::vector<int>& map,
 
 // Row pass for H = F/2 taps per polyphase branch: lo[t] = sum_m ce_lo[m]*even[t+m] + co_lo[m]*odd[t+m] (and hi),
 // the sums held in registers across the taps; the tap count is a template argument so the loop over t vectorises.
-template <int H>
+// Fused: each product added by one FMA (the AVX2 path); else multiplied, then added, in the baseline's order.
+template <int H, bool Fused>
 FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float* __restrict odd, const float* taps,
                                        float* __restrict lo, float* __restrict hi, int n) {
   float cel[H], col[H], ceh[H], coh[H];  // local copies: provably unaliased by the stores
@@ -38,8 +41,13 @@ FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float
   for (int t = 0; t < n; ++t) {
     float sl = 0.0f, sh = 0.0f;
     for (int m = 0; m < H; ++m) {
-      sl += cel[m] * even[t + m] + col[m] * odd[t + m];
-      sh += ceh[m] * even[t + m] + coh[m] * odd[t + m];
+      if constexpr (Fused) {
+        sl = fused_mul_add(col[m], odd[t + m], fused_mul_add(cel[m], even[t + m], sl));
+        sh = fused_mul_add(coh[m], odd[t + m], fused_mul_add(ceh[m], even[t + m], sh));
+      } else {
+        sl += cel[m] * even[t + m] + col[m] * odd[t + m];
+        sh += ceh[m] * even[t + m] + coh[m] * odd[t + m];
+      }
     }
     lo[t] = sl;
     hi[t] = sh;
@@ -47,7 +55,7 @@ FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float
 }
 
 // Column pass for F taps: each output row is a weighted sum of F rows of the row pass, four bands at once.
-template <int F>
+template <int F, bool Fused>
 FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo,
                                           const float* dec_hi, float* __restrict approx, float* __restrict horizontal,
                                           float* __restrict vertical, float* __restrict diagonal, int n) {
@@ -64,10 +72,10 @@ FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const flo
     float sa = 0.0f, sh = 0.0f, sv = 0.0f, sd = 0.0f;
     for (int j = 0; j < F; ++j) {
       const float x = l[j][c], y = h[j][c];
-      sa += fl[j] * x;
-      sh += fh[j] * x;
-      sv += fl[j] * y;
-      sd += fh[j] * y;
+      sa = mul_add<Fused>(fl[j], x, sa);
+      sh = mul_add<Fused>(fh[j], x, sh);
+      sv = mul_add<Fused>(fl[j], y, sv);
+      sd = mul_add<Fused>(fh[j], y, sd);
     }
     approx[c] = sa;
     horizontal[c] = sh;
@@ -99,21 +107,21 @@ using ColumnKernel = Dwt2ColumnKernel;
 // Each kernel twice: for the build's baseline and for AVX2 (simd_path.hpp), the same body inlined into both.
 template <int H>
 void row_baseline(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
-  row_kernel<H>(e, o, taps, lo, hi, n);
+  row_kernel<H, false>(e, o, taps, lo, hi, n);
 }
 template <int H>
 FOCUSDEPTH_TARGET_AVX2 void row_avx2(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
-  row_kernel<H>(e, o, taps, lo, hi, n);
+  row_kernel<H, true>(e, o, taps, lo, hi, n);
 }
 template <int F>
 void column_baseline(const float* const* l, const float* const* h, const float* fl, const float* fh, float* a,
                      float* ho, float* v, float* d, int n) {
-  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+  column_kernel<F, false>(l, h, fl, fh, a, ho, v, d, n);
 }
 template <int F>
 FOCUSDEPTH_TARGET_AVX2 void column_avx2(const float* const* l, const float* const* h, const float* fl, const float* fh,
                                         float* a, float* ho, float* v, float* d, int n) {
-  column_kernel<F>(l, h, fl, fh, a, ho, v, d, n);
+  column_kernel<F, true>(l, h, fl, fh, a, ho, v, d, n);
 }
 
 constexpr RowKernel kRowKernels[2][6] = {

@@ -1,6 +1,7 @@
 #include "focus/dwt2_stream.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <string>
 
 #include "config/config_error.hpp"
@@ -53,7 +54,8 @@ void Dwt2Stream::start(cv::Size input, int keep, SimdPath path) {
     burst = std::max(burst, run);
   }
   // A consumer reads `keep` rows behind the rows one push completes, each band `spread_` union rows apart at most.
-  band_slots_ = keep + spread_ + burst + 1;
+  band_slots_ = std::bit_ceil(static_cast<unsigned>(keep + spread_ + burst + 1));
+  in_slots_ = std::bit_ceil(static_cast<unsigned>(in_slots_));
   row_lo_.assign(static_cast<std::size_t>(in_slots_) * nc_, 0.0f);
   row_hi_.assign(row_lo_.size(), 0.0f);
   band_ring_.assign(static_cast<std::size_t>(4) * band_slots_ * nc_, 0.0f);
@@ -78,7 +80,7 @@ void Dwt2Stream::make_union_row(int t) {
   }
   float* out[4];
   for (int b = 0; b < 4; ++b)
-    out[b] = band_ring_.data() + (static_cast<std::size_t>(b) * band_slots_ + t % band_slots_) * nc_;
+    out[b] = band_ring_.data() + (static_cast<std::size_t>(b) * band_slots_ + (t & (band_slots_ - 1))) * nc_;
   column_kernel_(lo_rows, hi_rows, lo_.data(), hi_.data(), out[approx], out[horizontal], out[vertical], out[diagonal],
                  nc_);
 }

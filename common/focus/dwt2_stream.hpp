@@ -27,13 +27,14 @@ class Dwt2Stream {
   // Aligned row a of band b (band_size().width samples); valid for the newest complete row and `keep` before it.
   const float* row(Band b, int a) const {
     const int u = a + row_off_[b];
-    return band_ring_.data() + (static_cast<std::size_t>(b) * band_slots_ + u % band_slots_) * nc_ + col_off_[b];
+    return band_ring_.data() + (static_cast<std::size_t>(b) * band_slots_ + (u & (band_slots_ - 1))) * nc_ +
+           col_off_[b];
   }
 
  private:
   void make_union_row(int t);
   float* ring_row(std::vector<float>& ring, int r) {
-    return ring.data() + static_cast<std::size_t>(r % in_slots_) * nc_;
+    return ring.data() + static_cast<std::size_t>((r & (in_slots_ - 1))) * nc_;
   }
 
   std::vector<float> lo_, hi_;  // dec_lo, dec_hi as float
@@ -45,7 +46,7 @@ class Dwt2Stream {
   detail::Dwt2ColumnKernel column_kernel_ = nullptr;
   std::vector<int> row_map_;   // the input row of each extended row the column pass reads
   std::vector<int> ready_at_;  // union row t can be made once input row ready_at_[t] is in
-  int in_slots_ = 0, band_slots_ = 0;
+  int in_slots_ = 0, band_slots_ = 0;   // powers of two: a ring index is a mask, not a division
   std::vector<float> row_lo_, row_hi_;  // ring: the row pass of the last in_slots_ input rows
   std::vector<float> band_ring_;        // ring: the last band_slots_ union rows of each band
   int pushed_ = 0, made_ = 0;           // input rows pushed, union rows made

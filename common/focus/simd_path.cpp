@@ -22,7 +22,7 @@ std::optional<SimdPath>& forced_path() {
 bool simd_path_supported(SimdPath p) {
   if (p == SimdPath::baseline) return true;
 #if FOCUSDEPTH_HAVE_AVX2_PATH
-  return __builtin_cpu_supports("avx2");
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #else
   return false;
 #endif

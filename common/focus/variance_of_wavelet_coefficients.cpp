@@ -6,6 +6,22 @@
 #include "focus/simd_path.hpp"
 
 namespace focusdepth {
+namespace {
+
+// fm += weight * level2 for one row (what cv::scaleAdd computes, without its per-call overhead at 240 calls a frame).
+template <bool Fused>
+FOCUSDEPTH_KERNEL_BODY void add_weighted_body(const float* __restrict level2, float weight, float* __restrict fm,
+                                              int n) {
+  for (int c = 0; c < n; ++c) fm[c] = mul_add<Fused>(level2[c], weight, fm[c]);
+}
+void add_weighted_baseline(const float* level2, float weight, float* fm, int n) {
+  add_weighted_body<false>(level2, weight, fm, n);
+}
+FOCUSDEPTH_TARGET_AVX2 void add_weighted_avx2(const float* level2, float weight, float* fm, int n) {
+  add_weighted_body<true>(level2, weight, fm, n);
+}
+
+}  // namespace
 
 VarianceOfWaveletCoefficients::VarianceOfWaveletCoefficients(const FocusMeasureParams& p)
     : params_(p), level1_(p.wavelet), level2_(p.wavelet) {
@@ -23,11 +39,11 @@ cv::Size VarianceOfWaveletCoefficients::output_size(cv::Size frame) const {
 }
 
 int VarianceOfWaveletCoefficients::add_level2(int done, int level1_rows, int level2_rows, cv::Mat& fm) {
+  const auto add_weighted = active_simd_path() == SimdPath::avx2 ? add_weighted_avx2 : add_weighted_baseline;
+  const float weight = static_cast<float>(params_.level2_weight);
   for (; done < level1_rows && level2_up_.needed_native_rows(done) <= level2_rows; ++done) {
     level2_up_.resample_row(level2_fm_, done, level2_row_.data());
-    cv::Mat row(1, fm.cols, CV_32F, fm.ptr<float>(done));
-    // OpenCV's scaleAdd, as before the pass was fused: the same rounding (its kernels may use FMA).
-    cv::scaleAdd(cv::Mat(1, fm.cols, CV_32F, level2_row_.data()), params_.level2_weight, row, row);
+    add_weighted(level2_row_.data(), weight, fm.ptr<float>(done), fm.cols);
   }
   return done;
 }
