@@ -43,6 +43,34 @@ FOCUSDEPTH_TARGET_AVX2 void slide_avx2(float* cs, const float* enter, const floa
   slide_body(cs, enter, leave, n);
 }
 
+template <int N, bool FromZero>
+FOCUSDEPTH_KERNEL_BODY void add_rows_fixed(float* __restrict cs, const float* __restrict r0, const float* __restrict r1,
+                                           const float* __restrict r2, const float* __restrict r3, int n) {
+  for (int c = 0; c < n; ++c) {
+    float s = FromZero ? 0.0f : cs[c];
+    s += r0[c];
+    if constexpr (N > 1) s += r1[c];
+    if constexpr (N > 2) s += r2[c];
+    if constexpr (N > 3) s += r3[c];
+    cs[c] = s;
+  }
+}
+template <bool FromZero>
+FOCUSDEPTH_KERNEL_BODY void add_rows_body(float* cs, const float* const* r, int count, int n) {
+  switch (count) {
+    case 1: return add_rows_fixed<1, FromZero>(cs, r[0], nullptr, nullptr, nullptr, n);
+    case 2: return add_rows_fixed<2, FromZero>(cs, r[0], r[1], nullptr, nullptr, n);
+    case 3: return add_rows_fixed<3, FromZero>(cs, r[0], r[1], r[2], nullptr, n);
+    default: return add_rows_fixed<4, FromZero>(cs, r[0], r[1], r[2], r[3], n);
+  }
+}
+void add_rows_baseline(float* cs, const float* const* rows, int count, bool from_zero, int n) {
+  from_zero ? add_rows_body<true>(cs, rows, count, n) : add_rows_body<false>(cs, rows, count, n);
+}
+FOCUSDEPTH_TARGET_AVX2 void add_rows_avx2(float* cs, const float* const* rows, int count, bool from_zero, int n) {
+  from_zero ? add_rows_body<true>(cs, rows, count, n) : add_rows_body<false>(cs, rows, count, n);
+}
+
 template <int K>
 FOCUSDEPTH_KERNEL_BODY void horizontal_sum_fixed(const float* __restrict p, float* __restrict d, int n) {
   for (int c = 0; c < n; ++c) d[c] = window_sum<K>(p + c);
@@ -97,7 +125,10 @@ bool ClippedWindows::configure(cv::Size s, int window) {
   return true;
 }
 
-SlideKernel slide_kernel(SimdPath path) { return path == SimdPath::avx2 ? slide_avx2 : slide_baseline; }
+ColumnSumKernels column_sum_kernels(SimdPath path) {
+  if (path == SimdPath::avx2) return {slide_avx2, add_rows_avx2};
+  return {slide_baseline, add_rows_baseline};
+}
 HorizontalSumKernel horizontal_sum_kernel(SimdPath path) {
   return path == SimdPath::avx2 ? horizontal_sum_avx2 : horizontal_sum_baseline;
 }

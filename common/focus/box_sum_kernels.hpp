@@ -25,22 +25,33 @@ struct ClippedWindows {
 using SlideKernel = void (*)(float* cs, const float* enter, const float* leave, int n);
 // d[c] = p[c] + ... + p[c+k-1].
 using HorizontalSumKernel = void (*)(const float* p, float* d, int n, int k);
-SlideKernel slide_kernel(SimdPath path);
+// cs = (from_zero ? 0 : cs) + rows[0] + ... + rows[count-1], count 1 to 4, added one after the other as `count`
+// slides would, in one pass (cs loaded and stored once, not once a row).
+using AddRowsKernel = void (*)(float* cs, const float* const* rows, int count, bool from_zero, int n);
+struct ColumnSumKernels {
+  SlideKernel slide;
+  AddRowsKernel add_rows;
+};
+ColumnSumKernels column_sum_kernels(SimdPath path);
 HorizontalSumKernel horizontal_sum_kernel(SimdPath path);
 
 // Steps the column sums cs (cols samples) to output row a: adds the row entering the window and drops the one
 // leaving it, and sums every k-th row directly instead, so float rounding cannot drift further than k rows.
 // row_of(r) is source row r.
 template <class RowOf>
-void step_column_sums(const ClippedWindows& w, SlideKernel slide, int a, float* cs, RowOf&& row_of) {
+void step_column_sums(const ClippedWindows& w, const ColumnSumKernels& kernels, int a, float* cs, RowOf&& row_of) {
   const int rows = w.size.height, cols = w.size.width;
   if (a % w.k == 0) {
-    std::fill(cs, cs + cols, 0.0f);
-    const int r_end = std::min(rows, a + w.after + 1);
-    for (int r = std::max(0, a - w.before); r < r_end; ++r) slide(cs, row_of(r), nullptr, cols);
+    const int r_begin = std::max(0, a - w.before), r_end = std::min(rows, a + w.after + 1);
+    for (int r = r_begin; r < r_end; r += 4) {  // in groups of four: rows may be ring slots, not one array
+      const float* group[4];
+      const int count = std::min(4, r_end - r);
+      for (int i = 0; i < count; ++i) group[i] = row_of(r + i);
+      kernels.add_rows(cs, group, count, r == r_begin, cols);
+    }
   } else {
-    slide(cs, a + w.after < rows ? row_of(a + w.after) : nullptr,
-          a - w.before - 1 >= 0 ? row_of(a - w.before - 1) : nullptr, cols);
+    kernels.slide(cs, a + w.after < rows ? row_of(a + w.after) : nullptr,
+                  a - w.before - 1 >= 0 ? row_of(a - w.before - 1) : nullptr, cols);
   }
 }
 

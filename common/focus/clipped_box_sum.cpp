@@ -14,7 +14,7 @@ void ClippedBoxSum::configure(cv::Size size, int k) {
 
 void ClippedBoxSum::advance(int a, const cv::Mat& src, int i) {
   const SimdPath path = active_simd_path();
-  detail::step_column_sums(win_, detail::slide_kernel(path), a, padded(i) + win_.before,
+  detail::step_column_sums(win_, detail::column_sum_kernels(path), a, padded(i) + win_.before,
                            [&](int r) { return src.ptr<float>(r); });
   detail::horizontal_sum_kernel(path)(padded(i), out_row(i), win_.size.width, win_.k);
 }

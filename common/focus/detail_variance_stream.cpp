@@ -110,9 +110,9 @@ int DetailVarianceStream::push(const Dwt2Stream& bands, int a, cv::Mat& dst) {
 
 void DetailVarianceStream::variance_row(const Dwt2Stream& bands, int a, float* dst) {
   const int cols = win_.size.width;
-  const detail::SlideKernel slide = detail::slide_kernel(path_);
+  const detail::ColumnSumKernels kernels = detail::column_sum_kernels(path_);
   for (int i = 0; i < kSources; ++i)
-    detail::step_column_sums(win_, slide, a, column_sums(i), [&](int r) { return source_row(bands, i, r); });
+    detail::step_column_sums(win_, kernels, a, column_sums(i), [&](int r) { return source_row(bands, i, r); });
   const bool avx2 = path_ == SimdPath::avx2;
   const float* padded[kSources];
   for (int i = 0; i < kSources; ++i) padded[i] = column_sums(i) - win_.before;

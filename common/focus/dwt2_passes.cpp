@@ -54,34 +54,38 @@ FOCUSDEPTH_KERNEL_BODY void row_kernel(const float* __restrict even, const float
   }
 }
 
-// Column pass for F taps: each output row is a weighted sum of F rows of the row pass, four bands at once.
+// Column pass for F taps: one output row of two bands, the low- and high-pass filters down F rows of the row pass.
+// Two bands a pass, not four: the F taps of both filters and two sums fill the 16 vector registers, so each input
+// row is loaded once (with four, the compiler loads each row twice).
 template <int F, bool Fused>
-FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo,
-                                          const float* dec_hi, float* __restrict approx, float* __restrict horizontal,
-                                          float* __restrict vertical, float* __restrict diagonal, int n) {
-  const float* l[F];
-  const float* h[F];
+FOCUSDEPTH_KERNEL_BODY void column_pair(const float* const* rows, const float* dec_lo, const float* dec_hi,
+                                        float* __restrict low, float* __restrict high, int n) {
+  const float* x[F];
   float fl[F], fh[F];
   for (int j = 0; j < F; ++j) {
-    l[j] = lo_rows[j];
-    h[j] = hi_rows[j];
+    x[j] = rows[j];
     fl[j] = dec_lo[j];
     fh[j] = dec_hi[j];
   }
   for (int c = 0; c < n; ++c) {
-    float sa = 0.0f, sh = 0.0f, sv = 0.0f, sd = 0.0f;
+    float sl = 0.0f, sh = 0.0f;
     for (int j = 0; j < F; ++j) {
-      const float x = l[j][c], y = h[j][c];
-      sa = mul_add<Fused>(fl[j], x, sa);
-      sh = mul_add<Fused>(fh[j], x, sh);
-      sv = mul_add<Fused>(fl[j], y, sv);
-      sd = mul_add<Fused>(fh[j], y, sd);
+      const float v = x[j][c];
+      sl = mul_add<Fused>(fl[j], v, sl);
+      sh = mul_add<Fused>(fh[j], v, sh);
     }
-    approx[c] = sa;
-    horizontal[c] = sh;
-    vertical[c] = sv;
-    diagonal[c] = sd;
+    low[c] = sl;
+    high[c] = sh;
   }
+}
+
+// The four bands: approx and horizontal from the rows' low-pass outputs, vertical and diagonal from their high-pass.
+template <int F, bool Fused>
+FOCUSDEPTH_KERNEL_BODY void column_kernel(const float* const* lo_rows, const float* const* hi_rows, const float* dec_lo,
+                                          const float* dec_hi, float* approx, float* horizontal, float* vertical,
+                                          float* diagonal, int n) {
+  column_pair<F, Fused>(lo_rows, dec_lo, dec_hi, approx, horizontal, n);
+  column_pair<F, Fused>(hi_rows, dec_lo, dec_hi, vertical, diagonal, n);
 }
 
 template <class T>
