@@ -21,17 +21,11 @@ class ClippedBoxSum {
   // rows, so float rounding cannot drift further than k rows; row sums are direct (k adds, vectorised).
   void sum(const cv::Mat& src, cv::Mat& dst);
   // The window sums of up to kMaxSources images of the configured size, one output row at a time, so a caller that
-  // combines them (VWC's variance) reads them while they are still in cache: row_done(a, sums) gets row a of each
-  // source's sums in source order (sums[i][c], valid during the call).
+  // combines them reads them while they are still in cache: row_done(a, sums) gets row a of each source's sums in
+  // source order (sums[i][c], valid during the call). (VWC sums its bands as they are made: DetailVarianceStream.)
   static constexpr int kMaxSources = 4;
   template <class RowFn>
-  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done) {
-    sum_rows(sources, row_done, [](int) {});
-  }
-  // The same, calling fill_row(r) once for each source row r, in order, just before any sum reads it: a caller can
-  // compute a source row by row (VWC's squares) while the rows it is made from are still in cache.
-  template <class RowFn, class FillFn>
-  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row);
+  void sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done);
   const std::vector<float>& inverse_row_counts() const { return win_.inv_rows; }
   const std::vector<float>& inverse_col_counts() const { return win_.inv_cols; }
   int k() const { return win_.k; }
@@ -47,14 +41,12 @@ class ClippedBoxSum {
   std::vector<float> padded_, out_rows_;
 };
 
-template <class RowFn, class FillFn>
-void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done, FillFn&& fill_row) {
+template <class RowFn>
+void ClippedBoxSum::sum_rows(std::initializer_list<const cv::Mat*> sources, RowFn&& row_done) {
   CV_Assert(static_cast<int>(sources.size()) <= kMaxSources);
   for (const cv::Mat* s : sources) CV_Assert(s->type() == CV_32F && s->size() == win_.size);
   const float* sums[kMaxSources] = {};
-  int filled = -1;
   for (int a = 0; a < win_.size.height; ++a) {
-    for (const int needed = std::min(win_.size.height - 1, a + win_.after); filled < needed;) fill_row(++filled);
     int i = 0;
     for (const cv::Mat* s : sources) {
       advance(a, *s, i);

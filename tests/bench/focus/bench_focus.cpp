@@ -1,7 +1,7 @@
 // Focus-measure speed per VGA frame, single thread. Compare our VWC (levels 1+2) with a straightforward OpenCV
 // implementation of the same measure in the same run:
 //   bench_focus --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
-// BM_Vwc_L1L2 runs the path the CPU supports (AVX2 where it has it), BM_Vwc_L1L2_baseline the build's baseline
+// BM_Vwc_L1L2 runs the path the CPU supports (AVX2+FMA where it has them), BM_Vwc_L1L2_baseline the baseline
 // path (simd_path.hpp), in the same process.
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
