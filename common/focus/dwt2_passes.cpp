@@ -2,6 +2,10 @@
 
 #include <cstdint>
 
+#if FOCUSDEPTH_HAVE_AVX2_PATH
+#include <immintrin.h>
+#endif
+
 namespace focusdepth::detail {
 namespace {
 
@@ -113,20 +117,86 @@ template <int H>
 void row_baseline(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
   row_kernel<H, false>(e, o, taps, lo, hi, n);
 }
+#if FOCUSDEPTH_HAVE_AVX2_PATH
+// row_kernel<H, true> written with intrinsics, the same FMAs in the same order; each input vector is loaded once for
+// both filters (see column_pair_avx2).
 template <int H>
-FOCUSDEPTH_TARGET_AVX2 void row_avx2(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
-  row_kernel<H, true>(e, o, taps, lo, hi, n);
+FOCUSDEPTH_TARGET_AVX2 void row_avx2(const float* even, const float* odd, const float* taps, float* __restrict lo,
+                                     float* __restrict hi, int n) {
+  __m256 cel[H], col[H], ceh[H], coh[H];
+  for (int m = 0; m < H; ++m) {
+    cel[m] = _mm256_set1_ps(taps[m]);
+    col[m] = _mm256_set1_ps(taps[H + m]);
+    ceh[m] = _mm256_set1_ps(taps[2 * H + m]);
+    coh[m] = _mm256_set1_ps(taps[3 * H + m]);
+  }
+  int t = 0;
+  for (; t + 8 <= n; t += 8) {
+    __m256 sl = _mm256_setzero_ps(), sh = _mm256_setzero_ps();
+    for (int m = 0; m < H; ++m) {
+      __m256 e = _mm256_loadu_ps(even + t + m), o = _mm256_loadu_ps(odd + t + m);
+      __asm__("" : "+x"(e), "+x"(o));
+      sl = _mm256_fmadd_ps(col[m], o, _mm256_fmadd_ps(cel[m], e, sl));
+      sh = _mm256_fmadd_ps(coh[m], o, _mm256_fmadd_ps(ceh[m], e, sh));
+    }
+    _mm256_storeu_ps(lo + t, sl);
+    _mm256_storeu_ps(hi + t, sh);
+  }
+  if (t < n) row_kernel<H, true>(even + t, odd + t, taps, lo + t, hi + t, n - t);
 }
+#else
+template <int H>
+void row_avx2(const float* e, const float* o, const float* taps, float* lo, float* hi, int n) {
+  row_kernel<H, false>(e, o, taps, lo, hi, n);
+}
+#endif
 template <int F>
 void column_baseline(const float* const* l, const float* const* h, const float* fl, const float* fh, float* a,
                      float* ho, float* v, float* d, int n) {
   column_kernel<F, false>(l, h, fl, fh, a, ho, v, d, n);
 }
+#if FOCUSDEPTH_HAVE_AVX2_PATH
+// column_pair<F, true> written with intrinsics, the same FMAs in the same order: left to itself, GCC loads each row
+// twice (folded into each of its two FMAs), and the pass is bound by its loads.
+template <int F>
+FOCUSDEPTH_TARGET_AVX2 void column_pair_avx2(const float* const* rows, const float* dec_lo, const float* dec_hi,
+                                             float* __restrict low, float* __restrict high, int n) {
+  __m256 fl[F], fh[F];
+  for (int j = 0; j < F; ++j) {
+    fl[j] = _mm256_set1_ps(dec_lo[j]);
+    fh[j] = _mm256_set1_ps(dec_hi[j]);
+  }
+  int c = 0;
+  for (; c + 8 <= n; c += 8) {
+    __m256 sl = _mm256_setzero_ps(), sh = _mm256_setzero_ps();
+    for (int j = 0; j < F; ++j) {
+      __m256 v = _mm256_loadu_ps(rows[j] + c);
+      __asm__("" : "+x"(v));  // one register, not one load folded into each FMA
+      sl = _mm256_fmadd_ps(fl[j], v, sl);
+      sh = _mm256_fmadd_ps(fh[j], v, sh);
+    }
+    _mm256_storeu_ps(low + c, sl);
+    _mm256_storeu_ps(high + c, sh);
+  }
+  if (c < n) {
+    const float* rest[F];
+    for (int j = 0; j < F; ++j) rest[j] = rows[j] + c;
+    column_pair<F, true>(rest, dec_lo, dec_hi, low + c, high + c, n - c);
+  }
+}
 template <int F>
 FOCUSDEPTH_TARGET_AVX2 void column_avx2(const float* const* l, const float* const* h, const float* fl, const float* fh,
                                         float* a, float* ho, float* v, float* d, int n) {
-  column_kernel<F, true>(l, h, fl, fh, a, ho, v, d, n);
+  column_pair_avx2<F>(l, fl, fh, a, ho, n);
+  column_pair_avx2<F>(h, fl, fh, v, d, n);
 }
+#else
+template <int F>
+void column_avx2(const float* const* l, const float* const* h, const float* fl, const float* fh, float* a, float* ho,
+                 float* v, float* d, int n) {
+  column_kernel<F, false>(l, h, fl, fh, a, ho, v, d, n);
+}
+#endif
 
 constexpr RowKernel kRowKernels[2][6] = {
     {row_baseline<1>, row_baseline<2>, row_baseline<3>, row_baseline<4>, row_baseline<5>, row_baseline<6>},
