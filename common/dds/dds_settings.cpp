@@ -71,10 +71,23 @@ void apply_environment(DdsSettings& s) {
     }
     s.naming = *naming;
   }
+  if (const char* z = env("FOCUSDEPTH_DDS_ZERO_COPY")) {
+    const std::string v(z);
+    if (v != "on" && v != "off") {
+      throw ConfigError("environment FOCUSDEPTH_DDS_ZERO_COPY: '" + v + "' is not on|off");
+    }
+    s.zero_copy = v == "on";
+  }
   if (!std::filesystem::is_regular_file(s.profile_file)) {
     throw ConfigError("DDS profile file " + s.profile_file + ": not found");
   }
   apply_security_environment(s.security);
+  // Data sharing hands the reader the writer's memory: no RTPS message, so nothing for DDS Security to sign or
+  // encrypt, and Fast DDS 2.9 refuses data sharing on any topic the governance protects (ours protects all).
+  if (s.zero_copy && s.security.enabled) {
+    throw ConfigError("dds: zero_copy cannot be combined with DDS Security (" + s.security.dir +
+                      "): data sharing bypasses the governance's protection; turn one of them off");
+  }
 }
 
 }  // namespace
@@ -94,6 +107,7 @@ DdsSettings DdsSettings::from_yaml(YamlSection& section) {
   YamlSection security = section.section("security");
   s.security = security_from_yaml(security);
   s.naming = *parse_dds_naming(section.choice("naming", {"native", "ros2"}, "native"));
+  s.zero_copy = section.get<bool>("zero_copy", false);
   section.finish();
   if (!std::filesystem::is_regular_file(s.profile_file) && env("FOCUSDEPTH_DDS_PROFILE") == nullptr) {
     section.fail("profile_file", "file " + s.profile_file + " not found");

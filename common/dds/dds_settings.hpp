@@ -21,6 +21,9 @@ struct DdsSettings {
   int domain_id = 0;                // DDS domain, 0..232
   DdsSecurity security;
   DdsNaming naming = DdsNaming::native;  // topic/type names on the wire: native, or ROS 2's (topic_names.hpp)
+  // Same-host FocalFrame by Fast DDS data sharing with loans (topic::local, local_frames.hpp), besides the
+  // sequence topics, which stay for every other peer. Off: exactly the sequence topics, as without it.
+  bool zero_copy = false;
 
   // The participant profile to use: participant_profile, or the name derived from the file.
   std::string profile_name() const;
@@ -33,6 +36,8 @@ struct DdsSettings {
   // security off for the process (said on stderr: development and tests only); FOCUSDEPTH_DDS_SECURITY_DIR=DIR
   // turns it on with that folder (tools without a deployment, tests that give every process one PKI).
   // `naming` (native | ros2; FOCUSDEPTH_DDS_NAMING overrides) switches every topic to ROS 2's names.
+  // `zero_copy` (FOCUSDEPTH_DDS_ZERO_COPY=on|off overrides); not with security on (ConfigError: data sharing
+  // bypasses the governance's protection, so Fast DDS refuses it for protected topics).
   static DdsSettings from_yaml(YamlSection& section);
   // Defaults for tools run without a deployment: profile deploy/dds/local.xml of the source tree, or the env.
   static DdsSettings from_environment(const std::string& default_profile_file);

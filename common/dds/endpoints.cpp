@@ -22,9 +22,10 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
 
 // --- WriterBase ---------------------------------------------------------------------------------------------------
 
-WriterBase::WriterBase(DdsParticipant& participant, const TopicSpec& spec, dds::TypeSupport type)
+WriterBase::WriterBase(DdsParticipant& participant, const TopicSpec& spec, dds::TypeSupport type,
+                       const std::optional<std::uint32_t>& channel)
     : participant_(participant), spec_(spec), type_(type) {
-  writer_ = participant_.create_writer(spec_, type, &listener_);
+  writer_ = participant_.create_writer(spec_, type, &listener_, channel);
 }
 
 WriterBase::~WriterBase() { participant_.delete_writer(writer_); }
@@ -45,9 +46,34 @@ bool WriterBase::write_raw(void* sample) {
   return true;
 }
 
+bool WriterBase::loan_raw(void*& sample) {
+  const ReturnCode_t rc = writer_->loan_sample(sample);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    last_error_ =
+        std::string("DDS topic ") + spec_.name + ": no sample to loan (return code " + std::to_string(rc()) + ")";
+    return false;
+  }
+  return true;
+}
+
+bool WriterBase::write_loaned(void* sample) {
+  if (!writer_->write(sample)) {
+    writer_->discard_loan(sample);  // a refused loan stays the writer's otherwise
+    last_error_ = std::string("DDS topic ") + spec_.name + ": write refused";
+    return false;
+  }
+  last_error_.clear();
+  return true;
+}
+
 int WriterBase::matched() const {
   std::lock_guard lock(mutex_);
   return matched_;
+}
+
+int WriterBase::matches_ever() const {
+  std::lock_guard lock(mutex_);
+  return matches_ever_;
 }
 
 bool WriterBase::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
@@ -63,6 +89,7 @@ void WriterBase::Listener::on_publication_matched(dds::DataWriter*, const dds::P
   {
     std::lock_guard lock(owner_.mutex_);
     owner_.matched_ = status.current_count;
+    owner_.matches_ever_ = status.total_count;
   }
   owner_.matched_cv_.notify_all();
 }
@@ -80,10 +107,11 @@ ReaderBase::~ReaderBase() { close(); }
 void ReaderBase::open(dds::TypeSupport type, bool deliver_to_callback) {
   dds::StatusMask mask = dds::StatusMask::subscription_matched() << dds::StatusMask::requested_deadline_missed()
                          << dds::StatusMask::liveliness_changed();
-  if (deliver_to_callback) mask << dds::StatusMask::data_available();
+  deliver_to_callback_ = deliver_to_callback;
+  if (deliver_to_callback || options_.on_data_available) mask << dds::StatusMask::data_available();
   // Every sample, a transient-local history included, arrives after creation and reaches the listener, which
   // takes from the DataReader it is given (reader_ may not be set yet when the first one fires).
-  reader_ = participant_.create_reader(spec_, type, options_.worker_id, &listener_, mask);
+  reader_ = participant_.create_reader(spec_, type, options_.worker_id, &listener_, mask, options_.channel);
 }
 
 void ReaderBase::close() {
@@ -116,13 +144,17 @@ bool ReaderBase::wait_for_matched(int count, std::chrono::milliseconds timeout) 
   return matched_cv_.wait_for(lock, timeout, [&] { return matched_ >= count; });
 }
 
+std::uint64_t ReaderBase::unread() const { return reader_->get_unread_count(); }
+
 bool ReaderBase::wait_for_data(std::chrono::milliseconds timeout) {
   return reader_->wait_for_unread_message(to_duration(timeout));
 }
 
 void ReaderBase::Listener::on_data_available(dds::DataReader* reader) {
   std::lock_guard lock(owner_.deliver_mutex_);
-  if (!owner_.closing_) owner_.deliver(reader);
+  if (owner_.closing_) return;
+  if (owner_.options_.on_data_available) owner_.options_.on_data_available();
+  if (owner_.deliver_to_callback_) owner_.deliver(reader);
 }
 
 void ReaderBase::Listener::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) {

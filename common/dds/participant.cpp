@@ -114,8 +114,10 @@ DdsParticipant::~DdsParticipant() {
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-dds::Topic* DdsParticipant::topic(const TopicSpec& spec, dds::TypeSupport type) {
-  auto it = topics_.find(spec.name);
+dds::Topic* DdsParticipant::topic(const TopicSpec& spec, dds::TypeSupport type,
+                                  const std::optional<std::uint32_t>& channel) {
+  const std::string suffix = channel ? "/" + std::to_string(*channel) : "";
+  auto it = topics_.find(spec.name + suffix);
   if (it != topics_.end()) return it->second;
   if (type.get_type_name() != spec.type) {
     throw DdsError(std::string("DDS topic ") + spec.name + ": spec names type " + spec.type +
@@ -127,9 +129,9 @@ dds::Topic* DdsParticipant::topic(const TopicSpec& spec, dds::TypeSupport type) 
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("DDS type " + names.type + ": cannot be registered");
   }
-  dds::Topic* t = participant_->create_topic(names.topic, names.type, participant_->get_default_topic_qos());
-  if (t == nullptr) throw DdsError(std::string("DDS topic ") + spec.name + ": creation failed");
-  topics_.emplace(spec.name, t);
+  dds::Topic* t = participant_->create_topic(names.topic + suffix, names.type, participant_->get_default_topic_qos());
+  if (t == nullptr) throw DdsError(std::string("DDS topic ") + spec.name + suffix + ": creation failed");
+  topics_.emplace(spec.name + suffix, t);
   return t;
 }
 
@@ -150,9 +152,10 @@ dds::TopicDescription* DdsParticipant::filtered_topic(const TopicSpec& spec, dds
 }
 
 dds::DataWriter* DdsParticipant::create_writer(const TopicSpec& spec, dds::TypeSupport type,
-                                               dds::DataWriterListener* listener) {
+                                               dds::DataWriterListener* listener,
+                                               const std::optional<std::uint32_t>& channel) {
   std::lock_guard lock(mutex_);
-  dds::Topic* t = topic(spec, type);
+  dds::Topic* t = topic(spec, type, channel);
   dds::DataWriter* w = publisher_->create_datawriter(t, writer_qos(spec, publisher_->get_default_datawriter_qos()),
                                                      listener, dds::StatusMask::publication_matched());
   if (w == nullptr && settings_.security.enabled) {
@@ -164,9 +167,10 @@ dds::DataWriter* DdsParticipant::create_writer(const TopicSpec& spec, dds::TypeS
 
 dds::DataReader* DdsParticipant::create_reader(const TopicSpec& spec, dds::TypeSupport type,
                                                const std::optional<std::uint32_t>& worker_id,
-                                               dds::DataReaderListener* listener, const dds::StatusMask& mask) {
+                                               dds::DataReaderListener* listener, const dds::StatusMask& mask,
+                                               const std::optional<std::uint32_t>& channel) {
   std::lock_guard lock(mutex_);
-  dds::Topic* t = topic(spec, type);
+  dds::Topic* t = topic(spec, type, channel);
   dds::TopicDescription* d = worker_id ? filtered_topic(spec, t, *worker_id) : t;
   dds::DataReader* r =
       subscriber_->create_datareader(d, reader_qos(spec, subscriber_->get_default_datareader_qos()), listener, mask);

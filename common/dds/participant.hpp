@@ -37,9 +37,10 @@ class DdsParticipant {
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
 
+  // channel: a per-worker topic (topic::local), named spec.name/<channel>.
   template <class Msg>
-  std::unique_ptr<Writer<Msg>> make_writer() {
-    return std::make_unique<Writer<Msg>>(*this);
+  std::unique_ptr<Writer<Msg>> make_writer(std::optional<std::uint32_t> channel = std::nullopt) {
+    return std::make_unique<Writer<Msg>>(*this, channel);
   }
   // on_sample runs on a Fast DDS listener thread, one call per valid sample, never concurrently for one reader.
   // An empty on_sample makes a polling reader: use Reader::take / wait_for_data.
@@ -52,20 +53,22 @@ class DdsParticipant {
   const DdsSettings& settings() const { return settings_; }
 
   // For Writer and Reader: entities on the topic of `spec` (type registered and topic made on first use).
-  // worker_id (FocalFrame only) makes the reader's topic a content-filtered one that passes only that worker.
-  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec,
-                                                    eprosima::fastdds::dds::TypeSupport type,
-                                                    eprosima::fastdds::dds::DataWriterListener* listener);
-  eprosima::fastdds::dds::DataReader* create_reader(const TopicSpec& spec,
-                                                    eprosima::fastdds::dds::TypeSupport type,
+  // worker_id (FocalFrame only) makes the reader's topic a content-filtered one that passes only that worker;
+  // channel names one of a spec's per-worker topics (spec.name/<channel>).
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type,
+                                                    eprosima::fastdds::dds::DataWriterListener* listener,
+                                                    const std::optional<std::uint32_t>& channel = std::nullopt);
+  eprosima::fastdds::dds::DataReader* create_reader(const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type,
                                                     const std::optional<std::uint32_t>& worker_id,
                                                     eprosima::fastdds::dds::DataReaderListener* listener,
-                                                    const eprosima::fastdds::dds::StatusMask& mask);
+                                                    const eprosima::fastdds::dds::StatusMask& mask,
+                                                    const std::optional<std::uint32_t>& channel = std::nullopt);
   void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
   void delete_reader(eprosima::fastdds::dds::DataReader* reader);
 
  private:
-  eprosima::fastdds::dds::Topic* topic(const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::Topic* topic(const TopicSpec& spec, eprosima::fastdds::dds::TypeSupport type,
+                                       const std::optional<std::uint32_t>& channel);
   eprosima::fastdds::dds::TopicDescription* filtered_topic(const TopicSpec& spec,
                                                            eprosima::fastdds::dds::Topic* topic,
                                                            std::uint32_t worker_id);

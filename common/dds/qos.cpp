@@ -33,10 +33,17 @@ void apply_common(const TopicSpec& spec, Qos& q) {
     q.liveliness().announcement_period = from_ms(spec.liveliness_lease_ms / 3);
   }
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  // No data sharing: discovery is asymmetric, and a data-sharing reader that matches after the writer already
+  // No data sharing but where a spec forces it (topic::local, whose senders handle late joiners themselves:
+  // local_frames.hpp): discovery is asymmetric, and a data-sharing reader that matches after the writer already
   // matched it starts at the pool's current end, silently missing what was written in between (measured: a whole
   // burst of frames lost). The shared-memory transport (local.xml) repairs that like any reliable RTPS path.
-  q.data_sharing().off();
+  // Forced on rather than automatic: a peer that cannot share memory (another host) must not match at all, so
+  // that it never receives full-size plain samples over the network.
+  if (spec.data_sharing) {
+    q.data_sharing().on("");
+  } else {
+    q.data_sharing().off();
+  }
 }
 
 }  // namespace
@@ -47,6 +54,8 @@ dds::DataWriterQos writer_qos(const TopicSpec& spec, dds::DataWriterQos base) {
     // Heartbeat often, so a lost fragment of a frame is repaired within the sweep, not after the default 3 s.
     base.reliable_writer_qos().times.heartbeatPeriod = from_ms(50);
   }
+  // A loan is taken from the pool beyond the history: room for a burst's loans without waiting for a release.
+  if (spec.data_sharing) base.resource_limits().extra_samples = spec.extra_samples;
   return base;
 }
 

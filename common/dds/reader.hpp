@@ -9,6 +9,8 @@
 #include <mutex>
 #include <optional>
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
+
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -22,11 +24,15 @@ class DdsParticipant;
 struct ReaderOptions {
   // FocalFrame only: receive only the frames addressed to this worker (filtered writer-side, see worker_filter.hpp).
   std::optional<std::uint32_t> worker_id{};
+  // One of the spec's per-worker topics (spec.name/<channel>, topic::local).
+  std::optional<std::uint32_t> channel{};
   // Request this deadline instead of the topic's (a reader that tolerates longer gaps than the topic promises).
   // DDS matches a writer only when it offers a deadline no longer than this, as the topic's writers do.
   std::optional<std::chrono::milliseconds> deadline{};
   // The (requested) deadline passed without a new sample (per instance on keyed topics). Listener thread.
   std::function<void()> on_deadline_missed{};
+  // Polling readers: a sample arrived (listener thread; take it elsewhere: this only wakes the taker).
+  std::function<void()> on_data_available{};
   // A matched writer became alive or lost liveliness; the argument is the number of writers alive now.
   std::function<void(int alive_writers)> on_liveliness_changed{};
 };
@@ -40,6 +46,7 @@ class ReaderBase {
   bool wait_for_matched(int count, std::chrono::milliseconds timeout) const;
   // Polling readers: blocks until an unread sample is there or the timeout passed.
   bool wait_for_data(std::chrono::milliseconds timeout);
+  std::uint64_t unread() const;  // samples received and not taken yet
   const TopicSpec& spec() const { return spec_; }
 
  protected:
@@ -52,6 +59,7 @@ class ReaderBase {
   // Takes one valid sample into `sample`; false when none is left (invalid samples, e.g. disposals, are skipped).
   bool take_raw(void* sample) { return take_from(reader_, sample); }
   static bool take_from(eprosima::fastdds::dds::DataReader* reader, void* sample);
+  eprosima::fastdds::dds::DataReader* native_reader() const { return reader_; }
   // Drains `reader` into the callback. Runs only on the listener thread, which Fast DDS calls with the reader's
   // own lock held: taking from any other thread while holding deliver_mutex_ could deadlock against it.
   virtual void deliver(eprosima::fastdds::dds::DataReader* reader) = 0;
@@ -82,6 +90,7 @@ class ReaderBase {
   int matched_ = 0;
   std::mutex deliver_mutex_;
   bool closing_ = false;  // guarded by deliver_mutex_
+  bool deliver_to_callback_ = false;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
 
@@ -99,6 +108,28 @@ class Reader : public ReaderBase {
 
   // Polling: the next valid sample, if any.
   bool take(Msg& out) { return take_raw(&out); }
+
+  // Zero-copy polling (a plain Msg on a data-sharing topic): the next sample, in place in the writer's pool, to
+  // `use(const Msg&)`, which must not keep it; then the loan is returned. nullopt when no sample was there;
+  // else whether the sample was still intact after `use` (false: the writer reused its slot meanwhile, so what
+  // `use` saw may be torn and must be dropped). Invalid samples (disposals) are skipped.
+  template <class Use>
+  std::optional<bool> take_loaned(Use&& use) {
+    namespace dds = eprosima::fastdds::dds;
+    dds::DataReader* reader = native_reader();
+    for (;;) {
+      dds::LoanableSequence<Msg> data;
+      dds::SampleInfoSeq infos;
+      if (reader->take(data, infos, 1) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return std::nullopt;
+      std::optional<bool> intact;
+      if (infos.length() == 1 && infos[0].valid_data) {
+        use(static_cast<const Msg&>(data[0]));
+        intact = reader->is_sample_valid(&data[0], &infos[0]);
+      }
+      reader->return_loan(data, infos);
+      if (intact) return intact;
+    }
+  }
 
  private:
   void deliver(eprosima::fastdds::dds::DataReader* reader) override {

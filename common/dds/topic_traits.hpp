@@ -2,6 +2,7 @@
 // Binds each generated message type to its topic, so that DdsParticipant::make_writer<msg::X>() needs no names.
 // A message type without a specialisation here does not compile as a topic.
 #include <focusdepthPubSubTypes.h>
+#include <focusdepth_localPubSubTypes.h>
 
 #include "dds/checked_pub_sub_type.hpp"
 #include "dds/topics.hpp"
@@ -28,6 +29,8 @@ FOCUSDEPTH_TOPIC_TRAITS(DepthMap, kDepthMap);
 FOCUSDEPTH_TOPIC_TRAITS(VehicleState, kVehicleState);
 FOCUSDEPTH_TOPIC_TRAITS(BrakeDecision, kBrakeDecision);
 FOCUSDEPTH_TOPIC_TRAITS(ServiceHealth, kServiceHealth);
+FOCUSDEPTH_TOPIC_TRAITS(FocalFrameLocal, local::kFocalFrame);
+FOCUSDEPTH_TOPIC_TRAITS(LocalFrameReady, local::kFrameReady);
 
 #undef FOCUSDEPTH_TOPIC_TRAITS
 

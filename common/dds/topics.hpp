@@ -21,6 +21,9 @@ struct TopicSpec {
   int deadline_ms;           // 0 = none; else offered (writer) = requested (reader) period
   int liveliness_lease_ms;   // 0 = infinite; else AUTOMATIC liveliness with this lease
   bool keyed;                // the IDL type has @key members
+  // Fast DDS data sharing forced on (writer's pool in /dev/shm, loans): only a same-host peer can match. Every
+  // other topic has it off (qos.cpp says why).
+  bool data_sharing = false;
 };
 
 namespace topic {
@@ -74,6 +77,32 @@ inline constexpr TopicSpec kDepthCameraInfo{"rt/focusdepth/depth/camera_info", "
                                             Reliability::reliable, Durability::volatile_local, 2, 0, 0, 0, false};
 inline constexpr std::array<const TopicSpec*, 2> kAll{&kDepthImage, &kDepthCameraInfo};
 }  // namespace ros2_compat
+// Same-host zero-copy (dds: zero_copy; idl/focusdepth_local.idl): not in kAll, not part of the interface that other
+// DDS implementations, ROS 2 and recordings see. FocalFrameLocal goes to one worker per topic, `name`/<worker_id>
+// (a data-sharing reader reads the writer's pool directly: no content filter), as FocalFrame's QoS. The
+// readiness echo is small and sent again with every WorkerStatus, so the newest per worker is enough.
+namespace local {
+inline constexpr TopicSpec kFocalFrame{"focusdepth/local/FocalFrame",
+                                       "focusdepth::msg::FocalFrameLocal",
+                                       Reliability::reliable,
+                                       Durability::volatile_local,
+                                       8,
+                                       8,
+                                       0,
+                                       0,
+                                       false,
+                                       true};
+inline constexpr TopicSpec kFrameReady{"focusdepth/local/FrameReady",
+                                       "focusdepth::msg::LocalFrameReady",
+                                       Reliability::reliable,
+                                       Durability::volatile_local,
+                                       1,
+                                       0,
+                                       0,
+                                       0,
+                                       true};
+inline constexpr std::array<const TopicSpec*, 2> kAll{&kFocalFrame, &kFrameReady};
+}  // namespace local
 }  // namespace topic
 
 }  // namespace focusdepth

@@ -90,9 +90,11 @@ int AcquisitionNode::run_continuous(const std::atomic<bool>& stop) {
   core.finish();
   kept_frames_.clear();
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
+  if (local_frames_) local_frames_->wait_for_acknowledgments(std::chrono::seconds(2));
   if (camera_) camera_->stop();
   publish_camera_counters();
   log_info("acquisition: ", core.summary(camera_losses_, camera_reopens_));
+  log_zero_copy();
   health_.set_state(msg::HEALTH_STOPPING);
   return core.exit_status();
 }
@@ -102,7 +104,10 @@ void AcquisitionNode::take_continuous_events(Clock::time_point until) {
   const std::deque<Event> events = take_events(until);
   const auto now = Clock::now();
   for (const Event& e : events) {
-    if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core.on_worker_report(*w, now));
+    if (const auto* w = std::get_if<WorkerReport>(&e)) {
+      if (local_frames_) local_frames_->prepare(w->worker_id);
+      perform(core.on_worker_report(*w, now));
+    }
     if (std::holds_alternative<LivelinessLost>(e)) perform(core.on_worker_liveliness_lost(now));
     if (const auto* l = std::get_if<TriangleState>(&e)) perform(core.on_lens_state(*l, now));
     if (const auto* h = std::get_if<LensHealth>(&e)) perform(core.on_lens_health(h->ok, h->why, now));
@@ -214,7 +219,7 @@ void AcquisitionNode::publish_sweep(const ContinuousSweep& sweep) {
     f.power_dpt(sweep.power_dpt[a.plane_index - 1]);
     f.focus_distance_m(sweep.distance_m[a.plane_index - 1]);
     f.worker_id(a.worker_id);
-    if (frame_writer_->publish(f)) {
+    if (send_frame(f)) {
       health_.count_published();
     } else {
       error(where + ": FocalFrame refused");

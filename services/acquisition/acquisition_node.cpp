@@ -32,6 +32,7 @@ AcquisitionNode::AcquisitionNode(const AcquisitionConfig& config)
   sweep_writer_ = participant_.make_writer<msg::SweepInfo>();
   lens_writer_ = participant_.make_writer<msg::LensCommand>();
   frame_writer_ = participant_.make_writer<msg::FocalFrame>();
+  if (config.dds.zero_copy) local_frames_ = std::make_unique<LocalFrameSender>(participant_);
   const bool continuous = config.params.mode == AcquisitionMode::continuous;
   ReaderOptions lens_options;
   // Continuous mode: lens_control gone (its LensState writer's lease ran out) is a lens lost — the triangle it ran
@@ -134,6 +135,7 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
   }
   // Reliable frames still in flight to the workers: let them be acknowledged before the writers go away.
   frame_writer_->wait_for_acknowledgments(std::chrono::seconds(2));
+  if (local_frames_) local_frames_->wait_for_acknowledgments(std::chrono::seconds(2));
   if (camera_) camera_->stop();
   publish_camera_counters();
   const AcquisitionCounters& c = core_.counters();
@@ -145,6 +147,7 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
            c.workers_lost, "; camera losses ", camera_losses_, ", reopens ", camera_reopens_, "; stream completed ",
            s.completed, ", failures ", s.failures, ", underruns ", s.underruns, ", resent packets ", s.resent_packets,
            ", missing packets ", s.missing_packets);
+  log_zero_copy();
   health_.set_state(msg::HEALTH_STOPPING);
   return aborted_any_ ? 1 : 0;
 }
@@ -152,7 +155,10 @@ int AcquisitionNode::run(const std::atomic<bool>& stop) {
 void AcquisitionNode::handle(const Event& e) {
   const auto now = Clock::now();
   if (const auto* r = std::get_if<LensReply>(&e)) perform(core_.on_lens_state(*r, now));
-  if (const auto* w = std::get_if<WorkerReport>(&e)) perform(core_.on_worker_status(*w, now));
+  if (const auto* w = std::get_if<WorkerReport>(&e)) {
+    if (local_frames_) local_frames_->prepare(w->worker_id);  // probes it, as its reports come
+    perform(core_.on_worker_status(*w, now));
+  }
   if (std::holds_alternative<LivelinessLost>(e)) perform(core_.on_worker_liveliness_lost(now));
   if (const auto* h = std::get_if<LensHealth>(&e)) {
     const bool was_paused = core_.phase() == AcquisitionCore::Phase::paused_for_lens;
@@ -264,13 +270,24 @@ void AcquisitionNode::publish_frame(const AcquisitionAction& a) {
     return;
   }
   it->second.worker_id(a.worker_id);
-  if (frame_writer_->publish(it->second)) {
+  if (send_frame(it->second)) {
     health_.count_published();
   } else {
     error("sweep " + std::to_string(a.sweep_id) + " plane " + std::to_string(a.plane_index) +
           ": FocalFrame refused by DDS; sent again");
     perform(core_.on_frame_refused(a.sweep_id, a.plane_index, Clock::now()));
   }
+}
+
+void AcquisitionNode::log_zero_copy() const {
+  if (!local_frames_) return;
+  log_info("acquisition: ", local_frames_->frames_sent(), " frames zero-copy (data sharing), ",
+           local_frames_->failures(), " loans or writes refused");
+}
+
+bool AcquisitionNode::send_frame(const msg::FocalFrame& f) {
+  if (local_frames_ && local_frames_->publish(f)) return true;
+  return frame_writer_->publish(f);
 }
 
 void AcquisitionNode::report_sweep(const SweepReport& r) {

@@ -25,6 +25,7 @@
 #include "camera/aravis_camera.hpp"
 #include "acquisition/continuous_acquisition_core.hpp"
 #include "dds/health_reporter.hpp"
+#include "dds/local_frame_sender.hpp"
 #include "dds/participant.hpp"
 
 namespace focusdepth {
@@ -72,6 +73,10 @@ class AcquisitionNode {
   void send_lens_command(const AcquisitionAction& a);
   GrabResult trigger_and_grab(const AcquisitionAction& a);
   void publish_frame(const AcquisitionAction& a);
+  // `f` to its worker: over the worker's local topic when dds: zero_copy and the worker showed it sees it, else
+  // over the sequence topic. False when refused (the sequence writer's last_error says why).
+  bool send_frame(const msg::FocalFrame& f);
+  void log_zero_copy() const;  // the summary's zero-copy line (dds: zero_copy)
   void report_sweep(const SweepReport& r);
   void error(const std::string& message);
   // close it, pause sweeps (stepped: the core; continuous: the caller tells its core), schedule the first
@@ -90,6 +95,7 @@ class AcquisitionNode {
   std::unique_ptr<Writer<msg::SweepInfo>> sweep_writer_;
   std::unique_ptr<Writer<msg::LensCommand>> lens_writer_;
   std::unique_ptr<Writer<msg::FocalFrame>> frame_writer_;
+  std::unique_ptr<LocalFrameSender> local_frames_;  // dds: zero_copy
   std::unique_ptr<Reader<msg::LensState>> lens_reader_;
   std::unique_ptr<Reader<msg::WorkerStatus>> worker_reader_;
   std::unique_ptr<Reader<msg::ServiceHealth>> health_reader_;  // lens_control's: pause sweeps while it lost the lens

@@ -7,12 +7,15 @@
 # per DDS Security mode (SECURITY, default "off on": on = the governance of focusdepth-pki, every topic
 # encrypted; "signed" = FocalFrame and FocusMeasure only signed, focusdepth-pki init --sign-frames). Start-up is
 # the time from launching the services to their last "ready" line; replay's wall time minus its sending time is discovery/matching plus the last maps.
+# ZERO_COPY (default "off"; "off on" runs both) sets FOCUSDEPTH_DDS_ZERO_COPY: on = FocalFrame by Fast DDS data
+# sharing with loans (dds: zero_copy, docs/performance.md "Zero-copy"); it needs security off.
 # METHODS (default "heisenberg model") and WORKERS (default "1 2") pick the depth_fit methods and worker counts;
 # every run is at full speed, and the runs with PACED_WORKERS (default "2") workers once more paced at PACED_RATE
 # frames/s (default 751, the thesis camera's; PACED_RATE="" for none). WINDOW: replay's frames in flight per worker
 # (default 4). STAGES=0 skips the per-stage benchmarks.
 # Each run ends with one line for scripts (parse_result_line in result_line.sh reads it):
 #   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y profile=P security=S
+#          zero_copy=Z cpu_replay_ms=A cpu_focus_measure_ms=B cpu_depth_fit_ms=C
 # rate=full or the paced rate; fps: frames sent per second from the first frame to the last DepthMap; lost: frames
 # the maps did not use; incomplete: sweeps without a complete map (incomplete or missing); latency: last frame of a
 # sweep -> its DepthMap. Each run also prints the CPU time per frame of replay, the workers and depth_fit.
@@ -71,6 +74,8 @@ case $security in
   signed) unset FOCUSDEPTH_DDS_SECURITY; export FOCUSDEPTH_DDS_SECURITY_DIR=$TMP/pki_signed ;;
   *) echo "SECURITY: off, on or signed, not '$security'" >&2; exit 2 ;;
 esac
+for zero_copy in ${ZERO_COPY:-off}; do
+export FOCUSDEPTH_DDS_ZERO_COPY=$zero_copy
 for method in ${METHODS:-heisenberg model}; do
 sed -E -e "s|^(  profile_file:) \.\./dds/local.xml|\1 $SOURCE/deploy/dds/$profile.xml|" \
   -e "/^depth_fit:/,/^[a-z]/s/^(  method:) *[a-z]+/\1 $method/" "$SOURCE/deploy/config/local.yaml" >"$TMP/deploy.yaml"
@@ -93,7 +98,7 @@ for rate in $rates; do
   PIDS+=("$!")
   wait_ready "${logs[@]}" "$TMP/df.err"
   ready=$(now)
-  echo "--- profile $profile, security $security, depth_fit method $method, $workers worker(s), rate $rate"
+  echo "--- profile $profile, security $security, zero_copy $zero_copy, depth_fit method $method, $workers worker(s), rate $rate"
   dead=""
   for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null || dead=$p; done
   if [[ -n $dead ]]; then  # no RESULT line for a run that did not happen
@@ -124,16 +129,17 @@ for rate in $rates; do
   # CPU time per frame sent, each process over the whole replay (discovery included): load-independent, unlike
   # frames/s. The replay's own is its share of this shell's children's CPU time.
   frames_sent=$(sed -nE 's/.* ([0-9]+) of [0-9]+ frames sent .*/\1/p' "$TMP/replay.out")
-  awk -v b="$cpu_before" -v a="$cpu_after" -v rb="$children_before" -v ra="$children_after" -v n="${frames_sent:-0}" \
+  cpu=$(awk -v b="$cpu_before" -v a="$cpu_after" -v rb="$children_before" -v ra="$children_after" -v n="${frames_sent:-0}" \
     -v w="$workers" -v hz="$(getconf CLK_TCK)" 'BEGIN {
-    if (n == 0) exit
+    if (n == 0) { print "nan nan nan"; exit }
     split(b, x, " "); split(a, y, " ")
     fm = 0; for (k = 1; k <= w; ++k) fm += y[k] - x[k]
-    printf "  CPU per frame: replay %.2f ms, focus_measure %.2f ms (%d workers), depth_fit %.2f ms\n",
-      (ra - rb) * 1e3 / hz / n, fm * 1e3 / hz / n, w, (y[w + 1] - x[w + 1]) * 1e3 / hz / n }'
+    printf "%.3f %.3f %.3f\n", (ra - rb) * 1e3 / hz / n, fm * 1e3 / hz / n, (y[w + 1] - x[w + 1]) * 1e3 / hz / n }')
+  read -r cpu_replay cpu_fm cpu_df <<<"$cpu"
+  echo "  CPU per frame: replay $cpu_replay ms, focus_measure $cpu_fm ms ($workers workers), depth_fit $cpu_df ms"
   grep -v -e '^sweep ' -e '^replay: result ' "$TMP/replay.out" | sed 's/^replay: /  /' || true
   sed -nE "s/^replay: result workers=[0-9]+ rate=[^ ]+ (.*)/RESULT method=$method workers=$workers rate=$rate \1 profile=$profile security=$security/p" \
-    "$TMP/replay.out"
+    "$TMP/replay.out" | sed "s/\$/ zero_copy=$zero_copy cpu_replay_ms=$cpu_replay cpu_focus_measure_ms=$cpu_fm cpu_depth_fit_ms=$cpu_df/"
   sent_s=$(sed -nE 's/.* sent in ([0-9.]+) s .*/\1/p' "$TMP/replay.out")
   awk -v s="$started" -v r="$ready" -v d="$done_at" -v t="${sent_s:-0}" 'BEGIN {
     printf "  start-up (launch -> ready) %.0f ms; replay wall %.2f s, of which sending %.2f s\n", (r - s) * 1e3, d - r, t }'
@@ -146,7 +152,8 @@ done
 done
 done
 done
-unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR FOCUSDEPTH_DDS_PROFILE
+done
+unset FOCUSDEPTH_DDS_SECURITY FOCUSDEPTH_DDS_SECURITY_DIR FOCUSDEPTH_DDS_PROFILE FOCUSDEPTH_DDS_ZERO_COPY
 [[ ${STAGES:-1} == 0 ]] && exit 0
 echo "--- where the time goes (each stage alone, one core)"
 if [[ -x $BUILD/tests/bench/bench_focus ]]; then

@@ -32,6 +32,7 @@ struct EnvGuard {  // the overrides must not leak into other tests
     unsetenv("FOCUSDEPTH_DDS_SECURITY");
     unsetenv("FOCUSDEPTH_DDS_SECURITY_DIR");
     unsetenv("FOCUSDEPTH_DDS_NAMING");
+    unsetenv("FOCUSDEPTH_DDS_ZERO_COPY");
   }
 };
 
@@ -101,6 +102,29 @@ TEST(DdsSettings, NamingFromTheFileOrTheEnvironment) {
   EXPECT_EQ(from("profile_file: ../dds/local.xml\nnaming: native\n").naming, DdsNaming::ros2);
   setenv("FOCUSDEPTH_DDS_NAMING", "dds", 1);
   EXPECT_NE(error_of("profile_file: ../dds/local.xml\n").find("FOCUSDEPTH_DDS_NAMING"), std::string::npos);
+}
+
+TEST(DdsSettings, ZeroCopyIsOffUnlessTheFileOrTheEnvironmentSaysOn) {
+  EnvGuard guard;
+  EXPECT_FALSE(from("profile_file: ../dds/local.xml\n").zero_copy);
+  EXPECT_TRUE(from("profile_file: ../dds/local.xml\nzero_copy: true\n").zero_copy);
+  setenv("FOCUSDEPTH_DDS_ZERO_COPY", "off", 1);
+  EXPECT_FALSE(from("profile_file: ../dds/local.xml\nzero_copy: true\n").zero_copy);
+  setenv("FOCUSDEPTH_DDS_ZERO_COPY", "on", 1);
+  EXPECT_TRUE(from("profile_file: ../dds/local.xml\n").zero_copy);
+  setenv("FOCUSDEPTH_DDS_ZERO_COPY", "yes", 1);
+  EXPECT_NE(error_of("profile_file: ../dds/local.xml\n").find("FOCUSDEPTH_DDS_ZERO_COPY"), std::string::npos);
+}
+
+// Data sharing bypasses DDS Security's protection: the two are refused together, with both named.
+TEST(DdsSettings, ZeroCopyWithSecurityIsRefused) {
+  EnvGuard guard;
+  const std::string yaml = "profile_file: ../dds/local.xml\nzero_copy: true\nsecurity:\n  enabled: true\n  dir: pki\n";
+  const std::string error = error_of(yaml);
+  EXPECT_NE(error.find("zero_copy"), std::string::npos) << error;
+  EXPECT_NE(error.find("DDS Security"), std::string::npos) << error;
+  setenv("FOCUSDEPTH_DDS_SECURITY", "off", 1);
+  EXPECT_TRUE(from(yaml).zero_copy);
 }
 
 }  // namespace

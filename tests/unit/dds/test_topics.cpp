@@ -42,14 +42,34 @@ void expect_traits_consistent() {
   EXPECT_EQ(type.m_isGetKeyDefined, spec.keyed) << spec.name;
   bool listed = false;
   for (const TopicSpec* t : topic::kAll) listed = listed || t == &spec;
-  EXPECT_TRUE(listed) << spec.name << " is missing from topic::kAll";
+  for (const TopicSpec* t : topic::local::kAll) listed = listed || t == &spec;
+  EXPECT_TRUE(listed) << spec.name << " is missing from topic::kAll and topic::local::kAll";
 }
 
 TEST(Topics, EveryMessageTypeHasItsSpec) {
   std::apply([](auto... m) { (expect_traits_consistent<decltype(m)>(), ...); },
              std::tuple<msg::LensCommand, msg::LensState, msg::SweepInfo, msg::FocalFrame, msg::FocusMeasure,
-                        msg::WorkerStatus, msg::DepthMap, msg::VehicleState, msg::BrakeDecision,
-                        msg::ServiceHealth>{});
+                        msg::WorkerStatus, msg::DepthMap, msg::VehicleState, msg::BrakeDecision, msg::ServiceHealth,
+                        msg::FocalFrameLocal, msg::LocalFrameReady>{});
+}
+
+// The zero-copy twins: apart from the interface's topics, and only the frame topic shares memory, which a loan
+// needs a plain type for. No interface topic shares memory (late joiners: qos.cpp).
+TEST(Topics, LocalTopicsAreApartAndTheFrameOneIsPlainWithDataSharing) {
+  std::set<std::string> names;
+  for (const TopicSpec* t : topic::kAll) {
+    names.insert(t->name);
+    EXPECT_FALSE(t->data_sharing) << t->name;
+  }
+  for (const TopicSpec* t : topic::local::kAll) {
+    EXPECT_TRUE(names.insert(t->name).second) << t->name;
+    EXPECT_EQ(std::string(t->name).rfind("focusdepth/local/", 0), 0u) << t->name;
+  }
+  EXPECT_TRUE(topic::local::kFocalFrame.data_sharing);
+  EXPECT_FALSE(topic::local::kFrameReady.data_sharing);
+  EXPECT_TRUE(msg::FocalFrameLocalPubSubType().is_plain());
+  // Every frame the sequence topic can carry fits the twin's fixed array (FocalFrame's bound, focusdepth.idl).
+  EXPECT_EQ(msg::FocalFrameLocal().pixels().size(), 1310720u);
 }
 
 // The heavy topics must be bounded, or data sharing between processes cannot carry them.

@@ -19,6 +19,7 @@
 
 #include "camera/focal_frame_codec.hpp"
 #include "focusdepth/command.hpp"
+#include "dds/local_frame_sender.hpp"
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 #include "focusdepth/dds_clients/dds_cmd_replay_mcap.hpp"
@@ -414,6 +415,7 @@ class MapCollector {
 struct ReplayLinks {
   std::unique_ptr<Writer<msg::SweepInfo>> info;
   std::unique_ptr<Writer<msg::FocalFrame>> frames;
+  std::unique_ptr<LocalFrameSender> local_frames;  // dds: zero_copy: FocalFrame in place to the workers that can
   std::unique_ptr<Reader<msg::WorkerStatus>> status;
   std::unique_ptr<Reader<msg::DepthMap>> maps;
 };
@@ -436,6 +438,14 @@ void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const R
   // Matching is seen from our side first; a reader that has not matched us back yet drops what we send, and a
   // keep-last writer history does not wait for it. Let discovery finish on the far side too.
   std::this_thread::sleep_for(milliseconds(300));
+  // Zero-copy: every worker's local reader shown to see our writer before the first sweep, so that the run is
+  // measured on one path; one that does not (zero_copy off there, another host) gets the sequence topic.
+  if (links.local_frames && !links.local_frames->wait_ready(static_cast<std::uint32_t>(o.workers), remaining())) {
+    log_printf(LogLevel::warn,
+               "focusdepth replay: zero_copy: not every worker's local reader answered within %g s; "
+               "those get the sequence topic until they do",
+               o.discovery_s);
+  }
 }
 
 // --vehicle-speed: VehicleState well within its 200 ms deadline, for as long as this lives.
@@ -508,7 +518,8 @@ SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOption
       f.sweep_id(id);
       const std::uint64_t stamp = stamp_now_ns() - o.frame_age_ns;
       f.stamp_ns(stamp);
-      if (!links.frames->publish(f)) {
+      const bool local = links.local_frames && links.local_frames->publish(f);
+      if (!local && !links.frames->publish(f)) {
         log_printf(LogLevel::error, "focusdepth replay: sweep %u plane %u refused by DDS", id, f.plane_index());
         continue;
       }
@@ -523,7 +534,7 @@ SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOption
 // The report: frames sent and lost, depth maps complete / incomplete / missing, each worker, the latencies. True
 // when every sweep came back complete.
 bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const SendResult& r, std::size_t total_frames,
-                  int workers, const std::string& rate, const WorkerWindow& balance) {
+                  int workers, const std::string& rate, const WorkerWindow& balance, const LocalFrameSender* local) {
   std::vector<double> last_to_map, first_to_map;
   std::size_t complete = 0, incomplete = 0, missing = 0;
   std::uint64_t frames_lost = 0, last_map_ns = r.start_ns;
@@ -551,6 +562,12 @@ bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const S
       static_cast<unsigned long long>(balance.lost()),
       end_to_end_s > 0 ? static_cast<double>(r.sent) / end_to_end_s : 0.0);
   balance.print_workers();
+  if (local) {
+    std::printf("replay: %llu frames zero-copy (data sharing), %llu loans or writes refused%s%s\n",
+                static_cast<unsigned long long>(local->frames_sent()),
+                static_cast<unsigned long long>(local->failures()), local->failures() > 0 ? ": " : "",
+                local->failures() > 0 ? local->last_error().c_str() : "");
+  }
   std::printf("replay: latency last frame -> DepthMap median %.2f ms, p95 %.2f ms, max %.2f ms; first frame -> "
               "DepthMap median %.1f ms\n",
               percentile(last_to_map, 0.5), percentile(last_to_map, 0.95), percentile(last_to_map, 1.0),
@@ -587,12 +604,18 @@ int run(const std::vector<std::string>& args) {
     total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
   const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
 
-  DdsParticipant participant(command_dds_settings(o.config), "replay");
+  const DdsSettings settings = command_dds_settings(o.config);
+  DdsParticipant participant(settings, "replay");
   WorkerWindow balance(o.workers, o.window);
   MapCollector maps(o.save_depth, o.print_maps);
   ReplayLinks links;
   links.info = participant.make_writer<msg::SweepInfo>();
   links.frames = participant.make_writer<msg::FocalFrame>();
+  if (settings.zero_copy) {
+    // Every worker's local writer from the start: a worker that starts after us is a late joiner on it.
+    links.local_frames = std::make_unique<LocalFrameSender>(participant);
+    for (int k = 0; k < o.workers; ++k) links.local_frames->prepare(static_cast<std::uint32_t>(k));
+  }
   links.status = participant.make_reader<msg::WorkerStatus>([&](const msg::WorkerStatus& s) { balance.on_status(s); });
   links.maps = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) { maps.on_map(m); });
   wait_for_discovery(balance, links, o);
@@ -600,7 +623,8 @@ int run(const std::vector<std::string>& args) {
   std::optional<VehicleStandIn> vehicle;
   if (o.vehicle_speed) vehicle.emplace(participant, *o.vehicle_speed);  // until the report is printed
   const SendResult sent = publish_sweeps(recorded, o, offsets_s, links, balance, maps);
-  const bool all_complete = print_report(maps.wait(o.wait_s), sent, total_frames, o.workers, rate_label(o), balance);
+  const bool all_complete = print_report(maps.wait(o.wait_s), sent, total_frames, o.workers, rate_label(o), balance,
+                                         links.local_frames.get());
   if (o.require_complete && (!all_complete || sent.out_of_workers)) return 1;
   return 0;
 }

@@ -1,0 +1,66 @@
+#pragma once
+// A focus worker's half of zero-copy FocalFrame (dds: zero_copy; local_frame_sender.hpp says the protocol): the
+// data-sharing reader of focusdepth/local/FocalFrame/<worker id>, taking frames in place in the writer's pool, and
+// the echo of each probe on LocalFrameReady, by which a frame source learns that this reader sees its writer.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include <focusdepth_local.h>
+
+#include "dds/participant.hpp"
+
+namespace focusdepth {
+
+class LocalFrameReceiver {
+ public:
+  // `wake` runs on a Fast DDS listener thread when a sample arrived: it should only wake the thread that takes.
+  LocalFrameReceiver(DdsParticipant& participant, std::uint32_t worker_id, std::function<void()> wake);
+  ~LocalFrameReceiver();
+  LocalFrameReceiver(const LocalFrameReceiver&) = delete;
+  LocalFrameReceiver& operator=(const LocalFrameReceiver&) = delete;
+
+  // The next frame, in place, to `use(const msg::FocalFrameLocal&)`, which must not keep it (the loan is
+  // returned after). Probes met on the way are echoed and skipped. nullopt: no frame there; false: the writer
+  // reused the sample's slot while `use` ran, so its result must be dropped (counted in torn()).
+  template <class Use>
+  std::optional<bool> take(Use&& use) {
+    for (;;) {
+      std::uint64_t probe = 0;
+      const std::optional<bool> intact = reader_->take_loaned([&](const msg::FocalFrameLocal& s) {
+        if (s.probe() != 0) {
+          probe = s.probe();
+        } else {
+          use(s);
+        }
+      });
+      if (!intact) return std::nullopt;
+      if (probe == 0) {
+        count(*intact);
+        return intact;
+      }
+      if (*intact) echo(probe);
+    }
+  }
+
+  // The last probe echoed again (with every WorkerStatus: the echo topic keeps one sample, and a frame source
+  // that started after the probe's echo was sent still learns it).
+  void announce();
+  std::uint64_t unread() const { return reader_->unread(); }
+  std::uint64_t frames() const;  // taken in place
+  std::uint64_t torn() const;    // of those, overwritten while in use
+
+ private:
+  void echo(std::uint64_t probe);
+  void count(bool intact);
+
+  std::uint32_t worker_id_;
+  std::unique_ptr<Writer<msg::LocalFrameReady>> echo_writer_;
+  mutable std::mutex mutex_;
+  std::uint64_t last_probe_ = 0, frames_ = 0, torn_ = 0;
+  std::unique_ptr<Reader<msg::FocalFrameLocal>> reader_;  // last: no wake before the rest exists
+};
+
+}  // namespace focusdepth
