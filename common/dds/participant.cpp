@@ -116,7 +116,8 @@ DdsParticipant::~DdsParticipant() {
 
 dds::Topic* DdsParticipant::topic(const TopicSpec& spec, dds::TypeSupport type,
                                   const std::optional<std::uint32_t>& channel) {
-  const std::string suffix = channel ? "/" + std::to_string(*channel) : "";
+  std::string suffix;  // built in two steps: GCC 12 warns falsely (-Wrestrict) on "/" + std::to_string()
+  if (channel) suffix.append("/").append(std::to_string(*channel));
   auto it = topics_.find(spec.name + suffix);
   if (it != topics_.end()) return it->second;
   if (type.get_type_name() != spec.type) {

@@ -5,6 +5,8 @@
 dds:
   profile_file: ../dds/local.xml     # relative to this file; FOCUSDEPTH_DDS_PROFILE overrides
   domain_id: 0                       # FOCUSDEPTH_DDS_DOMAIN overrides
+  zero_copy: false                   # true: same-host FocalFrame by data sharing with loans (README; not with
+                                     # security on); FOCUSDEPTH_DDS_ZERO_COPY=on|off overrides
   security:                          # DDS Security 1.1 (README "DDS Security"): authenticated, access-controlled,
     enabled: true                    # encrypted; FOCUSDEPTH_DDS_SECURITY=off disables it for a process (dev/tests)
     dir: ../../out/security          # relative to this file: deploy/security/focusdepth-pki init + services DIR
