@@ -5,9 +5,20 @@
 
 #include <string>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include "dds/dds_settings.hpp"
 
 namespace focusdepth {
+
+// Participants of one process would otherwise talk intraprocess; these tests are about the transports (shared
+// memory, data sharing, UDP) that separate processes use. Set before any participant exists (static init).
+inline const bool kIntraprocessOff = [] {
+  eprosima::fastrtps::LibrarySettingsAttributes settings;
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  return true;
+}();
 
 inline DdsSettings local_test_settings(const std::string& profile = "local.xml") {
   DdsSettings s;

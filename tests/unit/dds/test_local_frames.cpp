@@ -10,8 +10,6 @@
 #include <thread>
 #include <vector>
 
-#include <fastrtps/xmlparser/XMLProfileManager.h>
-
 #include "dds/local_frame_receiver.hpp"
 #include "dds/local_frame_sender.hpp"
 #include "dds/participant.hpp"
@@ -22,14 +20,6 @@ namespace focusdepth {
 namespace {
 
 using namespace std::chrono_literals;
-
-// As in test_roundtrip: separate processes' paths, not intraprocess delivery.
-const bool kIntraprocessOff = [] {
-  eprosima::fastrtps::LibrarySettingsAttributes settings;
-  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
-  return true;
-}();
 
 msg::FocalFrame frame(std::uint32_t worker, std::uint32_t plane) {
   msg::FocalFrame f;

@@ -9,8 +9,6 @@
 #include <thread>
 #include <vector>
 
-#include <fastrtps/xmlparser/XMLProfileManager.h>
-
 #include "dds/participant.hpp"
 #include "dds/stamp.hpp"
 
@@ -20,15 +18,6 @@ namespace focusdepth {
 namespace {
 
 using namespace std::chrono_literals;
-
-// Participants of one process would otherwise talk intraprocess; these tests are about the transports (shared
-// memory, data sharing, UDP) that separate processes use. Set before any participant exists.
-const bool kIntraprocessOff = [] {
-  eprosima::fastrtps::LibrarySettingsAttributes settings;
-  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
-  return true;
-}();
 
 // A domain of its own per test process: shared memory reaches across network namespaces, and other test runs on
 // this machine must not see our samples.
