@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # dds: zero_copy end to end: replay → 2 focus_measure workers over their local FocalFrame topics (Fast DDS data
 # sharing with loans) → depth_fit. The same replayed sweeps first over the sequence topic (zero_copy off), then with
-# zero_copy on and worker 1 started only after replay made its writers (a late-joining data-sharing reader, the case
-# that loses frames silently without the probe handshake). Every sweep must come back complete with 0 frames lost,
+# zero_copy on and worker 1 started only after replay made its writers (a late-joining data-sharing reader, which
+# the sender must address only once it echoed the probe). Every sweep must come back complete with 0 frames lost,
 # every frame must have gone zero-copy, the depth maps must equal the copy path's, and the data-sharing pools in
 # /dev/shm must be gone after a clean exit. Then zero_copy with DDS Security on: refused (exit 2, one message).
 FD_SECURITY=off  # data sharing bypasses DDS Security: the two exclude each other (checked at the end)
