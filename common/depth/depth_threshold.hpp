@@ -17,9 +17,16 @@
 //      power, spacing-weighted) a single peak of any width and shape has spread ≈ 0.3–0.4 × its width (flat top
 //      0.29, Gaussian 0.40); noise spreads its mass over the sweep, and the defocus spread of an edge into a flat
 //      region has a bump on each side of the focus, both of which give a spread of several widths. Accept ≤
-//      kAutoMaxSpreadRatio, with room above a Gaussian for noise on the peak.
-// Both constants were chosen on all of gaussian, pillbox and pillbox_gaussian PSFs × two optics (eval --psf
-// --optics) and checked on a second noise seed; the figures are in the README.
+//      kAutoMaxSpreadRatio anywhere in the sweep, with room above a Gaussian for noise on the peak;
+//   3. or ≤ kAutoMaxSpreadRatioInside when its centroid is at least kAutoInsideWidths widths from either end of the
+//      sweep. A real surface whose cell mixes depths (a slope, a leaf's edge before the background: the structure
+//      scene) has a lumpy top of spread 0.6–1, with a depth as good as the compact peaks'; the edge spread that
+//      spread 0.6–1 also lets in (the flat inside of a board's square at 1 m) puts its larger bump against the far
+//      end, where 5 cm planes are 0.0005 diopters apart: a bump a few planes wide hugging the end (~1 width from it),
+//      which no surface in focus there makes (a surface at 9.6 m is ~0.05 diopters, ~90 planes, wide). Both bounds
+//      are ratios of lengths on the same axis, so the rule stays free of spacing and optics.
+// The constants were chosen on all of gaussian, pillbox and pillbox_gaussian PSFs × two optics (eval --psf
+// --optics) and the structure scene at once and checked on a second noise seed; the figures are in the README.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -30,10 +37,16 @@ namespace focusdepth {
 
 class YamlSection;
 
-// The automatic rule's two constants (see above). kAutoMaxSpreadRatio: 0.5 loses coverage (the objects at 4 m on
-// optics B fall below the thesis's), 0.7 lets edge spread through (pillbox, 1 m: 3.8 % error).
+// The automatic rule's constants (see above). kAutoMaxSpreadRatio: 0.5 loses coverage (the objects at 4 m on
+// optics B fall below the thesis's), 0.7 lets edge spread through anywhere (pillbox, 1 m: 3.8 % error).
+// kAutoMaxSpreadRatioInside: 1.0 keeps 79–91 % of the structure scene at 3.0–4.6 % error on both PSFs × optics
+// (0.6: 51–74 %); 1.2 keeps 2–3 points more at 0.1–0.2 points more error. kAutoInsideWidths: 2 and 3 widths keep the
+// same cells; 5 starts dropping real peaks (B, pillbox_gaussian: structure 88.8 → 86.9 %); without the condition
+// (0.8 anywhere) the board at 1 m reads 12 % (pillbox) from far-end bumps.
 inline constexpr double kAutoMinPeakToFloor = 4.0;
 inline constexpr double kAutoMaxSpreadRatio = 0.6;
+inline constexpr double kAutoMaxSpreadRatioInside = 1.0;
+inline constexpr double kAutoInsideWidths = 3.0;
 inline constexpr double kAutoSigma2Only = 0.3;  // DepthThreshold::for_sigma2_only()
 
 struct DepthThreshold {
@@ -65,10 +78,14 @@ struct DepthThreshold {
     return false;
   }
 
-  // The automatic rule (Kind::automatic) on one cell's curve: its maximum, its floor (the curve's minimum) and its
-  // peak moments. Both tests are ratios, so gain, exposure, optics and the sweep's spacing cancel.
-  static bool accepts_peak(double max, double floor, const PeakMoments& peak) {
-    return max >= kAutoMinPeakToFloor * std::max(floor, 0.0) && max > 0 && peak.spread_ratio() <= kAutoMaxSpreadRatio;
+  // The automatic rule (Kind::automatic) on one cell's curve: its maximum, its floor (the curve's minimum), its
+  // peak moments and half the length of the sweep's axis they are centred on. Every test is a ratio, so gain,
+  // exposure, optics and the sweep's spacing cancel.
+  static bool accepts_peak(double max, double floor, const PeakMoments& peak, double half_span) {
+    if (!(max > 0 && max >= kAutoMinPeakToFloor * std::max(floor, 0.0))) return false;
+    const double spread = peak.spread_ratio();
+    return spread <= kAutoMaxSpreadRatio ||
+           (spread <= kAutoMaxSpreadRatioInside && peak.widths_from_end(half_span) >= kAutoInsideWidths);
   }
 
   // What a method that sees only σ² and depth (the model's and gauss's pre-selection) applies: this threshold, or

@@ -33,6 +33,9 @@ struct PeakMoments {
   // Spread relative to width: ≈ 0.29 for a flat top, 0.40 for a Gaussian, whatever their width, larger for a
   // curve with two separate peaks or with its mass spread over the sweep (noise).
   double spread_ratio() const { return spread() / mass; }
+  // How far the centroid is from the nearer end of the axis, in peak widths (mass): the axis is centred, so its ends
+  // are at ±half_span. Small for a peak hugging the sweep's end.
+  double widths_from_end(double half_span) const { return (half_span - std::abs(centroid())) / mass; }
 };
 
 }  // namespace focusdepth

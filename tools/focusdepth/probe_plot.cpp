@@ -243,9 +243,14 @@ ProbeReport FocusCurveProbe::report(const SweepDepth& result, const std::vector<
     }
     case DepthThreshold::Kind::automatic: {
       const PeakMoments m = curve_moments(r.axis, r.fm, max);
-      if (m.spread_ratio() > kAutoMaxSpreadRatio)
+      const double half_span = 0.5 * std::abs(r.axis.back() - r.axis.front());
+      if (m.spread_ratio() > kAutoMaxSpreadRatioInside)
         why.insert(why.begin(), fmt("auto: peak spread ratio %.2f > %.2f (not one compact peak)", m.spread_ratio(),
-                                    kAutoMaxSpreadRatio));
+                                    kAutoMaxSpreadRatioInside));
+      else if (!DepthThreshold::accepts_peak(max, floor, m, half_span) && m.spread_ratio() > kAutoMaxSpreadRatio)
+        why.insert(why.begin(), fmt("auto: peak spread ratio %.2f > %.2f with its centroid %.1f widths from the "
+                                    "sweep's end (fewer than kAutoInsideWidths: a bump against the end)",
+                                    m.spread_ratio(), kAutoMaxSpreadRatio, m.widths_from_end(half_span)));
       if (max < kAutoMinPeakToFloor * std::max(floor, 0.0))
         why.insert(why.begin(),
                    fmt("auto: peak/floor %.2f < %.1f (no peak above the floor)", max / floor, kAutoMinPeakToFloor));

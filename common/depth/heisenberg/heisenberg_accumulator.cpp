@@ -32,7 +32,6 @@ constexpr double kCentroidPlanes = 3.0;
 // up to 8.
 constexpr std::size_t kFoldBatch = HeisenbergAccumulator::kFoldBatch;
 int batch_of(int plane) { return (plane - 1) / static_cast<int>(kFoldBatch); }
-bool auto_accepts(float max, float floor, const PeakMoments& m) { return DepthThreshold::accepts_peak(max, floor, m); }
 
 // The running state's rows (see State). The fold uses OpenCV's universal intrinsics (SSE2 on x86-64, NEON on ARM
 // ECUs; GCC 12 does not if-convert these selects) and a scalar tail does the last width % 4 cells with the same
@@ -591,6 +590,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
   cv::min(log_ratio_, 4.8e8, log_ratio_);  // max = 0 gives ln 0: the confidence takes it as no evidence
   cv::log(log_ratio_, log_ratio_);
 
+  const double half_span = 0.5 * std::abs(peak_axis_.back() - peak_axis_.front());  // the moments' axis, centred
   out.metric = metric();
   out.depth.create(fm_size_, CV_32F);
   out.confidence.create(fm_size_, CV_32F);
@@ -661,7 +661,7 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
       // The peak's own evidence (the auto rule; the confidence) only where the threshold leaves a depth.
       const bool automatic = threshold.kind == DepthThreshold::Kind::automatic;
       const bool passes = automatic ? !std::isnan(d) : threshold.accepts(sigma2, d);
-      const bool peak_ok = passes && auto_accepts(mx[x], low[x], peak_moments);
+      const bool peak_ok = passes && DepthThreshold::accepts_peak(mx[x], low[x], peak_moments, half_span);
       const bool keep = automatic ? peak_ok : passes;
       depth[x] = keep ? static_cast<float>(d) : kNaN;
       conf[x] = keep ? static_cast<float>(cell_confidence(k, d, log_ratio[x], peak_moments, peak_ok)) : 0.0f;

@@ -97,17 +97,43 @@ TEST(DepthThreshold, AutoParsesRoundTripsAndLeavesTheVerdictToThePeak) {
 }
 
 TEST(DepthThreshold, AutoPeakRuleIsScaleFreeAndWantsOneCompactPeak) {
-  // A flat top of width L on the axis: mass L, spread L/√12, whatever L.
+  // A flat top of width L on the axis: mass L, spread L/√12, whatever L. The axis runs ±100 widths.
   for (const double width : {1e-3, 0.05, 30.0}) {
-    const double at = 0.3;  // its centre on the (centred) axis
+    const double at = 0.3 * width, half_span = 100 * width;  // its centre on the (centred) axis
     const PeakMoments top{width, at * width, (at * at + width * width / 12) * width};
     EXPECT_NEAR(top.spread_ratio(), 1 / std::sqrt(12.0), 1e-9);
-    EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, top)) << width;
-    EXPECT_TRUE(DepthThreshold::accepts_peak(1e-6, 1e-7, top)) << width;  // the gain cancels
-    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 5.0, top)) << width;  // barely above its floor
+    EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, top, half_span)) << width;
+    EXPECT_TRUE(DepthThreshold::accepts_peak(1e-6, 1e-7, top, half_span)) << width;  // the gain cancels
+    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 5.0, top, half_span)) << width;  // barely above its floor
     // Two narrow peaks 10 widths apart: the same mass, spread 5 widths.
     const PeakMoments two{width, 0, 25 * width * width * width};
-    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, two)) << width;
+    EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, two, half_span)) << width;
   }
-  EXPECT_FALSE(DepthThreshold::accepts_peak(0.0, 0.0, PeakMoments{1, 0, 0.01}));  // nothing at all
+  EXPECT_FALSE(DepthThreshold::accepts_peak(0.0, 0.0, PeakMoments{1, 0, 0.01}, 10.0));  // nothing at all
+}
+
+// A lumpy top (spread 0.8 widths: a cell mixing nearby depths) is a surface inside the sweep, and a bump against its
+// end (edge spread) when it sits there; a compact peak is accepted at the end too (a surface at the far plane).
+TEST(DepthThreshold, AutoAcceptsALumpyPeakOnlyAwayFromTheSweepsEnds) {
+  const double width = 0.01, half_span = 1.0;
+  auto peak_at = [&](double centre, double spread_ratio) {
+    const double spread = spread_ratio * width;
+    return PeakMoments{width, centre * width, (centre * centre + spread * spread) * width};
+  };
+  const double inside = half_span - 2 * kAutoInsideWidths * width, near_end = half_span - 1.0 * width;
+  EXPECT_NEAR(peak_at(inside, 0.8).widths_from_end(half_span), 2 * kAutoInsideWidths, 1e-9);
+  EXPECT_NEAR(peak_at(-near_end, 0.8).widths_from_end(half_span), 1.0, 1e-9);  // either end
+  EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(inside, 0.8), half_span));
+  EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(-inside, 0.8), half_span));
+  EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(near_end, 0.8), half_span));
+  EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(-near_end, 0.8), half_span));
+  EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(near_end, 0.5), half_span));
+  // Beyond the inside bound: not one peak anywhere; and the floor test still applies inside.
+  EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 1.0, peak_at(0.0, kAutoMaxSpreadRatioInside + 0.05), half_span));
+  EXPECT_FALSE(DepthThreshold::accepts_peak(10.0, 5.0, peak_at(inside, 0.8), half_span));
+  // The same in any units: scaling the axis and the peak together changes nothing.
+  const PeakMoments p = peak_at(inside, 0.8);
+  const double k = 250.0;
+  EXPECT_TRUE(DepthThreshold::accepts_peak(10.0, 1.0, PeakMoments{p.mass * k, p.first * k * k, p.second * k * k * k},
+                                           half_span * k));
 }

@@ -849,14 +849,17 @@ TEST(HeisenbergAccumulator, BatchedFoldMatchesAPlaneByPlaneReferenceOnRandomCurv
           for (int p = 1; p <= n; ++p) top = std::max(top, fm(p)), floor = std::min(floor, fm(p));
           PeakMoments ref;
           for (int p = 1; p <= n; ++p) {
-            const double q = std::pow(fm(p) / top, 8), xs = abscissa(p) - abscissa(1);
+            const double q = std::pow(fm(p) / top, 8), xs = abscissa(p) - 0.5 * (abscissa(1) + abscissa(n));
             ref.mass += weight(p) * q, ref.first += weight(p) * xs * q, ref.second += weight(p) * xs * xs * q;
           }
           // Too close to a bound to call in float.
+          const double half_span = 0.5 * std::abs(abscissa(n) - abscissa(1));
           if (std::abs(ref.spread_ratio() - kAutoMaxSpreadRatio) < 1e-4 ||
+              std::abs(ref.spread_ratio() - kAutoMaxSpreadRatioInside) < 1e-4 ||
+              std::abs(ref.widths_from_end(half_span) - kAutoInsideWidths) < 1e-3 ||
               std::abs(top / floor - kAutoMinPeakToFloor) < 1e-4)
             continue;
-          const bool keep = DepthThreshold::accepts_peak(top, floor, ref);
+          const bool keep = DepthThreshold::accepts_peak(top, floor, ref, half_span);
           ++decided, kept += keep;
           EXPECT_EQ(std::isfinite(got.depth.at<float>(y, x)), keep) << n << " planes, " << x << "," << y;
           if (keep) EXPECT_EQ(got.depth.at<float>(y, x), all.depth.at<float>(y, x));
