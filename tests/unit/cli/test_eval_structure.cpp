@@ -42,8 +42,9 @@ TEST(EvalStructure, MissingFilesAreNamed) {
   }
 }
 
-// A 160 px render, pillbox_gaussian PSF, Heisenberg on the 5 cm sweep at full coverage: the target (measured
-// 7.9 % at 100 %; a bias of the estimator, a wrong truth or a misregistered depth map would break it).
+// A 160 px render, pillbox_gaussian PSF, Heisenberg on the 5 cm sweep at full coverage and with auto: the issue's
+// target (measured 7.9 % at 100 %, and 5.8 % at 76.7 % with auto; a bias of the estimator, a wrong truth, a
+// misregistered depth map or an auto rule stricter than the structure needs would break it).
 TEST(EvalStructure, HeisenbergMeetsTheTargetOnASmallRender) {
   StructureScene s = make_structure_scene(kStructurePhoto, kStructureDisparity, 160);
   s.scene.psf.shape = PsfShape::pillbox_gaussian;
@@ -55,4 +56,8 @@ TEST(EvalStructure, HeisenbergMeetsTheTargetOnASmallRender) {
   EXPECT_GE(r.coverage, 0.70);
   EXPECT_LE(r.mean_abs_rel, 0.10);
   EXPECT_LE(r.median_abs_rel, 0.04);  // measured 2.3 %: most of the map is right, the mean is its edges
+  o.threshold = DepthThreshold::parse("auto");
+  const StructureResult kept = run_structure_scene(s, plan, o, 1);
+  EXPECT_GE(kept.coverage, 0.70);  // measured 76.7 % (51 % before auto took lumpy peaks inside the sweep)
+  EXPECT_LE(kept.mean_abs_rel, r.mean_abs_rel);  // what auto drops is worse than what it keeps
 }
