@@ -58,6 +58,7 @@ TEST(EvalStructure, HeisenbergMeetsTheTargetOnASmallRender) {
   EXPECT_LE(r.median_abs_rel, 0.04);  // measured 2.3 %: most of the map is right, the mean is its edges
   o.threshold = DepthThreshold::parse("auto");
   const StructureResult kept = run_structure_scene(s, plan, o, 1);
-  EXPECT_GE(kept.coverage, 0.70);                // measured 76.7 % (51 % before auto took lumpy peaks inside the sweep)
+  // Measured 76.7 % (at 320 px auto kept 51 % before it took lumpy peaks inside the sweep, 79 % now).
+  EXPECT_GE(kept.coverage, 0.70);
   EXPECT_LE(kept.mean_abs_rel, r.mean_abs_rel);  // what auto drops is worse than what it keeps
 }
