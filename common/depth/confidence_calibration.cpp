@@ -9,29 +9,38 @@
 namespace focusdepth {
 namespace {
 
-// Fit by tools' procedure in docs/confidence.md (fit_logistic, then MonotoneTable::fit on the score) on gaussian
-// and pillbox × default and B optics, seed 1, --threshold none, board at 1, 2, 4, 8 m and the three objects.
+// Fit by the procedure in docs/confidence.md (logistic regression, then isotonic regression on the score) on gaussian
+// and pillbox × default and B optics, seed 1, board at 1, 2, 4, 6, 8 m and the three objects.
 // ln(peak/floor) is capped: beyond it the floor is zero or noise-free, which says nothing more.
 constexpr double kMaxLogPeakToFloor = 12.0;
 constexpr double kMaxSpreadRatio = 5.0;  // beyond: noise spread over the sweep either way
 // The score's weights: fit_logistic on the cells the auto rule keeps (w0 is in the table). The auto rule's verdict
 // adds a step larger than the rest of the score's range, so every kept cell scores above every rejected one.
-constexpr double kScoreLogPeakToFloor = 0.4666;
-constexpr double kScoreSpreadRatio = -0.4353;
+constexpr double kScoreLogPeakToFloor = 0.3221;
+constexpr double kScoreSpreadRatio = -1.3020;
 constexpr double kScoreAutoAccepts = 20.0;
+// Refit when auto took lumpy peaks inside the sweep (spread ratio up to 1.0; the lowest a kept cell can score is
+// 20 + 0.3221 ln 4 − 1.3020 = 19.14): the rejected cells' table, flat over the gap, then the kept cells' from their
+// lowest block on (isotonic over each side separately, so no block pools rejected with kept cells).
 const MonotoneTable& heisenberg_table() {
-  static const MonotoneTable t({{-1.6010, 0.0203},
-                                {-1.3063, 0.0416},
-                                {1.1751, 0.0832},
-                                {kScoreAutoAccepts - 1, 0.0832},  // flat over the gap between rejected and kept
-                                {21.2644, 0.8532},
-                                {22.0580, 0.8543},
-                                {22.2290, 0.9056},
-                                {22.3839, 0.9487},
-                                {22.5363, 0.9774},
-                                {22.6746, 0.9951},
-                                {22.8075, 0.9981},
-                                {23.0278, 1.0000}});
+  static const MonotoneTable t({{-1.0400, 0.0480},
+                                {kScoreAutoAccepts - 1, 0.0480},  // flat over the gap between rejected and kept
+                                {kScoreAutoAccepts - 0.9, 0.7929},
+                                {19.7260, 0.7929},
+                                {20.7588, 0.8510},
+                                {21.2699, 0.8797},
+                                {21.3281, 0.8947},
+                                {21.3871, 0.9119},
+                                {21.4548, 0.9195},
+                                {21.5260, 0.9418},
+                                {21.5938, 0.9607},
+                                {21.6608, 0.9721},
+                                {21.7287, 0.9810},
+                                {21.7947, 0.9915},
+                                {21.8473, 0.9957},
+                                {21.9010, 0.9971},
+                                {21.9732, 0.9986},
+                                {22.1119, 1.0000}});
   return t;
 }
 
