@@ -4,7 +4,7 @@ FUZZ_S ?= 60
 JOBS   ?= $(shell nproc)
 BUILD  := build/$(PRESET)
 
-.PHONY: all deps configure build test demo bench fuzz clean
+.PHONY: all deps configure build test demo bench fuzz asan clean
 
 all: build
 
@@ -31,6 +31,12 @@ fuzz: deps
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS)
 	@bash tests/fuzz/run.sh build/fuzz $(FUZZ_S)
+
+# The unit tests (not the integration scripts) under AddressSanitizer + UBSan: the asan preset, its own build tree.
+asan: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS)
+	@ctest --preset asan -j $(JOBS)
 
 clean:
 	rm -rf build out
