@@ -44,8 +44,8 @@ class Dwt2Stream {
   int keep_ = -1, rows_ = 0, cols_ = 0, nr_ = 0, nc_ = 0;  // band rows/cols; union-window rows/cols
   detail::Dwt2RowPass row_pass_;
   detail::Dwt2ColumnKernel column_kernel_ = nullptr;
-  std::vector<int> row_map_;   // the input row of each extended row the column pass reads
-  std::vector<int> ready_at_;  // union row t can be made once input row ready_at_[t] is in
+  std::vector<int> row_map_;            // the input row of each extended row the column pass reads
+  std::vector<int> ready_at_;           // union row t can be made once input row ready_at_[t] is in
   int in_slots_ = 0, band_slots_ = 0;   // powers of two: a ring index is a mask, not a division
   std::vector<float> row_lo_, row_hi_;  // ring: the row pass of the last in_slots_ input rows
   std::vector<float> band_ring_;        // ring: the last band_slots_ union rows of each band
