@@ -11,6 +11,7 @@
 #include <focusdepth_local.h>
 
 #include "dds/participant.hpp"
+#include "dds/unaligned_field.hpp"
 
 namespace focusdepth {
 
@@ -30,8 +31,9 @@ class LocalFrameReceiver {
     for (;;) {
       std::uint64_t probe = 0;
       const std::optional<bool> intact = reader_->take_loaned([&](const msg::FocalFrameLocal& s) {
-        if (s.probe() != 0) {
-          probe = s.probe();
+        const auto sample_probe = load_unaligned<std::uint64_t>(s.probe());
+        if (sample_probe != 0) {
+          probe = sample_probe;
         } else {
           use(s);
         }

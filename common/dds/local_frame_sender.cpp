@@ -1,5 +1,7 @@
 #include "dds/local_frame_sender.hpp"
 
+#include "dds/unaligned_field.hpp"
+
 #include <cstring>
 #include <random>
 #include <tuple>
@@ -18,12 +20,12 @@ constexpr auto kProbePeriod = std::chrono::milliseconds(50);
 
 // The frame's fields and pixels into the pool's sample (the one copy of the pixels on this path).
 void fill(msg::FocalFrameLocal& out, const msg::FocalFrame& f) {
-  out.stamp_ns(f.stamp_ns());
-  out.frame_id(f.frame_id());
-  out.probe(0);
-  out.focus_distance_m(f.focus_distance_m());
-  out.power_dpt(f.power_dpt());
-  out.exposure_us(f.exposure_us());
+  store_unaligned(out.stamp_ns(), f.stamp_ns());
+  store_unaligned(out.frame_id(), f.frame_id());
+  store_unaligned(out.probe(), std::uint64_t{0});
+  store_unaligned(out.focus_distance_m(), f.focus_distance_m());
+  store_unaligned(out.power_dpt(), f.power_dpt());
+  store_unaligned(out.exposure_us(), f.exposure_us());
   out.worker_id(f.worker_id());
   out.sweep_id(f.sweep_id());
   out.plane_index(f.plane_index());
@@ -66,7 +68,7 @@ void LocalFrameSender::probe_if_due(Channel& c) {
   c.probed_at = Clock::now();
   const std::uint64_t probe = c.probe;
   const bool ok = c.writer->publish_loaned([probe](msg::FocalFrameLocal& s) {
-    s.probe(probe);
+    store_unaligned(s.probe(), probe);
     s.pixel_bytes(0);
     s.width(0);
     s.height(0);

@@ -9,6 +9,7 @@
 #include "camera/frame_decoder.hpp"
 #include "config/config_error.hpp"
 #include "dds/stamp.hpp"
+#include "dds/unaligned_field.hpp"
 #include "program/log.hpp"
 
 namespace focusdepth {
@@ -181,7 +182,8 @@ void FocusMeasureNode::drain_local() {
     std::string label;
     busy_ = true;
     const std::optional<bool> intact = local_->take([&](const msg::FocalFrameLocal& f) {
-      meta = FrameMeta{f.sweep_id(), f.plane_index(), f.stamp_ns(), f.focus_distance_m()};
+      meta = FrameMeta{f.sweep_id(), f.plane_index(), load_unaligned<std::uint64_t>(f.stamp_ns()),
+                       load_unaligned<double>(f.focus_distance_m())};
       label = frame_label(meta.sweep_id, meta.plane_index);
       health_.count_received();
       measured = measure(meta, label, [&] { return decode_local_frame(f, label); });

@@ -13,6 +13,7 @@
 #include "dds/local_frame_receiver.hpp"
 #include "dds/local_frame_sender.hpp"
 #include "dds/participant.hpp"
+#include "dds/unaligned_field.hpp"
 
 #include "local_test_settings.hpp"
 
@@ -27,6 +28,7 @@ msg::FocalFrame frame(std::uint32_t worker, std::uint32_t plane) {
   f.sweep_id(7);
   f.plane_index(plane);
   f.stamp_ns(1000 + plane);
+  f.focus_distance_m(0.5 + 0.25 * plane);
   f.width(64);
   f.height(32);
   f.encoding(0);  // MONO8
@@ -60,6 +62,8 @@ TEST(LocalFrames, ALateReaderIsAddressedOnlyOnceItEchoedAndThenGetsEveryFrameInP
         msg::FocalFrame copy;
         copy.sweep_id(f.sweep_id());
         copy.plane_index(f.plane_index());
+        copy.stamp_ns(load_unaligned<std::uint64_t>(f.stamp_ns()));  // the 64-bit fields: idl/focusdepth_local.idl
+        copy.focus_distance_m(load_unaligned<double>(f.focus_distance_m()));
         copy.pixels(std::vector<std::uint8_t>(f.pixels().begin(), f.pixels().begin() + f.pixel_bytes()));
         std::lock_guard lock(got_mutex);
         got.push_back(std::move(copy));
@@ -87,6 +91,8 @@ TEST(LocalFrames, ALateReaderIsAddressedOnlyOnceItEchoedAndThenGetsEveryFrameInP
   for (std::uint32_t plane = 1; plane <= 6; ++plane) {
     EXPECT_EQ(got[plane - 1].plane_index(), plane);
     EXPECT_EQ(got[plane - 1].sweep_id(), 7u);
+    EXPECT_EQ(got[plane - 1].stamp_ns(), 1000u + plane);
+    EXPECT_EQ(got[plane - 1].focus_distance_m(), 0.5 + 0.25 * plane);
     EXPECT_EQ(got[plane - 1].pixels(), frame(3, plane).pixels()) << plane;
   }
   EXPECT_EQ(sender.frames_sent(), 6u);
