@@ -34,6 +34,10 @@ fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG"
 fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
 fd_start brake "$FD_BUILD/services/brake_monitor/brake_monitor" --config "$CONFIG"
 fd_wait_line "$FD_TMP/brake.err" "ready" 20 >/dev/null || fd_fail "brake_monitor did not start"
+# DepthMap is volatile: a map written before the peer matched depth_fit's writer is not the peer's. Cyclone learns
+# of Fast DDS's endpoints up to a heartbeat period (~1 s) after the participant.
+fd_wait_line "$FD_TMP/peer.out" "^matched depth" 20 >/dev/null || fd_fail "Cyclone: DepthMap writer not matched"
+fd_wait_line "$FD_TMP/peer.out" "^matched brake" 20 >/dev/null || fd_fail "Cyclone: BrakeDecision writer not matched"
 mkdir -p "$FD_TMP/maps"
 
 # run SWEEP_ID SPEED EXPECTED_STATE: one replay of the sweep with the peer's VehicleState at SPEED m/s.

@@ -33,6 +33,12 @@ fd_start fm0 "$FD_BUILD/services/focus_measure/focus_measure" --config "$CONFIG"
 fd_start depth_fit "$FD_BUILD/services/depth_fit/depth_fit" --config "$CONFIG"
 fd_start depth_image "$CLI" depth-image --config "$FD_TMP/optics.yaml" --frame-id test_camera --maps 1 --timeout 120
 fd_wait_line "$FD_TMP/depth_image.err" "listening" 20 >/dev/null || fd_fail "depth-image did not start"
+# The map is published once, to the readers matched then (volatile): both vendors must have matched both topics
+# first. Cyclone learns of Fast DDS's endpoints up to a heartbeat period (~1 s) after the participant.
+fd_wait_line "$FD_TMP/depth_image.err" "subscribers: image 1, camera_info 1" 20 >/dev/null \
+  || fd_fail "depth-image: the Cyclone peer's readers did not match"
+fd_wait_line "$FD_TMP/peer.out" "^matched image" 20 >/dev/null || fd_fail "Cyclone: Image writer not matched"
+fd_wait_line "$FD_TMP/peer.out" "^matched camera_info" 20 >/dev/null || fd_fail "Cyclone: CameraInfo writer not matched"
 mkdir -p "$FD_TMP/maps"
 "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --save-depth "$FD_TMP/maps" --require-complete \
   >"$FD_TMP/replay.out" 2>"$FD_TMP/replay.err" || { cat "$FD_TMP/replay.err" >&2; fd_fail "replay"; }

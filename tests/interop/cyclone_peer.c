@@ -12,7 +12,8 @@
 //   image stamp_ns=T width=W height=H cells=C nan=K posinf=I finite=F sum=S min=A max=B frame=ID
 //   camera_info stamp_ns=T width=W height=H fx=.. fy=.. cx=.. cy=.. model=M frame=ID
 //
-// Output (stdout), one line each: "ready", then
+// Output (stdout), one line each: "ready", then "matched depth|brake|image|camera_info" when a reader first matches
+// a writer (tests start publishing only after it: a sample written before the match is lost to a volatile reader), and
 //   depth sweep=N width=W height=H metric=0|1 complete=0|1 method=M cells=C nan=K posinf=I finite=F sum=S min=A max=B
 //   brake sweep=N state=CLEAR|WARN|BRAKE|FAULT distance=D ttc=T reason=R
 //   BAD <what is wrong>            (a sample that breaks the interface's promises; the exit status is then 1)
@@ -192,6 +193,16 @@ static void handle_brake(const void* s) { on_brake((const focusdepth_msg_BrakeDe
 static void handle_image(const void* s) { on_image((const sensor_msgs_msg_dds__Image_*)s); }
 static void handle_camera_info(const void* s) { on_camera_info((const sensor_msgs_msg_dds__CameraInfo_*)s); }
 
+// Prints "matched NAME" the first time `reader` matches a writer; true from then on.
+static bool report_match(dds_entity_t reader, const char* name, bool reported) {
+  dds_subscription_matched_status_t st;
+  if (reported || dds_get_subscription_matched_status(reader, &st) != DDS_RETCODE_OK || st.total_count == 0) {
+    return reported;
+  }
+  printf("matched %s\n", name);
+  return true;
+}
+
 // The speed the test asks for: the first number in the file; false while the file is missing or holds none.
 static bool read_speed(const char* path, double* speed) {
   FILE* f = fopen(path, "r");
@@ -286,8 +297,11 @@ int main(int argc, char** argv) {
 
   const dds_time_t start = dds_time();
   dds_time_t next_vehicle = start;
+  bool depth_matched = false, brake_matched = false;
   while (!stop_requested && (seconds <= 0 || dds_time() - start < (dds_duration_t)(seconds * 1e9))) {
     const bool image_view = names == &kDepthImage;
+    depth_matched = report_match(depth_reader, image_view ? "image" : "depth", depth_matched);
+    brake_matched = report_match(brake_reader, image_view ? "camera_info" : "brake", brake_matched);
     drain(depth_reader, image_view ? handle_image : handle_depth);
     drain(brake_reader, image_view ? handle_camera_info : handle_brake);
     double speed = 0;

@@ -37,7 +37,7 @@ const char* const kUsage =
     "(pinhole: the optics' sensor distance over the pixel pitch, scaled from the sweep's frame to the map's grid;\n"
     "header.frame_id ID, default focusdepth_camera). One line per map. Ends after N maps (exit 0), after S seconds\n"
     "without them all (exit 1), or on SIGINT/SIGTERM (exit 0). A map in plane units or of the wrong size is skipped\n"
-    "with a message.\n";
+    "with a message. Logs the number of subscribers of each topic when it changes.\n";
 
 std_msgs::msg::dds_::Header_ header(std::uint64_t stamp_ns, const std::string& frame_id) {
   std_msgs::msg::dds_::Header_ h;
@@ -142,8 +142,16 @@ int run(const std::vector<std::string>& args) {
   log_printf(LogLevel::info, "focusdepth depth-image: listening");
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::unique_lock lock(mutex);
+  int image_subscribers = 0, info_subscribers = 0;
   while (!stop_requested() && (target == 0 || published < target)) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
+    // Who is watching: a viewer that joins after a map was published sees the next one, not that one (volatile).
+    if (image_writer->matched() != image_subscribers || info_writer->matched() != info_subscribers) {
+      image_subscribers = image_writer->matched();
+      info_subscribers = info_writer->matched();
+      log_printf(LogLevel::info, "focusdepth depth-image: subscribers: image %d, camera_info %d", image_subscribers,
+                 info_subscribers);
+    }
     if (timeout_s > 0 && std::chrono::steady_clock::now() >= until) {
       log_printf(LogLevel::error, "focusdepth depth-image: %d of %d maps within %.1f s", published, target, timeout_s);
       return 1;
