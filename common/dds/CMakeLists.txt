@@ -2,7 +2,7 @@
 # checks (OpenSSL, which Fast DDS's security plugins use too). The only code besides services/ and tools/ that
 # knows Fast DDS.
 find_package(OpenSSL REQUIRED)
-fd_library(dds SOURCES dds_security.cpp dds_settings.cpp endpoints.cpp health_reporter.cpp local_frame_receiver.cpp
+fd_library(dds SOURCES dds_security.cpp dds_settings.cpp discovery_trace.cpp endpoints.cpp health_reporter.cpp local_frame_receiver.cpp
                        local_frame_sender.cpp participant.cpp qos.cpp service_main.cpp topic_names.cpp worker_filter.cpp
            DEPS focusdepth_idl focusdepth_config fastrtps fastcdr OpenSSL::Crypto Threads::Threads)
 # The version every ServiceHealth carries, and service_main's --help/--version.

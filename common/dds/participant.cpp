@@ -9,6 +9,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "dds/dds_security.hpp"
+#include "dds/discovery_trace.hpp"
 #include "dds/qos.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/worker_filter.hpp"
@@ -85,7 +86,9 @@ DdsParticipant::DdsParticipant(const DdsSettings& settings, const std::string& n
   qos.name(name);
   apply_discovery_server_override(qos);
   if (settings_.security.enabled) apply_security(qos, SecurityFiles::of(settings_.security, name));
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(settings_.domain_id), qos);
+  if (discovery_trace_requested()) trace_ = make_discovery_trace(name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(settings_.domain_id), qos, trace_.get(),
+                                             dds::StatusMask::none());  // discovery callbacks are not masked
   if (participant_ == nullptr && settings_.security.enabled) {
     const SecurityFiles files = SecurityFiles::of(settings_.security, name);
     throw DdsSecurityError("DDS participant '" + name + "': DDS Security refused identity '" + files.identity +

@@ -75,6 +75,7 @@ class DdsParticipant {
 
   DdsSettings settings_;
   std::string name_;
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> trace_;  // FOCUSDEPTH_DDS_TRACE=discovery
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
