@@ -156,6 +156,14 @@ status=0
 [[ $status -eq 2 ]] && grep -q 'no stamp_ns for its frames, so no original rate' "$FD_TMP/nostamps.err" ||
   fd_fail "replay --original-rate without stamps: status $status, $(cat "$FD_TMP/nostamps.err")"
 
+# A worker that never reports (there is no worker 2): replay tries once more with a new participant, then exits 1.
+status=0
+"$CLI" replay "$FD_TMP/rendered/sweep.yaml" --workers 3 --discovery-timeout 1 >/dev/null 2>"$FD_TMP/noworker.err" ||
+  status=$?
+[[ $status -eq 1 && $(grep -c 'not every focus worker 0..2 reported within 1' "$FD_TMP/noworker.err") -eq 2 ]] &&
+  grep -q 'WARN .*trying again with a new participant' "$FD_TMP/noworker.err" ||
+  fd_fail "replay with a missing worker: status $status, $(cat "$FD_TMP/noworker.err")"
+
 fd_stop depth_fit || fd_fail "depth_fit did not exit cleanly"
 fd_stop fm0 || fd_fail "focus_measure 0 did not exit cleanly"
 fd_stop fm1 || fd_fail "focus_measure 1 did not exit cleanly"

@@ -58,7 +58,8 @@ const char* const kUsage =
     "                       the gap is the last sweep's median frame spacing\n"
     "  --window N           frames in flight per worker (default 4)\n"
     "  --first-sweep-id ID  id of the first sweep (default 1)\n"
-    "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10)\n"
+    "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10), then once more with a\n"
+    "                       new DDS participant\n"
     "  --worker-timeout S   a worker whose frames are not done this long is dropped (default 2)\n"
     "  --wait S             after the last frame, wait this long for the DepthMaps (default 5)\n"
     "  --vehicle-speed V    also publish VehicleState at 20 Hz with this speed (m/s), standing in for the vehicle\n"
@@ -448,6 +449,29 @@ void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const R
   }
 }
 
+// One attempt at a replay's DDS side: the participant, its endpoints and what they collect. The endpoints go first
+// (declared last), then the state their callbacks write to, then the participant.
+struct ReplaySession {
+  ReplaySession(const DdsSettings& settings, const ReplayOptions& o)
+      : participant(settings, "replay"), balance(o.workers, o.window), maps(o.save_depth, o.print_maps) {
+    links.info = participant.make_writer<msg::SweepInfo>();
+    links.frames = participant.make_writer<msg::FocalFrame>();
+    if (settings.zero_copy) {
+      // Every worker's local writer from the start: a worker that starts after us is a late joiner on it.
+      links.local_frames = std::make_unique<LocalFrameSender>(participant);
+      for (int k = 0; k < o.workers; ++k) links.local_frames->prepare(static_cast<std::uint32_t>(k));
+    }
+    links.status =
+        participant.make_reader<msg::WorkerStatus>([this](const msg::WorkerStatus& s) { balance.on_status(s); });
+    links.maps = participant.make_reader<msg::DepthMap>([this](const msg::DepthMap& m) { maps.on_map(m); });
+  }
+  DdsParticipant participant;
+  WorkerWindow balance;
+  MapCollector maps;
+  ReplayLinks links;
+};
+constexpr int kDiscoveryAttempts = 2;
+
 // --vehicle-speed: VehicleState well within its 200 ms deadline, for as long as this lives.
 class VehicleStandIn {
  public:
@@ -605,20 +629,23 @@ int run(const std::vector<std::string>& args) {
   const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
 
   const DdsSettings settings = command_dds_settings(o.config);
-  DdsParticipant participant(settings, "replay");
-  WorkerWindow balance(o.workers, o.window);
-  MapCollector maps(o.save_depth, o.print_maps);
-  ReplayLinks links;
-  links.info = participant.make_writer<msg::SweepInfo>();
-  links.frames = participant.make_writer<msg::FocalFrame>();
-  if (settings.zero_copy) {
-    // Every worker's local writer from the start: a worker that starts after us is a late joiner on it.
-    links.local_frames = std::make_unique<LocalFrameSender>(participant);
-    for (int k = 0; k < o.workers; ++k) links.local_frames->prepare(static_cast<std::uint32_t>(k));
+  // A second attempt with a new participant (new GUID, new handshakes) when the first is not discovered in time:
+  // Fast DDS 2.9's security handshake between two participants sometimes never completes (docs/platform-notes.md).
+  std::unique_ptr<ReplaySession> session;
+  for (int attempt = 1;; ++attempt) {
+    session = std::make_unique<ReplaySession>(settings, o);
+    try {
+      wait_for_discovery(session->balance, session->links, o);
+      break;
+    } catch (const std::runtime_error& e) {
+      if (attempt == kDiscoveryAttempts || stop_requested()) throw;
+      log_printf(LogLevel::warn, "focusdepth replay: %s; trying again with a new participant", e.what());
+    }
   }
-  links.status = participant.make_reader<msg::WorkerStatus>([&](const msg::WorkerStatus& s) { balance.on_status(s); });
-  links.maps = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap& m) { maps.on_map(m); });
-  wait_for_discovery(balance, links, o);
+  DdsParticipant& participant = session->participant;
+  WorkerWindow& balance = session->balance;
+  MapCollector& maps = session->maps;
+  const ReplayLinks& links = session->links;
 
   std::optional<VehicleStandIn> vehicle;
   if (o.vehicle_speed) vehicle.emplace(participant, *o.vehicle_speed);  // until the report is printed
