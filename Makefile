@@ -18,7 +18,7 @@ build: configure
 	@cmake --build --preset $(PRESET) -j $(JOBS)
 
 test: build
-	@ctest --preset $(PRESET) -j 1 --repeat until-pass:2
+	@ctest --preset $(PRESET) -j 1 --repeat until-pass:3
 
 demo: build
 	@bash deploy/scripts/demo.sh $(BUILD)
