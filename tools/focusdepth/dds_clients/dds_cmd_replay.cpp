@@ -266,6 +266,12 @@ std::string format_ms(double seconds) {
   return text;
 }
 
+std::string format_s(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", seconds);
+  return text;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -426,7 +432,7 @@ void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const R
   const Clock::time_point until = Clock::now() + seconds_duration(o.discovery_s);
   if (!balance.wait_all_reported(until)) {
     throw std::runtime_error("not every focus worker 0.." + std::to_string(o.workers - 1) + " reported within " +
-                             std::to_string(o.discovery_s) + " s");
+                             format_s(o.discovery_s));
   }
   const auto remaining = [&] {
     return std::max(milliseconds(0), std::chrono::duration_cast<milliseconds>(until - Clock::now()));
@@ -434,7 +440,7 @@ void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const R
   if (!links.frames->wait_for_matched(o.workers, remaining()) || !links.info->wait_for_matched(1, remaining()) ||
       !links.maps->wait_for_matched(1, remaining())) {
     throw std::runtime_error("the workers' frame readers or depth_fit were not discovered within " +
-                             std::to_string(o.discovery_s) + " s");
+                             format_s(o.discovery_s));
   }
   // Matching is seen from our side first; a reader that has not matched us back yet drops what we send, and a
   // keep-last writer history does not wait for it. Let discovery finish on the far side too.
