@@ -74,22 +74,33 @@ fd_security_pki() {
 
 fd_log() { echo "[$(basename "$0" .sh)] $*" >&2; }
 
-# fd_fail MESSAGE: prints MESSAGE and the logs of every started process, exits 1.
+# fd_fail MESSAGE: prints MESSAGE and the logs of every started process, exits 1: the last 30 lines of each, then
+# what DDS discovery told each process about its peers (the "dds trace … participant" lines, see fd_start).
 fd_fail() {
   fd_log "FAIL: $*"
-  local i
+  local i f
   for i in "${!FD_NAMES[@]}"; do
     for f in "$FD_TMP/${FD_NAMES[$i]}.out" "$FD_TMP/${FD_NAMES[$i]}.err"; do
-      [[ -s "$f" ]] && { echo "--- $(basename "$f") (last 30 lines)" >&2; tail -n 30 "$f" >&2; }
+      [[ -s "$f" ]] || continue
+      echo "--- $(basename "$f") (last 30 lines)" >&2
+      grep -v ' INFO dds trace ' "$f" | tail -n 30 >&2
     done
+  done
+  for i in "${!FD_NAMES[@]}"; do
+    f="$FD_TMP/${FD_NAMES[$i]}.err"
+    grep -q ' INFO dds trace [^:]*: participant ' "$f" 2>/dev/null || continue
+    echo "--- ${FD_NAMES[$i]}: DDS peers (first 40)" >&2
+    grep ' INFO dds trace [^:]*: participant ' "$f" | head -n 40 >&2
   done
   exit 1
 }
 
-# fd_start NAME CMD [ARGS...]: starts CMD in the background, stdout to $FD_TMP/NAME.out, stderr to NAME.err.
+# fd_start NAME CMD [ARGS...]: starts CMD in the background, stdout to $FD_TMP/NAME.out, stderr to NAME.err. Its DDS
+# participants log what discovery and security tell them (FOCUSDEPTH_DDS_TRACE=discovery; FD_DDS_TRACE= turns it
+# off), so that a failure shows which peer a process never discovered or authenticated.
 fd_start() {
   local name=$1; shift
-  "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" &
+  FOCUSDEPTH_DDS_TRACE=${FD_DDS_TRACE-discovery} "$@" >"$FD_TMP/$name.out" 2>"$FD_TMP/$name.err" &
   FD_PIDS+=("$!")
   FD_NAMES+=("$name")
 }
