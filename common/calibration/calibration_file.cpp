@@ -77,7 +77,9 @@ CalibrationFile CalibrationFile::load(const std::string& path) {
   CalibrationFile out;
   out.path = path;
   YamlSection optics = root.section("optics", true);
+  const bool says_breathing = optics.has("breathing");
   out.optics = OpticsParams::from_yaml(optics);
+  if (says_breathing) out.breathing = out.optics.breathing;
   for (YamlSection& s : root.sections("focus_response")) out.responses.push_back(read_response(s));
   root.finish();
   return out;
@@ -93,6 +95,20 @@ const FocusResponse* CalibrationFile::response_for_level(int first_level) const 
   for (const FocusResponse& r : responses)
     if (r.focus.first_level == first_level) return &r;
   return nullptr;
+}
+
+OpticsParams CalibrationFile::optics_for(const std::optional<OpticsParams>& recorded,
+                                         const std::string& recorded_where) const {
+  OpticsParams out = optics;
+  if (!recorded) return out;
+  if (breathing && *breathing != recorded->breathing) {
+    const auto on_off = [](bool b) { return std::string(b ? "on" : "off"); };
+    throw InputError(path + ": optics: breathing: " + on_off(*breathing) + ", but " + recorded_where + " say " +
+                     on_off(recorded->breathing) +
+                     ": the sweep's frames breathe or not; correct the file that is wrong (breathing: on|off)");
+  }
+  out.breathing = recorded->breathing;
+  return out;
 }
 
 std::vector<double> calibrated_distances(const std::vector<double>& distances_m, const OpticsParams& recorded,

@@ -7,6 +7,7 @@
 //       cells: N, samples: N, rms_residual: R, half_width_px: W
 //       sigma_px: [0, ...]   response: [1, ..., 0]   uncertainty: [0, ...]
 // A file without focus_response: is an optics file (the built-in kernel then).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ namespace focusdepth {
 struct CalibrationFile {
   std::string path;
   OpticsParams optics;
+  // What optics: says of focus breathing; empty when it has no `breathing:` key (calibrate writes it only when on,
+  // copied from its initial optics: the fit measures the lens constants, not whether the frames breathe).
+  std::optional<bool> breathing;
   std::vector<FocusResponse> responses;
 
   // Throws ConfigError "FILE:LINE: key: message" for a missing optics: block, a bad key or value, or a response
@@ -29,6 +33,11 @@ struct CalibrationFile {
   // The first response measured with this first wavelet level (depth_fit: the level the sweep's spacing gives,
   // as the focus workers' `first_level: auto` chooses it), nullptr when there is none.
   const FocusResponse* response_for_level(int first_level) const;
+  // The optics to estimate a sweep with that was taken with `recorded` (named by `recorded_where` in messages;
+  // empty: unknown): the calibrated lens constants, and the breathing of the camera the sweep was taken with —
+  // the file's when it says, else the recording's. Breathing is not something a calibration replaces silently:
+  // the two saying different things is an InputError naming both.
+  OpticsParams optics_for(const std::optional<OpticsParams>& recorded, const std::string& recorded_where) const;
   // The settings of the responses, for messages: "first_level 1 window 24 level2_weight 16; ...".
   std::string response_settings() const;
 };

@@ -48,6 +48,7 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
         path.is_absolute() ? *file : (std::filesystem::path(s.file()).parent_path() / path).string();
     try {
       c.calibration = std::make_shared<const CalibrationFile>(CalibrationFile::load(resolved));
+      c.calibration->optics_for(c.optics, s.file() + "'s optics:");  // a contradiction: refused here, not per sweep
     } catch (const InputError& e) {
       s.fail("calibration_file", e.what());
     }
@@ -192,7 +193,7 @@ void DepthFitCore::calibrate(DepthMethod method, std::optional<OpticsParams>& op
                              FocusCurveFitOptions& model) const {
   const CalibrationFile& c = *config_.calibration;
   if (!distances.empty()) distances = calibrated_distances(distances, optics.value_or(OpticsParams{}), c.optics);
-  optics = c.optics;
+  optics = c.optics_for(optics, "the deployment's optics:");
   if (method != DepthMethod::model) return;
   const int level = focus_first_level_for_sweep(BlurProfile::from_optics(TwoLensOptics(c.optics)), distances);
   const FocusResponse* r = c.response_for_level(level);

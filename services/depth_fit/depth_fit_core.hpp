@@ -39,7 +39,8 @@ struct DepthFitConfig {
   // `calibration_file:` (a `focusdepth calibrate` file, relative to the configuration file): its optics replace
   // `optics` for the estimate (the SweepInfo's distances, computed by acquisition with the deployment's optics,
   // are converted to the calibrated planes), and the model fits its measured focus response for the sweep's first
-  // wavelet level (sweep_focus_level.hpp, as the focus workers' `first_level: auto`).
+  // wavelet level (sweep_focus_level.hpp, as the focus workers' `first_level: auto`). The focus breathing stays the
+  // deployment's unless the file says (CalibrationFile::optics_for); the two differing is a ConfigError at start.
   std::shared_ptr<const CalibrationFile> calibration;
   DepthThreshold threshold;  // Heisenberg rejection; none here (tests, benches), auto when read from YAML
   bool refine = true;                       // sub-plane peak refinement

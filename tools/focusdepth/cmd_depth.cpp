@@ -44,8 +44,10 @@ int run(const std::vector<std::string>& args) {
   SweepDepthOptions options = depth_options_from(cl, defaults);
 
   const SweepManifest sweep = SweepManifest::load(cl.positional()[0]);
-  // The model method's camera (absent: only heisenberg and gauss can run); --calibration's optics override it.
-  if (!options.calibration) options.optics = sweep.optics;
+  // The model method's camera (absent: only heisenberg and gauss can run); --calibration's lens constants override
+  // it, the breathing stays the sweep's camera's (CalibrationFile::optics_for).
+  options.optics =
+      options.calibration ? options.calibration->optics_for(sweep.optics, sweep.path + "'s optics:") : sweep.optics;
   options.method = options.method_for(static_cast<int>(sweep.frames.size()), sweep.has_distances());
   if (!cl.value("--threshold") && options.method == DepthMethod::heisenberg) {
     options.threshold = DepthThreshold::parse(kDefaultHeisenbergThreshold);

@@ -162,3 +162,37 @@ TEST(CalibrationFile, AMalformedResponseIsAConfigErrorNamingFileAndKey) {
   const std::string unknown = write_temp("fd_calibration_unknown.yaml", optics + "focus_respons: []\n");
   EXPECT_NE(message(unknown).find("focus_respons"), std::string::npos) << message(unknown);
 }
+
+// The calibration replaces the lens constants; whether the frames breathe is the camera's the sweep was taken
+// with: kept from the recording when the file says nothing, the file's when it says, and refused when the two differ.
+TEST(CalibrationFile, KeepsTheRecordingsBreathingUnlessTheFileSaysOtherwise) {
+  const CalibrationFile silent =
+      CalibrationFile::load(write_temp("fd_calibration_silent.yaml", "optics: {lens_separation_mm: 110.4}\n"));
+  const CalibrationFile on = CalibrationFile::load(
+      write_temp("fd_calibration_breathing_on.yaml", "optics: {lens_separation_mm: 110.4, breathing: on}\n"));
+  const CalibrationFile off = CalibrationFile::load(
+      write_temp("fd_calibration_breathing_off.yaml", "optics: {lens_separation_mm: 110.4, breathing: off}\n"));
+  EXPECT_FALSE(silent.breathing.has_value());
+  EXPECT_EQ(on.breathing, std::optional<bool>(true));
+  EXPECT_EQ(off.breathing, std::optional<bool>(false));
+  OpticsParams breathing;
+  breathing.breathing = true;
+  const OpticsParams still;
+  EXPECT_DOUBLE_EQ(silent.optics_for(breathing, "sweep.yaml").lens_separation_mm, 110.4);
+  EXPECT_TRUE(silent.optics_for(breathing, "sweep.yaml").breathing);
+  EXPECT_FALSE(silent.optics_for(still, "sweep.yaml").breathing);
+  EXPECT_FALSE(silent.optics_for(std::nullopt, "sweep.yaml").breathing);
+  EXPECT_TRUE(on.optics_for(std::nullopt, "sweep.yaml").breathing);
+  EXPECT_TRUE(on.optics_for(breathing, "sweep.yaml").breathing);
+  EXPECT_FALSE(off.optics_for(still, "sweep.yaml").breathing);
+  for (const auto& [file, recorded] : {std::pair{&on, still}, std::pair{&off, breathing}}) {
+    try {
+      file->optics_for(recorded, "sweep.yaml's optics:");
+      ADD_FAILURE() << "no error for " << file->path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file->path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("sweep.yaml's optics:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("breathing"), std::string::npos) << e.what();
+    }
+  }
+}

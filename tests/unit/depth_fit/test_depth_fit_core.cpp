@@ -201,6 +201,20 @@ TEST(DepthFitCore, CalibrationFileIsLoadedRelativeToTheConfiguration) {
   ASSERT_EQ(c.calibration->responses.size(), 1u);
   EXPECT_NE(c.calibration->response_for_level(3), nullptr);
   EXPECT_EQ(c.calibration->response_for_level(1), nullptr);
+  // A deployment whose camera breathes with a calibration that says it does not: refused at start, naming both.
+  std::ofstream(dir / "still.yaml") << "optics: {lens_separation_mm: 110.4, breathing: off}\n";
+  OpticsParams breathing;
+  breathing.breathing = true;
+  auto still = YamlSection::from_string("calibration_file: still.yaml\n", (dir / "d.yaml").string());
+  try {
+    DepthFitConfig::from_yaml(still, breathing);
+    ADD_FAILURE() << "no error for a calibration contradicting the deployment's breathing";
+  } catch (const ConfigError& e) {
+    for (const char* named : {"calibration_file", "still.yaml", "d.yaml's optics:", "breathing"})
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+  }
+  auto silent = YamlSection::from_string("calibration_file: cal.yaml\n", (dir / "d.yaml").string());
+  EXPECT_NO_THROW(DepthFitConfig::from_yaml(silent, breathing));
   for (const char* bad : {"calibration_file: bad.yaml\n", "calibration_file: nowhere.yaml\n"}) {
     auto section = YamlSection::from_string(bad, (dir / "d.yaml").string());
     try {
