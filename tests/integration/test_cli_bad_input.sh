@@ -72,8 +72,9 @@ expect_input_error bad_plan "--plan" "spiral" -- "$FD" render "$T/scene.yaml" --
 
 rc=0; "$FD" frobnicate >/dev/null 2>&1 || rc=$?
 [[ $rc -eq 2 ]] || cli_fail "unknown command: exit code $rc, want 2"
-"$FD" depth --help | grep -q "usage: focusdepth depth" || cli_fail "depth --help"
-"$FD" --help | grep -q "eval" || cli_fail "focusdepth --help does not list eval"
+# grep -q on a pipe would end the help mid-write (SIGPIPE, a failure under pipefail): the text is read whole.
+grep -q "usage: focusdepth depth" <<<"$("$FD" depth --help)" || cli_fail "depth --help"
+grep -q "eval" <<<"$("$FD" --help)" || cli_fail "focusdepth --help does not list eval"
 
 [[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
 cli_log "all bad-input checks passed"

@@ -69,7 +69,7 @@ PY
 expect_input_error outside "--probe 500,60: outside the frame (160x120)" -- \
   "$FD" depth "$T/r/sweep.yaml" --probe 500,60
 expect_input_error malformed "--probe '12'" "expected X,Y" -- "$FD" depth "$T/r/sweep.yaml" --probe 12
-"$FD" depth --help | grep -q -- "--probe X,Y" || cli_fail "depth --help does not list --probe"
+grep -q -- "--probe X,Y" <<<"$("$FD" depth --help)" || cli_fail "depth --help does not list --probe"
 
 [[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
 cli_log "depth --probe: accepted and rejected pixels explained, plots written"
