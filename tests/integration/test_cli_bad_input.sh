@@ -69,6 +69,18 @@ expect_input_error missing_sweep "nope.yaml" -- "$FD" depth "$T/nope.yaml"
 sed 's/seed: 5/seed: 5\nbrightness: 2/' "$T/scene.yaml" > "$T/bad_scene.yaml"
 expect_input_error bad_scene "$T/bad_scene.yaml" "brightness" -- "$FD" render "$T/bad_scene.yaml" --frames 4
 expect_input_error bad_plan "--plan" "spiral" -- "$FD" render "$T/scene.yaml" --plan spiral
+# README's optics B (R 2.5 mm: a deep depth of field) has 22 depth-of-field planes over 0.5-10 m: 40 frames of
+# that plan is one message saying so and what would work, and what it proposes does work.
+{ cat "$T/scene.yaml"; echo "optics: {focal_length_mm: 25.2, sensor_distance_mm: 49, lens_separation_mm: 100,"
+  echo "         aperture_radius_mm: 2.5, pixel_pitch_um: 4.8, blur_floor_px: 0.6}"; } >"$T/optics_b.yaml"
+expect_input_error dof_frames_beyond_plan "--frames 40" "only 22 planes" "R 2.5 mm" "--frames 22 or fewer" \
+  "--plan uniform_diopters --frames 40" -- "$FD" render "$T/optics_b.yaml" --plan depth_of_field --frames 40
+for proposed in "depth_of_field --frames 22" "uniform_diopters --frames 40"; do
+  read -r plan _ n <<<"$proposed"
+  "$FD" render "$T/optics_b.yaml" -o "$T/b_$plan" --plan $plan --frames $n >/dev/null \
+    || cli_fail "optics B: the proposed --plan $proposed fails"
+  [[ $(ls "$T/b_$plan"/frame_*.png | wc -l) -eq $n ]] || cli_fail "optics B: --plan $proposed: not $n frames"
+done
 
 rc=0; "$FD" frobnicate >/dev/null 2>&1 || rc=$?
 [[ $rc -eq 2 ]] || cli_fail "unknown command: exit code $rc, want 2"

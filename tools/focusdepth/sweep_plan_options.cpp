@@ -1,8 +1,37 @@
 #include "focusdepth/sweep_plan_options.hpp"
 
+#include <cstdio>
+
 #include "focusdepth/command.hpp"
 
 namespace focusdepth {
+namespace {
+
+// Why `plan` cannot give --frames N planes, and what would. The depth-of-field plan puts one plane per depth of
+// field at a 1 px blur: optics with a deep one (a small aperture, README's optics B: 22 planes over 0.5-10 m) have
+// few, and N planes equal in diopters are that plan at a finer blur step (few_frame_plan: what `eval --method
+// model` runs on such optics).
+std::string plan_too_short(const std::string& kind, const std::string& frames, const FocalSweepPlan& plan,
+                           const TwoLensOptics& optics, double near_m, double far_m) {
+  char text[512];
+  const int planes = static_cast<int>(plan.size());
+  if (kind == "depth_of_field") {
+    std::snprintf(text, sizeof text,
+                  "--frames %s: the depth_of_field plan (one plane per depth of field at 1 px blur) has only %d "
+                  "planes from %g to %g m with these optics (D2 %g mm, R %g mm); give --frames %d or fewer, or "
+                  "--plan uniform_diopters --frames %s (a finer depth-of-field step, as eval --method model uses)",
+                  frames.c_str(), planes, near_m, far_m, optics.params().lens_separation_mm,
+                  optics.params().aperture_radius_mm, planes, frames.c_str());
+  } else {
+    std::snprintf(text, sizeof text,
+                  "--frames %s: the %s plan has only %d planes from %g to %g m; give --frames %d or fewer, or a "
+                  "smaller --step",
+                  frames.c_str(), kind.c_str(), planes, near_m, far_m, planes);
+  }
+  return text;
+}
+
+}  // namespace
 
 std::vector<OptionSpec> sweep_plan_option_specs() {
   return {{"--plan", true}, {"--frames", true}, {"--near", true}, {"--far", true}, {"--step", true}};
@@ -37,7 +66,7 @@ FocalSweepPlan sweep_plan_from(const CommandLine& cl, const TwoLensOptics& optic
   }
   if (frames) {
     if (count > static_cast<int>(plan.size()))
-      throw UsageError("--frames " + *frames + ": the plan has only " + std::to_string(plan.size()) + " planes");
+      throw UsageError(plan_too_short(kind, *frames, plan, optics, near_m, far_m));
     plan = plan.subsampled(count);
   }
   if (plan.size() < 3) throw UsageError("the sweep plan has fewer than 3 planes; widen --near/--far or shrink --step");

@@ -16,7 +16,7 @@ std::vector<OptionSpec> sweep_plan_option_specs();
 extern const char* const kSweepPlanOptionsUsage;
 
 // uniform_distance (step), uniform_diopters (--frames planes, default 40) or depth_of_field (1 px); --frames
-// subsamples the other two plans.
+// subsamples the other two plans; more frames than the plan has is a UsageError saying what would work.
 FocalSweepPlan sweep_plan_from(const CommandLine& cl, const TwoLensOptics& optics);
 std::string describe(const FocalSweepPlan& plan, const CommandLine& cl);  // "uniform_distance, 191 planes"
 
