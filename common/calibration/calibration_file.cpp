@@ -108,6 +108,8 @@ OpticsParams CalibrationFile::optics_for(const std::optional<OpticsParams>& reco
                      ": the sweep's frames breathe or not; correct the file that is wrong (breathing: on|off)");
   }
   out.breathing = recorded->breathing;
+  // The optical axis: the file's when it places one (a refinement of where it is), else the recording's.
+  if (!out.optical_center_px) out.optical_center_px = recorded->optical_center_px;
   return out;
 }
 

@@ -35,8 +35,9 @@ struct CalibrationFile {
   const FocusResponse* response_for_level(int first_level) const;
   // The optics to estimate a sweep with that was taken with `recorded` (named by `recorded_where` in messages;
   // empty: unknown): the calibrated lens constants, and the breathing of the camera the sweep was taken with —
-  // the file's when it says, else the recording's. Breathing is not something a calibration replaces silently:
-  // the two saying different things is an InputError naming both.
+  // the file's when it says, else the recording's, and the recording's optical_center_px unless the file has one.
+  // Breathing is not something a calibration replaces silently: the two saying different things is an InputError
+  // naming both.
   OpticsParams optics_for(const std::optional<OpticsParams>& recorded, const std::string& recorded_where) const;
   // The settings of the responses, for messages: "first_level 1 window 24 level2_weight 16; ...".
   std::string response_settings() const;

@@ -185,6 +185,13 @@ TEST(CalibrationFile, KeepsTheRecordingsBreathingUnlessTheFileSaysOtherwise) {
   EXPECT_TRUE(on.optics_for(std::nullopt, "sweep.yaml").breathing);
   EXPECT_TRUE(on.optics_for(breathing, "sweep.yaml").breathing);
   EXPECT_FALSE(off.optics_for(still, "sweep.yaml").breathing);
+  // The optical axis the breathing scales about: the recording's unless the file places it.
+  OpticsParams centred = breathing;
+  centred.optical_center_px = std::array<double, 2>{300.0, 250.0};
+  EXPECT_EQ(silent.optics_for(centred, "sweep.yaml").optical_center_px, centred.optical_center_px);
+  const CalibrationFile placed = CalibrationFile::load(
+      write_temp("fd_calibration_centre.yaml", "optics: {lens_separation_mm: 110.4, optical_center_px: [310, 240]}\n"));
+  EXPECT_EQ(placed.optics_for(centred, "sweep.yaml").optical_center_px, (std::array<double, 2>{310.0, 240.0}));
   for (const auto& [file, recorded] : {std::pair{&on, still}, std::pair{&off, breathing}}) {
     try {
       file->optics_for(recorded, "sweep.yaml's optics:");
