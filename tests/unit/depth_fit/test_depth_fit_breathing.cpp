@@ -1,5 +1,6 @@
 // depth_fit corrects focus breathing as `focusdepth depth` does (one implementation, DepthEstimator): with the
 // deployment's optics saying `breathing: on`, a breathing sweep's depth is right in the first plane's geometry.
+// A calibration_file that says nothing of breathing keeps that correction.
 #include <gtest/gtest.h>
 
 #include "../depth/breathing_step_scene.hpp"
@@ -13,10 +14,12 @@ namespace {
 
 const test::BreathingStepScene kScene;
 
-DepthMap service_depth(const OpticsParams& optics, DepthMethod method) {
+DepthMap service_depth(const OpticsParams& optics, DepthMethod method,
+                       std::shared_ptr<const CalibrationFile> calibration = nullptr) {
   DepthFitConfig config;
   config.method = method;
   config.optics = optics;
+  config.calibration = std::move(calibration);
   config.model.kernel = FocusCurveKernel::normal;
   config.threshold = DepthThreshold{};
   config.reject_end_peaks = false;
@@ -58,4 +61,14 @@ TEST(DepthFitBreathing, DepthIsInTheFirstPlanesGeometryAsTheCliGivesIt) {
     const cv::Mat cli_depth = cli.finish(DepthThreshold{}).depth;
     EXPECT_EQ(cv::norm(on.depth, cli_depth, cv::NORM_INF), 0.0) << name;
   }
+}
+
+// A calibration file that says nothing of breathing (calibrate's output for a camera set up without it) replaces
+// the lens constants only: the deployment's breathing is still corrected.
+TEST(DepthFitBreathing, ACalibrationSilentOnBreathingKeepsTheDeploymentsCorrection) {
+  auto calibration = std::make_shared<CalibrationFile>();
+  calibration->path = "cal.yaml";
+  calibration->optics = kScene.optics;  // the same lens constants: the planes stay where they are
+  calibration->optics.breathing = false;
+  EXPECT_EQ(kScene.wrong_cells(service_depth(kScene.optics, DepthMethod::heisenberg, calibration).depth), 0);
 }
