@@ -52,26 +52,25 @@ class DiscoveryTrace final : public dds::DomainParticipantListener {
 #endif
 
   void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
-    if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER &&
-        info.status != rtps::ReaderDiscoveryInfo::REMOVED_READER) {
-      return;
-    }
-    log_printf(LogLevel::info, "dds trace %s: reader of %s %s at %s", name_.c_str(), info.info.topicName().c_str(),
-               info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ? "discovered" : "removed",
-               peer(info.info.guid().guidPrefix).c_str());
+    endpoint("reader", info.info.topicName().c_str(), info.info.guid().guidPrefix,
+             info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER,
+             info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
 
   void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
-    if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER &&
-        info.status != rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-      return;
-    }
-    log_printf(LogLevel::info, "dds trace %s: writer of %s %s at %s", name_.c_str(), info.info.topicName().c_str(),
-               info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ? "discovered" : "removed",
-               peer(info.info.guid().guidPrefix).c_str());
+    endpoint("writer", info.info.topicName().c_str(), info.info.guid().guidPrefix,
+             info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER,
+             info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
 
  private:
+  // A remote reader or writer found or gone (QoS changes are not logged: they repeat).
+  void endpoint(const char* kind, const char* topic, const rtps::GuidPrefix_t& prefix, bool discovered, bool removed) {
+    if (!discovered && !removed) return;
+    log_printf(LogLevel::info, "dds trace %s: %s of %s %s at %s", name_.c_str(), kind, topic,
+               discovered ? "discovered" : "removed", peer(prefix).c_str());
+  }
+
   // The peer's name once its participant was discovered, else its GUID prefix.
   std::string peer(const rtps::GuidPrefix_t& prefix) {
     const std::string text = prefix_text(prefix);
