@@ -15,6 +15,7 @@ LocalFrameReceiver::~LocalFrameReceiver() { reader_.reset(); }
 void LocalFrameReceiver::echo(std::uint64_t probe) {
   {
     std::lock_guard lock(mutex_);
+    if (probe != last_probe_) last_serial_ = 0;  // a new probe: the writer counts its frames from 1 again
     last_probe_ = probe;
   }
   announce();
@@ -31,10 +32,12 @@ void LocalFrameReceiver::announce() {
   echo_writer_->publish(r);
 }
 
-void LocalFrameReceiver::count(bool intact) {
+void LocalFrameReceiver::count(bool intact, std::uint64_t serial) {
   std::lock_guard lock(mutex_);
   ++frames_;
   if (!intact) ++torn_;
+  if (serial > last_serial_ + 1) lost_ += serial - last_serial_ - 1;
+  if (serial > last_serial_) last_serial_ = serial;
 }
 
 std::uint64_t LocalFrameReceiver::frames() const {
@@ -45,6 +48,11 @@ std::uint64_t LocalFrameReceiver::frames() const {
 std::uint64_t LocalFrameReceiver::torn() const {
   std::lock_guard lock(mutex_);
   return torn_;
+}
+
+std::uint64_t LocalFrameReceiver::lost() const {
+  std::lock_guard lock(mutex_);
+  return lost_;
 }
 
 }  // namespace focusdepth

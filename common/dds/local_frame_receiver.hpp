@@ -25,22 +25,24 @@ class LocalFrameReceiver {
 
   // The next frame, in place, to `use(const msg::FocalFrameLocal&)`, which must not keep it (the loan is
   // returned after). Probes met on the way are echoed and skipped. nullopt: no frame there; false: the writer
-  // reused the sample's slot while `use` ran, so its result must be dropped (counted in torn()).
+  // reused the sample's slot while `use` ran, so its result must be dropped (counted in torn()). A gap in the
+  // frames' serials before this one is counted in lost().
   template <class Use>
   std::optional<bool> take(Use&& use) {
     for (;;) {
-      std::uint64_t probe = 0;
+      std::uint64_t probe = 0, serial = 0;
       const std::optional<bool> intact = reader_->take_loaned([&](const msg::FocalFrameLocal& s) {
         const auto sample_probe = load_unaligned<std::uint64_t>(s.probe());
         if (sample_probe != 0) {
           probe = sample_probe;
         } else {
+          serial = load_unaligned<std::uint64_t>(s.serial());
           use(s);
         }
       });
       if (!intact) return std::nullopt;
       if (probe == 0) {
-        count(*intact);
+        count(*intact, serial);
         return intact;
       }
       if (*intact) echo(probe);
@@ -53,15 +55,19 @@ class LocalFrameReceiver {
   std::uint64_t unread() const { return reader_->unread(); }
   std::uint64_t frames() const;  // taken in place
   std::uint64_t torn() const;    // of those, overwritten while in use
+  // Frames the writer sent that never came to be taken (its keep-last history reused their slots first), seen
+  // from the gaps in their serials: a loss shows once a later frame arrives (keep-last loses the oldest).
+  std::uint64_t lost() const;
 
  private:
   void echo(std::uint64_t probe);
-  void count(bool intact);
+  void count(bool intact, std::uint64_t serial);
 
   std::uint32_t worker_id_;
   std::unique_ptr<Writer<msg::LocalFrameReady>> echo_writer_;
   mutable std::mutex mutex_;
-  std::uint64_t last_probe_ = 0, frames_ = 0, torn_ = 0;
+  std::uint64_t last_probe_ = 0, frames_ = 0, torn_ = 0, lost_ = 0;
+  std::uint64_t last_serial_ = 0;                         // of the last frame since last_probe_
   std::unique_ptr<Reader<msg::FocalFrameLocal>> reader_;  // last: no wake before the rest exists
 };
 

@@ -1,5 +1,6 @@
 #include "dds/local_frame_sender.hpp"
 
+#include "dds/topics.hpp"
 #include "dds/unaligned_field.hpp"
 
 #include <cstring>
@@ -17,12 +18,16 @@ constexpr std::size_t kLocalPixelBytes =
 
 // A worker that has not echoed yet is probed this often: a few probes per discovery round trip.
 constexpr auto kProbePeriod = std::chrono::milliseconds(50);
+// How long a frame waits for room in its worker's full local history before it takes the sequence topic: a
+// history's worth of frames at a worker's pace (tens of ms each), well within a worker's timeout (1 s).
+constexpr auto kHistoryWait = std::chrono::milliseconds(500);
 
 // The frame's fields and pixels into the pool's sample (the one copy of the pixels on this path).
-void fill(msg::FocalFrameLocal& out, const msg::FocalFrame& f) {
+void fill(msg::FocalFrameLocal& out, const msg::FocalFrame& f, std::uint64_t serial) {
   store_unaligned(out.stamp_ns(), f.stamp_ns());
   store_unaligned(out.frame_id(), f.frame_id());
   store_unaligned(out.probe(), std::uint64_t{0});
+  store_unaligned(out.serial(), serial);
   store_unaligned(out.focus_distance_m(), f.focus_distance_m());
   store_unaligned(out.power_dpt(), f.power_dpt());
   store_unaligned(out.exposure_us(), f.exposure_us());
@@ -60,6 +65,7 @@ void LocalFrameSender::refresh(Channel& c) {
   c.matches_seen = ever;
   c.matched_seen = now;
   c.echoed = false;
+  c.serial = 0;
   c.probed_at = {};
 }
 
@@ -76,7 +82,26 @@ void LocalFrameSender::probe_if_due(Channel& c) {
   if (!ok) {
     ++failures_;
     last_error_ = c.writer->last_error();
+    return;
   }
+  ++c.unacknowledged;
+}
+
+bool LocalFrameSender::history_has_room(Channel& c, std::unique_lock<std::mutex>& lock) {
+  constexpr int kDepth = topic::local::kFocalFrame.history_depth;
+  // Acknowledgments come one by one but are seen only all at once: looking early keeps the count low.
+  if (c.unacknowledged >= kDepth / 2 && c.writer->wait_for_acknowledgments(std::chrono::milliseconds(0))) {
+    c.unacknowledged = 0;
+  }
+  if (c.unacknowledged < kDepth) return true;
+  // Full: wait for the worker to take what it holds (the source waits, as for a full window), but not for a
+  // stalled one. The echo listener needs mutex_ meanwhile; the channel and its writer stay (never erased).
+  Writer<msg::FocalFrameLocal>& writer = *c.writer;
+  lock.unlock();
+  const bool acknowledged = writer.wait_for_acknowledgments(kHistoryWait);
+  lock.lock();
+  if (acknowledged) c.unacknowledged = 0;
+  return acknowledged;
 }
 
 void LocalFrameSender::on_echo(const msg::LocalFrameReady& r) {
@@ -100,7 +125,7 @@ bool LocalFrameSender::ready(std::uint32_t worker_id) {
 }
 
 bool LocalFrameSender::publish(const msg::FocalFrame& frame) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   Channel& c = channel(frame.worker_id());
   refresh(c);
   if (!c.echoed) {
@@ -110,13 +135,20 @@ bool LocalFrameSender::publish(const msg::FocalFrame& frame) {
   if (frame.pixels().size() > kLocalPixelBytes) {
     return false;  // over FocalFrame's bound too: the sequence topic's writer refuses it and says so
   }
-  if (!c.writer->publish_loaned([&frame](msg::FocalFrameLocal& s) { fill(s, frame); })) {
+  if (!history_has_room(c, lock)) {
+    ++overflows_;
+    return false;
+  }
+  const std::uint64_t serial = c.serial + 1;
+  if (!c.writer->publish_loaned([&frame, serial](msg::FocalFrameLocal& s) { fill(s, frame, serial); })) {
     ++failures_;
     last_error_ = c.writer->last_error();
     c.probe = 0;  // start over: a new nonce, and the sequence topic meanwhile
     refresh(c);
     return false;
   }
+  c.serial = serial;
+  ++c.unacknowledged;
   ++frames_sent_;
   return true;
 }
@@ -148,6 +180,11 @@ std::uint64_t LocalFrameSender::frames_sent() const {
 std::uint64_t LocalFrameSender::failures() const {
   std::lock_guard lock(mutex_);
   return failures_;
+}
+
+std::uint64_t LocalFrameSender::overflows() const {
+  std::lock_guard lock(mutex_);
+  return overflows_;
 }
 
 std::string LocalFrameSender::last_error() const {

@@ -7,6 +7,12 @@
 // until the worker echoes that nonce on LocalFrameReady. A new reader on the topic (the worker restarted) or a
 // lost one gets a new nonce, so the echo of an earlier reader never counts. Until then, and for a worker that
 // never echoes (another host, another vendor, zero_copy off there), the caller sends the sequence topic.
+// The local writer is keep-last (topic::local::kFocalFrame.history_depth): a sample written beyond the history
+// reuses the slot of one the worker may not have taken yet, which the worker then never sees. So at most that many
+// samples are left unacknowledged per worker (a data-sharing reader acknowledges a sample once it took it); with
+// the history full, a frame waits a while for the worker to take them, then goes on the sequence topic instead
+// (counted in overflows()). Each frame carries its serial since the probe, so a worker counts any frame lost on
+// this path anyway.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -29,7 +35,8 @@ class LocalFrameSender {
   LocalFrameSender& operator=(const LocalFrameSender&) = delete;
 
   // `frame` to its worker_id over the local topic, copied once into the loaned sample: true when sent so.
-  // False when that worker is not shown ready (then send it on the sequence topic); a probe goes out if due.
+  // False when that worker is not shown ready, or its local history stayed full of frames it had not taken (then
+  // send it on the sequence topic); a probe goes out if due.
   // A loan or write that fails is counted, and said in last_error(), and the worker is probed anew.
   bool publish(const msg::FocalFrame& frame);
   // Opens the worker's local writer and probes it if due, without a frame (call it as workers report in).
@@ -42,6 +49,7 @@ class LocalFrameSender {
 
   std::uint64_t frames_sent() const;  // over the local topics
   std::uint64_t failures() const;     // loans or writes refused
+  std::uint64_t overflows() const;    // frames left to the sequence topic: that worker's local history was full
   std::string last_error() const;
 
  private:
@@ -52,19 +60,22 @@ class LocalFrameSender {
     int matches_seen = 0;     // writer's matches_ever when `probe` was chosen
     int matched_seen = 0;     // writer's matched then
     bool echoed = false;
+    std::uint64_t serial = 0;  // frames written since `probe` was chosen
+    int unacknowledged = 0;    // samples written (probes too) since every reader last acknowledged all
     Clock::time_point probed_at{};
   };
 
   Channel& channel(std::uint32_t worker_id);  // with mutex_ held
   void refresh(Channel& c);                   // a new nonce when the writer's readers changed; with mutex_ held
   void probe_if_due(Channel& c);              // with mutex_ held
+  bool history_has_room(Channel& c, std::unique_lock<std::mutex>& lock);  // may wait, unlocking meanwhile
   void on_echo(const msg::LocalFrameReady& r);
 
   DdsParticipant& participant_;
   mutable std::mutex mutex_;
   std::map<std::uint32_t, Channel> channels_;
   std::uint64_t next_probe_;
-  std::uint64_t frames_sent_ = 0, failures_ = 0;
+  std::uint64_t frames_sent_ = 0, failures_ = 0, overflows_ = 0;
   std::string last_error_;
   std::unique_ptr<Reader<msg::LocalFrameReady>> echo_reader_;  // last: no callback before the rest exists
 };

@@ -282,7 +282,8 @@ void AcquisitionNode::publish_frame(const AcquisitionAction& a) {
 void AcquisitionNode::log_zero_copy() const {
   if (!local_frames_) return;
   log_info("acquisition: ", local_frames_->frames_sent(), " frames zero-copy (data sharing), ",
-           local_frames_->failures(), " loans or writes refused");
+           local_frames_->failures(), " loans or writes refused, ", local_frames_->overflows(),
+           " sent on the sequence topic as the worker's local history was full");
 }
 
 bool AcquisitionNode::send_frame(const msg::FocalFrame& f) {

@@ -63,6 +63,12 @@ void FocusWorkerCore::count_error(const std::string& message) {
   counters_.last_error = message;
 }
 
+void FocusWorkerCore::count_lost(std::uint64_t n, const std::string& message) {
+  counters_.lost += n;
+  counters_.errors += n;
+  counters_.last_error = message;
+}
+
 std::optional<std::string> FocusWorkerCore::process(const cv::Mat& frame, const std::string& label, cv::Mat& fm) {
   ++counters_.received;
   try {

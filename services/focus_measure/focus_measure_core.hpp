@@ -37,7 +37,8 @@ struct FocusSetup {
 struct FocusWorkerCounters {
   std::uint64_t received = 0;
   std::uint64_t processed = 0;
-  std::uint64_t errors = 0;
+  std::uint64_t errors = 0;  // rejected, and lost
+  std::uint64_t lost = 0;    // sent to this worker but never received (count_lost)
   std::string last_error;
 };
 
@@ -53,6 +54,9 @@ class FocusWorkerCore {
   // A frame rejected before it reached process() (its bytes did not decode: size ≠ width×height×bytes per pixel,
   // zero size, unknown encoding…). Counted as received and as an error.
   void count_error(const std::string& message);
+  // `n` frames sent to this worker that it never received (a gap in the zero-copy serials): errors, not received,
+  // so that processed + errors still counts every frame the source sent.
+  void count_lost(std::uint64_t n, const std::string& message);
 
   // The size of the map process() makes of a frame of this size (a caller may hand it a buffer of that size).
   cv::Size output_size(cv::Size frame) const { return measure_->output_size(frame); }

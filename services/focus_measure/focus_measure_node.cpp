@@ -75,13 +75,15 @@ FocusMeasureNode::~FocusMeasureNode() {
   if (worker_.joinable()) worker_.join();
   local_.reset();  // after the operator: its pending samples go with it (frames in flight: an incomplete sweep)
   const FocusWorkerCounters& c = core_.counters();
-  log_printf(LogLevel::info, "focus_measure %u: %llu frames received, %llu processed, %llu rejected", worker_id_,
-             static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.processed),
-             static_cast<unsigned long long>(c.errors));
-  if (local_frames_ > 0 || local_torn_ > 0) {
+  log_printf(LogLevel::info, "focus_measure %u: %llu frames received, %llu processed, %llu rejected, %llu lost",
+             worker_id_, static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.processed),
+             static_cast<unsigned long long>(c.errors - c.lost), static_cast<unsigned long long>(c.lost));
+  if (local_frames_ > 0 || local_torn_ > 0 || local_lost_ > 0) {
     log_printf(LogLevel::info,
-               "focus_measure %u: %llu frames zero-copy (data sharing), %llu of them overwritten in use", worker_id_,
-               static_cast<unsigned long long>(local_frames_), static_cast<unsigned long long>(local_torn_));
+               "focus_measure %u: %llu frames zero-copy (data sharing), %llu of them overwritten in use, %llu lost "
+               "before taken",
+               worker_id_, static_cast<unsigned long long>(local_frames_), static_cast<unsigned long long>(local_torn_),
+               static_cast<unsigned long long>(local_lost_));
   }
 }
 
@@ -193,6 +195,7 @@ void FocusMeasureNode::drain_local() {
       return;
     }
     ++local_frames_;
+    count_local_loss(label);
     if (!*intact) {
       // The sender reused the slot while the operator read it (it ran a whole pool ahead): the measure may mix
       // two frames, so it is not sent, and the sweep ends incomplete at depth_fit, as for any lost frame.
@@ -206,6 +209,23 @@ void FocusMeasureNode::drain_local() {
     busy_ = false;
     publish_status();
   }
+}
+
+void FocusMeasureNode::count_local_loss(const std::string& label) {
+  const std::uint64_t lost = local_->lost();
+  if (lost == local_lost_) return;
+  // Each a frame not measured, as a rejected one: in WorkerStatus.errors (so the source's count of frames in flight
+  // stays right) and ServiceHealth; depth_fit's sweep ends incomplete.
+  const std::uint64_t n = lost - local_lost_;
+  local_lost_ = lost;
+  const std::string why = std::to_string(n) + " zero-copy frame(s) before " + label +
+                          " overwritten by the sender before this worker took them; lost";
+  log_printf(LogLevel::error, "focus_measure %u: %s", worker_id_, why.c_str());
+  {
+    std::lock_guard lock(core_mutex_);
+    core_.count_lost(n, why);
+  }
+  for (std::uint64_t k = 0; k < n; ++k) health_.error(why);
 }
 
 void FocusMeasureNode::publish_measure(const std::string& label) {

@@ -44,7 +44,9 @@ class FocusMeasureNode {
     double focus_distance_m = 0;
   };
   void process(const msg::FocalFrame& frame);
-  void drain_local();  // operator thread: every local frame there, measured in place
+  void drain_local();
+  void count_local_loss(const std::string& label);  // frames missing before `label` on the local topic  // operator
+                                                    // thread: every local frame there, measured in place
   // The measure into out_; false when the frame was rejected (counted and reported). `decode` gives the image.
   template <class Decode>
   bool measure(const FrameMeta& meta, const std::string& label, Decode&& decode);
@@ -73,6 +75,7 @@ class FocusMeasureNode {
   msg::FocusMeasure out_;   // reused: the map is large; the operator writes into its values
   int unacknowledged_ = 0;  // measures published since the last wait for acknowledgments (operator thread)
   std::uint64_t local_frames_ = 0, local_torn_ = 0;  // zero-copy frames taken, and overwritten in use (operator)
+  std::uint64_t local_lost_ = 0;  // zero-copy frames the sender wrote but this worker never took (operator)
   std::thread worker_;
   std::unique_ptr<LocalFrameReceiver> local_;              // dds: zero_copy; taken by the operator thread
   std::unique_ptr<Reader<msg::FocalFrame>> frame_reader_;  // last: no callback before the rest exists

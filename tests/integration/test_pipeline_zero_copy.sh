@@ -81,7 +81,7 @@ for k in 0 1; do
   line=$(grep -E "focus_measure $k: [0-9]+ frames zero-copy" "$FD_TMP/fm${k}_zero_copy.err") \
     || fd_fail "zero_copy: worker $k took no frame in place"
   fd_log "$line"
-  [[ $line == *" 0 of them overwritten in use" ]] || fd_fail "zero_copy: worker $k: frames overwritten: $line"
+  [[ $line == *" 0 of them overwritten in use, 0 lost before taken" ]] || fd_fail "zero_copy: worker $k: frames overwritten or lost: $line"
   n=$(sed -E 's/.*: ([0-9]+) frames zero-copy.*/\1/' <<<"$line")
   ((n > 0)) || fd_fail "zero_copy: the late worker $k got no frame in place"
   taken=$((taken + n))

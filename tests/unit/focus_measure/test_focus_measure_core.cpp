@@ -46,6 +46,16 @@ TEST(FocusWorkerCore, RejectedFramesAreCountedWithTheirLabel) {
   EXPECT_EQ(core.counters().last_error, "sweep 2 plane 6: frame: 100 bytes for 640x480 MONO8");
 }
 
+TEST(FocusWorkerCore, CountsLostFramesAsErrorsNotReceived) {
+  FocusWorkerCore core(vwc());
+  core.count_lost(
+      3, "3 zero-copy frame(s) before sweep 1 plane 9 overwritten by the sender before this worker took them; lost");
+  EXPECT_EQ(core.counters().received, 0u);
+  EXPECT_EQ(core.counters().errors, 3u);
+  EXPECT_EQ(core.counters().lost, 3u);
+  EXPECT_NE(core.counters().last_error.find("sweep 1 plane 9"), std::string::npos);
+}
+
 TEST(FocusWorkerConfig, ReadsAndRejectsUnknownKeys) {
   auto s = YamlSection::from_string("queue_capacity: 4\nstatus_period_s: 0.5\n", "l.yaml");
   const FocusWorkerConfig c = FocusWorkerConfig::from_yaml(s);

@@ -587,10 +587,12 @@ bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const S
       end_to_end_s > 0 ? static_cast<double>(r.sent) / end_to_end_s : 0.0);
   balance.print_workers();
   if (local) {
-    std::printf("replay: %llu frames zero-copy (data sharing), %llu loans or writes refused%s%s\n",
-                static_cast<unsigned long long>(local->frames_sent()),
-                static_cast<unsigned long long>(local->failures()), local->failures() > 0 ? ": " : "",
-                local->failures() > 0 ? local->last_error().c_str() : "");
+    std::printf(
+        "replay: %llu frames zero-copy (data sharing), %llu loans or writes refused, %llu sent on the "
+        "sequence topic as the worker's local history was full%s%s\n",
+        static_cast<unsigned long long>(local->frames_sent()), static_cast<unsigned long long>(local->failures()),
+        static_cast<unsigned long long>(local->overflows()), local->failures() > 0 ? ": " : "",
+        local->failures() > 0 ? local->last_error().c_str() : "");
   }
   std::printf("replay: latency last frame -> DepthMap median %.2f ms, p95 %.2f ms, max %.2f ms; first frame -> "
               "DepthMap median %.1f ms\n",
