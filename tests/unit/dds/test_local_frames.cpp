@@ -102,6 +102,12 @@ TEST(LocalFrames, ALateReaderIsAddressedOnlyOnceItEchoedAndThenGetsEveryFrameInP
   EXPECT_FALSE(sender.ready(0));  // never answered: stays on the sequence topic
 }
 
+DdsSettings zero_copy_settings() {
+  DdsSettings settings = local_test_settings();
+  settings.zero_copy = true;
+  return settings;
+}
+
 // Takes frames on a thread of its own, as the operator does, one per `pace` (a busy worker); keeps their planes.
 class Taker {
  public:
@@ -143,10 +149,8 @@ class Taker {
 // sequence topic, but never writes over a frame the worker has not taken.
 TEST(LocalFrames, ABurstBeyondTheHistoryLosesNoFrame) {
   ASSERT_TRUE(kIntraprocessOff);
-  DdsSettings settings = local_test_settings();
-  settings.zero_copy = true;
-  DdsParticipant source(settings, "replay");
-  DdsParticipant worker(settings, "focus_measure_3");
+  DdsParticipant source(zero_copy_settings(), "replay");
+  DdsParticipant worker(zero_copy_settings(), "focus_measure_3");
   LocalFrameSender sender(source);
   LocalFrameReceiver receiver(worker, 3, [] {});
   Taker taker(receiver, 20ms);
@@ -174,10 +178,8 @@ TEST(LocalFrames, ABurstBeyondTheHistoryLosesNoFrame) {
 // lost; a new probe starts the serials again.
 TEST(LocalFrames, AGapInTheSerialsIsCountedAsLost) {
   ASSERT_TRUE(kIntraprocessOff);
-  DdsSettings settings = local_test_settings();
-  settings.zero_copy = true;
-  DdsParticipant source(settings, "replay");
-  DdsParticipant worker(settings, "focus_measure_3");
+  DdsParticipant source(zero_copy_settings(), "replay");
+  DdsParticipant worker(zero_copy_settings(), "focus_measure_3");
   Writer<msg::FocalFrameLocal> writer(source, 3);
   std::atomic<std::uint64_t> echoed{0};
   auto echoes = source.make_reader<msg::LocalFrameReady>([&](const msg::LocalFrameReady& r) { echoed = r.probe(); });
