@@ -58,15 +58,20 @@ LocalFrameSender::Channel& LocalFrameSender::channel(std::uint32_t worker_id) {
   return c;
 }
 
-void LocalFrameSender::refresh(Channel& c) {
+void LocalFrameSender::refresh(std::uint32_t worker_id, Channel& c) {
   const int ever = c.writer->matches_ever(), now = c.writer->matched();
-  if (c.probe != 0 && ever == c.matches_seen && now == c.matched_seen) return;
-  c.probe = next_probe_++;
-  c.matches_seen = ever;
-  c.matched_seen = now;
-  c.echoed = false;
-  c.serial = 0;
-  c.probed_at = {};
+  if (c.probe == 0 || ever != c.matches_seen || now != c.matched_seen) {
+    c.probe = next_probe_++;
+    c.matches_seen = ever;
+    c.matched_seen = now;
+    c.echoed = false;
+    c.serial = 0;
+    c.probed_at = {};
+  }
+  if (c.echoed) return;
+  std::lock_guard lock(echo_mutex_);
+  const auto it = echoes_.find(worker_id);
+  c.echoed = it != echoes_.end() && it->second == c.probe;
 }
 
 void LocalFrameSender::probe_if_due(Channel& c) {
@@ -95,7 +100,7 @@ bool LocalFrameSender::history_has_room(Channel& c, std::unique_lock<std::mutex>
   }
   if (c.unacknowledged < kDepth) return true;
   // Full: wait for the worker to take what it holds (the source waits, as for a full window), but not for a
-  // stalled one. The echo listener needs mutex_ meanwhile; the channel and its writer stay (never erased).
+  // stalled one. Not holding mutex_ (prepare() from another thread may go on); the channel stays (never erased).
   Writer<msg::FocalFrameLocal>& writer = *c.writer;
   lock.unlock();
   const bool acknowledged = writer.wait_for_acknowledgments(kHistoryWait);
@@ -105,29 +110,28 @@ bool LocalFrameSender::history_has_room(Channel& c, std::unique_lock<std::mutex>
 }
 
 void LocalFrameSender::on_echo(const msg::LocalFrameReady& r) {
-  std::lock_guard lock(mutex_);
-  auto it = channels_.find(r.worker_id());
-  if (it != channels_.end() && it->second.probe == r.probe()) it->second.echoed = true;
+  std::lock_guard lock(echo_mutex_);
+  echoes_[r.worker_id()] = r.probe();
 }
 
 void LocalFrameSender::prepare(std::uint32_t worker_id) {
   std::lock_guard lock(mutex_);
   Channel& c = channel(worker_id);
-  refresh(c);
+  refresh(worker_id, c);
   probe_if_due(c);
 }
 
 bool LocalFrameSender::ready(std::uint32_t worker_id) {
   std::lock_guard lock(mutex_);
   Channel& c = channel(worker_id);
-  refresh(c);
+  refresh(worker_id, c);
   return c.echoed;
 }
 
 bool LocalFrameSender::publish(const msg::FocalFrame& frame) {
   std::unique_lock lock(mutex_);
   Channel& c = channel(frame.worker_id());
-  refresh(c);
+  refresh(frame.worker_id(), c);
   if (!c.echoed) {
     probe_if_due(c);
     return false;
@@ -144,7 +148,7 @@ bool LocalFrameSender::publish(const msg::FocalFrame& frame) {
     ++failures_;
     last_error_ = c.writer->last_error();
     c.probe = 0;  // start over: a new nonce, and the sequence topic meanwhile
-    refresh(c);
+    refresh(frame.worker_id(), c);
     return false;
   }
   c.serial = serial;

@@ -66,7 +66,8 @@ class LocalFrameSender {
   };
 
   Channel& channel(std::uint32_t worker_id);  // with mutex_ held
-  void refresh(Channel& c);                   // a new nonce when the writer's readers changed; with mutex_ held
+  // A new nonce when the writer's readers changed, and `echoed` from echoes_; with mutex_ held.
+  void refresh(std::uint32_t worker_id, Channel& c);
   void probe_if_due(Channel& c);              // with mutex_ held
   bool history_has_room(Channel& c, std::unique_lock<std::mutex>& lock);  // may wait, unlocking meanwhile
   void on_echo(const msg::LocalFrameReady& r);
@@ -77,6 +78,11 @@ class LocalFrameSender {
   std::uint64_t next_probe_;
   std::uint64_t frames_sent_ = 0, failures_ = 0, overflows_ = 0;
   std::string last_error_;
+  // The newest echo per worker, apart from mutex_: the echo's listener runs with Fast DDS' receive lock held, and
+  // mutex_ is held while a writer is made, which needs that lock (they deadlocked: acquisition made no frame reach
+  // any worker). The listener takes only echo_mutex_, and nothing calls into DDS with it held.
+  std::mutex echo_mutex_;
+  std::map<std::uint32_t, std::uint64_t> echoes_;
   std::unique_ptr<Reader<msg::LocalFrameReady>> echo_reader_;  // last: no callback before the rest exists
 };
 
