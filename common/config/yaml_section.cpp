@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace focusdepth {
@@ -13,6 +14,27 @@ std::string where(const std::string& file, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   if (m.line >= 0) s << ':' << (m.line + 1);
   return s.str();
+}
+
+// yaml-cpp keeps both of `sweeps: 3` … `sweeps: 0` and a lookup finds the first: the file would say one thing and
+// do another. Checked over the whole document at load, every mapping at any depth.
+void reject_repeated_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) reject_repeated_keys(n[i], file, path + "[" + std::to_string(i) + "]");
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    if (!it->first.IsScalar()) continue;  // refused by name when the section is read (key_name)
+    const std::string k = it->first.Scalar();
+    const std::string key_path = path.empty() ? k : path + "." + k;
+    const auto [first, inserted] = seen.emplace(k, it->first.Mark());
+    if (!inserted) {
+      throw ConfigError(where(file, it->first) + ": " + key_path + ": given twice (first at line " +
+                        std::to_string(first->second.line + 1) + ")");
+    }
+    reject_repeated_keys(it->second, file, key_path);
+  }
 }
 
 template <class T>
@@ -49,6 +71,7 @@ YamlSection YamlSection::from_string(const std::string& text, const std::string&
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  reject_repeated_keys(root, name, "");
   return YamlSection(root, name, "");
 }
 

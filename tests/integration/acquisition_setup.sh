@@ -2,10 +2,21 @@
 # Shared set-up of the test_acquisition_*.sh scripts (sourced after lib.sh's fd_init): a deployment file in $FD_TMP
 # and helpers that start the simulated lens (lens_emulator + lens_control), fake_camera and stand-in workers.
 
-# acq_deployment PLANES [EXTRA acquisition: LINES (keys not set below; change those with sed)]: writes $FD_TMP/deploy.yaml — the three-object scene, a
-# depth-of-field sweep sub-sampled to PLANES planes, the local shared-memory DDS profile.
+# acq_deployment PLANES [KEY: VALUE ...]: writes $FD_TMP/deploy.yaml — the three-object scene, a depth-of-field sweep
+# sub-sampled to PLANES planes, the local shared-memory DDS profile — with each KEY: VALUE in its acquisition: section,
+# in place of the default line for that key (sweeps: 3, …) or added. (A key written twice is a config error.)
 acq_deployment() {
   local planes=$1; shift
+  local -a acq=("sweeps: 3" "lens_timeout_ms: 400" "worker_timeout_ms: 1000" "worker_status_period_ms: 100"
+    "health_period_s: 0.5")
+  local extra i found
+  for extra in "$@"; do
+    found=0
+    for i in "${!acq[@]}"; do
+      [[ ${acq[$i]%%:*} == "${extra%%:*}" ]] && { acq[$i]=$extra; found=1; }
+    done
+    ((found)) || acq+=("$extra")
+  done
   cat >"$FD_TMP/deploy.yaml" <<YAML
 dds:
   profile_file: $FD_SOURCE/deploy/dds/local.xml
@@ -25,12 +36,7 @@ sweep:
   far_m: 10.0
   subsample: $planes
 acquisition:
-  sweeps: 3
-  lens_timeout_ms: 400
-  worker_timeout_ms: 1000
-  worker_status_period_ms: 100
-  health_period_s: 0.5
-$(for line in "$@"; do echo "  $line"; done)
+$(for line in "${acq[@]}"; do echo "  $line"; done)
 scene:
   file: $FD_SOURCE/deploy/scenes/three_objects.yaml
   fixed_seed: 5

@@ -38,6 +38,14 @@ TEST(YamlSection, UnknownKeyNamesFileLineAndKey) {
   EXPECT_NE(m.find("sub.typo: unknown key"), std::string::npos) << m;
 }
 
+TEST(YamlSection, AKeyGivenTwiceNamesBothLines) {
+  const std::string m =
+      message_of([] { YamlSection::from_string("acquisition:\n  sweeps: 3\n  x: 1\n  sweeps: 0\n", "deploy.yaml"); });
+  EXPECT_NE(m.find("deploy.yaml:4: acquisition.sweeps: given twice (first at line 2)"), std::string::npos) << m;
+  EXPECT_NE(message_of([] { YamlSection::from_string("a: 1\na: 1\n", "f.yaml"); }).find("f.yaml:2: a: given twice"),
+            std::string::npos);
+}
+
 TEST(YamlSection, WrongTypeAndRange) {
   auto s = YamlSection::from_string("n: abc\nr: 50\ni: 1.5\n", "f.yaml");
   EXPECT_NE(message_of([&] { s.require<double>("n"); }).find("n: expected a number, got 'abc'"), std::string::npos);
