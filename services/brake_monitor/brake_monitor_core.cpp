@@ -153,7 +153,11 @@ std::optional<std::string> BrakeMonitorCore::vehicle_unusable(Instant now) const
 }
 
 std::optional<std::string> BrakeMonitorCore::map_unusable(const DepthMapInput& map, Instant now) const {
-  if (map.frames_used == 0 || map.depth.empty()) return std::string("depth map has no frames");
+  if (map.frames_used == 0) return std::string("depth map has no frames");
+  if (map.depth.empty()) {
+    return "depth map has no depth values (from " + std::to_string(map.frames_used) + " of " +
+           std::to_string(map.frames_expected) + " planes)";
+  }
   if (!map.metric) return std::string("depth map is not metric (no focus distances)");
   const bool counts_agree = map.frames_used + map.missing_planes.size() == map.frames_expected;
   if (!counts_agree || map.complete != map.missing_planes.empty()) {
