@@ -68,7 +68,7 @@ class LocalFrameSender {
   Channel& channel(std::uint32_t worker_id);  // with mutex_ held
   // A new nonce when the writer's readers changed, and `echoed` from echoes_; with mutex_ held.
   void refresh(std::uint32_t worker_id, Channel& c);
-  void probe_if_due(Channel& c);              // with mutex_ held
+  void probe_if_due(Channel& c);                                          // with mutex_ held
   bool history_has_room(Channel& c, std::unique_lock<std::mutex>& lock);  // may wait, unlocking meanwhile
   void on_echo(const msg::LocalFrameReady& r);
 

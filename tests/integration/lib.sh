@@ -83,14 +83,14 @@ fd_fail() {
     for f in "$FD_TMP/${FD_NAMES[$i]}.out" "$FD_TMP/${FD_NAMES[$i]}.err"; do
       [[ -s "$f" ]] || continue
       echo "--- $(basename "$f") (last 30 lines)" >&2
-      grep -v ' INFO dds trace ' "$f" | tail -n 30 >&2
+      { grep -v ' INFO dds trace ' "$f" || true; } | tail -n 30 >&2
     done
   done
   for i in "${!FD_NAMES[@]}"; do
     f="$FD_TMP/${FD_NAMES[$i]}.err"
     grep -q ' INFO dds trace [^:]*: participant ' "$f" 2>/dev/null || continue
     echo "--- ${FD_NAMES[$i]}: DDS peers (first 40)" >&2
-    grep ' INFO dds trace [^:]*: participant ' "$f" | head -n 40 >&2
+    { grep ' INFO dds trace [^:]*: participant ' "$f" || true; } | head -n 40 >&2 || true
   done
   exit 1
 }
