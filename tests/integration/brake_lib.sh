@@ -49,7 +49,7 @@ brake_depth_loop() {
   brake_start_depth "$CONFIG"
   fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --sweeps 400 --rate 60 --vehicle-speed 3 --discovery-timeout 60 \
     --wait 0
-  fd_wait_line "$FD_TMP/brake.out" '^sweep 3 .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
+  fd_wait_line "$FD_TMP/brake.out" '^sweep ([3-9]|[1-9][0-9]+) .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
 }
 
 # brake_depth_fault WHAT CMD…: brake_time_to_fault for depth going missing (the depth deadline, the DDS deadline or

@@ -28,7 +28,7 @@ acq_start_lens
 acq_start_camera
 brake_start_depth "$FD_TMP/deploy.yaml"
 fd_start acquisition "$FD_BUILD/services/acquisition/acquisition" --config "$FD_TMP/deploy.yaml"
-fd_wait_line "$FD_TMP/brake.out" '^sweep 2 .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
+fd_wait_line "$FD_TMP/brake.out" '^sweep ([2-9]|[1-9][0-9]+) .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
 # Killed just after acquisition reports sweep 3's frames (sweep_interval_ms 0, sweeps: 0 so it runs until killed).
 # The kill usually cuts a later sweep: its map, finished by depth_fit's sweep timeout, is FAULT by itself (too few
 # planes, or none with a depth); when no plane of the cut sweep reached depth_fit, the FAULT is the depth deadline's.

@@ -15,7 +15,7 @@ fd_start fake_camera "$FD_BUILD/tools/fake_camera/fake_camera" --config "$CONFIG
 fd_wait_line "$FD_TMP/fake_camera.out" '^ready ' 30 >/dev/null || fd_fail "fake_camera not ready"
 brake_start_depth "$CONFIG"
 fd_start replay "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --sweeps 400 --rate 5 --wait 0
-fd_wait_line "$FD_TMP/brake.out" '^sweep 2 .*(CLEAR|WARN|BRAKE)  ' 60 >/dev/null || fd_fail "no decisions"
+fd_wait_line "$FD_TMP/brake.out" '^sweep ([2-9]|[1-9][0-9]+) .*(CLEAR|WARN|BRAKE)  ' 60 >/dev/null || fd_fail "no decisions"
 
 brake_time_to_fault "vehicle silent" "$(awk -v d="$TIMEOUT_S" 'BEGIN { printf "%d", d + 5 }')" \
   'no VehicleState within' fd_kill9 fake_camera

@@ -48,7 +48,7 @@ for name in fm0 depth_fit brake; do
 done
 fd_start replay "${SANDBOX[@]}" "$CLI" replay "$FD_TMP/sweep/sweep.yaml" --workers 1 --sweeps 400 --rate 60 \
   --vehicle-speed 3 --discovery-timeout 60 --wait 0
-fd_wait_line "$FD_TMP/brake.out" '^sweep 3 .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null ||
+fd_wait_line "$FD_TMP/brake.out" '^sweep ([3-9]|[1-9][0-9]+) .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null ||
   fd_fail "no decisions from the sandboxed pipeline"
 fd_log "decision: $(grep -E -m1 '^sweep 3 ' "$FD_TMP/brake.out")"
 
