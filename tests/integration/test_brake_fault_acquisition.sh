@@ -31,11 +31,11 @@ fd_start acquisition "$FD_BUILD/services/acquisition/acquisition" --config "$FD_
 fd_wait_line "$FD_TMP/brake.out" '^sweep ([2-9]|[1-9][0-9]+) .*(CLEAR|WARN|BRAKE)  ' 120 >/dev/null || fd_fail "no decisions"
 # Killed just after acquisition reports sweep 3's frames (sweep_interval_ms 0, sweeps: 0 so it runs until killed).
 # The kill usually cuts a later sweep: its map, finished by depth_fit's sweep timeout, is FAULT by itself (too few
-# planes, or none with a depth); when no plane of the cut sweep reached depth_fit, the FAULT is the depth deadline's.
+# planes, none, or none with a depth); when no plane of the cut sweep reached depth_fit, the FAULT is the depth deadline's.
 fd_wait_line "$FD_TMP/acquisition.out" '^sweep 3: ' 60 >/dev/null || fd_fail "acquisition did not finish sweep 3"
 sleep 0.4
 
-brake_time_to_fault "acquisition killed" 30 'no DepthMap within|DepthMap deadline|planes|no depth values' fd_kill9 acquisition
+brake_time_to_fault "acquisition killed" 30 'no DepthMap within|DepthMap deadline|planes|no depth values|has no frames' fd_kill9 acquisition
 sleep "$SWEEP_TIMEOUT_S"
 cut=$(grep -E '^sweep [0-9]+ .* INCOMPLETE ' "$FD_TMP/brake.out" | tail -n 1 || true)
 fd_log "the cut sweep's map: ${cut:-none (no plane of the cut sweep reached depth_fit)}"
