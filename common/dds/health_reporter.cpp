@@ -36,8 +36,8 @@ HealthReporter::~HealthReporter() {
   writer_->wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 
-void HealthReporter::error(const std::string& message) {
-  ++errors_;
+void HealthReporter::error(const std::string& message, std::uint64_t n) {
+  errors_ += n;
   std::lock_guard lock(mutex_);
   last_error_ = message.substr(0, kMaxErrorLength);
   if (state_ == msg::HEALTH_OK) state_ = msg::HEALTH_DEGRADED;

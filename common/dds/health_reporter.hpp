@@ -36,8 +36,9 @@ class HealthReporter {
 
   void count_received(std::uint64_t n = 1) { received_ += n; }
   void count_published(std::uint64_t n = 1) { published_ += n; }
-  // One more error; `message` (naming what and where) becomes last_error. A HEALTH_OK service turns DEGRADED.
-  void error(const std::string& message);
+  // `n` more errors (one by default); `message` (naming what and where) becomes last_error. A HEALTH_OK service
+  // turns DEGRADED.
+  void error(const std::string& message, std::uint64_t n = 1);
   void set_state(msg::HealthState state);
   void set_temperature_c(double celsius);
   // A counter of the service's own, carried in every heartbeat from now on (ServiceHealth.counters). Throws

@@ -225,7 +225,7 @@ void FocusMeasureNode::count_local_loss(const std::string& label) {
     std::lock_guard lock(core_mutex_);
     core_.count_lost(n, why);
   }
-  for (std::uint64_t k = 0; k < n; ++k) health_.error(why);
+  health_.error(why, n);
 }
 
 void FocusMeasureNode::publish_measure(const std::string& label) {

@@ -44,9 +44,8 @@ class FocusMeasureNode {
     double focus_distance_m = 0;
   };
   void process(const msg::FocalFrame& frame);
-  void drain_local();
-  void count_local_loss(const std::string& label);  // frames missing before `label` on the local topic  // operator
-                                                    // thread: every local frame there, measured in place
+  void drain_local();                               // operator thread: every local frame there, measured in place
+  void count_local_loss(const std::string& label);  // frames missing before `label` on the local topic
   // The measure into out_; false when the frame was rejected (counted and reported). `decode` gives the image.
   template <class Decode>
   bool measure(const FrameMeta& meta, const std::string& label, Decode&& decode);

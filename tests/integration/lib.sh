@@ -169,6 +169,12 @@ fd_local_deployment() {
   grep -q "profile_file: $FD_SOURCE/deploy/dds/" "$out" || fd_fail "fd_local_deployment: no profile_file in local.yaml"
 }
 
+# fd_sweep_section PLANES: prints a deployment's sweep: section, the 0.5–10 m depth-of-field plan sub-sampled to
+# PLANES planes (append it to a fd_local_deployment copy).
+fd_sweep_section() {
+  printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: %s\n' "$1"
+}
+
 fd_cleanup() {
   local status=$? i
   for i in "${!FD_PIDS[@]}"; do

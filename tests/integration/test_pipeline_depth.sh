@@ -23,7 +23,7 @@ grep -q '^sweep:' "$LOCAL" && fd_fail "local.yaml has a sweep: block; this test 
 round() {
   local planes=$1 level=$2 config="$FD_TMP/deploy_$1.yaml"
   fd_local_deployment "$config"
-  printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: %s\n' "$planes" >>"$config"
+  fd_sweep_section "$planes" >>"$config"
   "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/sweep_$planes" --plan depth_of_field \
     --frames "$planes" >/dev/null || fd_fail "render of $planes planes failed"
   fd_start "fm0_$planes" "$FM" --config "$config" --worker-id 0

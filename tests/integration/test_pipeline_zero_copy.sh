@@ -14,11 +14,10 @@ CLI=$FD_BUILD/tools/focusdepth/focusdepth
 PLANES=30
 SWEEPS=3
 
-sweep_block=$(printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: %s\n' "$PLANES")
 fd_local_deployment "$FD_TMP/copy.yaml"
-printf '%s\n' "$sweep_block" >>"$FD_TMP/copy.yaml"
+fd_sweep_section "$PLANES" >>"$FD_TMP/copy.yaml"
 fd_local_deployment "$FD_TMP/zero_copy.yaml" -e 's/^(  zero_copy:) *false/\1 true/'
-printf '%s\n' "$sweep_block" >>"$FD_TMP/zero_copy.yaml"
+fd_sweep_section "$PLANES" >>"$FD_TMP/zero_copy.yaml"
 grep -q '^  zero_copy: true' "$FD_TMP/zero_copy.yaml" || fd_fail "no zero_copy in the deployment copy"
 "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \
   --frames "$PLANES" >/dev/null || fd_fail "render failed"

@@ -20,7 +20,7 @@ config=$FD_TMP/zero_copy.yaml
 # depth_fit's sweep timeout far above a sweep's time through one busy worker: a map is incomplete only for a
 # frame that never came, not for a slow machine.
 fd_local_deployment "$config" -e 's/^(  zero_copy:) *false/\1 true/' -e 's/^(  sweep_timeout_s:) *[0-9.]+/\1 15.0/'
-printf '\nsweep:\n  plan: depth_of_field\n  near_m: 0.5\n  far_m: 10.0\n  subsample: %s\n' "$PLANES" >>"$config"
+fd_sweep_section "$PLANES" >>"$config"
 grep -q '^  zero_copy: true' "$config" || fd_fail "no zero_copy in the deployment copy"
 grep -q '^  sweep_timeout_s: 15.0' "$config" || fd_fail "no sweep_timeout_s in the deployment copy"
 "$CLI" render "$FD_SOURCE/deploy/scenes/three_objects.yaml" -o "$FD_TMP/sweep" --plan depth_of_field \

@@ -641,6 +641,7 @@ int run(const std::vector<std::string>& args) {
   // Fast DDS 2.9's security handshake between two participants sometimes never completes (docs/platform-notes.md).
   std::unique_ptr<ReplaySession> session;
   for (int attempt = 1;; ++attempt) {
+    session.reset();  // the failed participant leaves before the new one joins
     session = std::make_unique<ReplaySession>(settings, o);
     try {
       wait_for_discovery(session->balance, session->links, o);
