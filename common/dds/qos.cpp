@@ -52,7 +52,7 @@ dds::DataWriterQos writer_qos(const TopicSpec& spec, dds::DataWriterQos base) {
   apply_common(spec, base);
   if (spec.reliability == Reliability::reliable) {
     // Heartbeat often, so a lost fragment of a frame is repaired within the sweep, not after the default 3 s.
-    base.reliable_writer_qos().times.heartbeatPeriod = from_ms(50);
+    base.reliable_writer_qos().times.heartbeatPeriod = from_ms(spec.heartbeat_ms);
   }
   // A loan is taken from the pool beyond the history: room for a burst's loans without waiting for a release.
   if (spec.data_sharing) base.resource_limits().extra_samples = spec.extra_samples;

@@ -24,6 +24,10 @@ struct TopicSpec {
   // Fast DDS data sharing forced on (writer's pool in /dev/shm, loans): only a same-host peer can match. Every
   // other topic has it off (qos.cpp says why).
   bool data_sharing = false;
+  // Reliable writers only: how often the writer asks for acknowledgments while some are outstanding (it is quiet
+  // when all are in). A reader acknowledges only when asked, so this bounds how soon a writer learns its samples
+  // arrived: what a writer that waits for acknowledgments (FocusMeasure's backpressure) waits for.
+  int heartbeat_ms = 50;
 };
 
 namespace topic {
@@ -43,9 +47,20 @@ inline constexpr TopicSpec kSweepInfo{"focusdepth/SweepInfo", "focusdepth::msg::
 // filtered readers: measured in tests/unit/dds, matches Fast-DDS issue 6017).
 inline constexpr TopicSpec kFocalFrame{"focusdepth/FocalFrame", "focusdepth::msg::FocalFrame",
                                        Reliability::reliable, Durability::volatile_local, 8, 8, 0, 2000, false};
-// depth_fit takes the measures of a sweep as they come from every worker; it accumulates each at once.
-inline constexpr TopicSpec kFocusMeasure{"focusdepth/FocusMeasure", "focusdepth::msg::FocusMeasure",
-                                         Reliability::reliable, Durability::volatile_local, 16, 8, 0, 0, false};
+// depth_fit takes the measures of a sweep as they come from every worker; it accumulates each at once. A worker
+// waits for acknowledgments every half history (focus_measure_node.cpp): with the 50 ms heartbeat of the other
+// topics that capped a worker at 8 measures per 50 ms, 160 frames/s (measured; docs/performance.md "Heartbeat").
+inline constexpr TopicSpec kFocusMeasure{"focusdepth/FocusMeasure",
+                                         "focusdepth::msg::FocusMeasure",
+                                         Reliability::reliable,
+                                         Durability::volatile_local,
+                                         16,
+                                         8,
+                                         0,
+                                         0,
+                                         false,
+                                         false,
+                                         2};
 // One instance per worker (@key worker_id); the lease lets acquisition drop a worker that died.
 inline constexpr TopicSpec kWorkerStatus{"focusdepth/WorkerStatus", "focusdepth::msg::WorkerStatus",
                                          Reliability::reliable, Durability::volatile_local, 1, 0, 1000, 1500, true};

@@ -5,6 +5,7 @@
 #include <string>
 #include <tuple>
 
+#include "dds/qos.hpp"
 #include "dds/topic_traits.hpp"
 #include "dds/topics.hpp"
 
@@ -31,6 +32,21 @@ TEST(Topics, QosIsUsable) {
       EXPECT_EQ(t->reliability, Reliability::reliable) << t->name;
     }
   }
+}
+
+// A reliable writer asks for acknowledgments at its spec's heartbeat period. A focus worker waits for them every
+// half history of FocusMeasure, so the period bounds its rate at (history / 2) per period: well above the camera's
+// 751 frames/s (a 50 ms period held a worker at 160 frames/s).
+TEST(Topics, WritersHeartbeatAtTheirSpecsPeriodAndFocusMeasureKeepsUpWithTheCamera) {
+  for (const TopicSpec* t : topic::kAll) {
+    if (t->reliability != Reliability::reliable) continue;
+    const auto period =
+        writer_qos(*t, eprosima::fastdds::dds::DataWriterQos()).reliable_writer_qos().times.heartbeatPeriod;
+    EXPECT_GT(t->heartbeat_ms, 0) << t->name;
+    EXPECT_DOUBLE_EQ(period.seconds * 1e3 + period.nanosec * 1e-6, t->heartbeat_ms) << t->name;
+  }
+  const TopicSpec& fm = topic::kFocusMeasure;
+  EXPECT_GE(1000.0 * (fm.history_depth / 2) / fm.heartbeat_ms, 2 * 751.0);
 }
 
 // Each message type maps to a spec whose type name is the generated one and whose keyed flag matches the IDL.
