@@ -119,7 +119,7 @@ for rate in $rates; do
   fi
   cpu_before=$(service_cpu_ticks "${PIDS[@]}")
   children_before=$(children_cpu_ticks)
-  "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window "${WINDOW:-4}" --wait 10 \
+  "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window "${WINDOW:-4}" --wait 10 --print-maps \
     --discovery-timeout 30 "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" ||
     { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
