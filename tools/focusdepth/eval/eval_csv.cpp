@@ -52,7 +52,10 @@ void CsvTable::add_row(std::vector<std::string> cells) {
 std::string CsvTable::text() const {
   std::string out;
   const auto line = [&](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + quoted(cells[i]);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i > 0) out += ',';
+      out += quoted(cells[i]);
+    }
     out += '\n';
   };
   line(columns);
