@@ -34,7 +34,9 @@ TEST(ConfidenceCalibration, MonotoneInTheEvidenceAndWithinZeroAndOne) {
         EXPECT_GE(c, last) << ratio << " " << spread;
         last = c;
         EXPECT_LE(heisenberg_confidence(evidence(ratio, spread + 0.05, auto_ok)), c + 1e-12);
-        if (!auto_ok) EXPECT_LE(c, heisenberg_confidence(evidence(ratio, spread, true)));
+        if (!auto_ok) {
+          EXPECT_LE(c, heisenberg_confidence(evidence(ratio, spread, true)));
+        }
       }
     }
   }
