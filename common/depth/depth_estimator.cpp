@@ -58,6 +58,10 @@ const FocusCurveFitMap* DepthEstimator::model_fits() const {
   return m ? &m->last_fits() : nullptr;
 }
 
+void DepthEstimator::set_threads(int threads) {
+  if (auto* h = std::get_if<HeisenbergAccumulator>(&impl_)) h->set_threads(threads);
+}
+
 cv::Mat DepthEstimator::all_in_focus() const {
   return std::visit([](const auto& a) { return a.all_in_focus(); }, impl_);
 }

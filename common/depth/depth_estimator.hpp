@@ -40,6 +40,9 @@ class DepthEstimator {
   cv::Mat all_in_focus() const;
   // The model method's per-cell fits of the last finish() (ModelFitAccumulator::last_fits); nullptr for the others.
   const FocusCurveFitMap* model_fits() const;
+  // Threads Heisenberg's finish (and the fold that completes a sweep) runs on (HeisenbergAccumulator::set_threads);
+  // the model's are FocusCurveFitOptions::threads, gauss runs on one.
+  void set_threads(int threads);
   DepthMethod method() const { return method_; }
   const FocusBreathingCorrection& breathing() const { return breathing_; }
 

@@ -60,6 +60,7 @@ DepthFitConfig DepthFitConfig::from_yaml(YamlSection& s, std::optional<OpticsPar
     s.fail("threshold", e.what());
   }
   c.refine = s.get<bool>("refine", c.refine);
+  c.threads = s.get<int>("threads", c.threads, {1, 64});
   c.reject_end_peaks = s.get<bool>("reject_end_peaks", c.reject_end_peaks);
   c.sweep_timeout_s = s.get<double>("sweep_timeout_s", c.sweep_timeout_s, {0.01, 600.0});
   c.max_sweeps_in_flight = s.get<int>("max_sweeps_in_flight", c.max_sweeps_in_flight, {1, 64});
@@ -218,6 +219,7 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
       if (config_.calibration) calibrate(s.method, optics, distances, model);
       s.acc = std::make_unique<DepthEstimator>(s.method, s.fm_size, s.plan->plane_count, distances, optics, model,
                                                config_.refine, config_.reject_end_peaks, m.stride);
+      s.acc->set_threads(config_.threads);
     } catch (const InputError& e) {
       reject(plane_name(m) + ": " + e.what());
     }

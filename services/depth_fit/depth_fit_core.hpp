@@ -44,6 +44,9 @@ struct DepthFitConfig {
   std::shared_ptr<const CalibrationFile> calibration;
   DepthThreshold threshold;  // Heisenberg rejection; none here (tests, benches), auto when read from YAML
   bool refine = true;                       // sub-plane peak refinement
+  // Threads the Heisenberg method's finish runs on (HeisenbergAccumulator::set_threads; the model's are
+  // model.threads): the map stands between a sweep's last frame and its DepthMap. The same map for any count.
+  int threads = 2;
   // With a threshold, cells peaking at the first or last plane are rejected too (end_peaks.hpp), as by
   // `focusdepth depth`: their curve is cut off by the sweep.
   bool reject_end_peaks = true;

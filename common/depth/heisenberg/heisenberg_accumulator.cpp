@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "depth/gaussian_peak.hpp"
 #include "depth/plane_distances.hpp"
 #include "depth/plane_position.hpp"
+#include "depth/heisenberg/row_team.hpp"
 
 namespace focusdepth {
 namespace {
@@ -416,7 +418,8 @@ void HeisenbergAccumulator::fold_ready() {
       planes.push_back(p);
       batch.push_back(&it->second);
     }
-    fold(state_, planes, batch);
+    // The batch that completes the sweep stands between its last measure and the depth map: on every thread.
+    fold(state_, planes, batch, complete() ? finish_threads() : 1);
     next_plane_ = last + 1;
     // The batch's last map is the next batch's previous plane: keep its buffer, recycle the old one.
     std::swap(state_.last_fm, held_.at(last).fm);
@@ -429,8 +432,8 @@ void HeisenbergAccumulator::fold_ready() {
 // Planes into the running state, in ascending order, row by row: each row of the state is loaded once for the whole
 // batch (it stays in the L1 cache), where folding one map at a time streamed the whole state through memory for
 // every plane. A gap (only inside finish()) just means the previous map is not that plane's neighbour.
-void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
-                                 const std::vector<const HeldPlane*>& maps) const {
+void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps,
+                                 int threads) const {
   const std::size_t n = planes.size();
   // At most one batch (fold_ready and finish group by batch_of): on the stack, so a plane allocates nothing.
   if (n == 0 || n > kFoldBatch) throw std::logic_error("HeisenbergAccumulator::fold: not one batch of planes");
@@ -449,14 +452,16 @@ void HeisenbergAccumulator::fold(State& s, const std::vector<int>& planes,
     st.broadcast();
 #endif
   }
-  std::array<const float*, kFoldBatch> rows{};
-  for (int y = 0; y < fm_size_.height; ++y) {
-    const StateRow row{s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y), s.above.ptr<float>(y),
-                       s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),    s.p0.ptr<float>(y),
-                       s.p1.ptr<float>(y),     s.p2.ptr<float>(y),  s.low.ptr<float>(y)};
-    for (std::size_t j = 0; j < n; ++j) rows[j] = maps[j]->fm.ptr<float>(y);
-    fold_rows(row, rows.data(), s.last_fm.ptr<float>(y), steps.data(), static_cast<int>(n), fm_size_.width);
-  }
+  RowTeam::shared().run(fm_size_.height, threads, [&](int first_row, int end_row) {  // each row on its own
+    std::array<const float*, kFoldBatch> rows{};
+    for (int y = first_row; y < end_row; ++y) {
+      const StateRow row{s.max_fm.ptr<float>(y), s.arg.ptr<float>(y), s.below.ptr<float>(y), s.above.ptr<float>(y),
+                         s.s0.ptr<float>(y),     s.s1.ptr<float>(y),  s.s2.ptr<float>(y),    s.p0.ptr<float>(y),
+                         s.p1.ptr<float>(y),     s.p2.ptr<float>(y),  s.low.ptr<float>(y)};
+      for (std::size_t j = 0; j < n; ++j) rows[j] = maps[j]->fm.ptr<float>(y);
+      fold_rows(row, rows.data(), s.last_fm.ptr<float>(y), steps.data(), static_cast<int>(n), fm_size_.width);
+    }
+  });
   for (std::size_t j = 0; j < n; ++j) {  // in plane order, as one plane at a time summed them
     const PlaneStep& step = steps[j];
     s.n += 1;
@@ -534,7 +539,7 @@ const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& sc
     maps.push_back(&it->second);
     const auto next = std::next(it);
     if (next == held_.end() || batch_of(next->first) != batch_of(it->first)) {
-      fold(scratch, planes, maps);
+      fold(scratch, planes, maps, finish_threads());
       scratch.last_fm = it->second.fm;  // the next batch's previous plane (read only)
       planes.clear();
       maps.clear();
@@ -542,6 +547,8 @@ const HeisenbergAccumulator::State& HeisenbergAccumulator::folded_view(State& sc
   }
   return scratch;
 }
+
+int HeisenbergAccumulator::finish_threads() const { return std::clamp(std::min(threads_, cv::getNumThreads()), 1, 64); }
 
 DepthMap HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine) const {
   DepthMap out;
@@ -571,24 +578,30 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
 
   // ln(FM(k∓1) / FM(k)) for the refinement, in whole-map vectorised passes (a scalar log per cell would cost more
   // than everything else in finish()). The floor keeps the logs finite; cells whose neighbour is not positive are
-  // not refined anyway.
+  // not refined anyway. The passes run as two tasks side by side; each stays whole-map, because cv::log's vector and
+  // scalar paths may differ in the last bit and a cell must take the same path whatever the thread count.
+  const int threads = finish_threads();
   cv::Mat& log_below = log_below_;
   cv::Mat& log_above = log_above_;
-  if (refine) {
+  const auto refinement_logs = [&] {
+    if (!refine) return;
     cv::divide(s.below, s.max_fm, log_below);
     cv::divide(s.above, s.max_fm, log_above);
     cv::max(log_below, FLT_MIN, log_below);
     cv::max(log_above, FLT_MIN, log_above);
     cv::log(log_below, log_below);
     cv::log(log_above, log_above);
-  }
-  moments_factor(s.max_fm, moments_factor_);
+  };
   // ln(max / floor) for the confidence, in vectorised passes too (the floor kept above 0, the ratio below e^20,
   // which the confidence caps lower).
-  cv::max(s.low, FLT_MIN, log_ratio_);
-  cv::divide(s.max_fm, log_ratio_, log_ratio_);
-  cv::min(log_ratio_, 4.8e8, log_ratio_);  // max = 0 gives ln 0: the confidence takes it as no evidence
-  cv::log(log_ratio_, log_ratio_);
+  const auto evidence_passes = [&] {
+    moments_factor(s.max_fm, moments_factor_);
+    cv::max(s.low, FLT_MIN, log_ratio_);
+    cv::divide(s.max_fm, log_ratio_, log_ratio_);
+    cv::min(log_ratio_, 4.8e8, log_ratio_);  // max = 0 gives ln 0: the confidence takes it as no evidence
+    cv::log(log_ratio_, log_ratio_);
+  };
+  RowTeam::shared().run_both(threads, refinement_logs, evidence_passes);
 
   const double half_span = 0.5 * std::abs(peak_axis_.back() - peak_axis_.front());  // the moments' axis, centred
   out.metric = metric();
@@ -596,79 +609,84 @@ void HeisenbergAccumulator::finish(const DepthThreshold& threshold, bool refine,
   out.confidence.create(fm_size_, CV_32F);
   out.sigma2.create(fm_size_, CV_32F);
   out.peak_index.create(fm_size_, CV_32F);
-  std::size_t known = 0;
-  for (int y = 0; y < fm_size_.height; ++y) {
-    const float* mx = s.max_fm.ptr<float>(y);
-    const float* arg = s.arg.ptr<float>(y);
-    const float* below = s.below.ptr<float>(y);
-    const float* above = s.above.ptr<float>(y);
-    const float* s0 = s.s0.ptr<float>(y);
-    const float* s1 = s.s1.ptr<float>(y);
-    const float* s2 = s.s2.ptr<float>(y);
-    float* depth = out.depth.ptr<float>(y);
-    float* conf = out.confidence.ptr<float>(y);
-    float* sig = out.sigma2.ptr<float>(y);
-    float* peak = out.peak_index.ptr<float>(y);
-    const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
-    const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
-    const float* factor = moments_factor_.ptr<float>(y);
-    const float* log_ratio = log_ratio_.ptr<float>(y);
-    const float* p0 = s.p0.ptr<float>(y);
-    const float* p1 = s.p1.ptr<float>(y);
-    const float* p2 = s.p2.ptr<float>(y);
-    const float* low = s.low.ptr<float>(y);
-    for (int x = 0; x < fm_size_.width; ++x) {
-      if (!(mx[x] > 0)) {  // all-zero curve: nothing to localise
-        depth[x] = sig[x] = peak[x] = kNaN;
-        conf[x] = 0;
-        continue;
-      }
-      const int k = static_cast<int>(arg[x]);
-      // Eq. 3.13 times n, from the running sums.
-      const double c0 = k - centre_;
-      const double num = s2[x] - 2 * c0 * s1[x] + c0 * c0 * s0[x];
-      const double den = static_cast<double>(s0[x]) * spread[static_cast<std::size_t>(k)];
-      const double sigma2 = den > 0 ? std::max(0.0, s.n * num / den) : 1.0;  // one plane: nothing is localised
-
-      double d = out.metric ? distance_m_[static_cast<std::size_t>(k - 1)] : k;
-      double p = k;
-      const PeakMoments peak_moments{p0[x] * factor[x], p1[x] * factor[x], p2[x] * factor[x]};
-      if (refine && k > 1 && k < num_planes_ &&
-          peak_moments.planes_wide(weight_[static_cast<std::size_t>(k - 1)]) >= kCentroidPlanes) {
-        const double u = peak_moments.centroid() + axis_mid_;
-        p = fractional_plane_index_near(peak_axis_, u, k);
-        d = out.metric ? 1.0 / u : p;
-      } else if (refine && k > 1 && k < num_planes_ && below[x] > 0 && above[x] > 0) {
-        if (out.metric) {
-          const double xk = diopters_[static_cast<std::size_t>(k - 1)];
-          const double xl = diopters_[static_cast<std::size_t>(k - 2)];
-          const double xh = diopters_[static_cast<std::size_t>(k)];
-          if (const auto v = gaussian_vertex(xl, l_below[x], xk, xh, l_above[x])) {
-            d = 1.0 / *v;
-            // Back to a fractional plane index, linearly in diopters toward the neighbour the peak moved to.
-            // The side is a coin toss to the branch predictor, so it is selected by arithmetic.
-            const double shift = *v - xk;
-            const double up = shift * (xh - xk) > 0 ? 1.0 : 0.0;
-            p = k + shift * (up * inv_gap_up[static_cast<std::size_t>(k)] -
-                             (1.0 - up) * inv_gap_down[static_cast<std::size_t>(k)]);
-          }
-        } else if (const auto v = gaussian_vertex(k - 1, l_below[x], k, k + 1, l_above[x])) {
-          d = p = *v;
+  // Each cell on its own: the rows on `threads` threads give the same map bit for bit.
+  std::atomic<std::size_t> known{0};
+  RowTeam::shared().run(fm_size_.height, threads, [&](int first_row, int end_row) {
+    std::size_t block_known = 0;
+    for (int y = first_row; y < end_row; ++y) {
+      const float* mx = s.max_fm.ptr<float>(y);
+      const float* arg = s.arg.ptr<float>(y);
+      const float* below = s.below.ptr<float>(y);
+      const float* above = s.above.ptr<float>(y);
+      const float* s0 = s.s0.ptr<float>(y);
+      const float* s1 = s.s1.ptr<float>(y);
+      const float* s2 = s.s2.ptr<float>(y);
+      float* depth = out.depth.ptr<float>(y);
+      float* conf = out.confidence.ptr<float>(y);
+      float* sig = out.sigma2.ptr<float>(y);
+      float* peak = out.peak_index.ptr<float>(y);
+      const float* l_below = refine ? log_below.ptr<float>(y) : nullptr;
+      const float* l_above = refine ? log_above.ptr<float>(y) : nullptr;
+      const float* factor = moments_factor_.ptr<float>(y);
+      const float* log_ratio = log_ratio_.ptr<float>(y);
+      const float* p0 = s.p0.ptr<float>(y);
+      const float* p1 = s.p1.ptr<float>(y);
+      const float* p2 = s.p2.ptr<float>(y);
+      const float* low = s.low.ptr<float>(y);
+      for (int x = 0; x < fm_size_.width; ++x) {
+        if (!(mx[x] > 0)) {  // all-zero curve: nothing to localise
+          depth[x] = sig[x] = peak[x] = kNaN;
+          conf[x] = 0;
+          continue;
         }
+        const int k = static_cast<int>(arg[x]);
+        // Eq. 3.13 times n, from the running sums.
+        const double c0 = k - centre_;
+        const double num = s2[x] - 2 * c0 * s1[x] + c0 * c0 * s0[x];
+        const double den = static_cast<double>(s0[x]) * spread[static_cast<std::size_t>(k)];
+        const double sigma2 = den > 0 ? std::max(0.0, s.n * num / den) : 1.0;  // one plane: nothing is localised
+
+        double d = out.metric ? distance_m_[static_cast<std::size_t>(k - 1)] : k;
+        double p = k;
+        const PeakMoments peak_moments{p0[x] * factor[x], p1[x] * factor[x], p2[x] * factor[x]};
+        if (refine && k > 1 && k < num_planes_ &&
+            peak_moments.planes_wide(weight_[static_cast<std::size_t>(k - 1)]) >= kCentroidPlanes) {
+          const double u = peak_moments.centroid() + axis_mid_;
+          p = fractional_plane_index_near(peak_axis_, u, k);
+          d = out.metric ? 1.0 / u : p;
+        } else if (refine && k > 1 && k < num_planes_ && below[x] > 0 && above[x] > 0) {
+          if (out.metric) {
+            const double xk = diopters_[static_cast<std::size_t>(k - 1)];
+            const double xl = diopters_[static_cast<std::size_t>(k - 2)];
+            const double xh = diopters_[static_cast<std::size_t>(k)];
+            if (const auto v = gaussian_vertex(xl, l_below[x], xk, xh, l_above[x])) {
+              d = 1.0 / *v;
+              // Back to a fractional plane index, linearly in diopters toward the neighbour the peak moved to.
+              // The side is a coin toss to the branch predictor, so it is selected by arithmetic.
+              const double shift = *v - xk;
+              const double up = shift * (xh - xk) > 0 ? 1.0 : 0.0;
+              p = k + shift * (up * inv_gap_up[static_cast<std::size_t>(k)] -
+                               (1.0 - up) * inv_gap_down[static_cast<std::size_t>(k)]);
+            }
+          } else if (const auto v = gaussian_vertex(k - 1, l_below[x], k, k + 1, l_above[x])) {
+            d = p = *v;
+          }
+        }
+        sig[x] = static_cast<float>(sigma2);
+        peak[x] = static_cast<float>(p);
+        // The peak's own evidence (the auto rule; the confidence) only where the threshold leaves a depth.
+        const bool automatic = threshold.kind == DepthThreshold::Kind::automatic;
+        const bool passes = automatic ? !std::isnan(d) : threshold.accepts(sigma2, d);
+        const bool peak_ok = passes && DepthThreshold::accepts_peak(mx[x], low[x], peak_moments, half_span);
+        const bool keep = automatic ? peak_ok : passes;
+        depth[x] = keep ? static_cast<float>(d) : kNaN;
+        conf[x] = keep ? static_cast<float>(cell_confidence(k, d, log_ratio[x], peak_moments, peak_ok)) : 0.0f;
+        block_known += keep;
       }
-      sig[x] = static_cast<float>(sigma2);
-      peak[x] = static_cast<float>(p);
-      // The peak's own evidence (the auto rule; the confidence) only where the threshold leaves a depth.
-      const bool automatic = threshold.kind == DepthThreshold::Kind::automatic;
-      const bool passes = automatic ? !std::isnan(d) : threshold.accepts(sigma2, d);
-      const bool peak_ok = passes && DepthThreshold::accepts_peak(mx[x], low[x], peak_moments, half_span);
-      const bool keep = automatic ? peak_ok : passes;
-      depth[x] = keep ? static_cast<float>(d) : kNaN;
-      conf[x] = keep ? static_cast<float>(cell_confidence(k, d, log_ratio[x], peak_moments, peak_ok)) : 0.0f;
-      known += keep;
     }
-  }
-  out.coverage = static_cast<double>(known) / static_cast<double>(fm_size_.area());
+    known += block_known;
+  });
+  out.coverage = static_cast<double>(known.load()) / static_cast<double>(fm_size_.area());
 }
 
 // The calibrated confidence (confidence_calibration.hpp) of a kept cell: its peak d (metres or index) on the axis.

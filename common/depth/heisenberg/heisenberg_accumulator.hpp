@@ -44,6 +44,7 @@
 //
 // One thread at a time, const calls included (finish() keeps scratch buffers). Reuse one accumulator across sweeps
 // of the same geometry with reset(): its buffers stay allocated.
+#include <algorithm>
 #include <map>
 #include <vector>
 
@@ -85,6 +86,13 @@ class HeisenbergAccumulator {
   // given; empty if none were given.
   cv::Mat all_in_focus() const;
 
+  // Threads the latency-bound work runs on, the caller's included: finish(), and the fold of the batch that
+  // completes the sweep (the last add()). At most OpenCV's thread count (cv::getNumThreads, so a caller that runs many
+  // sweeps in parallel with cv::setNumThreads(1) gets one), as the model fit's. Each cell is computed alone, so the
+  // results do not depend on it (tested). 2: both cores of the target; 1: all on the caller.
+  void set_threads(int threads) { threads_ = std::max(1, threads); }
+  int threads() const { return threads_; }
+
   // Forget every plane (sizes and distances stay), ready for the next sweep. Buffers are kept for reuse.
   void reset();
 
@@ -124,7 +132,8 @@ class HeisenbergAccumulator {
   std::map<int, HeldPlane>::node_type take_spare(int plane);
   static std::map<int, HeldPlane>::node_type new_held_node(int plane);
   void init_state(State& s) const;
-  void fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps) const;
+  void fold(State& s, const std::vector<int>& planes, const std::vector<const HeldPlane*>& maps, int threads) const;
+  int finish_threads() const;
   void fold_ready();
   // The state with every held map folded in (a copy only when maps are held).
   const State& folded_view(State& scratch) const;
@@ -140,6 +149,7 @@ class HeisenbergAccumulator {
   double axis_mid_ = 0;            // its middle; abscissa_ = peak_axis_ − axis_mid_
   std::vector<double> abscissa_, weight_;
   float max_focus_value_;
+  int threads_ = 2;
 
   State state_;
   int next_plane_ = 1;  // lowest plane not folded yet

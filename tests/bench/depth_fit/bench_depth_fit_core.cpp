@@ -55,10 +55,13 @@ void BM_DepthFitSweep(benchmark::State& state) {
 BENCHMARK(BM_DepthFitSweep)->Unit(benchmark::kMillisecond);
 
 // Only the last plane and the finish: what stands between the last FocusMeasure and the DepthMap. Arg: the
-// DepthMethod (0 heisenberg, 1 model, 2 gauss); no threshold, so every cell is fitted (model's worst case).
+// DepthMethod (0 heisenberg, 1 model, 2 gauss); no threshold, so every cell is fitted (model's worst case), or with
+// a second arg 1 the deployment's threshold auto (deploy/config/local.yaml); the third: depth_fit.threads.
 void BM_DepthFitLastPlane(benchmark::State& state) {
   DepthFitConfig c;
   c.method = static_cast<DepthMethod>(state.range(0));
+  if (state.range(1) != 0) c.threshold = DepthThreshold::parse("auto");
+  c.threads = static_cast<int>(state.range(2));
   c.optics = OpticsParams{};
   DepthFitCore core(c);
   const auto base = sweep_measures(0, {320, 240});
@@ -80,7 +83,13 @@ void BM_DepthFitLastPlane(benchmark::State& state) {
     ++id;
   }
 }
-BENCHMARK(BM_DepthFitLastPlane)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthFitLastPlane)
+    ->Args({0, 0, 2})
+    ->Args({1, 0, 2})
+    ->Args({2, 0, 2})
+    ->Args({0, 1, 1})
+    ->Args({0, 1, 2})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace focusdepth

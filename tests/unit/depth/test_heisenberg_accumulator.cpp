@@ -870,3 +870,36 @@ TEST(HeisenbergAccumulator, BatchedFoldMatchesAPlaneByPlaneReferenceOnRandomCurv
   EXPECT_GT(kept, decided / 10);  // both outcomes are exercised
   EXPECT_LT(kept, decided - decided / 10);
 }
+
+// finish() and the last fold on several threads (set_threads) give the single-threaded map bit for bit: complete
+// and incomplete sweeps (held maps folded inside finish()), every threshold kind, with and without distances.
+TEST(HeisenbergAccumulator, ThreadsDoNotChangeTheMap) {
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(4);  // set_threads is capped by OpenCV's count: let 3 through on any machine
+  const int n = 30;
+  const cv::Size size(23, 41);  // rows past several of parallel_rows' blocks, a scalar tail in every row
+  const Stack stack = mixed_stack(size, n, 17);
+  const auto dist = uneven_distances(n, 19);
+  std::vector<int> holes = in_order(n);
+  holes.erase(holes.begin() + 10);  // plane 11 missing: planes 12..30 held until finish()
+  for (const bool metric : {false, true}) {
+    const std::vector<double> d = metric ? dist : std::vector<double>{};
+    for (const auto& order : {in_order(n), holes}) {
+      for (const char* threshold : {"auto", "none", "fixed:0.3", "variable:0.002,0.01"}) {
+        SCOPED_TRACE(std::string(threshold) + (metric ? " metric" : " index") +
+                     (order.size() == static_cast<std::size_t>(n) ? " complete" : " incomplete"));
+        std::vector<DepthMap> maps;
+        for (const int threads : {1, 2, 3}) {
+          HeisenbergAccumulator acc(size, n, d);
+          acc.set_threads(threads);
+          for (int p : order) acc.add(p, stack[static_cast<std::size_t>(p - 1)]);
+          maps.push_back(acc.finish(DepthThreshold::parse(threshold)));
+        }
+        EXPECT_GT(maps[0].coverage, 0.0);
+        expect_bit_identical(maps[1], maps[0]);
+        expect_bit_identical(maps[2], maps[0]);
+      }
+    }
+  }
+  cv::setNumThreads(opencv_threads);
+}

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "../error_of.hpp"
 #include "config/config_error.hpp"
 #include "depth_fit/depth_fit_core.hpp"
 
@@ -182,6 +184,46 @@ TEST(DepthFitCore, ConfigFromYamlRejectsUnknownKeysAndBadThreshold) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("threshold"), std::string::npos);
+  }
+}
+
+// depth_fit.threads: read and range-checked, and the maps of a sweep the same for any count.
+TEST(DepthFitCore, ThreadsAreConfiguredAndDoNotChangeTheMap) {
+  auto three = YamlSection::from_string("threads: 3\n", "l.yaml");
+  EXPECT_EQ(DepthFitConfig::from_yaml(three).threads, 3);
+  EXPECT_EQ(DepthFitConfig{}.threads, 2);
+  auto none = YamlSection::from_string("threads: 0\n", "l.yaml");
+  EXPECT_NE(test::error_of([&] { DepthFitConfig::from_yaml(none); }).find("threads"), std::string::npos);
+
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(4);  // the accumulator takes at most OpenCV's count
+  std::vector<DepthMap> maps;
+  for (const int threads : {1, 3}) {
+    DepthFitConfig c = config();
+    c.method = DepthMethod::heisenberg;
+    c.refine = true;
+    c.threshold = DepthThreshold::parse("auto");
+    c.threads = threads;
+    DepthFitCore core(c);
+    core.on_sweep_info(plan(1), Clock::time_point{});
+    std::vector<SweepResult> done;
+    for (int plane = 1; plane <= kPlanes; ++plane) {
+      PlaneMeasure m = measure(1, plane, 3);
+      m.fm = cv::Mat(41, 23, CV_32F);
+      for (int i = 0; i < m.fm.rows * m.fm.cols; ++i) {  // a peak on plane 2, 3 or 4 and a bit of texture per cell
+        const double d = plane - (2 + i % 3) - 0.1 * (i % 7);
+        m.fm.at<float>(i) = static_cast<float>(std::exp(-d * d) + 0.01 * (i % 5));
+      }
+      done = core.on_measure(m, Clock::time_point{});
+    }
+    ASSERT_EQ(done.size(), 1u);
+    maps.push_back(done[0].map);
+  }
+  cv::setNumThreads(opencv_threads);
+  EXPECT_GT(maps[0].coverage, 0.0);
+  for (const auto& [a, b] : {std::pair{maps[0].depth, maps[1].depth}, {maps[0].confidence, maps[1].confidence}}) {
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data, b.data, a.total() * a.elemSize()), 0);
   }
 }
 
