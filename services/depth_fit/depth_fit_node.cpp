@@ -37,6 +37,19 @@ void keep_freed_sweep_memory() {
 #endif
 }
 
+// The first sweeps after start-up found their estimators' state, scratch and depth map buffers in fresh heap, a
+// page fault every 4 KB: depth_fit fell behind by 20–65 ms in the first two or three sweeps of a paced replay (and
+// their maps were 50–100 ms late). Touch that much heap once, on the thread that folds (its allocations come from
+// its own malloc arena), and hand it back to the allocator, which keeps it (keep_freed_sweep_memory): the sweeps
+// then start on pages already mapped.
+constexpr std::size_t kPrefaultBytes = 32u << 20;
+constexpr std::size_t kPrefaultBlock = 1u << 20;  // below M_MMAP_THRESHOLD: from the heap, like the sweeps' buffers
+
+void prefault_sweep_memory() {
+  std::vector<std::vector<char>> blocks;
+  for (std::size_t n = 0; n < kPrefaultBytes; n += kPrefaultBlock) blocks.emplace_back(kPrefaultBlock, '\1');
+}
+
 void copy_mat(const cv::Mat& m, std::vector<float>& out) {
   out.resize(m.total());
   for (int r = 0; r < m.rows; ++r) std::copy(m.ptr<float>(r), m.ptr<float>(r) + m.cols, out.begin() + r * m.cols);
@@ -115,6 +128,7 @@ void DepthFitNode::on_measure(const msg::FocusMeasure& m) {
 }
 
 void DepthFitNode::fold() {
+  prefault_sweep_memory();
   for (;;) {
     InboxItem item;
     {
