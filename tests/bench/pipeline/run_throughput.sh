@@ -12,10 +12,12 @@
 # METHODS (default "heisenberg model") and WORKERS (default "1 2") pick the depth_fit methods and worker counts;
 # every run is at full speed, and the runs with PACED_WORKERS (default "2") workers once more paced at PACED_RATE
 # frames/s (default 751, the thesis camera's; PACED_RATE="" for none). WINDOW: replay's frames in flight per worker
-# (default 4). STAGES=0 skips the per-stage benchmarks.
+# (default 4). STAGES=0 skips the per-stage benchmarks. WARMUP: sweeps replay sends first and leaves out of the
+# figures (replay --warmup; default 3): every run starts the services afresh, and their first sweeps (and a new
+# writer's) are slow in ways a long-lived deployment pays once; the RESULT line says warmup=N (0 measures them too).
 # Each run ends with one line for scripts (parse_result_line in result_line.sh reads it):
-#   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y profile=P security=S
-#          zero_copy=Z cpu_replay_ms=A cpu_focus_measure_ms=B cpu_depth_fit_ms=C
+#   RESULT method=M workers=W rate=R fps=F lost=L incomplete=I latency_median_ms=X latency_p95_ms=Y warmup=N
+#          profile=P security=S zero_copy=Z cpu_replay_ms=A cpu_focus_measure_ms=B cpu_depth_fit_ms=C
 # rate=full or the paced rate; fps: frames sent per second from the first frame to the last DepthMap; lost: frames
 # the maps did not use; incomplete: sweeps without a complete map (incomplete or missing); latency: last frame of a
 # sweep -> its DepthMap. Each run also prints the CPU time per frame of replay, the workers and depth_fit.
@@ -120,6 +122,7 @@ for rate in $rates; do
   cpu_before=$(service_cpu_ticks "${PIDS[@]}")
   children_before=$(children_cpu_ticks)
   "${perf_cmd[@]}" "$CLI" replay "$TMP/sweep/sweep.yaml" --workers "$workers" --sweeps "$SWEEPS" --window "${WINDOW:-4}" --wait 10 --print-maps \
+    --warmup "${WARMUP:-3}" \
     --discovery-timeout 30 "${rate_args[@]}" >"$TMP/replay.out" 2>"$TMP/replay.err" ||
     { echo "  replay failed: $(tail -n 3 "$TMP/replay.err")"; }
   done_at=$(now)
@@ -129,6 +132,8 @@ for rate in $rates; do
   # CPU time per frame sent, each process over the whole replay (discovery included): load-independent, unlike
   # frames/s. The replay's own is its share of this shell's children's CPU time.
   frames_sent=$(sed -nE 's/.* ([0-9]+) of [0-9]+ frames sent .*/\1/p' "$TMP/replay.out")
+  # The warm-up's frames too: the CPU time covers them.
+  [[ -n $frames_sent ]] && frames_sent=$((frames_sent * (SWEEPS + ${WARMUP:-3}) / SWEEPS))
   cpu=$(awk -v b="$cpu_before" -v a="$cpu_after" -v rb="$children_before" -v ra="$children_after" -v n="${frames_sent:-0}" \
     -v w="$workers" -v hz="$(getconf CLK_TCK)" 'BEGIN {
     if (n == 0) { print "nan nan nan"; exit }

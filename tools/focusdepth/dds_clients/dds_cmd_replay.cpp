@@ -14,6 +14,11 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <focusdepth.h>
 
@@ -58,6 +63,9 @@ const char* const kUsage =
     "                       the gap is the last sweep's median frame spacing\n"
     "  --window N           frames in flight per worker (default 4)\n"
     "  --first-sweep-id ID  id of the first sweep (default 1)\n"
+    "  --warmup N           send N sweeps more first (the first ids), paced as the rest, and leave them out of\n"
+    "                       the report (default 0): services just started and a new writer are slow on their\n"
+    "                       first sweeps, which a long-lived deployment pays once; the result line says warmup=N\n"
     "  --discovery-timeout S  wait this long for the workers and depth_fit (default 10), then once more with a\n"
     "                       new DDS participant\n"
     "  --worker-timeout S   a worker whose frames are not done this long is dropped (default 2)\n"
@@ -289,6 +297,7 @@ struct ReplayOptions {
   std::vector<std::string> sweep_paths;
   std::optional<std::string> config;
   int workers = 1, sweeps = 1, window = 4;
+  int warmup = 0;   // sweeps sent before the measured ones, left out of the report
   double rate = 0;  // frames/s, 0 = as fast as the workers take them
   bool original_rate = false;
   std::uint32_t first_id = 1;
@@ -301,11 +310,22 @@ struct ReplayOptions {
 };
 
 ReplayOptions parse_replay_options(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {{"--config", true}, {"--workers", true}, {"--sweeps", true}, {"--rate", true},
-                              {"--window", true}, {"--first-sweep-id", true}, {"--discovery-timeout", true},
-                              {"--worker-timeout", true}, {"--wait", true}, {"--print-maps", false},
-                              {"--vehicle-speed", true}, {"--save-depth", true},
-                              {"--require-complete", false}, {"--original-rate", false}, {"--frame-age", true}});
+  const CommandLine cl(args, {{"--config", true},
+                              {"--workers", true},
+                              {"--sweeps", true},
+                              {"--rate", true},
+                              {"--window", true},
+                              {"--first-sweep-id", true},
+                              {"--discovery-timeout", true},
+                              {"--worker-timeout", true},
+                              {"--wait", true},
+                              {"--print-maps", false},
+                              {"--warmup", true},
+                              {"--vehicle-speed", true},
+                              {"--save-depth", true},
+                              {"--require-complete", false},
+                              {"--original-rate", false},
+                              {"--frame-age", true}});
   if (cl.positional().empty()) throw UsageError("missing argument: SWEEP.yaml");
   ReplayOptions o;
   o.sweep_paths = cl.positional();
@@ -316,6 +336,7 @@ ReplayOptions parse_replay_options(const std::vector<std::string>& args) {
   o.original_rate = cl.flag("--original-rate");
   if (o.original_rate && cl.value("--rate")) throw UsageError("--rate and --original-rate exclude each other");
   o.window = cl.int_value("--window", 4, 1, 64);
+  o.warmup = cl.int_value("--warmup", 0, 0, 1000);
   o.first_id = static_cast<std::uint32_t>(cl.uint64_value("--first-sweep-id", 1));
   o.discovery_s = cl.double_value("--discovery-timeout", 10.0, 0.0, 600.0);
   o.worker_timeout = seconds_duration(cl.double_value("--worker-timeout", 2.0, 0.05, 600.0));
@@ -333,7 +354,7 @@ std::vector<double> frame_offsets_s(const std::vector<ReplaySweep>& recorded, co
   std::vector<double> offsets_s;
   if (!o.original_rate) return offsets_s;
   offsets_s.push_back(0.0);
-  for (double dt : original_intervals_s(recorded, o.sweeps)) offsets_s.push_back(offsets_s.back() + dt);
+  for (double dt : original_intervals_s(recorded, o.warmup + o.sweeps)) offsets_s.push_back(offsets_s.back() + dt);
   std::printf("replay: original rate: %zu frames over %.3f s as recorded (%.1f frames/s)\n", offsets_s.size(),
               offsets_s.back(),
               offsets_s.back() > 0 ? static_cast<double>(offsets_s.size() - 1) / offsets_s.back() : 0.0);
@@ -345,8 +366,9 @@ std::vector<double> frame_offsets_s(const std::vector<ReplaySweep>& recorded, co
 // sweep and frame it publishes.
 class MapCollector {
  public:
-  MapCollector(std::optional<std::string> save_depth, bool print_maps)
-      : save_depth_(std::move(save_depth)), print_maps_(print_maps) {}
+  // Sweeps below first_measured_id are the warm-up's (--warmup).
+  MapCollector(std::optional<std::string> save_depth, bool print_maps, std::uint32_t first_measured_id)
+      : save_depth_(std::move(save_depth)), print_maps_(print_maps), first_measured_id_(first_measured_id) {}
 
   void expect(std::uint32_t id, std::uint32_t frames) {
     std::lock_guard lock(mutex_);
@@ -376,7 +398,7 @@ class MapCollector {
     }
     ++maps_received_;
     if (save_depth_) save(m);
-    if (print_maps_) print(m, o);
+    if (print_maps_) print(m, o, m.sweep_id() < first_measured_id_);
     cv_.notify_all();
   }
 
@@ -402,16 +424,18 @@ class MapCollector {
     }
   }
 
-  static void print(const msg::DepthMap& m, const SweepOutcome& o) {
+  static void print(const msg::DepthMap& m, const SweepOutcome& o, bool warmup) {
     const std::string latency =
         o.frames_sent > 0 ? "last frame -> map " + format_ms(o.last_frame_to_map_s) : "no frame sent";
-    std::printf("sweep %u: %u/%u frames%s, coverage %.1f%%, %s\n", m.sweep_id(), m.frames_used(), m.frames_expected(),
-                m.complete() ? "" : " INCOMPLETE", m.coverage() * 100, latency.c_str());
+    std::printf("sweep %u%s: %u/%u frames%s, coverage %.1f%%, %s\n", m.sweep_id(), warmup ? " (warm-up)" : "",
+                m.frames_used(), m.frames_expected(), m.complete() ? "" : " INCOMPLETE", m.coverage() * 100,
+                latency.c_str());
     std::fflush(stdout);  // scripts follow these lines as they come
   }
 
   const std::optional<std::string> save_depth_;
   const bool print_maps_;
+  const std::uint32_t first_measured_id_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::uint32_t, SweepOutcome> outcomes_;
@@ -459,7 +483,9 @@ void wait_for_discovery(WorkerWindow& balance, const ReplayLinks& links, const R
 // (declared last), then the state their callbacks write to, then the participant.
 struct ReplaySession {
   ReplaySession(const DdsSettings& settings, const ReplayOptions& o)
-      : participant(settings, "replay"), balance(o.workers, o.window), maps(o.save_depth, o.print_maps) {
+      : participant(settings, "replay"),
+        balance(o.workers, o.window),
+        maps(o.save_depth, o.print_maps, o.first_id + static_cast<std::uint32_t>(o.warmup)) {
     links.info = participant.make_writer<msg::SweepInfo>();
     links.frames = participant.make_writer<msg::FocalFrame>();
     if (settings.zero_copy) {
@@ -521,9 +547,19 @@ SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOption
                           MapCollector& maps) {
   SendResult r;
   std::size_t scheduled = 0;  // frames whose turn came (a refused one too)
+  std::size_t paced = 0;      // frames published since pace_start (--rate)
   const Clock::time_point start = Clock::now();
+  Clock::time_point measured_start = start, pace_start = start;
   r.start_ns = stamp_now_ns();
-  for (int n = 0; n < o.sweeps && !r.out_of_workers && !stop_requested(); ++n) {
+  for (int n = 0; n < o.warmup + o.sweeps && !r.out_of_workers && !stop_requested(); ++n) {
+    if (n == o.warmup && n > 0) {  // the report starts here
+      // A warm-up that fell behind its pace must not make the measured sweeps a burst: their pace starts anew,
+      // one frame interval after the last warm-up frame's slot at the earliest.
+      measured_start = Clock::now();
+      r.start_ns = stamp_now_ns();
+      if (o.rate > 0) pace_start = std::max(measured_start, pace_start + seconds_duration(paced / o.rate));
+      paced = 0;
+    }
     ReplaySweep& s = recorded[static_cast<std::size_t>(n) % recorded.size()];
     const std::uint32_t id = o.first_id + static_cast<std::uint32_t>(n);
     maps.expect(id, static_cast<std::uint32_t>(s.frames.size()));
@@ -533,8 +569,8 @@ SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOption
     for (msg::FocalFrame& f : s.frames) {
       if (o.rate > 0 || o.original_rate) {
         const double at_s = o.original_rate ? offsets_s[std::min(scheduled, offsets_s.size() - 1)]
-                                            : static_cast<double>(r.sent) / o.rate;
-        std::this_thread::sleep_until(start + seconds_duration(at_s));
+                                            : static_cast<double>(paced) / o.rate;
+        std::this_thread::sleep_until((o.original_rate ? start : pace_start) + seconds_duration(at_s));
       }
       ++scheduled;
       const std::optional<std::uint32_t> worker = balance.acquire(o.worker_timeout);
@@ -553,22 +589,29 @@ SendResult publish_sweeps(std::vector<ReplaySweep>& recorded, const ReplayOption
         log_printf(LogLevel::error, "focusdepth replay: sweep %u plane %u refused by DDS", id, f.plane_index());
         continue;
       }
-      ++r.sent;
+      ++paced;
+      if (n >= o.warmup) ++r.sent;
       maps.note_sent(id, stamp);
     }
   }
-  r.send_s = std::chrono::duration<double>(Clock::now() - start).count();
+  r.send_s = std::chrono::duration<double>(Clock::now() - measured_start).count();
   return r;
 }
 
 // The report: frames sent and lost, depth maps complete / incomplete / missing, each worker, the latencies. True
 // when every sweep came back complete.
 bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const SendResult& r, std::size_t total_frames,
-                  int workers, const std::string& rate, const WorkerWindow& balance, const LocalFrameSender* local) {
+                  const ReplayOptions& options, const std::string& rate, const WorkerWindow& balance,
+                  const LocalFrameSender* local) {
+  const int workers = options.workers;
+  const std::uint32_t first_measured = options.first_id + static_cast<std::uint32_t>(options.warmup);
+  std::size_t measured = 0;
   std::vector<double> last_to_map, first_to_map;
   std::size_t complete = 0, incomplete = 0, missing = 0;
   std::uint64_t frames_lost = 0, last_map_ns = r.start_ns;
   for (const auto& [id, o] : outcomes) {
+    if (id < first_measured) continue;  // --warmup
+    ++measured;
     if (!o.map_received) {
       ++missing;
       frames_lost += o.frames_expected;
@@ -583,8 +626,8 @@ bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const S
     last_map_ns = std::max(last_map_ns, o.map_received_ns);
   }
   const double end_to_end_s = stamp_seconds_between(r.start_ns, last_map_ns);
-  std::printf("replay: %zu sweeps, %zu of %zu frames sent in %.3f s (%.1f frames/s sent), %d worker(s)\n",
-              outcomes.size(), r.sent, total_frames, r.send_s, static_cast<double>(r.sent) / r.send_s, workers);
+  std::printf("replay: %zu sweeps, %zu of %zu frames sent in %.3f s (%.1f frames/s sent), %d worker(s)\n", measured,
+              r.sent, total_frames, r.send_s, static_cast<double>(r.sent) / r.send_s, workers);
   std::printf(
       "replay: depth maps %zu complete, %zu incomplete, %zu missing; frames lost %llu (%llu at dropped "
       "workers); %.1f frames/s first frame -> last map\n",
@@ -608,12 +651,25 @@ bool print_report(const std::map<std::uint32_t, SweepOutcome>& outcomes, const S
   // frames/s first frame -> last map; lost frames; sweeps without a complete map (incomplete or missing).
   std::printf(
       "replay: result workers=%d rate=%s fps=%.1f lost=%llu incomplete=%zu latency_median_ms=%.2f "
-      "latency_p95_ms=%.2f\n",
+      "latency_p95_ms=%.2f warmup=%d\n",
       workers, rate.c_str(), end_to_end_s > 0 ? static_cast<double>(r.sent) / end_to_end_s : 0.0,
       static_cast<unsigned long long>(frames_lost), incomplete + missing, percentile(last_to_map, 0.5),
-      percentile(last_to_map, 0.95));
+      percentile(last_to_map, 0.95), options.warmup);
   std::fflush(stdout);
-  return complete == outcomes.size();
+  return complete == measured;
+}
+
+// A new writer's first samples each took a fresh 300 KB payload (glibc maps every allocation that large anew, a
+// page fault per 4 KB as it is serialized): the first 16 FocalFrames of a replay took 0.8–5 ms to publish instead
+// of 0.05–0.2 (0.05–0.26 with this). Payloads up to 4 MB come from the heap instead, which is touched once here and
+// kept.
+void prepare_frame_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  std::vector<std::vector<char>> blocks;
+  for (int n = 0; n < 32; ++n) blocks.emplace_back(std::size_t{1} << 20, '\1');
+#endif
 }
 
 // --rate as the result line gives it: "751", "12.5"; or "original", "full".
@@ -629,10 +685,11 @@ int run(const std::vector<std::string>& args) {
   if (std::find(args.begin(), args.end(), "--mcap") != args.end()) return run_replay_mcap(args);  // a recording
   const ReplayOptions o = parse_replay_options(args);
   stop_on_signals();
+  prepare_frame_memory();
   std::vector<ReplaySweep> recorded;
   for (const std::string& path : o.sweep_paths) recorded.push_back(load_replay_sweep(path));
   std::size_t total_frames = 0;
-  for (int n = 0; n < o.sweeps; ++n)
+  for (int n = o.warmup; n < o.warmup + o.sweeps; ++n)  // the measured sweeps
     total_frames += recorded[static_cast<std::size_t>(n) % recorded.size()].frames.size();
   const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
 
@@ -659,8 +716,8 @@ int run(const std::vector<std::string>& args) {
   std::optional<VehicleStandIn> vehicle;
   if (o.vehicle_speed) vehicle.emplace(participant, *o.vehicle_speed);  // until the report is printed
   const SendResult sent = publish_sweeps(recorded, o, offsets_s, links, balance, maps);
-  const bool all_complete = print_report(maps.wait(o.wait_s), sent, total_frames, o.workers, rate_label(o), balance,
-                                         links.local_frames.get());
+  const bool all_complete =
+      print_report(maps.wait(o.wait_s), sent, total_frames, o, rate_label(o), balance, links.local_frames.get());
   if (o.require_complete && (!all_complete || sent.out_of_workers)) return 1;
   return 0;
 }
