@@ -862,7 +862,9 @@ TEST(HeisenbergAccumulator, BatchedFoldMatchesAPlaneByPlaneReferenceOnRandomCurv
           const bool keep = DepthThreshold::accepts_peak(top, floor, ref, half_span);
           ++decided, kept += keep;
           EXPECT_EQ(std::isfinite(got.depth.at<float>(y, x)), keep) << n << " planes, " << x << "," << y;
-          if (keep) EXPECT_EQ(got.depth.at<float>(y, x), all.depth.at<float>(y, x));
+          if (keep) {
+            EXPECT_EQ(got.depth.at<float>(y, x), all.depth.at<float>(y, x));
+          }
         }
       }
     }
