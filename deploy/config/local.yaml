@@ -48,6 +48,8 @@ depth_fit:
                                      # curves: beyond the sweep)
   reject_end_peaks: true             # with a threshold (the model also before fitting: model.reject_end_peaks)
   refine: true                       # sub-plane Gaussian peak in diopters
+  threads: 2                         # Heisenberg's finish and last fold over rows on this many threads (the
+                                     # model's fit has model.threads); results do not depend on it
   sweep_timeout_s: 2.0               # a sweep not complete this long after its first sign of life → incomplete
   max_sweeps_in_flight: 16          # a memory guard (~3 MB a sweep): beyond, the oldest is finished incomplete
   max_pending_measures: 256          # measures held while their SweepInfo is on its way
