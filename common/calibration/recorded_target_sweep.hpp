@@ -8,6 +8,7 @@
 
 #include <optional>
 
+#include "calibration/target_breathing.hpp"
 #include "calibration/target_sweep.hpp"
 #include "focus/focus_measure.hpp"
 #include "io/sweep_manifest.hpp"
@@ -19,8 +20,16 @@ namespace focusdepth {
 // whole frame when absent): a focus cell counts when its first pixel lies inside it. Throws InputError naming the
 // manifest (and the frame) for a sweep without focus distances, unreadable or differently sized frames, or a
 // rectangle that is empty or not inside the frame.
+// With `correction`, each frame is brought to the target's in-focus geometry before its measure (target_breathing.hpp).
 TargetSweep load_target_sweep(const SweepManifest& manifest, double target_distance_m,
                               const OpticsParams& recording_optics, const FocusMeasureParams& focus,
-                              const std::optional<cv::Rect>& target_roi = std::nullopt);
+                              const std::optional<cv::Rect>& target_roi = std::nullopt,
+                              const std::optional<BreathingLaw>& correction = std::nullopt);
+
+// The sweep's frames registered for the breathing measurement (register_target_frames inside the target rectangle,
+// a few pixels in), as sweep `sweep`. Throws as load_target_sweep.
+std::vector<BreathingFrame> register_recorded_target(const SweepManifest& manifest, double target_distance_m,
+                                                     const OpticsParams& recording_optics,
+                                                     const std::optional<cv::Rect>& target_roi, std::size_t sweep);
 
 }  // namespace focusdepth

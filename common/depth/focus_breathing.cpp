@@ -2,14 +2,24 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace focusdepth {
 
+double chief_ray_scale(double stop_m, double object_m, double power_dpt, double reference_power_dpt) {
+  const auto chief = [&](double p) { return std::abs(object_m * (1.0 - stop_m * p) + stop_m); };
+  return chief(reference_power_dpt) / chief(power_dpt);
+}
+
+double breathing_stop_m(const OpticsParams& optics) {
+  return optics.stop_distance_mm.value_or(optics.lens_separation_mm) * 1e-3;
+}
+
 double breathing_scale(const TwoLensOptics& optics, double plane_m, double first_plane_m) {
   if (plane_m == first_plane_m) return 1.0;
   const double power = optics.focal_power_dpt(plane_m), first_power = optics.focal_power_dpt(first_plane_m);
-  return optics.magnification_at_power(plane_m, power) / optics.magnification_at_power(plane_m, first_power);
+  return chief_ray_scale(breathing_stop_m(optics.params()), plane_m, power, first_power);
 }
 
 FocusBreathingCorrection::FocusBreathingCorrection(const std::optional<OpticsParams>& optics,

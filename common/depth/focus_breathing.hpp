@@ -13,6 +13,7 @@
 // distance is off by < 0.7 % of that scale for frames within a factor 4 of an object's distance (defocused frames,
 // whose measure is small and smooth).
 //
+// The stop's distance is OpticsParams::stop_distance_mm when a calibration measured it, else D2.
 // Active only when the optics say the camera breathes (OpticsParams::breathing) and the planes have distances;
 // otherwise every call returns its input untouched. The centre is OpticsParams::optical_center_px, else the image
 // centre ((W−1)/2, (H−1)/2); on the focus-measure grid of stride s (cell r covers pixels [r·s, (r+1)·s), centred at
@@ -27,7 +28,16 @@
 
 namespace focusdepth {
 
-// g of the header for a frame focused at plane_m, in a sweep whose first plane is at first_plane_m.
+// The image scale of a point at object_m with the active lens at power_dpt over its scale at reference_power_dpt:
+// the chief ray through a stop stop_m behind the active lens meets the stop at angle −h/(o·(1 − stop·P) + stop), and
+// what follows the stop is the same at every power, so the scale is |o·(1 − stop·P_ref) + stop| / |o·(1 − stop·P) +
+// stop| (two_lens_optics.hpp's magnification_at_power for a stop at the ordinary lens, stop = D2).
+double chief_ray_scale(double stop_m, double object_m, double power_dpt, double reference_power_dpt);
+// The stop distance the optics say: stop_distance_mm, else lens_separation_mm (metres).
+double breathing_stop_m(const OpticsParams& optics);
+
+// g of the header for a frame focused at plane_m, in a sweep whose first plane is at first_plane_m (the stop at
+// breathing_stop_m of the optics).
 double breathing_scale(const TwoLensOptics& optics, double plane_m, double first_plane_m);
 
 class FocusBreathingCorrection {

@@ -18,6 +18,8 @@ OpticsParams OpticsParams::from_yaml(YamlSection& section) {
     if (c.size() != 2) section.fail("optical_center_px", "expected [x, y] in pixels");
     p.optical_center_px = std::array<double, 2>{c[0], c[1]};
   }
+  if (section.has("stop_distance_mm"))
+    p.stop_distance_mm = section.get<double>("stop_distance_mm", p.lens_separation_mm, {0.1, 5000.0});
   section.finish();
 
   if (p.sensor_distance_mm <= p.focal_length_mm) {
@@ -51,6 +53,7 @@ void OpticsParams::write_yaml(YAML::Emitter& out) const {
     out << YAML::Key << "optical_center_px" << YAML::Value << YAML::Flow << YAML::BeginSeq << (*optical_center_px)[0]
         << (*optical_center_px)[1] << YAML::EndSeq;
   }
+  if (stop_distance_mm) out << YAML::Key << "stop_distance_mm" << YAML::Value << *stop_distance_mm;
   out << YAML::EndMap;
 }
 

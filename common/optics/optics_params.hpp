@@ -29,14 +29,18 @@ struct OpticsParams {
   bool breathing = false;
   // The optical axis on the sensor, pixels (x right, y down, pixel centres at integers); absent = the image centre.
   std::optional<std::array<double, 2>> optical_center_px;
+  // The active lens to the aperture stop, mm, as the chief ray sees it: what the breathing's scale law depends on
+  // (focus_breathing.hpp). Absent = lens_separation_mm (the thesis's stop is the ordinary lens's iris);
+  // `focusdepth calibrate --measure-breathing` writes the distance it measured from the target's image scale.
+  std::optional<double> stop_distance_mm;
 
   // The `optics:` block: each key optional (default above), range-checked, and physically consistent:
   // D1 > f1 (a real image on the sensor) and D2 > D1·f1/(D1−f1) (the active lens's image lies between the lenses,
   // so β of eq. 3.11 is finite and positive). Throws ConfigError naming the key. Calls section.finish().
   static OpticsParams from_yaml(YamlSection& section);
 
-  // Emits a map with the six lens keys (and breathing / optical_center_px when not the default), so a manifest
-  // written with it reads back through from_yaml.
+  // Emits a map with the six lens keys (and breathing / optical_center_px / stop_distance_mm when not the default), so
+  // a manifest written with it reads back through from_yaml.
   void write_yaml(YAML::Emitter& out) const;
 
   bool operator==(const OpticsParams&) const = default;

@@ -100,8 +100,13 @@ double SweepRenderer::extent_at_power(double distance_m, double power_dpt) const
 
 double SweepRenderer::breathing_scale(double distance_m, std::optional<double> power_dpt) const {
   if (!scene_.breathing || !power_dpt) return 1.0;
-  // The chief ray's magnification at this power over the in-focus one the pinhole projection is built for.
-  return optics_.magnification_at_power(distance_m, *power_dpt) / optics_.magnification(distance_m);
+  // The chief ray's magnification at this power over the in-focus one the pinhole projection is built for; the chief
+  // ray crosses the axis at the stop (OpticsParams::stop_distance_mm, else the ordinary lens at D2), where its
+  // angle is −h/(o·(1 − stop·P) + stop) (focus_breathing.hpp's chief_ray_scale).
+  const OpticsParams& p = optics_.params();
+  const double stop = p.stop_distance_mm.value_or(p.lens_separation_mm) * 1e-3;
+  const auto chief = [&](double power) { return std::abs(distance_m * (1.0 - stop * power) + stop); };
+  return chief(optics_.focal_power_dpt(distance_m)) / chief(*power_dpt);
 }
 
 void SweepRenderer::prepare_layers() {
@@ -137,11 +142,15 @@ void SweepRenderer::prepare_layers() {
 SweepRenderer::Sprite SweepRenderer::project_layer(const SceneLayer& layer, const LayerSource& source,
                                                    double distance_m, int margin_px, cv::Mat* pool,
                                                    double scale) const {
-  // Pinhole projection: x right, y up in metres → pixel edges at integer coordinates, the axis at the image centre.
+  // Pinhole projection: x right, y up in metres → pixel edges at integer coordinates, the axis at the optics'
+  // optical_center_px (pixel-centre coordinates: + 0.5 in edge ones), else the image centre.
   const double f = scale * scene_.focal_length_px() / distance_m;
   const double w_px = layer.size_m.width * f, h_px = layer.size_m.height * f;
-  const double u0 = 0.5 * scene_.image_size.width + (layer.center_m.x - 0.5 * layer.size_m.width) * f;
-  const double v0 = 0.5 * scene_.image_size.height - (layer.center_m.y + 0.5 * layer.size_m.height) * f;
+  const auto& axis = optics_.params().optical_center_px;
+  const double axis_u = axis ? (*axis)[0] + 0.5 : 0.5 * scene_.image_size.width;
+  const double axis_v = axis ? (*axis)[1] + 0.5 : 0.5 * scene_.image_size.height;
+  const double u0 = axis_u + (layer.center_m.x - 0.5 * layer.size_m.width) * f;
+  const double v0 = axis_v - (layer.center_m.y + 0.5 * layer.size_m.height) * f;
 
   Sprite sprite;
   sprite.distance_m = distance_m;

@@ -3,6 +3,7 @@
 // problem; then, with those optics, the focus response of the few-frame focus measures (focus_response.hpp), which
 // `depth --calibration` fits instead of the built-in kernel.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -12,12 +13,15 @@
 #include "calibration/calibration_file.hpp"
 #include "calibration/optics_calibration.hpp"
 #include "calibration/recorded_target_sweep.hpp"
+#include "calibration/target_breathing.hpp"
 #include "calibration/target_sweep_renderer.hpp"
 #include "focusdepth/command.hpp"
 #include "program/command_line.hpp"
 #include "focusdepth/depth_cli_options.hpp"
 #include "focusdepth/eval/eval_experiments.hpp"
+#include "depth/focus_breathing.hpp"
 #include "io/atomic_output.hpp"
+#include "io/frame_io.hpp"
 #include "optics/focal_sweep_plan.hpp"
 #include "program/data_dir.hpp"
 #include "program/progress.hpp"
@@ -44,6 +48,8 @@ const char* const kUsage =
     "dense sweeps, 3 for sparse ones): a monotone table over the blur sigma (px) with its uncertainty (jackknife\n"
     "over the target distances), written as `focus_response:` beside `optics:`. `depth --calibration FILE` uses "
     "both.\n"
+    "With breathing targets (--breathing on, optics that say breathing: on, or --measure-breathing) every frame is\n"
+    "resampled to the target's in-focus geometry before its measure, the target's distance being known.\n"
     "Progress on stderr on a terminal only (FOCUSDEPTH_PROGRESS=1 forces it on, 0 off).\n\n"
     "options:\n"
     "  -o FILE                        output YAML (written atomically)\n"
@@ -61,6 +67,12 @@ const char* const kUsage =
     "  --response-levels L,...        first wavelet levels to measure the focus response for (default 1,3; 0 =\n"
     "                                 none: an optics-only file)\n"
     "  --psf gaussian|pillbox|pillbox_gaussian|measured:FILE  the rendered defocus PSF (default: the scene's)\n"
+    "  --breathing on|off             the targets breathe (focus breathing): rendered so, and each frame is brought\n"
+    "                                 to the target's in-focus geometry before its focus measure (default: the\n"
+    "                                 initial optics' breathing; with --recorded the recording's optics')\n"
+    "  --measure-breathing            measure the optical centre and the stop distance of the breathing from the\n"
+    "                                 targets' image scale (frames near focus registered to the sharpest), correct\n"
+    "                                 with them, and write them into optics: (optical_center_px, stop_distance_mm)\n"
     "  --seed N                       noise seed (default 1)\n";
 
 OpticsParams optics_from_file(const std::string& path) {
@@ -181,19 +193,57 @@ void write_calibration(const std::string& out_path, const OpticsParams& optics,
 
 // render_target_sweeps one distance at a time, for the progress line: it seeds distance j's frame k with
 // seed + 1000·j + k, so distance j alone from seed + 1000·j renders the same frames.
-std::vector<std::vector<TargetSweep>> render_target_sweeps_shown(const Scene& scene, std::size_t board,
-                                                                 const std::vector<double>& distances,
-                                                                 const std::vector<double>& powers,
-                                                                 const OpticsParams& truth,
-                                                                 const std::vector<FocusMeasureParams>& focus,
-                                                                 std::uint64_t seed, ProgressDisplay& progress) {
+std::vector<std::vector<TargetSweep>> render_target_sweeps_shown(
+    const Scene& scene, std::size_t board, const std::vector<double>& distances, const std::vector<double>& powers,
+    const OpticsParams& truth, const std::vector<FocusMeasureParams>& focus, std::uint64_t seed,
+    const std::optional<BreathingLaw>& correction, ProgressDisplay& progress) {
   std::vector<std::vector<TargetSweep>> out(focus.size());
   for (std::size_t j = 0; j < distances.size(); ++j) {
-    auto one = render_target_sweeps(scene, board, {distances[j]}, powers, truth, focus, seed + 1000 * j);
+    auto one = render_target_sweeps(scene, board, {distances[j]}, powers, truth, focus, seed + 1000 * j, correction);
     for (std::size_t m = 0; m < focus.size(); ++m) out[m].push_back(std::move(one[m].front()));
     progress.advance();
   }
   return out;
+}
+
+constexpr double kRegisterBlurPx = 6;  // the frames the breathing is registered on: eq. 3.25 blur at most this
+
+void print_breathing(const BreathingMeasurement& m, const std::optional<OpticsParams>& truth, cv::Size image) {
+  std::printf("  breathing: stop distance %.2f +- %.2f mm", m.stop_m * 1e3, m.stop_stderr_m * 1e3);
+  if (truth) std::printf(" (true %.2f)", breathing_stop_m(*truth) * 1e3);
+  std::printf(", optical centre %.2f,%.2f +- %.2f,%.2f px", m.center_px.x, m.center_px.y, m.center_stderr_px.x,
+              m.center_stderr_px.y);
+  if (truth) {
+    const BreathingLaw t = BreathingLaw::from_optics(*truth, image);
+    std::printf(" (true %.2f,%.2f)", t.center_px.x, t.center_px.y);
+  }
+  std::printf("\n    %zu frames registered, scale change up to %.2f %%, rms %.5f against the law\n", m.frames,
+              100 * m.scale_span, m.scale_rms);
+}
+
+// The optics written: the fit's, breathing on when the targets breathed, and the measured law when there is one.
+OpticsParams with_breathing(OpticsParams optics, bool breathes, const std::optional<BreathingMeasurement>& m) {
+  if (breathes) optics.breathing = true;
+  if (m) {
+    optics.breathing = true;
+    optics.optical_center_px = std::array<double, 2>{m->center_px.x, m->center_px.y};
+    optics.stop_distance_mm = m->stop_m * 1e3;
+  }
+  return optics;
+}
+
+// The law the target frames are corrected with: the measured one (with the initial β: the in-focus reference only
+// moves the target mask by the β error's scale), else the optics' when they breathe, else none.
+std::optional<BreathingLaw> correction_law(const std::optional<BreathingMeasurement>& m, const OpticsParams& optics,
+                                           bool breathes, cv::Size image) {
+  if (m) return BreathingLaw{m->center_px, m->stop_m, TwoLensOptics(optics).beta_dpt()};
+  if (breathes) return BreathingLaw::from_optics(optics, image);
+  return std::nullopt;
+}
+
+std::optional<bool> breathing_option(const CommandLine& cl) {
+  if (!cl.value("--breathing")) return std::nullopt;
+  return cl.choice("--breathing", {"on", "off"}, "off") == "on";
 }
 
 // --recorded: calibration from sweeps on disk.
@@ -210,14 +260,35 @@ int run_recorded(const CommandLine& cl, const std::string& out_path, const Optic
   std::vector<std::vector<TargetSweep>> response_sweeps(response_focus.size());
   std::vector<double> distances;
   const auto recorded = parse_recorded(*cl.value("--recorded"));
+  const bool measure = cl.flag("--measure-breathing");
   ProgressDisplay progress("calibrate: sweeps loaded, optics fitted, responses",
-                           recorded.size() + 1 + response_focus.size());
+                           recorded.size() * (measure ? 2 : 1) + 1 + response_focus.size());
+  std::vector<SweepManifest> manifests;
+  std::vector<OpticsParams> used;
+  bool breathes = false;
   for (const auto& [distance, path] : recorded) {
-    const SweepManifest manifest = SweepManifest::load(path);
-    const OpticsParams used = manifest.optics.value_or(recording_optics.value_or(initial));
-    sweeps.push_back(load_target_sweep(manifest, distance, used, FocusMeasureParams{}, roi));
+    manifests.push_back(SweepManifest::load(path));
+    used.push_back(manifests.back().optics.value_or(recording_optics.value_or(initial)));
+    if (const auto b = breathing_option(cl)) used.back().breathing = *b;
+    breathes = breathes || used.back().breathing;
+  }
+  const cv::Size image = load_frame_gray(manifests.front().frame_path(0)).size();
+  std::optional<BreathingMeasurement> measured;
+  if (measure) {
+    std::vector<BreathingFrame> frames;
+    for (std::size_t j = 0; j < recorded.size(); ++j) {
+      auto f = register_recorded_target(manifests[j], recorded[j].first, used[j], roi, j);
+      frames.insert(frames.end(), f.begin(), f.end());
+      progress.advance();
+    }
+    measured = fit_breathing(frames);
+  }
+  for (std::size_t j = 0; j < recorded.size(); ++j) {
+    const double distance = recorded[j].first;
+    const auto law = correction_law(measured, used[j], used[j].breathing, image);
+    sweeps.push_back(load_target_sweep(manifests[j], distance, used[j], FocusMeasureParams{}, roi, law));
     for (std::size_t m = 0; m < response_focus.size(); ++m)
-      response_sweeps[m].push_back(load_target_sweep(manifest, distance, used, response_focus[m], roi));
+      response_sweeps[m].push_back(load_target_sweep(manifests[j], distance, used[j], response_focus[m], roi, law));
     distances.push_back(distance);
     progress.advance();
   }
@@ -226,8 +297,9 @@ int run_recorded(const CommandLine& cl, const std::string& out_path, const Optic
   const std::vector<FocusResponse> responses = measure_responses(response_sweeps, response_focus, c.optics);
   progress.advance(response_focus.size());
   progress.finish();
-  write_calibration(out_path, c.optics, responses);
+  write_calibration(out_path, with_breathing(c.optics, breathes, measured), responses);
   print_calibration(c, distances, sweeps.front().lens_power_dpt.size(), options, initial, std::nullopt);
+  if (measured) print_breathing(*measured, std::nullopt, image);
   for (const FocusResponse& r : responses) print_response(r);
   std::printf("wrote %s\n", out_path.c_str());
   return 0;
@@ -245,12 +317,15 @@ int run(const std::vector<std::string>& args) {
                               {"--roi", true},
                               {"--recording-optics", true},
                               {"--response-levels", true},
-                              {"--psf", true}});
+                              {"--psf", true},
+                              {"--breathing", true},
+                              {"--measure-breathing", false}});
   cl.expect_positional(0, "");
   const std::string out_path = cl.required("-o");
   OpticsCalibrationOptions options;
   options.kernel = parse_focus_curve_kernel(cl.choice("--kernel", {"normal", "lognormal"}, "lognormal"));
-  const OpticsParams initial = cl.value("--initial") ? optics_from_file(*cl.value("--initial")) : OpticsParams{};
+  OpticsParams initial = cl.value("--initial") ? optics_from_file(*cl.value("--initial")) : OpticsParams{};
+  const std::optional<bool> breathing = breathing_option(cl);
   const std::vector<FocusMeasureParams> response_focus = parse_response_levels(cl.value_or("--response-levels", "1,3"));
   if (cl.value("--recorded")) return run_recorded(cl, out_path, initial, options, response_focus);
   for (const char* flag : {"--roi", "--recording-optics"}) {
@@ -268,8 +343,9 @@ int run(const std::vector<std::string>& args) {
   } catch (const std::out_of_range&) {
     throw InputError(scene_path + ": no layer named `board` (the calibration target)");
   }
-  const OpticsParams truth = cl.value("--true-optics") ? optics_from_file(*cl.value("--true-optics"))
-                                                       : scene.optics.value_or(OpticsParams{});
+  OpticsParams truth =
+      cl.value("--true-optics") ? optics_from_file(*cl.value("--true-optics")) : scene.optics.value_or(OpticsParams{});
+  if (breathing) truth.breathing = initial.breathing = *breathing;
 
   // The powers a calibration drives the lens through: the initial optics' sweep (the true β is unknown).
   std::vector<double> powers;
@@ -282,17 +358,36 @@ int run(const std::vector<std::string>& args) {
   // Rendered once, scored by the optics fit's measure and each response's.
   std::vector<FocusMeasureParams> focus{FocusMeasureParams{}};
   focus.insert(focus.end(), response_focus.begin(), response_focus.end());
+  const bool measure = cl.flag("--measure-breathing");
   ProgressDisplay progress("calibrate: sweeps rendered, optics fitted, responses",
-                           distances.size() + 1 + response_focus.size());
-  auto sweeps = render_target_sweeps_shown(scene, board, distances, powers, truth, focus, seed, progress);
+                           distances.size() * (measure ? 2 : 1) + 1 + response_focus.size());
+  std::optional<BreathingMeasurement> measured;
+  if (measure) {
+    // Rendered with other noise than the sweeps below (seed + 500): the frames near each target's focus by the
+    // initial optics, where registration against the sharpest is reliable.
+    std::vector<BreathingFrame> frames;
+    const TwoLensOptics guess(initial);
+    for (std::size_t j = 0; j < distances.size(); ++j) {
+      std::vector<double> near;
+      for (double p : powers)
+        if (guess.blur_radius_px_at_power(distances[j], p) <= kRegisterBlurPx) near.push_back(p);
+      auto f = register_rendered_target(scene, board, distances[j], near, truth, seed + 500, j);
+      frames.insert(frames.end(), f.begin(), f.end());
+      progress.advance();
+    }
+    measured = fit_breathing(frames);
+  }
+  const auto law = correction_law(measured, initial, initial.breathing, scene.image_size);
+  auto sweeps = render_target_sweeps_shown(scene, board, distances, powers, truth, focus, seed, law, progress);
   const OpticsCalibration c = calibrate_optics(sweeps.front(), initial, options);
   progress.advance();
   sweeps.erase(sweeps.begin());
   const std::vector<FocusResponse> responses = measure_responses(sweeps, response_focus, c.optics);
   progress.advance(response_focus.size());
   progress.finish();
-  write_calibration(out_path, c.optics, responses);
+  write_calibration(out_path, with_breathing(c.optics, initial.breathing, measured), responses);
   print_calibration(c, distances, powers.size(), options, initial, truth);
+  if (measured) print_breathing(*measured, truth, scene.image_size);
   for (const FocusResponse& r : responses) print_response(r);
   std::printf("wrote %s\n", out_path.c_str());
   return 0;

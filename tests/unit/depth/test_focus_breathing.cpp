@@ -43,6 +43,27 @@ TEST(FocusBreathing, ScaleFollowsTheChiefRayAtTheFramesOwnPlane) {
   EXPECT_NEAR(c.scale(static_cast<int>(kScene.planes_m.size())), 1.18, 0.01);
 }
 
+TEST(FocusBreathing, AMeasuredStopDistanceSetsTheLaw) {
+  // stop_distance_mm (calibrate --measure-breathing) replaces D2 in the chief ray; equal to D2 it changes nothing.
+  const TwoLensOptics lens(kScene.optics);
+  OpticsParams same = kScene.optics, nearer = kScene.optics;
+  same.stop_distance_mm = kScene.optics.lens_separation_mm;
+  nearer.stop_distance_mm = 0.8 * kScene.optics.lens_separation_mm;
+  const FocusBreathingCorrection reference(kScene.optics, kScene.planes_m, kScene.grid, 1),
+      with_same(same, kScene.planes_m, kScene.grid, 1), with_nearer(nearer, kScene.planes_m, kScene.grid, 1);
+  const double p1 = lens.focal_power_dpt(kScene.planes_m.front());
+  const double stop = 0.8 * kScene.optics.lens_separation_mm * 1e-3;
+  for (int k = 2; k <= static_cast<int>(kScene.planes_m.size()); ++k) {
+    const double i = kScene.planes_m[static_cast<std::size_t>(k - 1)];
+    EXPECT_NEAR(with_same.scale(k), reference.scale(k), 1e-12) << "plane " << k;
+    const double expected =
+        std::abs(i * (1 - stop * p1) + stop) / std::abs(i * (1 - stop * lens.focal_power_dpt(i)) + stop);
+    EXPECT_NEAR(with_nearer.scale(k), expected, 1e-12) << "plane " << k;
+  }
+  const int last = static_cast<int>(kScene.planes_m.size());
+  EXPECT_GT(std::abs(with_nearer.scale(last) - reference.scale(last)), 0.02);  // the law did change
+}
+
 TEST(FocusBreathing, ScaledMeasureComesBackToTheFirstPlanesGeometry) {
   // A smooth measure defined in the first plane's geometry, drawn in plane k's at the law's scale about the centre.
   const cv::Size grid(160, 120);
