@@ -48,7 +48,10 @@ void validate_target_sweeps(const std::vector<TargetSweep>& sweeps) {
 std::vector<TargetCell> select_target_cells(const TargetSweep& s, std::size_t sweep, int count, int margin_cells) {
   cv::Mat inner;
   const int side = 2 * std::max(0, margin_cells) + 1;
-  cv::erode(s.target_mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+  // Outside the frame is not target: a cell at the frame's edge has a window cut by it (and, with breathing, samples
+  // the resample's replicated border), so the erosion's border is 0, not erode's default (no erosion there).
+  cv::erode(s.target_mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)), cv::Point(-1, -1), 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
   cv::Mat peak = cv::Mat::zeros(s.target_mask.size(), CV_32F);
   for (const auto& m : s.focus_maps) cv::max(peak, m, peak);
   std::vector<std::pair<float, cv::Point>> ranked;

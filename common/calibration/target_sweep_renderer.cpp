@@ -80,7 +80,8 @@ std::vector<BreathingFrame> register_rendered_target(const Scene& scene, std::si
   // The target in focus, a few pixels inside its outline: the wall behind it breathes at another scale.
   const cv::Mat gt = renderer.ground_truth_depth();
   cv::Mat mask = cv::abs(gt - distance_m) < 1e-4, inner;
-  cv::erode(mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(9, 9)));
+  cv::erode(mask, inner, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(9, 9)), cv::Point(-1, -1), 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
   return register_target_frames(frames, lens_power_dpt, distance_m, inner, sweep);
 }
 

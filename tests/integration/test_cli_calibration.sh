@@ -2,6 +2,7 @@
 # `focusdepth depth --calibration CAL.yaml`: the file's optics replace the sweep's for every method (the depth map
 # changes with them: a test that fails if the option is ignored) and the model fits its focus_response; a bad
 # file is one message naming the file and the key, exit 2, no output; the sweep's focus breathing survives it.
+# `focusdepth calibrate` on breathing targets corrects them and measures the breathing law.
 source "$(dirname "$0")/cli_lib.sh"
 cli_init "$@"
 
@@ -64,6 +65,66 @@ expect_input_error breathing_contradicted still_cal.yaml breathing/sweep.yaml br
 echo "optics: {lens_separation_mm: 110.6, breathing: on}" >"$T/breathing_cal.yaml"
 expect_input_error breathing_claimed breathing_cal.yaml sweep/sweep.yaml breathing -- \
   "$FD" depth "$T/sweep/sweep.yaml" --method gauss --calibration "$T/breathing_cal.yaml"
+
+# calibrate on breathing target sweeps (optics B). --measure-breathing on a render with the axis 30 px left of and
+# 15 px below the image centre gives back that axis and the stop distance and writes them into optics:. With the
+# axis at the image centre, the focus response measured on the corrected breathing targets is the one of still
+# targets of the same optics; uncorrected, it is not. (Off the centre the comparison does not hold: the level-1
+# response of a checkerboard depends on where its edges fall on the pixel grid, which resampling a frame by a
+# fraction of a pixel changes by up to 0.07 — docs/calibration_breathing.md.)
+B='focal_length_mm: 25.2, sensor_distance_mm: 49, lens_separation_mm: 100, aperture_radius_mm: 2.5, pixel_pitch_um: 4.8, blur_floor_px: 0.6'
+echo "optics: {$B}" >"$T/b.yaml"
+echo "optics: {$B, breathing: on}" >"$T/b_breathing.yaml"
+echo "optics: {$B, breathing: on, optical_center_px: [289.5, 254.5]}" >"$T/b_off_centre.yaml"
+calibrate() {  # NAME TRUE_OPTICS ARGS...: the near targets, whose many cells off the axis breathe the most
+  local name=$1 truth=$2; shift 2
+  "$FD" calibrate -o "$T/cal_$name.yaml" --psf pillbox_gaussian --true-optics "$T/$truth" --initial "$T/b.yaml" \
+    --distances 0.8,1,1.25 --response-levels 1 "$@" >"$T/cal_$name.out" 2>&1 \
+    || { cli_fail "calibrate $name: $(cat "$T/cal_$name.out")"; return 0; }
+}
+calibrate still b.yaml
+calibrate off_centre b_off_centre.yaml --measure-breathing --response-levels 0 --distances 1,1.5,2.5
+calibrate measured b_breathing.yaml --measure-breathing
+calibrate uncorrected b_breathing.yaml
+grep breathing "$T/cal_off_centre.out" >&2 || cli_fail "calibrate --measure-breathing printed no breathing line"
+# Stated tolerances: the axis within 3 px, the stop within 2 mm (2 %); the response within 0.1 of the still
+# targets' at every blur node (measured 0.06), where the uncorrected one is more than 0.2 off somewhere (0.33).
+"$PY" - "$T" <<'PY' || cli_fail "breathing calibration: see above"
+import sys, yaml
+t = sys.argv[1]
+load = lambda n: yaml.safe_load(open(f"{t}/cal_{n}.yaml"))
+still, off, measured, uncorrected = load("still"), load("off_centre"), load("measured"), load("uncorrected")
+ok = True
+for name, f, (x, y) in (("off_centre", off, (289.5, 254.5)), ("measured", measured, (319.5, 239.5))):
+    o = f["optics"]
+    cx, cy = o.get("optical_center_px", [0, 0])
+    stop = o.get("stop_distance_mm", 0)
+    print(f"{name}: breathing {o.get('breathing')}, centre {cx:.2f},{cy:.2f} (true {x},{y}), stop {stop:.2f} mm "
+          "(true 100)", file=sys.stderr)
+    ok &= o.get("breathing") is True and abs(cx - x) <= 3 and abs(cy - y) <= 3 and abs(stop - 100) <= 2
+ok &= "stop_distance_mm" not in uncorrected["optics"] and "breathing" not in still["optics"]
+def gap(a):
+    r, s = a["focus_response"][0], still["focus_response"][0]
+    assert r["sigma_px"] == s["sigma_px"], "different blur nodes"
+    return max(abs(x - y) for x, y in zip(r["response"], s["response"]))
+g_corrected, g_uncorrected = gap(measured), gap(uncorrected)
+print(f"response vs still targets: corrected max |diff| {g_corrected:.3f}, uncorrected {g_uncorrected:.3f}",
+      file=sys.stderr)
+ok &= g_corrected < 0.1 and g_uncorrected > 0.2
+sys.exit(0 if ok else 1)
+PY
+cli_log "ok: calibrate on breathing targets"
+expect_cal_error() {  # NAME SUBSTRING ARGS...: exit 2, the message, no output file
+  local name=$1 want=$2 rc=0; shift 2
+  "$FD" calibrate -o "$T/bad_$name.yaml" "$@" >/dev/null 2>"$T/bad_$name.err" || rc=$?
+  ((rc == 2)) || cli_fail "$name: exit $rc, expected 2"
+  grep -q -- "$want" "$T/bad_$name.err" || cli_fail "$name: message without '$want': $(cat "$T/bad_$name.err")"
+  [[ ! -e "$T/bad_$name.yaml" ]] || cli_fail "$name: wrote an output file"
+}
+# Still targets have no breathing to measure: one message, no file.
+expect_cal_error still_measured "do not breathe" --true-optics "$T/b.yaml" --initial "$T/b.yaml" --distances 1,2 \
+  --response-levels 0 --measure-breathing
+expect_cal_error bad_breathing "--breathing" --breathing maybe
 
 [[ $FAILS -eq 0 ]] || { cli_log "$FAILS check(s) failed"; exit 1; }
 cli_log "all --calibration checks passed"
