@@ -77,7 +77,9 @@ std::vector<BreathingFrame> register_recorded_target(const SweepManifest& manife
   check_recorded(manifest, target_distance_m);
   std::vector<cv::Mat> frames;
   std::vector<double> powers;
+  const TwoLensOptics optics(recording_optics);
   const cv::Size image = for_each_frame(manifest, recording_optics, [&](const cv::Mat& frame, double power) {
+    if (optics.blur_radius_px_at_power(target_distance_m, power) > kBreathingRegisterBlurPx) return;
     frames.push_back(frame);
     powers.push_back(power);
   });

@@ -17,6 +17,8 @@ namespace {
 constexpr double kSmoothingPx = 1.5;    // both frames before ECC: a defocused frame against a sharp one
 constexpr double kMinScaleSpan = 2e-3;  // below this the frames' ρ are registration noise, not a law
 constexpr std::size_t kMinFrames = 4;
+constexpr double kMaxNonSimilarity = 0.01;  // |a00 − a11|, |a01| + |a10| of a registration that is a scale
+constexpr double kMaxScaleChange = 0.1;     // between frames near focus: 3 % for optics B over 12 px of blur
 
 cv::Mat smoothed_float(const cv::Mat& frame) {
   cv::Mat f, out;
@@ -82,6 +84,11 @@ std::vector<BreathingFrame> register_target_frames(const std::vector<cv::Mat>& f
     const auto w = register_to(reference, smoothed_float(frames[k]), mask);
     if (!w) continue;
     const cv::Matx23f& a = *w;
+    // A scale about a point is all breathing does; anything else is ECC locked onto the wrong square of the target's
+    // periodic pattern (measured: a 0.8 m board in a 100 px rectangle came back at scale 2.4).
+    if (std::abs(a(0, 0) - a(1, 1)) > kMaxNonSimilarity || std::abs(a(0, 1)) + std::abs(a(1, 0)) > kMaxNonSimilarity ||
+        std::abs(0.5 * (a(0, 0) + a(1, 1)) - 1.0) > kMaxScaleChange)
+      continue;
     BreathingFrame b;
     b.sweep = sweep;
     b.object_m = object_m;

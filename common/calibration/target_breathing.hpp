@@ -24,6 +24,11 @@
 
 namespace focusdepth {
 
+// The frames the breathing is registered on: eq. 3.25 blur at most this (by the optics the powers came with), where
+// registration against the sharpest frame is reliable (a recorded 0.8–3 m sweep registered on every frame down to
+// 5 % of the sharpest's sharpness measured the stop at 59 mm instead of 110.5).
+constexpr double kBreathingRegisterBlurPx = 6;
+
 struct BreathingLaw {
   cv::Point2d center_px;  // the optical axis (x right, y down, pixel centres at integers)
   double stop_m = 0;      // active lens to the aperture stop

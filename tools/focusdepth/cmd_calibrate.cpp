@@ -206,8 +206,6 @@ std::vector<std::vector<TargetSweep>> render_target_sweeps_shown(
   return out;
 }
 
-constexpr double kRegisterBlurPx = 6;  // the frames the breathing is registered on: eq. 3.25 blur at most this
-
 void print_breathing(const BreathingMeasurement& m, const std::optional<OpticsParams>& truth, cv::Size image) {
   std::printf("  breathing: stop distance %.2f +- %.2f mm", m.stop_m * 1e3, m.stop_stderr_m * 1e3);
   if (truth) std::printf(" (true %.2f)", breathing_stop_m(*truth) * 1e3);
@@ -370,7 +368,7 @@ int run(const std::vector<std::string>& args) {
     for (std::size_t j = 0; j < distances.size(); ++j) {
       std::vector<double> near;
       for (double p : powers)
-        if (guess.blur_radius_px_at_power(distances[j], p) <= kRegisterBlurPx) near.push_back(p);
+        if (guess.blur_radius_px_at_power(distances[j], p) <= kBreathingRegisterBlurPx) near.push_back(p);
       auto f = register_rendered_target(scene, board, distances[j], near, truth, seed + 500, j);
       frames.insert(frames.end(), f.begin(), f.end());
       progress.advance();
