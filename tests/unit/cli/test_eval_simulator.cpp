@@ -49,7 +49,7 @@ TEST(EvalSimulator, OpticsFileIsTheOpticsBlock) {
   std::ofstream(file) << "focal_length_mm: 25.2\nsensor_distance_mm: 49\nlens_separation_mm: 100\n"
                          "aperture_radius_mm: 2.5\npixel_pitch_um: 4.8\nblur_floor_px: 0.6\n";
   const OpticsParams o = load_optics_file(file.string());
-  EXPECT_EQ(o, (OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt}));
+  EXPECT_EQ(o, (OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt, std::nullopt}));
   std::ofstream(file) << "focal_length_mm: 25.2\naperture: 2\n";  // unknown key
   EXPECT_THROW(load_optics_file(file.string()), ConfigError);
   std::ofstream(file) << "optics: {focal_length_mm: 25.2}\n";  // a sweep's wrapper is not the block
@@ -68,7 +68,7 @@ TEST(EvalSimulator, OverridesChangeOnlyWhatIsGiven) {
 
   SimulatorOverrides all;
   all.psf = DefocusPsf{PsfShape::pillbox, nullptr};
-  all.optics = OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt};
+  all.optics = OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt, std::nullopt};
   all.breathing = true;
   all.apply(s);
   EXPECT_EQ(describe_simulator(s),

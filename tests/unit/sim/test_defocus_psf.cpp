@@ -259,7 +259,7 @@ TEST(FocusBreathing, ImageScaleFollowsTheChiefRayMagnification) {
     const SweepRenderer r(parse(optics + breathing + layer));
     return std::sqrt(cv::sum(r.render_irradiance(10.0))[0] / cv::sum(r.render_irradiance(0.5))[0]);
   };
-  const TwoLensOptics o(OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt});
+  const TwoLensOptics o(OpticsParams{25.2, 49.0, 100.0, 2.5, 4.8, 0.6, false, std::nullopt, std::nullopt});
   // The chief ray through the main lens's centre: D1·h / |D2 + o − o·D2·P2|.
   const auto height = [&](double plane) {
     const double p2 = o.focal_power_dpt(plane);
