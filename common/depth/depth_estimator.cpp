@@ -38,6 +38,17 @@ void DepthEstimator::add(int plane, const cv::Mat& fm, const cv::Mat& frame) {
   std::visit([&](auto& a) { a.add(plane, fm_first, frame_first); }, impl_);
 }
 
+void DepthEstimator::add(int plane, cv::Mat&& fm, const cv::Mat& frame) {
+  auto* model = std::get_if<ModelFitAccumulator>(&impl_);
+  // A breathing correction's map is its own buffer, rewritten for the next plane: copied (the const add).
+  if (!model || breathing_.active()) return add(plane, static_cast<const cv::Mat&>(fm), frame);
+  model->add(plane, std::move(fm), frame);
+}
+
+void DepthEstimator::release_maps(std::vector<cv::Mat>& spare) {
+  if (auto* model = std::get_if<ModelFitAccumulator>(&impl_)) model->release_maps(spare);
+}
+
 DepthMap DepthEstimator::finish(const DepthThreshold& given) const {
   DepthMap map;
   const auto* h = std::get_if<HeisenbergAccumulator>(&impl_);

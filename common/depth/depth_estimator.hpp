@@ -35,6 +35,12 @@ class DepthEstimator {
 
   // As HeisenbergAccumulator::add (the same checks and messages for every method), after the breathing correction.
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
+  // The same, handing fm's buffer over to an estimator that keeps every map (model: ModelFitAccumulator::add) when
+  // nothing else refers to it and no breathing correction replaces it; the others copy or fold it as above.
+  void add(int plane, cv::Mat&& fm, const cv::Mat& frame = cv::Mat());
+  // The maps' buffers the estimator kept (model), moved to `spare` (appended) once its sweep is finished; the
+  // estimator is then empty (no finish() after it).
+  void release_maps(std::vector<cv::Mat>& spare);
   // The planes received so far (model needs at least 5, gauss 3, else InputError).
   DepthMap finish(const DepthThreshold& threshold) const;
   cv::Mat all_in_focus() const;

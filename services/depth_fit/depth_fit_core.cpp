@@ -167,9 +167,9 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   pending_total_ -= pending.size();
   held_total_ -= s.held_bytes;  // the pending maps are counted again as the estimator takes them
   s.held_bytes = 0;
-  for (const PlaneMeasure& m : pending) {
+  for (PlaneMeasure& m : pending) {
     try {
-      accept(s, m);
+      accept(s, std::move(m));
     } catch (const InputError&) {
       // counted by accept(); the other pending measures still count
     }
@@ -204,7 +204,7 @@ void DepthFitCore::calibrate(DepthMethod method, std::optional<OpticsParams>& op
   model.response = r->table();
 }
 
-void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
+void DepthFitCore::accept(Sweep& s, PlaneMeasure&& m) {
   if (m.plane_index < 1 || m.plane_index > s.plan->plane_count) {
     reject(plane_name(m) + ": outside the plan's 1.." + std::to_string(s.plan->plane_count));
   }
@@ -235,7 +235,7 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   const std::size_t held = static_cast<std::size_t>(held_maps) * map_bytes(m.fm);
   check_budget(s, held, m);
   try {
-    s.acc->add(m.plane_index, m.fm);
+    s.acc->add(m.plane_index, std::move(m.fm));
   } catch (const InputError& e) {
     reject(plane_name(m) + ": " + e.what());
   }
@@ -250,6 +250,10 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
 }
 
 std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::time_point now) {
+  return on_measure(PlaneMeasure(m), now);  // the copy shares m's buffer, so the estimators copy the map
+}
+
+std::vector<SweepResult> DepthFitCore::on_measure(PlaneMeasure&& m, Clock::time_point now) {
   if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(plane_name(m) + ": focus measure must be a non-empty CV_32F map");
   std::vector<SweepResult> out;
   if (refused(m.sweep_id)) {
@@ -270,15 +274,16 @@ std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::
       reject(plane_name(m) + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
     }
     check_budget(s, s.held_bytes + map_bytes(m.fm), m);
-    PlaneMeasure held = m;
-    held.fm = m.fm.clone();  // the caller's map may be a view into a sample it reuses
-    s.pending.push_back(std::move(held));
+    const std::size_t bytes = map_bytes(m.fm);
+    // Unless it is the core's alone, the caller's map may be a view into a sample it reuses.
+    if (!m.fm.u || m.fm.u->refcount != 1) m.fm = m.fm.clone();
+    s.pending.push_back(std::move(m));
     ++pending_total_;
-    s.held_bytes += map_bytes(m.fm);
-    held_total_ += map_bytes(m.fm);
+    s.held_bytes += bytes;
+    held_total_ += bytes;
     return out;
   }
-  accept(s, m);
+  accept(s, std::move(m));
   if (s.frames == s.plan->plane_count) out.push_back(finish_sweep(m.sweep_id, "complete"));
   return out;
 }
@@ -298,6 +303,12 @@ std::vector<SweepResult> DepthFitCore::flush() {
   for (const auto& kv : sweeps_) ids.push_back(kv.first);
   std::vector<SweepResult> out;
   for (std::uint32_t id : ids) out.push_back(finish_sweep(id, "shutdown"));
+  return out;
+}
+
+std::vector<cv::Mat> DepthFitCore::take_spare_maps() {
+  std::vector<cv::Mat> out;
+  out.swap(spare_maps_);
   return out;
 }
 
@@ -333,6 +344,10 @@ SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reas
                 std::to_string(s.plan->plane_count) + " planes: " + e.what();
       ++counters_.finish_errors;
     }
+  }
+  if (s.acc && spare_maps_.size() < kSpareMaps) {
+    s.acc->release_maps(spare_maps_);
+    if (spare_maps_.size() > kSpareMaps) spare_maps_.resize(kSpareMaps);
   }
   if (r.complete) {
     ++counters_.sweeps_complete;

@@ -132,6 +132,13 @@ class DepthFitCore {
   // counts it) for a plane outside the plan, a repeated plane, a size differing from the sweep's first measure, an
   // empty or non-CV_32F map, or a measure of a sweep already finished.
   std::vector<SweepResult> on_measure(const PlaneMeasure& m, Clock::time_point now);
+  // The same, taking m.fm's buffer instead of a copy when nothing else refers to it: a model fit keeps it until its
+  // sweep finishes, then offers it back through take_spare_maps().
+  std::vector<SweepResult> on_measure(PlaneMeasure&& m, Clock::time_point now);
+  // The map buffers of finished sweeps that the estimators kept (model), for the caller to receive the next
+  // measures into (no allocation per frame once warm); at most kSpareMaps are kept until taken.
+  static constexpr std::size_t kSpareMaps = 64;
+  std::vector<cv::Mat> take_spare_maps();
 
   // Finishes every sweep whose timeout has passed, as incomplete.
   std::vector<SweepResult> on_timer(Clock::time_point now);
@@ -160,7 +167,8 @@ class DepthFitCore {
   };
 
   [[noreturn]] void reject(const std::string& message);
-  void accept(Sweep& s, const PlaneMeasure& m);
+  // m.fm is handed to the estimator (DepthEstimator::add), which copies it unless nothing else refers to it.
+  void accept(Sweep& s, PlaneMeasure&& m);
   // config_.calibration for one sweep's estimator: its optics and planes, and the model's measured response.
   void calibrate(DepthMethod method, std::optional<OpticsParams>& optics, std::vector<double>& distances,
                  FocusCurveFitOptions& model) const;
@@ -179,6 +187,7 @@ class DepthFitCore {
   std::size_t pending_total_ = 0;
   std::size_t held_total_ = 0;                        // Σ Sweep::held_bytes
   DepthFitCounters counters_;
+  std::vector<cv::Mat> spare_maps_;  // take_spare_maps()
 };
 
 }  // namespace focusdepth

@@ -23,7 +23,9 @@ namespace {
 constexpr const char* kService = "depth_fit";
 constexpr std::size_t kMaxPngBacklog = 4;  // a slow disk drops pictures, never holds depth back
 constexpr std::size_t kInboxCapacity = 512;  // samples waiting to be folded; beyond, the listener waits (and DDS)
-constexpr std::size_t kSpareMaps = 16;       // map buffers kept for reuse: a few workers' worth in flight
+// Map buffers kept for reuse: a model fit's sweep (every map, handed back when it finishes) and a few workers' worth
+// in flight.
+constexpr std::size_t kSpareMaps = DepthFitCore::kSpareMaps;
 
 DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
 
@@ -94,8 +96,8 @@ cv::Mat DepthFitNode::spare_map() {
 }
 
 void DepthFitNode::recycle(cv::Mat&& map) {
-  // Only a buffer nothing else refers to: the core and its estimators copy what they keep, but a shared one would
-  // be overwritten under its holder.
+  // Only a buffer nothing else refers to: one the core keeps (a model fit's) comes back by take_spare_maps(), but
+  // a shared one would be overwritten under its holder.
   if (map.empty() || !map.u || map.u->refcount != 1) return;
   std::lock_guard lock(inbox_mutex_);
   if (spare_maps_.size() < kSpareMaps) spare_maps_.push_back(std::move(map));
@@ -125,18 +127,18 @@ void DepthFitNode::fold() {
       inbox_.pop_front();
     }
     inbox_cv_.notify_all();
-    handle(item);
+    for (cv::Mat& map : handle(item)) recycle(std::move(map));
     if (auto* measure = std::get_if<PlaneMeasure>(&item)) recycle(std::move(measure->fm));
   }
 }
 
-void DepthFitNode::handle(const InboxItem& item) {
+std::vector<cv::Mat> DepthFitNode::handle(InboxItem& item) {
   std::lock_guard lock(mutex_);
   try {
     if (const auto* plan = std::get_if<SweepPlanInfo>(&item)) {
       publish(core_.on_sweep_info(*plan, now()));
     } else {
-      publish(core_.on_measure(std::get<PlaneMeasure>(item), now()));
+      publish(core_.on_measure(std::move(std::get<PlaneMeasure>(item)), now()));  // its map handed over
     }
   } catch (const InputError& e) {
     health_.error(e.what());
@@ -144,6 +146,7 @@ void DepthFitNode::handle(const InboxItem& item) {
                std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
   }
   update_counters();
+  return core_.take_spare_maps();
 }
 
 void DepthFitNode::update_counters() {

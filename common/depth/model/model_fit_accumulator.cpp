@@ -155,9 +155,24 @@ void ModelFitAccumulator::add(int plane, const cv::Mat& fm, const cv::Mat& frame
   fm.copyTo(fm_[static_cast<std::size_t>(plane - 1)]);
 }
 
+void ModelFitAccumulator::add(int plane, cv::Mat&& fm, const cv::Mat& frame) {
+  // A buffer of its own (not a view of the caller's memory) that no other header shares: nobody can write to it.
+  if (!fm.u || fm.u->refcount != 1) return add(plane, static_cast<const cv::Mat&>(fm), frame);
+  heisenberg_.add(plane, fm, frame);
+  fm_[static_cast<std::size_t>(plane - 1)] = std::move(fm);
+}
+
 void ModelFitAccumulator::reset() {
   heisenberg_.reset();
   for (auto& m : fm_) m.release();
+}
+
+void ModelFitAccumulator::release_maps(std::vector<cv::Mat>& spare) {
+  heisenberg_.reset();
+  for (auto& m : fm_) {
+    if (!m.empty()) spare.push_back(std::move(m));
+    m.release();
+  }
 }
 
 DepthMap ModelFitAccumulator::finish(const DepthThreshold& threshold) const {

@@ -26,8 +26,11 @@ class ModelFitAccumulator {
   ModelFitAccumulator(cv::Size fm_size, int num_planes, std::vector<double> focus_distance_m,
                       const TwoLensOptics& optics, FocusCurveFitOptions options = {});
 
-  // As HeisenbergAccumulator::add (the same checks and messages).
+  // As HeisenbergAccumulator::add (the same checks and messages). The map is copied: the caller may reuse it.
   void add(int plane, const cv::Mat& fm, const cv::Mat& frame = cv::Mat());
+  // The same, keeping fm's buffer for the fit instead of a copy when nothing else refers to it (a service's received
+  // map, handed over: one copy less per frame, and no buffer to allocate); else copied as above.
+  void add(int plane, cv::Mat&& fm, const cv::Mat& frame = cv::Mat());
 
   int planes_received() const { return heisenberg_.planes_received(); }
   bool complete() const { return heisenberg_.complete(); }
@@ -42,6 +45,8 @@ class ModelFitAccumulator {
 
   cv::Mat all_in_focus() const { return heisenberg_.all_in_focus(); }
   void reset();
+  // reset(), the kept maps' buffers moved to `spare` (appended) for the caller to fill with the next sweep's maps.
+  void release_maps(std::vector<cv::Mat>& spare);
 
  private:
   HeisenbergAccumulator heisenberg_;

@@ -194,3 +194,43 @@ TEST(DepthFitMethods, WithAThresholdEndPeaksAreRejected) {
     EXPECT_GT(run(keeping, 3, frames(20), true, 30.0).map.coverage, 0.9);
   }
 }
+
+// A model fit keeps every map until its sweep finishes: a map handed over (an rvalue nothing else holds) is kept
+// as it is, but one the caller still holds, and may rewrite for its next plane, is copied; so are the measures held
+// before their SweepInfo. The same maps, handed over, held by the caller and overwritten, or arriving before the
+// plan, give the same map bit for bit.
+TEST(DepthFitMethods, ModelKeepsAHandedOverMapAndCopiesOneTheCallerHolds) {
+  const auto planes = frames(10);
+  const int n = static_cast<int>(planes.size());
+  const Clock::time_point t0{};
+  DepthFitCore handed(config(DepthMethod::model));
+  const SweepResult reference = run(handed, 1, planes, true, 3.0);
+  ASSERT_FALSE(reference.map.depth.empty());
+  ASSERT_GT(reference.map.coverage, 0.5);
+
+  DepthFitCore held(config(DepthMethod::model));
+  held.on_sweep_info({1, n, planes}, t0);
+  PlaneMeasure reused = model_measure(1, planes, 1, 3.0, 1);  // one buffer for every plane, rewritten
+  std::vector<SweepResult> done;
+  for (int p = 1; p <= n; ++p) {
+    model_measure(1, planes, p, 3.0, 1).fm.copyTo(reused.fm);
+    reused.plane_index = p;
+    for (auto& r : held.on_measure(reused, t0)) done.push_back(std::move(r));
+    reused.fm.setTo(cv::Scalar(1e6));  // the caller's next use of its buffer must not reach the kept map
+  }
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(cv::norm(done[0].map.depth, reference.map.depth, cv::NORM_INF | cv::NORM_RELATIVE), 0.0);
+  for (const cv::Mat& spare : held.take_spare_maps()) EXPECT_NE(spare.data, reused.fm.data);  // its own copies
+
+  DepthFitCore early(config(DepthMethod::model));
+  std::vector<PlaneMeasure> kept;  // the caller keeps a header of each map it hands in
+  for (int p = 1; p <= n; ++p) {
+    kept.push_back(model_measure(1, planes, p, 3.0, 1));
+    EXPECT_TRUE(early.on_measure(kept.back(), t0).empty());
+    kept.back().fm.setTo(cv::Scalar(1e6));
+  }
+  done = early.on_sweep_info({1, n, planes}, t0);
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(cv::norm(done[0].map.depth, reference.map.depth, cv::NORM_INF | cv::NORM_RELATIVE), 0.0);
+  EXPECT_EQ(handed.take_spare_maps().size(), static_cast<std::size_t>(n));  // the handed-over maps come back
+}

@@ -3,9 +3,11 @@
 //  - focus_measure: the received bytes decoded (decode_frame: a view for MONO8/MONO16) and the VWC focus measure of
 //    a 640×480 frame (levels 1+2, stride 2, the deployment's) into the worker's reused map;
 //  - depth_fit: each plane of a sweep folded by DepthFitCore::on_measure (Heisenberg, planes in order), between the
-//    sweep's first plane (which makes its estimator) and its last (which finishes the map).
+//    sweep's first plane (which makes its estimator) and its last (which finishes the map); and each plane of a
+//    model fit's sweep received into a buffer the core handed back (take_spare_maps) and handed over to it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -119,6 +121,61 @@ TEST(HotPathAllocations, DepthFitFoldsEachPlaneWithoutAllocating) {
     EXPECT_EQ(allocations, 0u) << "sweep " << id << ": " << allocations << " allocations in planes 2..29";
   }
   EXPECT_EQ(core.counters().sweeps_complete, 4u);
+}
+
+// The model fit keeps every map of its sweep: handed over (on_measure of an rvalue), the buffer itself is kept, not
+// a copy, and comes back by take_spare_maps() when the sweep finishes, for the next sweep's measures to be received
+// into (as the node does with plane_measure_from_sample): no allocation per plane once warm.
+TEST(HotPathAllocations, DepthFitModelKeepsEachHandedOverMapWithoutAllocating) {
+  constexpr int kPlanes = 30;
+  std::vector<cv::Mat> maps;
+  cv::RNG rng(7);
+  for (int p = 0; p < kPlanes; ++p) {
+    cv::Mat fm(240, 320, CV_32F);
+    rng.fill(fm, cv::RNG::UNIFORM, 0.0, 1.0);
+    maps.push_back(fm);
+  }
+  DepthFitConfig config;
+  config.method = DepthMethod::model;
+  config.optics = OpticsParams{};
+  DepthFitCore core(config);
+  std::vector<double> distances;
+  for (int i = 0; i < kPlanes; ++i) distances.push_back(1.0 + 0.5 * i);
+  const auto now = DepthFitCore::Clock::now();
+  std::vector<cv::Mat> spare;
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    ASSERT_TRUE(core.on_sweep_info(SweepPlanInfo{id, kPlanes, distances}, now).empty());
+    std::vector<const void*> handed;
+    handed.reserve(kPlanes);
+    std::size_t middle = 0;
+    for (int p = 1; p <= kPlanes; ++p) {
+      const bool counted = id > 1 && p > 1 && p < kPlanes;
+      const CountAllocations count;
+      PlaneMeasure m;
+      m.sweep_id = id;
+      m.plane_index = p;
+      m.stride = 2;
+      if (!spare.empty()) {
+        m.fm = std::move(spare.back());
+        spare.pop_back();
+      }
+      maps[static_cast<std::size_t>(p - 1)].copyTo(m.fm);  // "received" into the recycled buffer
+      handed.push_back(m.fm.data);
+      std::vector<SweepResult> out = core.on_measure(std::move(m), now);
+      if (counted) middle += count.count();
+      ASSERT_EQ(out.size(), p == kPlanes ? 1u : 0u) << "plane " << p;
+      if (!out.empty()) EXPECT_TRUE(out.front().complete);
+    }
+    if (id > 1) EXPECT_EQ(middle, 0u) << "sweep " << id << ": " << middle << " allocations in planes 2..29";
+    spare = core.take_spare_maps();
+    std::vector<const void*> back;
+    for (const cv::Mat& b : spare) back.push_back(b.data);
+    std::sort(handed.begin(), handed.end());
+    std::sort(back.begin(), back.end());
+    EXPECT_EQ(back, handed) << "sweep " << id << ": the maps handed back are not the buffers handed over";
+  }
+  EXPECT_EQ(core.counters().sweeps_complete, 3u);
+  EXPECT_EQ(core.counters().sweeps_by_method[static_cast<int>(DepthMethod::model)], 3u);
 }
 
 }  // namespace
