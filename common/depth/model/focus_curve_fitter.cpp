@@ -56,15 +56,17 @@ struct CurveCost {
     const double u = u_lo + u_span * su, w = fixed_w > 0 ? fixed_w : w_lo + w_span * sw;
     const double du_dz = u_span * su * (1.0 - su), dw_dz = fixed_w > 0 ? 0.0 : w_span * sw * (1.0 - sw);
     const double a = p[2], b = p[3];
+    if (!jacobian) {  // a trial step: the residuals alone
+      for (int k = 0; k < n; ++k) r[k] = a * model->value(x[k], u, w) + b - y[k];
+      return true;
+    }
     for (int k = 0; k < n; ++k) {
       const auto g = model->kernel(x[k], u, w);
       r[k] = a * g.g + b - y[k];
-      if (jacobian) {  // column-major, n × 4
-        jacobian[k] = a * g.dg_du * du_dz;
-        jacobian[n + k] = a * g.dg_dw * dw_dz;
-        jacobian[2 * n + k] = g.g;
-        jacobian[3 * n + k] = 1.0;
-      }
+      jacobian[k] = a * g.dg_du * du_dz;  // column-major, n × 4
+      jacobian[n + k] = a * g.dg_dw * dw_dz;
+      jacobian[2 * n + k] = g.g;
+      jacobian[3 * n + k] = 1.0;
     }
     return true;
   }

@@ -56,6 +56,9 @@ class FocusCurveModel {
     double g, dg_du, dg_dw;
   };
   KernelValue kernel(double plane_dpt, double inverse_distance_dpt, double width_px) const;
+  // kernel(...).g alone, bit for bit (the same arithmetic), without the derivatives' log1p: the solver's trial
+  // steps need only the residuals.
+  double value(double plane_dpt, double inverse_distance_dpt, double width_px) const;
 
   // g as a function of q = σ²/w² for the built-in kernels, templated so that the calibration's automatic derivatives go
   // through it.
@@ -78,5 +81,35 @@ class FocusCurveModel {
   FocusCurveKernel kernel_;
   std::shared_ptr<const FocusResponseTable> response_;  // set: the measured kernel
 };
+
+// Inline: the fits evaluate them for every plane of every solver step.
+inline double FocusCurveModel::value(double plane_dpt, double u, double w) const {
+  const double delta = plane_dpt - u;
+  const double inv_w2 = 1.0 / (w * w);
+  const double q = blur_.squared_px(delta) * inv_w2;
+  if (response_) {
+    const double half2 = response_->half_width_px() * response_->half_width_px();
+    return response_->at_squared(q * half2).g;
+  }
+  return kernel_of_q(kernel_, q);
+}
+
+inline FocusCurveModel::KernelValue FocusCurveModel::kernel(double plane_dpt, double u, double w) const {
+  const double delta = plane_dpt - u;  // Δ = 1/i − 1/o
+  const double inv_w2 = 1.0 / (w * w);
+  const double q = blur_.squared_px(delta) * inv_w2;
+  // dq/du = −(dσ²/dΔ)/w² (dΔ/du = −1); dq/dw = −2q/w.
+  const double dq_du = -blur_.squared_derivative(delta) * inv_w2;
+  const double dq_dw = -2.0 * q / w;
+  if (response_) {  // G(q·w_½²): dg/dq = G'·w_½²
+    const double half2 = response_->half_width_px() * response_->half_width_px();
+    const FocusResponseTable::Value v = response_->at_squared(q * half2);
+    const double dg_dq = v.dg_dsigma2 * half2;
+    return {v.g, dg_dq * dq_du, dg_dq * dq_dw};
+  }
+  const double g = kernel_of_q(kernel_, q);
+  const double dg_dq = kernel_ == FocusCurveKernel::normal ? -g * g : -g * std::log1p(q) / (1.0 + q);
+  return {g, dg_dq * dq_du, dg_dq * dq_dw};
+}
 
 }  // namespace focusdepth

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 
 #include "config/config_error.hpp"
 #include "depth/model/blur_profile.hpp"
@@ -93,4 +95,28 @@ TEST(FocusCurveModel, KernelNamesRoundTripAndUnknownNamesAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cauchy"), std::string::npos);
   }
+}
+
+// The solver's trial steps take value() for kernel().g: it must be the same number bit for bit (the fits' results
+// do not depend on which of the two a step used), for every kernel, near and far from focus.
+TEST(FocusCurveModel, ValueIsTheKernelsGBitForBit) {
+  const BlurProfile blur = BlurProfile::from_optics(TwoLensOptics());
+  const auto response = std::make_shared<const FocusResponseTable>(
+      std::vector<double>{0, 0.5, 1, 1.5, 2, 3, 5, 8}, std::vector<double>{1, 0.99, 0.9, 0.5, 0.2, 0.05, 0.01, 0});
+  const FocusCurveModel models[] = {FocusCurveModel(blur, FocusCurveKernel::normal),
+                                    FocusCurveModel(blur, FocusCurveKernel::lognormal),
+                                    FocusCurveModel(blur, response)};
+  int compared = 0;
+  for (const FocusCurveModel& m : models) {
+    for (double plane : {0.1, 0.55, 1.0, 1.9}) {
+      for (double u : {0.1, 0.5500001, 0.7, 1.2, 1.95}) {
+        for (double w : {0.3, 0.8, 2.5, 30.0}) {
+          const double g = m.kernel(plane, u, w).g, v = m.value(plane, u, w);
+          EXPECT_EQ(std::memcmp(&g, &v, sizeof g), 0) << plane << " " << u << " " << w << ": " << g << " vs " << v;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 4 * 5 * 4);
 }
