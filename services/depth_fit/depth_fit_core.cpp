@@ -306,12 +306,6 @@ std::vector<SweepResult> DepthFitCore::flush() {
   return out;
 }
 
-std::vector<cv::Mat> DepthFitCore::take_spare_maps() {
-  std::vector<cv::Mat> out;
-  out.swap(spare_maps_);
-  return out;
-}
-
 SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reason) {
   auto it = sweeps_.find(id);
   Sweep& s = it->second;
@@ -345,10 +339,7 @@ SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reas
       ++counters_.finish_errors;
     }
   }
-  if (s.acc && spare_maps_.size() < kSpareMaps) {
-    s.acc->release_maps(spare_maps_);
-    if (spare_maps_.size() > kSpareMaps) spare_maps_.resize(kSpareMaps);
-  }
+  if (s.acc) s.acc->release_maps(r.spare_maps);
   if (r.complete) {
     ++counters_.sweeps_complete;
   } else {

@@ -103,6 +103,9 @@ struct SweepResult {
   DepthMethod method = DepthMethod::heisenberg;  // the estimator that made `map`
   std::string error;                       // not empty: the estimator could not finish (map empty), e.g. a model
                                            // fit of an incomplete sweep with fewer than 5 planes
+  // The map buffers the estimator kept (a model fit's, handed over by on_measure(PlaneMeasure&&)), for the caller
+  // to receive the next measures into: no allocation per frame once warm. Dropped with the result otherwise.
+  std::vector<cv::Mat> spare_maps;
 };
 
 struct DepthFitCounters {
@@ -133,12 +136,8 @@ class DepthFitCore {
   // empty or non-CV_32F map, or a measure of a sweep already finished.
   std::vector<SweepResult> on_measure(const PlaneMeasure& m, Clock::time_point now);
   // The same, taking m.fm's buffer instead of a copy when nothing else refers to it: a model fit keeps it until its
-  // sweep finishes, then offers it back through take_spare_maps().
+  // sweep finishes, then hands it back in SweepResult::spare_maps.
   std::vector<SweepResult> on_measure(PlaneMeasure&& m, Clock::time_point now);
-  // The map buffers of finished sweeps that the estimators kept (model), for the caller to receive the next
-  // measures into (no allocation per frame once warm); at most kSpareMaps are kept until taken.
-  static constexpr std::size_t kSpareMaps = 64;
-  std::vector<cv::Mat> take_spare_maps();
 
   // Finishes every sweep whose timeout has passed, as incomplete.
   std::vector<SweepResult> on_timer(Clock::time_point now);
@@ -187,7 +186,6 @@ class DepthFitCore {
   std::size_t pending_total_ = 0;
   std::size_t held_total_ = 0;                        // Σ Sweep::held_bytes
   DepthFitCounters counters_;
-  std::vector<cv::Mat> spare_maps_;  // take_spare_maps()
 };
 
 }  // namespace focusdepth

@@ -25,7 +25,7 @@ constexpr std::size_t kMaxPngBacklog = 4;  // a slow disk drops pictures, never 
 constexpr std::size_t kInboxCapacity = 512;  // samples waiting to be folded; beyond, the listener waits (and DDS)
 // Map buffers kept for reuse: a model fit's sweep (every map, handed back when it finishes) and a few workers' worth
 // in flight.
-constexpr std::size_t kSpareMaps = DepthFitCore::kSpareMaps;
+constexpr std::size_t kSpareMaps = 64;
 
 DepthFitCore::Clock::time_point now() { return DepthFitCore::Clock::now(); }
 
@@ -96,8 +96,8 @@ cv::Mat DepthFitNode::spare_map() {
 }
 
 void DepthFitNode::recycle(cv::Mat&& map) {
-  // Only a buffer nothing else refers to: one the core keeps (a model fit's) comes back by take_spare_maps(), but
-  // a shared one would be overwritten under its holder.
+  // Only a buffer nothing else refers to: one the core keeps (a model fit's) comes back in SweepResult::spare_maps,
+  // but a shared one would be overwritten under its holder.
   if (map.empty() || !map.u || map.u->refcount != 1) return;
   std::lock_guard lock(inbox_mutex_);
   if (spare_maps_.size() < kSpareMaps) spare_maps_.push_back(std::move(map));
@@ -127,12 +127,12 @@ void DepthFitNode::fold() {
       inbox_.pop_front();
     }
     inbox_cv_.notify_all();
-    for (cv::Mat& map : handle(item)) recycle(std::move(map));
+    handle(item);
     if (auto* measure = std::get_if<PlaneMeasure>(&item)) recycle(std::move(measure->fm));
   }
 }
 
-std::vector<cv::Mat> DepthFitNode::handle(InboxItem& item) {
+void DepthFitNode::handle(InboxItem& item) {
   std::lock_guard lock(mutex_);
   try {
     if (const auto* plan = std::get_if<SweepPlanInfo>(&item)) {
@@ -146,7 +146,6 @@ std::vector<cv::Mat> DepthFitNode::handle(InboxItem& item) {
                std::holds_alternative<SweepPlanInfo>(item) ? "SweepInfo" : "FocusMeasure", e.what());
   }
   update_counters();
-  return core_.take_spare_maps();
 }
 
 void DepthFitNode::update_counters() {
@@ -171,6 +170,8 @@ void DepthFitNode::update_counters() {
 
 void DepthFitNode::publish(std::vector<SweepResult> results) {
   for (SweepResult& r : results) {
+    for (cv::Mat& map : r.spare_maps) recycle(std::move(map));
+    r.spare_maps.clear();
     const std::uint64_t stamp = stamp_now_ns();
     out_.stamp_ns(stamp);
     out_.sweep_id(r.sweep_id);

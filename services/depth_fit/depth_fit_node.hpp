@@ -39,7 +39,7 @@ class DepthFitNode {
   void on_measure(const msg::FocusMeasure& m);
   void post(InboxItem item);
   void fold();                                     // the inbox's consumer thread
-  std::vector<cv::Mat> handle(InboxItem& item);    // the map buffers the core is done with (take_spare_maps)
+  void handle(InboxItem& item);
   cv::Mat spare_map();                             // a map buffer the core is done with, or an empty Mat
   void recycle(cv::Mat&& map);                     // after handle(): keep the buffer for a later measure
   void publish(std::vector<SweepResult> results);  // called with mutex_ held

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -71,6 +72,16 @@ struct CurveCost {
     return true;
   }
 };
+
+// Two doubles side by side and the lane masks of their compares (GCC/Clang vector extension, SSE2 on the baseline
+// x86-64): the pre-screen's counts without a branch per sample.
+using Lanes = double __attribute__((vector_size(16)));
+using Counts = long long __attribute__((vector_size(16)));
+Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 
 // The median of v and the median absolute deviation from it, with "median" the element of rank n/2 (0-based) as
 // std::nth_element at begin + n/2 gives it. v is sorted in place; one sort and a merge, no second selection: the
@@ -219,13 +230,26 @@ bool FocusCurveFitter::prescreen_rejects_surely(const double* y, double mean) co
   constexpr double kMargin = 1 + 1e-6;
   const double d = (1.0 - t1) / c * kMargin * kMargin;
   const double lo = t1 - d, hi = t2 + d;
-  std::size_t below_t1 = 0, up_to_t2 = 0, near = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    below_t1 += y[k] < t1 ? 1 : 0;
-    up_to_t2 += y[k] <= t2 ? 1 : 0;
-    near += y[k] > lo && y[k] < hi ? 1 : 0;
+  // Two samples at a time by lane masks (−1 where true): on noise the compares are coin flips, which branches
+  // mispredict.
+  Counts below_t1{}, up_to_t2{}, near{};
+  const Lanes t1v{t1, t1}, t2v{t2, t2}, lov{lo, lo}, hiv{hi, hi};
+  std::size_t k = 0;
+  for (; k + 2 <= n; k += 2) {
+    const Lanes v = load_lanes(y + k);
+    below_t1 -= v < t1v;
+    up_to_t2 -= v <= t2v;
+    near -= (v > lov) & (v < hiv);
   }
-  return below_t1 <= m && up_to_t2 > m && near <= m;
+  std::size_t below = static_cast<std::size_t>(below_t1[0] + below_t1[1]);
+  std::size_t up_to = static_cast<std::size_t>(up_to_t2[0] + up_to_t2[1]);
+  std::size_t within = static_cast<std::size_t>(near[0] + near[1]);
+  for (; k < n; ++k) {
+    below += y[k] < t1 ? 1 : 0;
+    up_to += y[k] <= t2 ? 1 : 0;
+    within += y[k] > lo && y[k] < hi ? 1 : 0;
+  }
+  return below <= m && up_to > m && within <= m;
 }
 
 // With M >= f, the curve's minimum: when more than m = n/2 samples lie in [f, f + d], M <= f + d and each of them
@@ -238,8 +262,12 @@ bool FocusCurveFitter::prescreen_passes_surely(const double* y, double floor) co
   if (!(c >= 0) || !(d > 0)) return false;
   const double top = floor + d;
   const std::size_t n = plane_dpt_.size();
-  std::size_t near = 0;
-  for (std::size_t k = 0; k < n; ++k) near += y[k] <= top ? 1 : 0;
+  Counts lanes_near{};
+  const Lanes topv{top, top};
+  std::size_t k = 0;
+  for (; k + 2 <= n; k += 2) lanes_near -= load_lanes(y + k) <= topv;
+  std::size_t near = static_cast<std::size_t>(lanes_near[0] + lanes_near[1]);
+  for (; k < n; ++k) near += y[k] <= top ? 1 : 0;
   return near > n / 2;
 }
 

@@ -220,7 +220,7 @@ TEST(DepthFitMethods, ModelKeepsAHandedOverMapAndCopiesOneTheCallerHolds) {
   }
   ASSERT_EQ(done.size(), 1u);
   EXPECT_EQ(cv::norm(done[0].map.depth, reference.map.depth, cv::NORM_INF | cv::NORM_RELATIVE), 0.0);
-  for (const cv::Mat& spare : held.take_spare_maps()) EXPECT_NE(spare.data, reused.fm.data);  // its own copies
+  for (const cv::Mat& spare : done[0].spare_maps) EXPECT_NE(spare.data, reused.fm.data);  // its own copies
 
   DepthFitCore early(config(DepthMethod::model));
   std::vector<PlaneMeasure> kept;  // the caller keeps a header of each map it hands in
@@ -232,5 +232,5 @@ TEST(DepthFitMethods, ModelKeepsAHandedOverMapAndCopiesOneTheCallerHolds) {
   done = early.on_sweep_info({1, n, planes}, t0);
   ASSERT_EQ(done.size(), 1u);
   EXPECT_EQ(cv::norm(done[0].map.depth, reference.map.depth, cv::NORM_INF | cv::NORM_RELATIVE), 0.0);
-  EXPECT_EQ(handed.take_spare_maps().size(), static_cast<std::size_t>(n));  // the handed-over maps come back
+  EXPECT_EQ(reference.spare_maps.size(), static_cast<std::size_t>(n));  // the handed-over maps come back
 }

@@ -4,7 +4,7 @@
 //    a 640×480 frame (levels 1+2, stride 2, the deployment's) into the worker's reused map;
 //  - depth_fit: each plane of a sweep folded by DepthFitCore::on_measure (Heisenberg, planes in order), between the
 //    sweep's first plane (which makes its estimator) and its last (which finishes the map); and each plane of a
-//    model fit's sweep received into a buffer the core handed back (take_spare_maps) and handed over to it.
+//    model fit's sweep received into a buffer the core handed back (SweepResult::spare_maps) and handed over to it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,8 +124,8 @@ TEST(HotPathAllocations, DepthFitFoldsEachPlaneWithoutAllocating) {
 }
 
 // The model fit keeps every map of its sweep: handed over (on_measure of an rvalue), the buffer itself is kept, not
-// a copy, and comes back by take_spare_maps() when the sweep finishes, for the next sweep's measures to be received
-// into (as the node does with plane_measure_from_sample): no allocation per plane once warm.
+// a copy, and comes back in SweepResult::spare_maps when the sweep finishes, for the next sweep's measures to be
+// received into (as the node does with plane_measure_from_sample): no allocation per plane once warm.
 TEST(HotPathAllocations, DepthFitModelKeepsEachHandedOverMapWithoutAllocating) {
   constexpr int kPlanes = 30;
   std::vector<cv::Mat> maps;
@@ -164,10 +164,12 @@ TEST(HotPathAllocations, DepthFitModelKeepsEachHandedOverMapWithoutAllocating) {
       std::vector<SweepResult> out = core.on_measure(std::move(m), now);
       if (counted) middle += count.count();
       ASSERT_EQ(out.size(), p == kPlanes ? 1u : 0u) << "plane " << p;
-      if (!out.empty()) EXPECT_TRUE(out.front().complete);
+      if (!out.empty()) {
+        EXPECT_TRUE(out.front().complete);
+        spare = std::move(out.front().spare_maps);
+      }
     }
     if (id > 1) EXPECT_EQ(middle, 0u) << "sweep " << id << ": " << middle << " allocations in planes 2..29";
-    spare = core.take_spare_maps();
     std::vector<const void*> back;
     for (const cv::Mat& b : spare) back.push_back(b.data);
     std::sort(handed.begin(), handed.end());
