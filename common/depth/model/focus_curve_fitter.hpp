@@ -99,8 +99,11 @@ struct FocusCurveFitOptions {
   // ~1e-5 of the model's (tested); the search visits every 4th node.
   int nodes_per_width = 12;
   // projected with shared_width: the free-width first pass, which only has to give the median width, fits an even
-  // sample of at most this many of the candidate cells instead of all of them (0 = all).
-  int width_sample_cells = 1024;
+  // sample of at most this many of the candidate cells instead of all of them (0 = all). Its fits are the costly
+  // ones (log and exp per residual, ~25 µs a cell on a real scene): at 1024 they were most of a 30-plane map's
+  // finish (bench_depth_fit BM_DepthFitSceneLastPlane); a median of 256 is as good (focusdepth eval --method model:
+  // the board's and the objects' errors move by less than a seed change moves them).
+  int width_sample_cells = 256;
   // Threads a map's fit (fit_map) runs on, the caller's included; at most OpenCV's thread count (cv::getNumThreads,
   // so a caller that runs many sweeps in parallel with cv::setNumThreads(1) gets one). Each cell is fitted alone,
   // so the map does not depend on it. 2: both cores of the target (bench_model_fit, BM_ModelMap320x240).
