@@ -521,10 +521,18 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
     }
   }
   FocusCurveFitMap out;
-  for (cv::Mat* m : {&out.inverse_distance_dpt, &out.width_px, &out.explained, &out.stderr_dpt, &out.confidence}) {
+  // Every cell starts as kNotFitted, one pass per image (put() writes the fitted ones): most cells of a scene have
+  // no start.
+  const std::pair<cv::Mat*, double> not_fitted[] = {{&out.inverse_distance_dpt, kNotFitted.params.inverse_distance_dpt},
+                                                    {&out.width_px, kNotFitted.params.width_px},
+                                                    {&out.explained, kNotFitted.explained},
+                                                    {&out.stderr_dpt, kNotFitted.stderr_dpt},
+                                                    {&out.confidence, kNotFitted.confidence}};
+  for (const auto& [m, value] : not_fitted) {
     m->create(size, CV_32F);
+    m->setTo(cv::Scalar(static_cast<float>(value)));
   }
-  out.accepted = cv::Mat::zeros(size, CV_8U);
+  out.accepted = cv::Mat::zeros(size, CV_8U);  // kNotFitted: not accepted, no bump samples
   out.bump_samples = cv::Mat::zeros(size, CV_8U);
   const int n = static_cast<int>(fm.size());
   const int threads = std::clamp(std::min(options_.threads, cv::getNumThreads()), 1, 64);
@@ -553,10 +561,7 @@ FocusCurveFitMap FocusCurveFitter::fit_map(const std::vector<cv::Mat>& fm, const
       for (int k = 0; k < n; ++k) src[k] = fm[k].ptr<float>(y);
       const float* init = initial_dpt.ptr<float>(y);
       for (int x = 0; x < size.width; ++x) {
-        if (!std::isfinite(init[x])) {
-          put(y, x, kNotFitted);
-          continue;
-        }
+        if (!std::isfinite(init[x])) continue;  // left not fitted
         for (int k = 0; k < n; ++k) curve[k] = src[k][x];
         if (!pairs) {
           put(y, x, fit_with(ws[0], curve.data(), init[x], false));
