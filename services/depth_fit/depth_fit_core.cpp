@@ -168,9 +168,9 @@ std::vector<SweepResult> DepthFitCore::on_sweep_info(const SweepPlanInfo& info, 
   pending_total_ -= pending.size();
   held_total_ -= s.held_bytes;  // the pending maps are counted again as the estimator takes them
   s.held_bytes = 0;
-  for (const PlaneMeasure& m : pending) {
+  for (PlaneMeasure& m : pending) {
     try {
-      accept(s, m);
+      accept(s, std::move(m));
     } catch (const InputError&) {
       // counted by accept(); the other pending measures still count
     }
@@ -205,7 +205,7 @@ void DepthFitCore::calibrate(DepthMethod method, std::optional<OpticsParams>& op
   model.response = r->table();
 }
 
-void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
+void DepthFitCore::accept(Sweep& s, PlaneMeasure&& m) {
   if (m.plane_index < 1 || m.plane_index > s.plan->plane_count) {
     reject(plane_name(m) + ": outside the plan's 1.." + std::to_string(s.plan->plane_count));
   }
@@ -237,7 +237,7 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
   const std::size_t held = static_cast<std::size_t>(held_maps) * map_bytes(m.fm);
   check_budget(s, held, m);
   try {
-    s.acc->add(m.plane_index, m.fm);
+    s.acc->add(m.plane_index, std::move(m.fm));
   } catch (const InputError& e) {
     reject(plane_name(m) + ": " + e.what());
   }
@@ -252,6 +252,10 @@ void DepthFitCore::accept(Sweep& s, const PlaneMeasure& m) {
 }
 
 std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::time_point now) {
+  return on_measure(PlaneMeasure(m), now);  // the copy shares m's buffer, so the estimators copy the map
+}
+
+std::vector<SweepResult> DepthFitCore::on_measure(PlaneMeasure&& m, Clock::time_point now) {
   if (m.fm.empty() || m.fm.type() != CV_32FC1) reject(plane_name(m) + ": focus measure must be a non-empty CV_32F map");
   std::vector<SweepResult> out;
   if (refused(m.sweep_id)) {
@@ -272,15 +276,16 @@ std::vector<SweepResult> DepthFitCore::on_measure(const PlaneMeasure& m, Clock::
       reject(plane_name(m) + ": no SweepInfo yet and " + std::to_string(pending_total_) + " measures already waiting");
     }
     check_budget(s, s.held_bytes + map_bytes(m.fm), m);
-    PlaneMeasure held = m;
-    held.fm = m.fm.clone();  // the caller's map may be a view into a sample it reuses
-    s.pending.push_back(std::move(held));
+    const std::size_t bytes = map_bytes(m.fm);
+    // Unless it is the core's alone, the caller's map may be a view into a sample it reuses.
+    if (!m.fm.u || m.fm.u->refcount != 1) m.fm = m.fm.clone();
+    s.pending.push_back(std::move(m));
     ++pending_total_;
-    s.held_bytes += map_bytes(m.fm);
-    held_total_ += map_bytes(m.fm);
+    s.held_bytes += bytes;
+    held_total_ += bytes;
     return out;
   }
-  accept(s, m);
+  accept(s, std::move(m));
   if (s.frames == s.plan->plane_count) out.push_back(finish_sweep(m.sweep_id, "complete"));
   return out;
 }
@@ -336,6 +341,7 @@ SweepResult DepthFitCore::finish_sweep(std::uint32_t id, const std::string& reas
       ++counters_.finish_errors;
     }
   }
+  if (s.acc) s.acc->release_maps(r.spare_maps);
   if (r.complete) {
     ++counters_.sweeps_complete;
   } else {

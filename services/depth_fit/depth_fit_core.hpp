@@ -106,6 +106,9 @@ struct SweepResult {
   DepthMethod method = DepthMethod::heisenberg;  // the estimator that made `map`
   std::string error;                       // not empty: the estimator could not finish (map empty), e.g. a model
                                            // fit of an incomplete sweep with fewer than 5 planes
+  // The map buffers the estimator kept (a model fit's, handed over by on_measure(PlaneMeasure&&)), for the caller
+  // to receive the next measures into: no allocation per frame once warm. Dropped with the result otherwise.
+  std::vector<cv::Mat> spare_maps;
 };
 
 struct DepthFitCounters {
@@ -135,6 +138,9 @@ class DepthFitCore {
   // counts it) for a plane outside the plan, a repeated plane, a size differing from the sweep's first measure, an
   // empty or non-CV_32F map, or a measure of a sweep already finished.
   std::vector<SweepResult> on_measure(const PlaneMeasure& m, Clock::time_point now);
+  // The same, taking m.fm's buffer instead of a copy when nothing else refers to it: a model fit keeps it until its
+  // sweep finishes, then hands it back in SweepResult::spare_maps.
+  std::vector<SweepResult> on_measure(PlaneMeasure&& m, Clock::time_point now);
 
   // Finishes every sweep whose timeout has passed, as incomplete.
   std::vector<SweepResult> on_timer(Clock::time_point now);
@@ -163,7 +169,8 @@ class DepthFitCore {
   };
 
   [[noreturn]] void reject(const std::string& message);
-  void accept(Sweep& s, const PlaneMeasure& m);
+  // m.fm is handed to the estimator (DepthEstimator::add), which copies it unless nothing else refers to it.
+  void accept(Sweep& s, PlaneMeasure&& m);
   // config_.calibration for one sweep's estimator: its optics and planes, and the model's measured response.
   void calibrate(DepthMethod method, std::optional<OpticsParams>& optics, std::vector<double>& distances,
                  FocusCurveFitOptions& model) const;
