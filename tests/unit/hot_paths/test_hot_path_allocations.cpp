@@ -169,7 +169,9 @@ TEST(HotPathAllocations, DepthFitModelKeepsEachHandedOverMapWithoutAllocating) {
         spare = std::move(out.front().spare_maps);
       }
     }
-    if (id > 1) EXPECT_EQ(middle, 0u) << "sweep " << id << ": " << middle << " allocations in planes 2..29";
+    if (id > 1) {
+      EXPECT_EQ(middle, 0u) << "sweep " << id << ": " << middle << " allocations in planes 2..29";
+    }
     std::vector<const void*> back;
     for (const cv::Mat& b : spare) back.push_back(b.data);
     std::sort(handed.begin(), handed.end());
