@@ -74,11 +74,18 @@ fd_start fm0b "$FD_BUILD/services/focus_measure/focus_measure" --config "$FD_TMP
 fd_start depth_fit2 "$FD_BUILD/services/depth_fit/depth_fit" --config "$FD_TMP/deploy.yaml"
 fd_start again "$CLI" record --mcap "$FD_TMP/replayed.mcap" --config "$FD_TMP/deploy.yaml"
 fd_wait_line "$FD_TMP/again.out" '^record: listening on 10 topics' 20 >/dev/null || fd_fail "again: did not start"
-"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 2 --sweep-readers 2 --discovery-timeout 60 --wait 4 >"$FD_TMP/replay.out" \
+"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 2 --sweep-readers 2 --discovery-timeout 30 --wait 4 >"$FD_TMP/replay.out" \
   2>"$FD_TMP/replay.err" || fd_fail "replay --mcap exited $?: $(cat "$FD_TMP/replay.err")"
 cat "$FD_TMP/replay.out" >&2
 fd_stop again || fd_fail "record (again) did not exit 0 on SIGTERM"
 for p in depth_fit2 fm0b; do fd_stop $p || true; done
+# Readers that never come (no worker is left): replay --mcap tries once more with a new participant, then exits 1.
+status=0
+"$CLI" replay --mcap "$FD_TMP/run.mcap" --config "$FD_TMP/deploy.yaml" --readers 3 --discovery-timeout 1 \
+  >/dev/null 2>"$FD_TMP/noreader.err" || status=$?
+[[ $status -eq 1 && $(grep -c 'of 3 FocalFrame readers, .* within 1.0 s' "$FD_TMP/noreader.err") -eq 2 ]] &&
+  grep -q 'WARN .*trying again with a new participant' "$FD_TMP/noreader.err" ||
+  fd_fail "replay --mcap without readers: status $status, $(cat "$FD_TMP/noreader.err")"
 grep -Eq '^replay: published [0-9]+ SweepInfo and [0-9]+ FocalFrame \(0 refused by DDS\); ([3-9]|[1-9][0-9]+) DepthMaps received$' \
   "$FD_TMP/replay.out" || fd_fail "replay: $(tail -n 1 "$FD_TMP/replay.out")"
 ls -A "$FD_TMP" | grep -q '\.partial-' && fd_fail "staging left behind: $(ls -A "$FD_TMP" | grep '\.partial-')"

@@ -502,7 +502,6 @@ struct ReplaySession {
   MapCollector maps;
   ReplayLinks links;
 };
-constexpr int kDiscoveryAttempts = 2;
 
 // --vehicle-speed: VehicleState well within its 200 ms deadline, for as long as this lives.
 class VehicleStandIn {
@@ -694,8 +693,7 @@ int run(const std::vector<std::string>& args) {
   const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
 
   const DdsSettings settings = command_dds_settings(o.config);
-  // A second attempt with a new participant (new GUID, new handshakes) when the first is not discovered in time:
-  // Fast DDS 2.9's security handshake between two participants sometimes never completes (docs/platform-notes.md).
+  // Another attempt with a new participant when the first is not discovered in time (kDiscoveryAttempts).
   std::unique_ptr<ReplaySession> session;
   for (int attempt = 1;; ++attempt) {
     session.reset();  // the failed participant leaves before the new one joins

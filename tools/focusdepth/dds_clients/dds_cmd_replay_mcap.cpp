@@ -61,6 +61,18 @@ class RawWriter {
   RawSample sample_;
 };
 
+// One attempt's DDS side; members in this order so the writers and the reader go before their participant.
+struct McapReplayLinks {
+  McapReplayLinks(const DdsSettings& settings, std::atomic<int>& maps)
+      : participant(settings, "replay"),
+        depth(participant.make_reader<msg::DepthMap>([&maps](const msg::DepthMap&) { ++maps; })),
+        infos(participant, topic::kSweepInfo, fdds::TypeSupport(new RawCdrType<msg::SweepInfo>())),
+        frames(participant, topic::kFocalFrame, fdds::TypeSupport(new RawCdrType<msg::FocalFrame>())) {}
+  DdsParticipant participant;
+  std::unique_ptr<Reader<msg::DepthMap>> depth;
+  RawWriter infos, frames;
+};
+
 }  // namespace
 
 int run_replay_mcap(const std::vector<std::string>& args) {
@@ -94,26 +106,32 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   if (frames == 0) throw InputError(file + ": holds no FocalFrame messages to replay");
 
   stop_on_signals();
-  DdsParticipant participant(settings, "replay");
-  std::atomic<int> maps{0};
-  auto depth_reader = participant.make_reader<msg::DepthMap>([&](const msg::DepthMap&) { ++maps; });
-  RawWriter info_writer(participant, topic::kSweepInfo, fdds::TypeSupport(new RawCdrType<msg::SweepInfo>()));
-  RawWriter frame_writer(participant, topic::kFocalFrame, fdds::TypeSupport(new RawCdrType<msg::FocalFrame>()));
   std::printf("replay: %s: %zu SweepInfo and %zu FocalFrame messages\n", file.c_str(), infos, frames);
   std::fflush(stdout);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
-  // SweepInfo is volatile: one sent before depth_fit's reader matched is lost, and its sweep times out (the
-  // FocalFrame readers alone say nothing of depth_fit, which reads FocusMeasure).
-  const auto discovered = [&] { return frame_writer.matched() >= readers && info_writer.matched() >= sweep_readers; };
-  while (!discovered() && std::chrono::steady_clock::now() < until && !stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::atomic<int> maps{0};
+  std::unique_ptr<McapReplayLinks> links;
+  for (int attempt = 1;; ++attempt) {
+    links.reset();  // the failed participant leaves before the new one joins
+    links = std::make_unique<McapReplayLinks>(settings, maps);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
+    // SweepInfo is volatile: one sent before depth_fit's reader matched is lost, and its sweep times out (the
+    // FocalFrame readers alone say nothing of depth_fit, which reads FocusMeasure).
+    const auto discovered = [&] {
+      return links->frames.matched() >= readers && links->infos.matched() >= sweep_readers;
+    };
+    while (!discovered() && std::chrono::steady_clock::now() < until && !stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (discovered()) break;
+    const bool last = attempt == kDiscoveryAttempts || stop_requested();
+    log_printf(last ? LogLevel::error : LogLevel::warn,
+               "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s%s",
+               links->frames.matched(), readers, links->infos.matched(), sweep_readers, discovery_s,
+               last ? "" : "; trying again with a new participant");
+    if (last) return 1;
   }
-  if (!discovered()) {
-    log_printf(LogLevel::error,
-               "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s",
-               frame_writer.matched(), readers, info_writer.matched(), sweep_readers, discovery_s);
-    return 1;
-  }
+  RawWriter& info_writer = links->infos;
+  RawWriter& frame_writer = links->frames;
   // Matching is seen from our side first: let discovery finish on the far side too (as replay from a folder does).
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
@@ -135,7 +153,7 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   while (std::chrono::steady_clock::now() < wait_until && !stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  depth_reader.reset();
+  links->depth.reset();
   std::printf("replay: published %zu SweepInfo and %zu FocalFrame (%zu refused by DDS); %d DepthMaps received\n",
               sent_infos, sent_frames, failed, maps.load());
   std::fflush(stdout);

@@ -15,4 +15,9 @@ namespace focusdepth {
 // with FOCUSDEPTH_DDS_SECURITY_DIR.
 DdsSettings command_dds_settings(const std::optional<std::string>& config);
 
+// How often a sender (replay, replay --mcap) builds its DDS side, each time with a new participant (new GUID, new
+// handshakes), when its readers are not discovered in time: Fast DDS 2.9's security handshake between two
+// participants sometimes never completes (docs/platform-notes.md, "Security").
+inline constexpr int kDiscoveryAttempts = 2;
+
 }  // namespace focusdepth
