@@ -7,14 +7,20 @@ fd_init "$@"
 CLI=$FD_BUILD/tools/focusdepth/focusdepth
 TRUE_OPTICS='optics: {focal_length_mm: 25.2, sensor_distance_mm: 49.0, lens_separation_mm: 110.5, aperture_radius_mm: 2.9, pixel_pitch_um: 4.8, blur_floor_px: 0.8}'
 
+# render_board SCENE OUT OPTICS DISTANCE RENDER_ARGS...: the checkerboard scene's board moved to DISTANCE m, seen
+# through OPTICS (an optics: line), written to SCENE and rendered into OUT.
+render_board() {
+  local scene=$1 out=$2 optics=$3 d=$4; shift 4
+  sed -E "/^  - name: board/,/distance_m/ s/(distance_m:) [0-9.]+/\1 $d/" "$FD_SOURCE/deploy/scenes/checkerboard.yaml" \
+    >"$scene"
+  echo "$optics" >>"$scene"
+  grep -q "distance_m: $d" "$scene" || fd_fail "scene for $d m not made"
+  "$CLI" render "$scene" -o "$out" "$@" >/dev/null || fd_fail "render of $scene failed"
+}
+
 recorded=()
 for d in 0.8 1.5 3.0; do
-  sed -E "/^  - name: board/,/distance_m/ s/(distance_m:) [0-9.]+/\1 $d/" "$FD_SOURCE/deploy/scenes/checkerboard.yaml" \
-    >"$FD_TMP/board_$d.yaml"
-  echo "$TRUE_OPTICS" >>"$FD_TMP/board_$d.yaml"
-  grep -q "distance_m: $d" "$FD_TMP/board_$d.yaml" || fd_fail "scene for $d m not made"
-  "$CLI" render "$FD_TMP/board_$d.yaml" -o "$FD_TMP/rail_$d" --plan depth_of_field --seed 3 >/dev/null \
-    || fd_fail "render at $d m failed"
+  render_board "$FD_TMP/board_$d.yaml" "$FD_TMP/rail_$d" "$TRUE_OPTICS" "$d" --plan depth_of_field --seed 3
   recorded+=("$d=$FD_TMP/rail_$d/sweep.yaml")
 done
 list=$(IFS=,; echo "${recorded[*]}")
@@ -33,11 +39,8 @@ fd_log "recovered D2 = $d2 mm (true 110.5, started from 110.0)"
 B_BREATHING='optics: {focal_length_mm: 25.2, sensor_distance_mm: 49, lens_separation_mm: 100, aperture_radius_mm: 2.5, pixel_pitch_um: 4.8, blur_floor_px: 0.6, breathing: on, optical_center_px: [289.5, 254.5]}'
 breathing=()
 for d in 1.5 2.0 2.5; do
-  sed -E "/^  - name: board/,/distance_m/ s/(distance_m:) [0-9.]+/\1 $d/" "$FD_SOURCE/deploy/scenes/checkerboard.yaml" \
-    >"$FD_TMP/breathing_$d.yaml"
-  echo "$B_BREATHING" >>"$FD_TMP/breathing_$d.yaml"
-  "$CLI" render "$FD_TMP/breathing_$d.yaml" -o "$FD_TMP/breathing_rail_$d" --plan uniform_diopters --frames 80 --seed 3 >/dev/null \
-    || fd_fail "breathing render at $d m failed"
+  render_board "$FD_TMP/breathing_$d.yaml" "$FD_TMP/breathing_rail_$d" "$B_BREATHING" "$d" \
+    --plan uniform_diopters --frames 80 --seed 3
   grep -q "optical_center_px" "$FD_TMP/breathing_rail_$d/sweep.yaml" || fd_fail "the render did not record its axis"
   sed -i '/optical_center_px/d' "$FD_TMP/breathing_rail_$d/sweep.yaml"
   breathing+=("$d=$FD_TMP/breathing_rail_$d/sweep.yaml")

@@ -693,19 +693,9 @@ int run(const std::vector<std::string>& args) {
   const std::vector<double> offsets_s = frame_offsets_s(recorded, o);
 
   const DdsSettings settings = command_dds_settings(o.config);
-  // Another attempt with a new participant when the first is not discovered in time (kDiscoveryAttempts).
-  std::unique_ptr<ReplaySession> session;
-  for (int attempt = 1;; ++attempt) {
-    session.reset();  // the failed participant leaves before the new one joins
-    session = std::make_unique<ReplaySession>(settings, o);
-    try {
-      wait_for_discovery(session->balance, session->links, o);
-      break;
-    } catch (const std::runtime_error& e) {
-      if (attempt == kDiscoveryAttempts || stop_requested()) throw;
-      log_printf(LogLevel::warn, "focusdepth replay: %s; trying again with a new participant", e.what());
-    }
-  }
+  const std::unique_ptr<ReplaySession> session =
+      discover_with_new_participants([&] { return std::make_unique<ReplaySession>(settings, o); },
+                                     [&](ReplaySession& s) { wait_for_discovery(s.balance, s.links, o); });
   DdsParticipant& participant = session->participant;
   WorkerWindow& balance = session->balance;
   MapCollector& maps = session->maps;

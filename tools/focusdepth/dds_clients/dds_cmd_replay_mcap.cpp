@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,25 +111,26 @@ int run_replay_mcap(const std::vector<std::string>& args) {
   std::fflush(stdout);
   std::atomic<int> maps{0};
   std::unique_ptr<McapReplayLinks> links;
-  for (int attempt = 1;; ++attempt) {
-    links.reset();  // the failed participant leaves before the new one joins
-    links = std::make_unique<McapReplayLinks>(settings, maps);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
-    // SweepInfo is volatile: one sent before depth_fit's reader matched is lost, and its sweep times out (the
-    // FocalFrame readers alone say nothing of depth_fit, which reads FocusMeasure).
-    const auto discovered = [&] {
-      return links->frames.matched() >= readers && links->infos.matched() >= sweep_readers;
-    };
-    while (!discovered() && std::chrono::steady_clock::now() < until && !stop_requested()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (discovered()) break;
-    const bool last = attempt == kDiscoveryAttempts || stop_requested();
-    log_printf(last ? LogLevel::error : LogLevel::warn,
-               "focusdepth replay: %d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s%s",
-               links->frames.matched(), readers, links->infos.matched(), sweep_readers, discovery_s,
-               last ? "" : "; trying again with a new participant");
-    if (last) return 1;
+  try {
+    links = discover_with_new_participants(
+        [&] { return std::make_unique<McapReplayLinks>(settings, maps); },
+        [&](McapReplayLinks& l) {
+          // SweepInfo is volatile: one sent before depth_fit's reader matched is lost, and its sweep times out
+          // (the FocalFrame readers alone say nothing of depth_fit, which reads FocusMeasure).
+          const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(discovery_s);
+          const auto discovered = [&] { return l.frames.matched() >= readers && l.infos.matched() >= sweep_readers; };
+          while (!discovered() && std::chrono::steady_clock::now() < until && !stop_requested()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+          if (discovered()) return;
+          char what[160];
+          std::snprintf(what, sizeof what, "%d of %d FocalFrame readers, %d of %d SweepInfo readers within %.1f s",
+                        l.frames.matched(), readers, l.infos.matched(), sweep_readers, discovery_s);
+          throw std::runtime_error(what);
+        });
+  } catch (const std::runtime_error& e) {
+    log_printf(LogLevel::error, "focusdepth replay: %s", e.what());
+    return 1;
   }
   RawWriter& info_writer = links->infos;
   RawWriter& frame_writer = links->frames;

@@ -2,9 +2,12 @@
 // The DDS settings every DDS subcommand (record, replay) starts its participant with: the one rule for where they
 // come from, so `focusdepth record --config X` and `focusdepth replay --config X` join the same domain.
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "dds/dds_settings.hpp"
+#include "program/log.hpp"
+#include "program/stop_signal.hpp"
 
 namespace focusdepth {
 
@@ -19,5 +22,22 @@ DdsSettings command_dds_settings(const std::optional<std::string>& config);
 // handshakes), when its readers are not discovered in time: Fast DDS 2.9's security handshake between two
 // participants sometimes never completes (docs/platform-notes.md, "Security").
 inline constexpr int kDiscoveryAttempts = 2;
+
+// A sender's DDS side from make() (a pointer), kept once discover(side) returns; discover throws std::runtime_error
+// saying what did not come. Up to kDiscoveryAttempts sides, the failed one gone before the next joins; the last
+// attempt's error is rethrown.
+template <class Make, class Discover>
+auto discover_with_new_participants(const Make& make, const Discover& discover) {
+  for (int attempt = 1;; ++attempt) {
+    auto side = make();
+    try {
+      discover(*side);
+      return side;
+    } catch (const std::runtime_error& e) {
+      if (attempt == kDiscoveryAttempts || stop_requested()) throw;
+      log_printf(LogLevel::warn, "focusdepth replay: %s; trying again with a new participant", e.what());
+    }
+  }
+}
 
 }  // namespace focusdepth
